@@ -1,0 +1,3 @@
+from stratgraph_cli.cli.main import main
+
+main()
