@@ -1,0 +1,109 @@
+"""Values into a region's local frame, and the orientation maps the regions use.
+
+``frame_matrix`` is always the 4×4 pose of the region frame in the world frame
+(world_T_region, as :meth:`stratgraph_cli.pose.Pose.matrix` returns). Orientations are
+3×3 rotation matrices; arrays may carry leading batch axes.
+
+* Positions: ``to_region_frame`` (rotation and translation).
+* Free vectors (velocity, force, a direction): ``vector_to_region_frame`` (rotation only).
+* Orientation for a Cube: ``orientation_to_rotvec(orientation_to_region_frame(R, F))``,
+  the rotation vector (axis · angle, rad, angle in [0, π]) of region_T_object.
+* Orientation for a Cone: ``axis_direction(orientation_to_region_frame(R, F), axis)``,
+  the object's axis (+z by default) expressed in the region frame.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Above this angle (rad) the log map reads the axis from the symmetric part.
+_NEAR_PI = math.pi - 1e-2
+
+
+def to_region_frame(x_world, frame_matrix) -> np.ndarray:
+    """Positions (..., 3) in world coordinates → coordinates in the region frame (m)."""
+    m = np.asarray(frame_matrix, dtype=float)
+    x = np.asarray(x_world, dtype=float)
+    return (x - m[:3, 3]) @ m[:3, :3]
+
+
+def vector_to_region_frame(v_world, frame_matrix) -> np.ndarray:
+    """Free vectors (..., 3) (velocity, force, direction) → region-frame components."""
+    m = np.asarray(frame_matrix, dtype=float)
+    return np.asarray(v_world, dtype=float) @ m[:3, :3]
+
+
+def orientation_to_region_frame(R_world_object, frame_matrix) -> np.ndarray:
+    """Object orientations (..., 3, 3) in the world → region_T_object rotations."""
+    m = np.asarray(frame_matrix, dtype=float)
+    return m[:3, :3].T @ np.asarray(R_world_object, dtype=float)
+
+
+def axis_direction(R_region_object, axis=(0.0, 0.0, 1.0)) -> np.ndarray:
+    """The object's ``axis`` (a unit vector in the object frame) in the region frame, (..., 3)."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    return np.asarray(R_region_object, dtype=float) @ a
+
+
+def orientation_to_rotvec(R_region_object) -> np.ndarray:
+    """Log map of SO(3): rotations (..., 3, 3) → rotation vectors (..., 3), ‖v‖ ∈ [0, π] (rad).
+
+    At exactly π both ±v name the same rotation; the one returned is unspecified.
+    """
+    R = np.asarray(R_region_object, dtype=float)
+    skew = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    sin2 = np.linalg.norm(skew, axis=-1)  # 2 sin θ
+    cos_t = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
+    theta = np.arctan2(sin2 / 2.0, cos_t)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        factor = np.where(theta < 1e-6, 0.5 + theta**2 / 12.0, theta / np.where(sin2 > 0, sin2, 1.0))
+    v = skew * factor[..., None]
+    near = theta > _NEAR_PI
+    if np.any(near):
+        Rn = R[near]
+        c = cos_t[near]
+        B = (Rn + np.swapaxes(Rn, -1, -2)) / 2.0 - c[:, None, None] * np.eye(3)  # (1 − cos θ) n nᵀ
+        k = np.argmax(np.diagonal(B, axis1=-2, axis2=-1), axis=-1)
+        col = np.take_along_axis(B, k[:, None, None], axis=-1)[..., 0]
+        axis = col / np.linalg.norm(col, axis=-1, keepdims=True)
+        sign = np.where(np.sum(axis * skew[near], axis=-1) < 0.0, -1.0, 1.0)
+        v[near] = axis * (sign * theta[near])[:, None]
+    return v
+
+
+def rotvec_to_orientation(v) -> np.ndarray:
+    """Exp map of SO(3): rotation vectors (..., 3) (rad) → rotation matrices (..., 3, 3)."""
+    v = np.asarray(v, dtype=float)
+    theta = np.linalg.norm(v, axis=-1)
+    small = theta < 1e-6
+    safe = np.where(small, 1.0, theta)
+    a = np.where(small, 1.0 - theta**2 / 6.0, np.sin(theta) / safe)
+    b = np.where(small, 0.5 - theta**2 / 24.0, (1.0 - np.cos(theta)) / safe**2)
+    K = np.zeros(v.shape[:-1] + (3, 3))
+    K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+
+
+def orientation_from_direction(direction, axis=(0.0, 0.0, 1.0), spin: float = 0.0) -> np.ndarray:
+    """A rotation (3×3) taking the object ``axis`` onto ``direction``, then turned by
+    ``spin`` (rad) about ``direction``: for sampling orientations from a direction cone,
+    whose members are free about the axis."""
+    a = np.asarray(axis, dtype=float)
+    a = a / np.linalg.norm(a)
+    d = np.asarray(direction, dtype=float)
+    d = d / np.linalg.norm(d)
+    cross = np.cross(a, d)
+    s, c = float(np.linalg.norm(cross)), float(np.dot(a, d))
+    if s > 1e-12:
+        turn = cross / s * math.atan2(s, c)
+    elif c > 0.0:
+        turn = np.zeros(3)
+    else:  # antiparallel: a half turn about any axis perpendicular to a
+        helper = np.eye(3)[int(np.argmin(np.abs(a)))]
+        perp = np.cross(a, helper)
+        turn = perp / np.linalg.norm(perp) * math.pi
+    return rotvec_to_orientation(d * spin) @ rotvec_to_orientation(turn)
