@@ -1,0 +1,28 @@
+"""Reading a YAML file whose top level is a mapping of known keys, with one-line errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from stratgraph_cli.errors import InputError
+from stratgraph_cli.io.files import read_text
+
+
+def read_yaml_mapping(path: Path, keys: set[str], error: type[InputError]) -> dict:
+    """The top-level mapping of a YAML file; ``error`` (naming file, line, cause) otherwise."""
+    try:
+        raw = yaml.safe_load(read_text(path))
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
+        raise error(f"{path}{where}: {getattr(exc, 'problem', None) or 'invalid YAML'}") from None
+    except InputError as exc:
+        raise error(str(exc)) from None
+    if not isinstance(raw, dict):
+        raise error(f"{path}: expected a mapping at the top level")
+    unknown = set(raw) - keys
+    if unknown:
+        raise error(f"{path}: unknown key {sorted(unknown)[0]!r} (expected {', '.join(sorted(keys))})")
+    return raw

@@ -1,0 +1,65 @@
+"""Collision queries: the broad phase against coal's pairwise checks, pair filtering, held objects."""
+
+from __future__ import annotations
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from stratgraph_cli.robot.collision import link_of_geometry
+
+
+def _pairwise(world, q):
+    """Reference answer: coal.collide on every active pair, placements from pinocchio FK."""
+    data = world.model.createData()
+    pin.forwardKinematics(world.model, data, q)
+    hits = set()
+    for a, b in world.active_pairs:
+        placements = []
+        for index in (a, b):
+            obj = world.geometry.geometryObjects[index]
+            placements.append(data.oMi[obj.parentJoint] * obj.placement)
+        request, result = coal.CollisionRequest(), coal.CollisionResult()
+        ga, gb = world.geometry.geometryObjects[a].geometry, world.geometry.geometryObjects[b].geometry
+        if coal.collide(ga, coal.Transform3s(placements[0].rotation, placements[0].translation),
+                        gb, coal.Transform3s(placements[1].rotation, placements[1].translation), request, result):
+            hits.add((world.names[a], world.names[b]))
+    return hits
+
+
+def test_self_collision_matches_pairwise_coal(panda):
+    rng = np.random.default_rng(7)
+    world = panda.collision_world()
+    colliding = 0
+    for _ in range(150):
+        q = panda.random_configuration(rng)
+        reference = _pairwise(world, q)
+        assert panda.in_collision(q) == bool(reference)
+        assert set(panda.collisions(q)) == reference
+        colliding += bool(reference)
+    assert 0 < colliding < 150  # both outcomes were exercised
+
+
+def test_scene_collision_matches_pairwise_coal(panda, panda_scene):
+    rng = np.random.default_rng(8)
+    world = panda_scene.collision_world()
+    outcomes = set()
+    for _ in range(150):
+        q = panda.random_configuration(rng)
+        reference = _pairwise(world, q)
+        assert panda.in_collision(q, panda_scene) == bool(reference)
+        assert set(panda_scene.collisions(q)) == reference
+        outcomes.add(bool(reference))
+    assert outcomes == {True, False}
+
+
+def test_adjacent_and_srdf_pairs_are_not_checked(panda):
+    model, geom = panda.model, panda.geometry
+    pairs = {frozenset((link_of_geometry(model, geom, cp.first), link_of_geometry(model, geom, cp.second)))
+             for cp in geom.collisionPairs}
+    assert frozenset(("panda_link3", "panda_link4")) not in pairs  # parent-child
+    assert frozenset(("panda_link0", "panda_link2")) not in pairs  # SRDF "Never"
+    assert frozenset(("panda_leftfinger", "panda_rightfinger")) not in pairs  # SRDF "Default"
+    assert frozenset(("panda_link1", "panda_link5")) in pairs
+    assert frozenset(("panda_link2", "panda_hand")) in pairs
+    assert all(len(p) == 2 for p in pairs)  # no link is checked against itself
