@@ -36,6 +36,7 @@ def cut_nodes(g: StrategyGraph) -> list[str]:
     tree = nx.Graph()
     home: dict[str, tuple[str, object]] = {}
     for index, block in enumerate(nx.biconnected_components(u)):
+        tree.add_node(("block", index))
         for node in block:
             if node in articulation:
                 tree.add_edge(("block", index), ("cut", node))

@@ -35,6 +35,9 @@ class Node:
     window: tuple[Interval, ...] | None = None
     constraints: tuple[DomainConstraint, ...] = ()
     span: Span | None = field(default=None, compare=False)
+    #: Set by :func:`stratgraph_cli.model.expand.expand` on inlined nodes: the id of the
+    #: innermost sub-strategy call that produced it (``"Grasp"``, ``"Serve/Grasp#2"``).
+    origin_call: str | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -63,6 +66,8 @@ class Arc:
     constraints: tuple[DomainConstraint, ...] = ()
     call: StrategyCall | None = None
     span: Span | None = field(default=None, compare=False)
+    #: Id of the innermost sub-strategy call this arc was inlined from (see Node).
+    origin_call: str | None = field(default=None, compare=False)
 
     @property
     def label(self) -> str:
@@ -78,6 +83,8 @@ class ConditionalArc:
     condition: tuple[DomainConstraint, ...]
     priority: int = 0
     span: Span | None = field(default=None, compare=False)
+    #: Id of the innermost sub-strategy call this arc was inlined from (see Node).
+    origin_call: str | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)

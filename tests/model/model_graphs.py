@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from stratgraph_cli.model.constraints import ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec
 from stratgraph_cli.model.graph import Arc, ConditionalArc, Node, NodeKind, StrategyGraph
 
 
@@ -22,3 +23,10 @@ def build(arcs: list[tuple[str, str]], start: str = "s", target: str = "t", extr
         nodes[n] = Node(n, kind)
     return StrategyGraph(name, nodes=nodes, arcs=[Arc(a, b) for a, b in arcs],
                          conditional_arcs=[ConditionalArc(a, b, (), 1) for a, b in conditional])
+
+
+def position_in(subject: str, region_subject: str | None = None, frame: str | None = None,
+                named: str | None = None) -> DomainConstraint:
+    """``subject.r in Sphere(0, 0.1) at region_subject.frame`` (world if no subject)."""
+    region = RegionSpec(RegionKind.SPHERE, (("r0", 0.0), ("r1", 0.1)), FrameRef(region_subject, frame), named)
+    return DomainConstraint(ConstrainedObject(subject, Quantity.POSITION), region)

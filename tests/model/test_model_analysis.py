@@ -89,3 +89,8 @@ def test_large_graph_analysis():
     # every bypass n(4k) -> n(4k+2) removes n(4k+1) from the cut nodes
     assert cuts == [f"n{i}" for i in range(1, n - 1) if i % 4 != 1]
     assert nodes_off_path(g) == [] and find_cycle(g) is None
+
+
+def test_biconnected_graph_has_no_cut_nodes():
+    assert cut_nodes(build([("s", "a"), ("a", "t"), ("s", "t")])) == []
+    assert cut_nodes(build([("s", "t")])) == []
