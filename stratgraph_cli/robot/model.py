@@ -79,7 +79,7 @@ class Robot:
         self.nq = self.model.nq
         self.nv = self.model.nv
         self._joint_ids = {self.model.names[j]: j for j in range(1, self.model.njoints)}
-        self._mimic = self._mimic_joints()
+        self.mimic_joints: dict[str, str] = self._mimic_joints()
         self.joint_names: tuple[str, ...] = tuple(
             self.model.names[j] for j in range(1, self.model.njoints)
             if self.model.joints[j].nq > 0)
@@ -111,8 +111,8 @@ class Robot:
 
     def q_index(self, joint: str, what: str = "joint") -> int:
         """Index in q of a (non-mimic) joint; RobotError naming ``what`` otherwise."""
-        if joint in self._mimic:
-            raise RobotError(f"{self.path}: {what}: joint {joint!r} is a mimic of {self._mimic[joint]!r}; name that one")
+        if joint in self.mimic_joints:
+            raise RobotError(f"{self.path}: {what}: joint {joint!r} is a mimic of {self.mimic_joints[joint]!r}; name that one")
         if joint not in self._joint_ids:
             raise RobotError(f"{self.path}: {what}: no joint {joint!r} in {self.description.urdf.name}")
         return int(self.model.joints[self._joint_ids[joint]].idx_q)

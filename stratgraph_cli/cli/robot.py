@@ -1,0 +1,76 @@
+"""``stratgraph robot info|check``: describe and validate a robot (a shipped name or a robot.yaml)."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from stratgraph_cli.cli.app import app
+from stratgraph_cli.errors import JobFailed
+from stratgraph_cli.robot import load_robot
+from stratgraph_cli.robot.check import check_robot
+from stratgraph_cli.robot.info import robot_info
+
+robot_app = typer.Typer(help="Describe and validate robots (robots/<name>/robot.yaml).", no_args_is_help=True)
+app.add_typer(robot_app, name="robot")
+
+ROBOT_ARGUMENT = typer.Argument(..., metavar="NAME|PATH", help="A shipped robot name (panda) or a robot.yaml path.")
+
+
+def _limits(joint: dict) -> str:
+    return f"[{joint['lower']:.4g}, {joint['upper']:.4g}]"
+
+
+@robot_app.command("info")
+def info(robot: str = ROBOT_ARGUMENT,
+         as_json: bool = typer.Option(False, "--json", help="Print JSON instead of tables.")) -> None:
+    """Joints, limits, manipulators, sensors and active collision pairs of a robot."""
+    data = robot_info(load_robot(robot))
+    if as_json:
+        typer.echo(json.dumps(data, indent=2))
+        return
+    console = Console()
+    console.print(f"[bold]{data['name']}[/bold]  {data['path']}")
+    console.print(f"URDF {data['urdf']}\nSRDF {data['srdf'] or '-'}")
+    console.print(f"{data['nq']} joints in q, {len(data['mimic_joints'])} mimic joints, "
+                  f"{data['collision_geometries']} collision geometries, "
+                  f"{data['active_collision_pairs']} active self-collision pairs, "
+                  f"default scene {data['default_scene'] or '-'}")
+    joints = Table(title="Joints (rad or m; velocity rad/s or m/s)")
+    for column in ("#", "joint", "limits", "velocity", "manipulator", "locked"):
+        joints.add_column(column)
+    for j in data["joints"]:
+        joints.add_row(str(j["index"]), j["name"], _limits(j), f"{j['velocity']:.4g}", j["manipulator"] or "",
+                       "" if j["locked"] is None else f"{j['locked']:.4g}")
+    console.print(joints)
+    manipulators = Table(title="Manipulators")
+    for column in ("name", "tip", "joints", "fingertips"):
+        manipulators.add_column(column)
+    for name, m in data["manipulators"].items():
+        manipulators.add_row(name, m["tip"] or "", ", ".join(m["joints"]), ", ".join(m["fingertips"]))
+    console.print(manipulators)
+    if data["sensors"]:
+        sensors = Table(title="Sensors")
+        for column in ("name", "type", "frame"):
+            sensors.add_column(column)
+        for name, s in data["sensors"].items():
+            sensors.add_row(name, s["type"], s["frame"])
+        console.print(sensors)
+    if data["configurations"]:
+        console.print("Configurations: " + ", ".join(data["configurations"]))
+
+
+@robot_app.command("check")
+def check(robot: str = ROBOT_ARGUMENT) -> None:
+    """Load and validate a robot: named configurations within limits and collision-free."""
+    loaded = load_robot(robot)
+    problems = check_robot(loaded)
+    for problem in problems:
+        typer.echo(f"{loaded.path}: {problem}", err=True)
+    if problems:
+        raise JobFailed(f"robot {loaded.name}: {len(problems)} problem(s)")
+    typer.echo(f"robot {loaded.name}: ok ({loaded.nq} joints, {len(loaded.manipulators)} manipulators, "
+               f"{len(loaded.configurations)} configurations, {loaded.active_collision_pairs} collision pairs)")

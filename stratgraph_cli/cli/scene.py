@@ -1,0 +1,30 @@
+"""``stratgraph scene check``: a scene loads, its objects resolve, its start is collision-free."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from stratgraph_cli.cli.app import app
+from stratgraph_cli.errors import JobFailed
+from stratgraph_cli.io.scene import check_scene, load_scene
+
+scene_app = typer.Typer(help="Validate scenes (objects, obstacles, start configuration).", no_args_is_help=True)
+app.add_typer(scene_app, name="scene")
+
+
+@scene_app.command("check")
+def check(
+    file: Path = typer.Argument(..., help="Scene YAML file."),
+    robot: str | None = typer.Option(None, "--robot", "-r", help="Robot name or robot.yaml (default: the scene's robot)."),
+) -> None:
+    """Load a scene for a robot; exit 1 if its start configuration is out of limits or in collision."""
+    scene = load_scene(file, robot)
+    problems = check_scene(scene)
+    for problem in problems:
+        typer.echo(f"{scene.path}: {problem}", err=True)
+    if problems:
+        raise JobFailed(f"scene {file}: {len(problems)} problem(s)")
+    typer.echo(f"scene {file}: ok ({len(scene.objects)} objects, {len(scene.obstacles)} obstacles, "
+               f"robot {scene.robot.name}, start {scene.start_name or 'joint map'})")

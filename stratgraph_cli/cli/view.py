@@ -1,0 +1,34 @@
+"""``stratgraph view``: a self-contained 3-D HTML page of a robot (and scene) at a configuration."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from stratgraph_cli.cli.app import app
+from stratgraph_cli.io.files import write_atomic
+from stratgraph_cli.io.scene import load_scene
+from stratgraph_cli.robot import load_robot
+from stratgraph_cli.robot.viewer import render_html
+
+
+@app.command()
+def view(
+    robot: str = typer.Option(..., "--robot", "-r", help="Robot name or robot.yaml path."),
+    scene_file: Path | None = typer.Option(None, "--scene", "-s", help="Scene YAML (default: none)."),
+    config: str | None = typer.Option(None, "--config", "-q",
+                                      help="Named configuration (default: the scene's start, else home, else zeros)."),
+    output: Path = typer.Option(..., "--output", "-o", help="HTML file to write."),
+) -> None:
+    """Draw the robot's and the scene's collision primitives in 3-D (drag to orbit)."""
+    loaded = load_robot(robot)
+    scene = load_scene(scene_file, loaded) if scene_file is not None else None
+    if config is not None:
+        q = loaded.configuration(config)
+    elif scene is not None:
+        q = scene.start
+    else:
+        q = loaded.configuration("home") if "home" in loaded.configurations else loaded.configuration_from({})
+    write_atomic(output, render_html(loaded, q, scene))
+    typer.echo(f"wrote {output}")

@@ -1,0 +1,28 @@
+"""Validation of a loaded robot beyond what loading enforces (``stratgraph robot check``)."""
+
+from __future__ import annotations
+
+from stratgraph_cli.robot.model import Robot
+
+
+def check_robot(robot: Robot) -> list[str]:
+    """Problems of a robot, one line each (empty if fine).
+
+    Every named configuration must be within the joint limits and free of
+    self-collision; locked joints within their limits; the default scene must exist;
+    the robot needs at least one arm.
+    """
+    problems: list[str] = []
+    if not any(m.is_arm for m in robot.manipulators.values()):
+        problems.append("no arm: robot.yaml names no manipulator H1 with a tip frame")
+    for joint, value in robot.locked_joints.items():
+        i = robot.q_index(joint)
+        if not robot.lower[i] <= value <= robot.upper[i]:
+            problems.append(f"locked joint {joint} = {value:.4g} outside [{robot.lower[i]:.4g}, {robot.upper[i]:.4g}]")
+    for name, q in robot.configurations.items():
+        problems += [f"configuration {name}: {v}" for v in robot.limit_violations(q)]
+        problems += [f"configuration {name}: self-collision {a} – {b}" for a, b in robot.collisions(q)]
+    scene = robot.description.default_scene
+    if scene is not None and not scene.is_file():
+        problems.append(f"default_scene {scene.name} not found in {scene.parent}")
+    return problems
