@@ -11,6 +11,8 @@ COMMAND_MODULES: list[str] = [
     "robot",
     "scene",
     "view",
+    "render",
+    "linearise",
 ]
 
 

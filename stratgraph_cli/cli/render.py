@@ -1,0 +1,39 @@
+"""``stratgraph render FILE -o OUT``: draw a strategy graph (.dot, .svg, .png, .pdf)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from stratgraph_cli.cli.app import app
+from stratgraph_cli.model.graph import StrategyGraph
+from stratgraph_cli.model.render import output_format, render_graph, tightened, write_rendering
+
+
+def load_graph(file: Path, strategy: str | None) -> tuple[StrategyGraph, dict[str, StrategyGraph]]:
+    """The named (default: last) strategy of ``file``, unexpanded, and the strategies its calls may name."""
+    from stratgraph_cli.lang.compiler import compile_file, load_strategy
+
+    graph = load_strategy(file, strategy)
+    available = compile_file(file).available if any(a.call for a in graph.arcs) else {}
+    return graph, available
+
+
+@app.command()
+def render(
+    file: Path = typer.Argument(..., help="Strategy file (.sg)."),
+    output: Path = typer.Option(..., "-o", "--output", help="Output file; the format follows its suffix: .dot, .svg, .png, .pdf."),
+    strategy: str | None = typer.Option(None, "--strategy", help="Strategy to draw (default: the file's last)."),
+    expand: bool = typer.Option(False, "--expand", help="Inline sub-strategy calls instead of drawing them as clusters."),
+    tight: bool = typer.Option(False, "--tightened", help="Label arcs and nodes with the minimal network's intervals (implies --expand)."),
+) -> None:
+    """Draw a strategy graph with its windows, intervals and constraints (Graphviz)."""
+    output_format(output)
+    graph, available = load_graph(file, strategy)
+    arc_intervals = node_windows = None
+    if tight:
+        arc_intervals, node_windows = tightened(graph, available)
+    source = render_graph(graph, available, expand=expand or tight, arc_intervals=arc_intervals, node_windows=node_windows)
+    write_rendering(source, output)
+    typer.echo(f"wrote {output}", err=True)

@@ -1,0 +1,118 @@
+"""The render and linearise commands through typer's runner, on real .sg sources."""
+
+from __future__ import annotations
+
+import json
+import xml.etree.ElementTree as ET
+
+import pytest
+from typer.testing import CliRunner
+
+from stratgraph_cli.cli.main import app
+
+SOURCE = '''\
+use Cup, Bottle from "objects"
+
+strategy PourIn(bottle: Bottle, cup: Cup) {
+    start s
+    target t
+    node ready, above, tilted, upright
+
+    s -> ready [0 s, 5 s] {
+        cup.opening.r in Sphere(r0 = 250 mm, r1 = 2 m) at world
+    }
+    ready -> above [0 s, 4 s] {
+        bottle.q in Cone(a0 = 0 deg, a1 = 30 deg, h = 1) at world
+    }
+    above { bottle.opening.r in cup.opening }
+    above -> tilted [500 ms, 3 s] {
+        bottle.opening.r in cup.opening
+        bottle.q in Cone(a0 = 70 deg, a1 = 120 deg, h = 1) at world
+    }
+    tilted -> upright [500 ms, 3 s] { bottle.opening.r in cup.opening }
+    upright -> t [0 s, 5 s] { bottle.q in Cone(a0 = 0 deg, a1 = 30 deg, h = 1) at world }
+
+    cond tilted -> upright priority 2 when { H1.f in Cube(r = [2 N, 2 N, 50 N]) }
+}
+
+strategy Serve(bottle: Bottle, cup: Cup) {
+    start s
+    target t
+    node poured
+    s -> poured : PourIn(bottle = bottle, cup = cup)
+    poured -> t [0 s, 10 s] { }
+}
+'''
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+@pytest.fixture
+def pour_file(tmp_path):
+    path = tmp_path / "pour.sg"
+    path.write_text(SOURCE)
+    return path
+
+
+def run(*args: str):
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def test_render_svg_of_a_strategy(pour_file, tmp_path):
+    out = tmp_path / "pour.svg"
+    result = run("render", pour_file, "--strategy", "PourIn", "-o", out)
+    assert result.exit_code == 0, result.output
+    root = ET.parse(out).getroot()
+    nodes = [g.find(f"{SVG}title").text for g in root.iter(f"{SVG}g") if g.get("class") == "node"]
+    assert sorted(nodes) == sorted(["s", "ready", "above", "tilted", "upright", "t"])
+    edges = [g for g in root.iter(f"{SVG}g") if g.get("class") == "edge"]
+    assert len(edges) == 6  # five arcs and the conditional arc
+
+
+def test_render_default_strategy_draws_the_call_as_cluster(pour_file, tmp_path):
+    out = tmp_path / "serve.dot"
+    assert run("render", pour_file, "-o", out).exit_code == 0
+    text = out.read_text()
+    assert "subgraph cluster_1" in text and "PourIn(bottle = bottle, cup = cup)" in text
+    expanded = tmp_path / "serve_x.dot"
+    assert run("render", pour_file, "-o", expanded, "--expand").exit_code == 0
+    assert '"PourIn/tilted"' in expanded.read_text()
+
+
+def test_render_without_dot_fails_with_install_hint_but_writes_dot(pour_file, tmp_path, monkeypatch):
+    monkeypatch.setenv("PATH", "")
+    result = run("render", pour_file, "-o", tmp_path / "x.png")
+    assert result.exit_code == 2
+    assert "apt-get install graphviz" in result.output and "Traceback" not in result.output
+    assert run("render", pour_file, "-o", tmp_path / "x.dot").exit_code == 0
+
+
+def test_render_bad_input_exits_2(tmp_path, pour_file):
+    bad = tmp_path / "bad.sg"
+    bad.write_text("strategy {")
+    assert run("render", bad, "-o", tmp_path / "x.svg").exit_code == 2
+    assert run("render", tmp_path / "none.sg", "-o", tmp_path / "x.svg").exit_code == 2
+    assert run("render", pour_file, "-o", tmp_path / "x.jpg").exit_code == 2
+    result = run("render", pour_file, "--strategy", "Nope", "-o", tmp_path / "x.svg")
+    assert result.exit_code == 2 and "Nope" in result.output
+
+
+def test_linearise_text_lists_pieces_between_cut_nodes(pour_file):
+    result = run("linearise", pour_file, "--strategy", "PourIn")
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0] == "PourIn: 5 piece(s) at cut node(s) ready, above, tilted, upright"
+    assert [l for l in lines if l.startswith("piece")] == [
+        "piece 1: s -> ready", "piece 2: ready -> above", "piece 3: above -> tilted",
+        "piece 4: tilted -> upright", "piece 5: upright -> t"]
+
+
+def test_linearise_json_expands_calls_by_default(pour_file):
+    result = run("linearise", pour_file, "--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    assert data["strategy"] == "Serve"
+    assert data["cut_nodes"] == ["PourIn/ready", "PourIn/above", "PourIn/tilted", "PourIn/upright", "poured"]
+    assert [(p["start"], p["target"]) for p in data["pieces"]][0] == ("s", "PourIn/ready")
+    flat = json.loads(run("linearise", pour_file, "--json", "--no-expand").output)
+    assert flat["cut_nodes"] == ["poured"]
+    assert flat["pieces"][0]["arcs"][0]["call"] == {"strategy": "PourIn", "arguments": {"bottle": "bottle", "cup": "cup"}}
