@@ -1,1 +1,10 @@
-"""planning"""
+"""Planning (§VII): TDCSP-RRT and the plain bidirectional RRT baseline.
+
+``plan(tdcsp, robot, scene, seed, timeout, planner)`` → Trajectory; see
+:mod:`stratgraph_cli.planning.planner`.
+"""
+
+from stratgraph_cli.planning.planner import PLANNERS, plan, planning_pieces
+from stratgraph_cli.planning.rrt import Options
+
+__all__ = ["PLANNERS", "Options", "plan", "planning_pieces"]

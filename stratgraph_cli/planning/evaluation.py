@@ -1,0 +1,297 @@
+"""Domain constraints compiled against a robot and a scene: distance and its joint gradient.
+
+A :class:`ConstraintEvaluator` is built once per domain constraint (o, R) of a TDCSP
+(§IV-B) and evaluated in the planner's hot loop with no name lookups. At a
+configuration (after :meth:`Kinematics.update`) it returns the signed distance of the
+constrained object's value to the region (< 0 inside; m for positions, rad for
+orientations and joints) and, for projection, its gradient over the active joints:
+d(dist)/dq = ∇dist · J, with J the Jacobian of the value *relative to the region's
+frame*, which may move with the robot (``at cup.opening`` with the cup held by H2).
+
+Values: ``X.r`` / ``X.frame.r`` a point (m); ``X.q`` with a ``Cone`` the object's axis
+direction (a DirectionCone: distance = angle to the cone, rad); ``X.q`` with a ``Cube``
+the rotation vector of the object frame relative to the region frame;
+``H1.theta[..]`` joint values. Velocity and force constraints are not planned (force is
+a condition, velocity is honoured by the time parameterisation): their evaluators
+report "satisfied".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import pinocchio as pin
+
+from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec
+from stratgraph_cli.planning.kinematics import Attachment, Kinematics
+
+#: Default projection margins (how far inside the region a projection aims).
+POSITION_MARGIN = 0.003  # m
+ANGLE_MARGIN = 0.02  # rad
+#: Distance up to which a constraint counts as met (absorbs zero-thickness regions).
+POSITION_TOLERANCE = 1e-4  # m
+ANGLE_TOLERANCE = 1e-3  # rad
+
+
+class SubjectFrames(Protocol):
+    """What a constraint needs to know about the robot and scene (see planning.space)."""
+
+    def attachment(self, subject: str, frame: str | None, where: str) -> Attachment:
+        """The rigid frame of ``subject`` (an object or a manipulator) or of its named frame."""
+
+    def axis(self, subject: str) -> tuple[float, float, float]:
+        """The orientation axis of ``subject`` in its own frame (unit)."""
+
+    def joint_columns(self, manipulator: str, indices: tuple[int, ...] | None, where: str) -> np.ndarray:
+        """Active-vector columns of the joints of ``manipulator`` (selected by ``indices``)."""
+
+
+def region_attachment(frames: SubjectFrames, ref: FrameRef, where: str) -> Attachment:
+    """The placement of a region frame (``world`` or a subject frame, then the offset)."""
+    offset = pin.SE3(ref.offset.rotation(), np.array(ref.offset.xyz, dtype=float))
+    if ref.is_world:
+        return Attachment(None, offset)
+    base = frames.attachment(ref.subject, ref.frame, where)
+    return Attachment(base.frame, base.local * offset)
+
+
+def _thickness(spec: RegionSpec) -> float:
+    """Half of the thinnest extent of a region (how far inside a projection can aim)."""
+    p = spec.param_dict
+    if spec.kind is RegionKind.CUBE:
+        return float(min(p["r"]))
+    if spec.kind is RegionKind.SPHERE:
+        return (p["r1"] - p["r0"]) / 2
+    if spec.kind is RegionKind.CYLINDER:
+        return min((p["r1"] - p["r0"]) / 2, p["h"] / 2)
+    return min((p["a1"] - p["a0"]) / 2, p["h"] / 2)
+
+
+def _point_row(kin: Kinematics, frame: int | None, origin: np.ndarray, x: np.ndarray, g: np.ndarray) -> np.ndarray | None:
+    """gᵀ·J of the material point at ``x`` fixed to ``frame`` (origin at ``origin``), or None."""
+    if frame is None:
+        return None
+    jac = kin.jacobian(frame)
+    r = x - origin
+    rxg = (r[1] * g[2] - r[2] * g[1], r[2] * g[0] - r[0] * g[2], r[0] * g[1] - r[1] * g[0])
+    return g @ jac[:3] + np.asarray(rxg) @ jac[3:]
+
+
+class ConstraintEvaluator:
+    """A compiled domain constraint; see the module documentation."""
+
+    #: False for constraints the planner does not plan (velocity, force).
+    plannable = True
+
+    def __init__(self, constraint: DomainConstraint) -> None:
+        self.constraint = constraint
+        self.margin = 0.0
+        self.tolerance = POSITION_TOLERANCE
+
+    def distance(self, kin: Kinematics) -> float:
+        """Signed distance to the region at the last update (< 0 inside)."""
+        raise NotImplementedError
+
+    def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
+        """Signed distance and its gradient over the active joints (needs jacobians)."""
+        raise NotImplementedError
+
+    def satisfied(self, kin: Kinematics) -> bool:
+        return self.distance(kin) <= self.tolerance
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.constraint})"
+
+
+class PositionEvaluator(ConstraintEvaluator):
+    """``X.r`` / ``X.frame.r`` in a region of R³ placed in a (possibly moving) frame."""
+
+    def __init__(self, constraint: DomainConstraint, obj: Attachment, region_frame: Attachment, region) -> None:
+        super().__init__(constraint)
+        self.obj = obj
+        self.region_frame = region_frame
+        self.region = region
+        self.margin = max(0.0, min(POSITION_MARGIN, 0.5 * _thickness(constraint.region)))
+        self.tolerance = POSITION_TOLERANCE
+        self._moves = obj.moves or region_frame.moves
+
+    def _local(self, kin: Kinematics):
+        x = kin.placement(self.obj).translation
+        frame = kin.placement(self.region_frame)
+        return x, frame, frame.actInv(x)
+
+    def distance(self, kin: Kinematics) -> float:
+        _, _, local = self._local(kin)
+        return self.region.distance_one((local[0], local[1], local[2]))
+
+    def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
+        x, frame, local = self._local(kin)
+        d, g_local = self.region.distance_and_gradient_one((local[0], local[1], local[2]))
+        row = np.zeros(kin.dof)
+        if not self._moves:
+            return d, row
+        g = frame.rotation @ np.asarray(g_local)
+        own = _point_row(kin, self.obj.frame, kin.data.oMf[self.obj.frame].translation, x, g) if self.obj.moves else None
+        if own is not None:
+            row += own
+        if self.region_frame.moves:
+            row -= _point_row(kin, self.region_frame.frame, kin.data.oMf[self.region_frame.frame].translation, x, g)
+        return d, row
+
+
+class DirectionConeEvaluator(ConstraintEvaluator):
+    """``X.q`` in ``Cone(a0, a1, h)``: the object's axis direction, in the region frame,
+    in a :class:`~stratgraph_cli.regions.cone.DirectionCone` (distance = angle, rad)."""
+
+    def __init__(self, constraint: DomainConstraint, obj: Attachment, axis, region_frame: Attachment, region) -> None:
+        super().__init__(constraint)
+        self.obj = obj
+        self.axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+        self.region_frame = region_frame
+        self.region = region
+        p = constraint.region.param_dict
+        self.margin = max(0.0, min(ANGLE_MARGIN, 0.5 * (min(p["a1"], math.pi) - p["a0"])))
+        self.tolerance = ANGLE_TOLERANCE
+
+    def _direction(self, kin: Kinematics):
+        a = kin.placement(self.obj).rotation @ self.axis
+        frame = kin.placement(self.region_frame).rotation
+        local = frame.T @ a
+        return a, frame, (local[0], local[1], local[2])
+
+    def distance(self, kin: Kinematics) -> float:
+        return self.region.distance_one(self._direction(kin)[2])
+
+    def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
+        a, frame, local = self._direction(kin)
+        d, g_local = self.region.distance_and_gradient_one(local)
+        row = np.zeros(kin.dof)
+        if not (self.obj.moves or self.region_frame.moves):
+            return d, row
+        # d(a)/dt = (ω_obj − ω_frame) × a, so d(dist)/dt = (a × g)·(ω_obj − ω_frame)
+        g = frame @ np.asarray(g_local)
+        w = np.array((a[1] * g[2] - a[2] * g[1], a[2] * g[0] - a[0] * g[2], a[0] * g[1] - a[1] * g[0]))
+        if self.obj.moves:
+            row += w @ kin.jacobian(self.obj.frame)[3:]
+        if self.region_frame.moves:
+            row -= w @ kin.jacobian(self.region_frame.frame)[3:]
+        return d, row
+
+
+class RotationCubeEvaluator(ConstraintEvaluator):
+    """``X.q`` in a ``Cube``: the rotation vector of the object frame in the region frame."""
+
+    def __init__(self, constraint: DomainConstraint, obj: Attachment, region_frame: Attachment, region) -> None:
+        super().__init__(constraint)
+        self.obj = obj
+        self.region_frame = region_frame
+        self.region = region
+        self.margin = max(0.0, min(ANGLE_MARGIN, 0.5 * _thickness(constraint.region)))
+        self.tolerance = ANGLE_TOLERANCE
+
+    def _relative(self, kin: Kinematics):
+        r_obj = kin.placement(self.obj).rotation
+        r_rel = kin.placement(self.region_frame).rotation.T @ r_obj
+        return r_obj, r_rel, pin.log3(r_rel)
+
+    def distance(self, kin: Kinematics) -> float:
+        _, _, v = self._relative(kin)
+        return self.region.distance_one((v[0], v[1], v[2]))
+
+    def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
+        r_obj, r_rel, v = self._relative(kin)
+        d, g = self.region.distance_and_gradient_one((v[0], v[1], v[2]))
+        row = np.zeros(kin.dof)
+        if not (self.obj.moves or self.region_frame.moves):
+            return d, row
+        # d log(R_rel) = Jlog3(R_rel) · R_objᵀ (ω_obj − ω_frame)
+        w = (np.asarray(g) @ pin.Jlog3(r_rel)) @ r_obj.T
+        if self.obj.moves:
+            row += w @ kin.jacobian(self.obj.frame)[3:]
+        if self.region_frame.moves:
+            row -= w @ kin.jacobian(self.region_frame.frame)[3:]
+        return d, row
+
+
+class JointEvaluator(ConstraintEvaluator):
+    """``H1.theta[..]`` / ``G1.theta``: joint values (rad or m) in a region of Rᵏ."""
+
+    def __init__(self, constraint: DomainConstraint, columns: np.ndarray, region) -> None:
+        super().__init__(constraint)
+        self.columns = np.asarray(columns, dtype=int)
+        self._columns = tuple(int(c) for c in self.columns)
+        self.region = region
+        self.margin = max(0.0, min(ANGLE_MARGIN, 0.5 * _thickness(constraint.region)))
+        self.tolerance = ANGLE_TOLERANCE
+        self._active_q: np.ndarray | None = None
+
+    def _values(self, kin: Kinematics) -> tuple[float, ...]:
+        q = kin.q_full
+        idx = kin.active_q
+        return tuple(float(q[idx[c]]) for c in self._columns)
+
+    def distance(self, kin: Kinematics) -> float:
+        return self.region.distance_one(self._values(kin))
+
+    def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
+        d, g = self.region.distance_and_gradient_one(self._values(kin))
+        row = np.zeros(kin.dof)
+        row[self.columns] = g
+        return d, row
+
+
+class UnplannedEvaluator(ConstraintEvaluator):
+    """A velocity or force constraint: not a configuration constraint, always 'satisfied'."""
+
+    plannable = False
+
+    def distance(self, kin: Kinematics) -> float:
+        return -math.inf
+
+    def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
+        return -math.inf, np.zeros(kin.dof)
+
+
+def compile_constraint(constraint: DomainConstraint, frames: SubjectFrames) -> ConstraintEvaluator:
+    """The evaluator of one domain constraint for the robot and scene behind ``frames``."""
+    from stratgraph_cli.regions import region_from_spec
+
+    obj = constraint.obj
+    where = str(constraint)
+    kind = constraint.region.kind
+    if obj.quantity in (Quantity.VELOCITY, Quantity.FORCE):
+        return UnplannedEvaluator(constraint)
+    if obj.quantity is Quantity.JOINTS:
+        columns = frames.joint_columns(obj.subject, obj.indices, where)
+        return JointEvaluator(constraint, columns, region_from_spec(constraint.region, Quantity.JOINTS, dim=len(columns)))
+    region_frame = region_attachment(frames, constraint.region.frame, where)
+    attachment = frames.attachment(obj.subject, obj.frame, where)
+    if obj.quantity is Quantity.POSITION:
+        return PositionEvaluator(constraint, attachment, region_frame, region_from_spec(constraint.region, Quantity.POSITION))
+    if kind is RegionKind.CONE:
+        region = region_from_spec(constraint.region, Quantity.ORIENTATION)
+        return DirectionConeEvaluator(constraint, attachment, frames.axis(obj.subject), region_frame, region)
+    if kind is RegionKind.CUBE:
+        region = region_from_spec(constraint.region, Quantity.ORIENTATION)
+        return RotationCubeEvaluator(constraint, attachment, region_frame, region)
+    from stratgraph_cli.errors import InputError
+
+    raise InputError(f"{where}: an orientation can only be constrained by a Cone (axis angle) or a Cube (rotation vector), not a {kind.value}")
+
+
+@dataclass
+class ConstraintSet:
+    """The compiled constraints of one TDCSP arc (C_r^d), evaluated together."""
+
+    arc: int
+    evaluators: tuple[ConstraintEvaluator, ...]
+
+    def satisfied(self, kin: Kinematics) -> bool:
+        """All constraints of the arc hold at the last update."""
+        for e in self.evaluators:
+            if e.distance(kin) > e.tolerance:
+                return False
+        return True

@@ -1,0 +1,150 @@
+"""After the search: shortcutting, time parameterisation and sampling at a fixed step.
+
+All three keep the node time assignment: a node time stays where the search put it,
+and between two consecutive node times the set of active constraints C(t) (eq. 3) is
+fixed, so a shortcut inside such a *phase* is projected onto that one set.
+
+* ``shortcut``: random pairs of waypoints within one phase are joined by a straight
+  joint-space segment whose intermediate points are projected onto the phase's
+  constraints; accepted when every point is valid, collision-free and the motion fits
+  the phase's time at the velocity limits.
+* ``retime``: inside each phase the waypoint times are redistributed in proportion to
+  each motion's minimum time at the velocity limits (so no joint exceeds its limit,
+  the phase's duration is unchanged).
+* ``sample``: positions at a fixed step (s) plus every node time, linearly
+  interpolated; an interpolated point that leaves C(t) is projected back onto it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stratgraph_cli.planning.projection import Projector
+from stratgraph_cli.planning.space import PlanningSpace
+
+#: Output sampling step (s).
+SAMPLE_STEP = 0.02
+
+
+class PathTools:
+    """Post-processing of one timed path for a planning space and its compiled arcs."""
+
+    def __init__(self, space: PlanningSpace, sets, arc_ends: dict[int, tuple[str, str]], projector: Projector) -> None:
+        self.space = space
+        self.sets = sets
+        self.arc_ends = arc_ends
+        self.projector = projector
+
+    def active(self, assignment: dict[str, float], t: float, tol: float = 1e-9) -> list[int]:
+        """C(t) for the assignment: arcs with x_from ≤ t ≤ x_to."""
+        return [k for k, (a, b) in self.arc_ends.items()
+                if assignment[a] - tol <= t <= assignment[b] + tol]
+
+    def _evaluators(self, arcs):
+        return tuple(e for k in arcs for e in self.sets[k].evaluators)
+
+    def _valid(self, q: np.ndarray, evaluators) -> bool:
+        kin = self.space.kin
+        kin.update(q)
+        return all(e.distance(kin) <= e.tolerance for e in evaluators)
+
+    def phases(self, times: np.ndarray, assignment: dict[str, float]) -> list[tuple[int, int]]:
+        """Index ranges [i, j] of waypoints between consecutive node times (inclusive)."""
+        marks = sorted(set(assignment.values()))
+        cuts = {0, len(times) - 1}
+        for m in marks:
+            k = int(np.argmin(np.abs(times - m)))
+            cuts.add(k)
+            if times[k] > m and k > 0:
+                cuts.add(k - 1)
+            elif times[k] < m and k + 1 < len(times):
+                cuts.add(k + 1)
+        cuts = sorted(cuts)
+        return [(a, b) for a, b in zip(cuts, cuts[1:]) if b > a]
+
+    def shortcut(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
+                 rng: np.random.Generator, attempts: int = 60, resolution: float = 0.08):
+        """Shortened path (times, configs) with the same node times; see the module doc."""
+        times = list(times)
+        configs = list(configs)
+        space = self.space
+        for _ in range(attempts):
+            phases = [(a, b) for a, b in self.phases(np.array(times), assignment) if b - a >= 2]
+            if not phases:
+                break
+            a, b = phases[int(rng.integers(len(phases)))]
+            i = int(rng.integers(a, b - 1))
+            j = int(rng.integers(i + 2, b + 1))
+            t_mid = 0.5 * (times[i] + times[j])
+            evaluators = self._evaluators(self.active(assignment, t_mid))
+            qa, qb = configs[i], configs[j]
+            steps = max(1, int(np.max(np.abs(qb - qa)) / resolution))
+            points = []
+            ok = True
+            for s in range(1, steps):
+                q = qa + (qb - qa) * (s / steps)
+                if not self._valid(q, evaluators):
+                    q = self.projector.project(q, evaluators)
+                    if q is None:
+                        ok = False
+                        break
+                if space.in_collision(q):
+                    ok = False
+                    break
+                points.append(q)
+            if not ok:
+                continue
+            chain = [qa, *points, qb]
+            need = sum(space.motion_time(p, r) for p, r in zip(chain, chain[1:]))
+            old = sum(space.motion_time(p, r) for p, r in zip(configs[i:j], configs[i + 1:j + 1]))
+            if need > times[j] - times[i] or need >= old:
+                continue
+            if any(self._edge_collides(p, r) for p, r in zip(chain, chain[1:])):
+                continue
+            new_times = list(np.linspace(times[i], times[j], len(chain)))
+            times = times[:i] + new_times + times[j + 1:]
+            configs = configs[:i] + chain + configs[j + 1:]
+        return np.array(times), np.array(configs)
+
+    def _edge_collides(self, a: np.ndarray, b: np.ndarray, resolution: float = 0.04) -> bool:
+        steps = int(np.max(np.abs(b - a)) / resolution)
+        return any(self.space.in_collision(a + (b - a) * (s / (steps + 1))) for s in range(1, steps + 1))
+
+    def retime(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float]) -> np.ndarray:
+        """Waypoint times redistributed within each phase by minimum motion times."""
+        out = times.copy()
+        for a, b in self.phases(times, assignment):
+            need = np.array([self.space.motion_time(configs[k], configs[k + 1]) for k in range(a, b)])
+            span = times[b] - times[a]
+            total = float(need.sum())
+            if total <= 0.0 or total > span:
+                continue
+            out[a + 1:b + 1] = times[a] + span * np.cumsum(need) / total
+            out[b] = times[b]
+        return out
+
+    def sample(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
+               step: float = SAMPLE_STEP) -> tuple[np.ndarray, np.ndarray, int]:
+        """(sample times, configurations, number of samples that could not be repaired)."""
+        t0, t1 = float(times[0]), float(times[-1])
+        grid = np.arange(t0, t1, step) if t1 > t0 else np.array([t0])
+        stamps = np.unique(np.concatenate((grid, [t1], [v for v in assignment.values() if t0 <= v <= t1])))
+        out = np.empty((len(stamps), configs.shape[1]))
+        unrepaired = 0
+        for n, t in enumerate(stamps):
+            k = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)) if len(times) > 1 else 0
+            if len(times) == 1:
+                q = configs[0].copy()
+            else:
+                span = times[k + 1] - times[k]
+                w = 0.0 if span <= 0 else min(1.0, max(0.0, (t - times[k]) / span))
+                q = configs[k] + (configs[k + 1] - configs[k]) * w
+            evaluators = self._evaluators(self.active(assignment, float(t)))
+            if evaluators and not self._valid(q, evaluators):
+                fixed = self.projector.project(q, evaluators)
+                if fixed is not None and not self.space.in_collision(fixed):
+                    q = fixed
+                else:
+                    unrepaired += 1
+            out[n] = q
+        return stamps, out, unrepaired

@@ -1,0 +1,124 @@
+"""Projection of a configuration onto the manifold of a set of domain constraints.
+
+Regions are volumes, so the "manifold" is the set where every constraint's signed
+distance is ≤ 0. Two methods:
+
+* ``newton`` (default): damped Newton–Raphson on the violated distances with the
+  Jacobian pseudo-inverse, Δq = −Jᵀ(JJᵀ + λI)⁻¹ e, e_k = d_k + margin_k for the rows
+  with e_k > 0 (each constraint aims ``margin`` inside its region), clipped to joint
+  limits.
+* ``rgd``: Stilman's randomized gradient descent (IROS 2007): random perturbations of
+  shrinking size, accepted when they reduce the summed violation.
+
+Both return None when the constraints cannot be met within the iteration budget.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stratgraph_cli.planning.evaluation import ConstraintEvaluator
+from stratgraph_cli.planning.kinematics import Kinematics
+
+#: Newton iterations before giving up.
+NEWTON_ITERATIONS = 40
+#: Damping λ of the pseudo-inverse.
+DAMPING = 1e-6
+#: Largest joint step per Newton iteration (rad or m, max norm).
+MAX_STEP = 0.3
+
+
+class Projector:
+    """Projects active joint vectors onto sets of evaluators; counts what it did."""
+
+    def __init__(self, kin: Kinematics, lower: np.ndarray, upper: np.ndarray, method: str = "newton",
+                 rng: np.random.Generator | None = None) -> None:
+        if method not in ("newton", "rgd"):
+            raise ValueError(f"unknown projection method {method!r} (newton or rgd)")
+        self.kin = kin
+        self.lower = lower
+        self.upper = upper
+        self.method = method
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.calls = 0
+        self.iterations = 0
+
+    def project(self, q: np.ndarray, evaluators: tuple[ConstraintEvaluator, ...]) -> np.ndarray | None:
+        """A configuration near ``q`` satisfying every evaluator, or None.
+
+        On success the kinematics are left updated at the returned configuration.
+        """
+        self.calls += 1
+        if not evaluators:
+            self.kin.update(q)
+            return q
+        if self.method == "rgd":
+            return self._rgd(q, evaluators)
+        return self._newton(q, evaluators)
+
+    def _newton(self, q: np.ndarray, evaluators) -> np.ndarray | None:
+        kin = self.kin
+        q = np.clip(q, self.lower, self.upper)
+        for it in range(NEWTON_ITERATIONS):
+            self.iterations += 1
+            kin.update(q, jacobians=True)
+            rows = []
+            errors = []
+            inside = True
+            for e in evaluators:
+                d, row = e.distance_and_row(kin)
+                if d > e.tolerance:
+                    inside = False
+                err = d + e.margin
+                if err > 1e-9:
+                    rows.append(row)
+                    errors.append(err)
+            if inside and (not errors or it >= 3):
+                return q
+            jac = np.array(rows) if len(rows) > 1 else rows[0][None, :]
+            err = np.array(errors)
+            gram = jac @ jac.T
+            gram.flat[:: len(errors) + 1] += DAMPING
+            try:
+                step = jac.T @ np.linalg.solve(gram, err)
+            except np.linalg.LinAlgError:
+                return None
+            biggest = float(np.max(np.abs(step)))
+            if not np.isfinite(biggest) or (biggest < 1e-12 and not inside):
+                return None
+            if biggest > MAX_STEP:
+                step *= MAX_STEP / biggest
+            q = np.clip(q - step, self.lower, self.upper)
+        return None
+
+    def violation(self, q: np.ndarray, evaluators) -> float:
+        """Summed distance outside the regions (each beyond its tolerance) at ``q``."""
+        self.kin.update(q)
+        total = 0.0
+        for e in evaluators:
+            d = e.distance(self.kin)
+            if d > e.tolerance:
+                total += d
+        return total
+
+    def _rgd(self, q: np.ndarray, evaluators, iterations: int = 400, scale: float = 0.1) -> np.ndarray | None:
+        q = np.clip(q, self.lower, self.upper)
+        best = self.violation(q, evaluators)
+        failures = 0
+        for _ in range(iterations):
+            self.iterations += 1
+            if best == 0.0:
+                self.kin.update(q)
+                return q
+            candidate = np.clip(q + self.rng.uniform(-scale, scale, q.shape), self.lower, self.upper)
+            value = self.violation(candidate, evaluators)
+            if value < best:
+                q, best, failures = candidate, value, 0
+            else:
+                failures += 1
+                if failures > 20:
+                    scale *= 0.5
+                    failures = 0
+                    if scale < 1e-5:
+                        break
+        return None

@@ -1,0 +1,433 @@
+"""TDCSP-RRT (§VII, Figs. 4–8): a bidirectional constrained RRT with temporal restrictions.
+
+Every tree node holds a configuration (active joints), a time (s; for the backward tree
+seconds *before* the target, on the inverted TDCSP) and the restrictions of all TDCSP
+variables consistent with its path from the root. One iteration (RRT-Connect, §VIII):
+
+1. ``RandomConfiguration`` (Fig. 5): a uniform sample, or — with probability
+   ``constrained_sample`` — ``ConstrainedSample`` from the regions of the next time point
+   of a random tree node (IK for a position and an orientation of one manipulator).
+2. ``NearestNeighbor`` in a time metric (joint distance over velocity limits).
+3. ``ConstrainedExtend``: a step towards the sample; ``NextTime`` advances the time by
+   the motion's duration at the velocity limits times a random slow-down; the step is
+   projected onto the constraints of ``Constraints(q)`` (Fig. 6); the new state and the
+   motion to it are collision checked; Remove-Inconsistent-Values (Fig. 7/8) prunes the
+   restrictions with every arc whose constraints fail at the new state; a node whose
+   restrictions empty is dropped.
+4. CONNECT: the other tree extends towards the new node until it reaches it or is
+   trapped; two trees that meet form a path, accepted when the goal test (full
+   consistency, :mod:`stratgraph_cli.planning.consistency`) finds node times for it.
+
+The forward tree also tests the goal alone when its new node may be the target.
+``baseline=True`` gives the plain bidirectional RRT of Table II: no constraints in the
+extension, restrictions ignored, the goal test applied to the joined path only.
+"""
+
+from __future__ import annotations
+
+import math
+import time as wallclock
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from stratgraph_cli.model.tdcsp import TDCSP
+from stratgraph_cli.planning.consistency import assign_node_times
+from stratgraph_cli.planning.evaluation import (
+    ConstraintSet, DirectionConeEvaluator, JointEvaluator, PositionEvaluator, RotationCubeEvaluator,
+)
+from stratgraph_cli.planning.projection import Projector
+from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.planning.timeline import Timeline
+from stratgraph_cli.temporal.ac3 import Restrictions
+from stratgraph_cli.temporal.problem import TemporalProblem
+
+ADVANCED, REACHED, TRAPPED = "advanced", "reached", "trapped"
+
+
+@dataclass
+class Options:
+    """Tunable parameters of the search (times in s)."""
+
+    step_time: float = 0.12  #: largest extension, as time at the velocity limits
+    slowdown: float = 1.6  #: NextTime draws dt in [1, slowdown] × the motion's minimum time
+    min_dt: float = 0.01  #: smallest time step of an extension
+    constrained_sample: float = 0.5  #: probability of ConstrainedSample in RandomConfiguration
+    ik_sample: float = 0.5  #: probability of IK for a position/orientation pair in ConstrainedSample
+    goal_roots: int = 8  #: most roots of the backward tree (goal configurations)
+    new_root: float = 0.05  #: probability per iteration of sampling another goal root
+    edge_resolution: float = 0.04  #: joint step (rad) between collision checks along a motion
+    projection: str = "newton"  #: "newton" (Jacobian pseudo-inverse) or "rgd" (Stilman)
+    goal_test_every: int = 1  #: forward single-tree goal test at most every this many candidates
+    max_nodes: int = 20000  #: per tree
+
+
+@dataclass
+class Node:
+    q: np.ndarray
+    time: float
+    restrictions: Restrictions | None
+    parent: int
+    seen: int  #: bitmask of constrained arcs whose constraints held somewhere on the path
+
+
+@dataclass
+class Statistics:
+    """Counts of what happened, for the summary and the failure reason."""
+
+    iterations: int = 0
+    extensions: int = 0
+    projection_failed: Counter = field(default_factory=Counter)  # arc set → count
+    collisions: int = 0
+    emptied: Counter = field(default_factory=Counter)  # arc → count
+    goal_tests: int = 0
+    joins: int = 0
+
+
+class Tree:
+    """A search tree over active-joint configurations with times and restrictions."""
+
+    def __init__(self, timeline: Timeline | None, dof: int, weights: np.ndarray, backward: bool) -> None:
+        self.timeline = timeline
+        self.backward = backward
+        self.nodes: list[Node] = []
+        self.roots: list[int] = []
+        self._configs = np.zeros((64, dof))
+        self._weights = weights
+
+    def __len__(self) -> int:
+        return len(self.nodes)
+
+    def add(self, node: Node) -> int:
+        index = len(self.nodes)
+        if index == len(self._configs):
+            self._configs = np.vstack((self._configs, np.zeros_like(self._configs)))
+        self._configs[index] = node.q
+        self.nodes.append(node)
+        if node.parent < 0:
+            self.roots.append(index)
+        return index
+
+    def nearest(self, q: np.ndarray) -> int:
+        """Index of the node nearest to ``q`` in the time metric (max over joints)."""
+        diff = np.abs(self._configs[: len(self.nodes)] - q) * self._weights
+        return int(np.argmin(diff.max(axis=1)))
+
+    def branch(self, index: int) -> list[int]:
+        """Node indices from the root to ``index``."""
+        out = []
+        while index >= 0:
+            out.append(index)
+            index = self.nodes[index].parent
+        return out[::-1]
+
+
+class TDCSPRRT:
+    """One planning problem: a TDCSP from a start state (see the module documentation)."""
+
+    def __init__(self, tdcsp: TDCSP, space: PlanningSpace, rng: np.random.Generator,
+                 options: Options | None = None, baseline: bool = False) -> None:
+        self.tdcsp = tdcsp
+        self.space = space
+        self.rng = rng
+        self.options = options or Options()
+        self.baseline = baseline
+        self.problem = TemporalProblem.from_tdcsp(tdcsp)
+        self.sets: dict[int, ConstraintSet] = space.compile_arcs(tdcsp)
+        self.arcs = sorted(self.sets)
+        self.bit = {k: 1 << i for i, k in enumerate(self.arcs)}
+        self.all_bits = (1 << len(self.arcs)) - 1
+        self.forward_timeline = Timeline(tdcsp, self.arcs, inverted=False, problem=self.problem)
+        self.backward_timeline = Timeline(tdcsp, self.arcs, inverted=True, problem=self.problem)
+        self.projector = Projector(space.kin, space.lower, space.upper, self.options.projection, rng)
+        self.weights = 1.0 / space.velocity
+        self.stats = Statistics()
+        self.into_target = [k for k in self.arcs if self._arc(k).target == tdcsp.target]
+
+    def _arc(self, k: int):
+        return self.tdcsp.arcs[k] if self.tdcsp.arcs[k].index == k else next(a for a in self.tdcsp.arcs if a.index == k)
+
+    # ---- the temporal side of a node ---------------------------------------------------
+    def _evaluators(self, arcs: list[int]):
+        return tuple(e for k in arcs for e in self.sets[k].evaluators)
+
+    def _seen_bits(self, candidates: list[int]) -> tuple[list[int], int]:
+        """(invalid arcs among candidates, bitmask of valid ones) at the current kinematics."""
+        kin = self.space.kin
+        invalid, bits = [], 0
+        for k in candidates:
+            if self.sets[k].satisfied(kin):
+                bits |= self.bit[k]
+            else:
+                invalid.append(k)
+        return invalid, bits
+
+    def _root(self, tree: Tree, q: np.ndarray, t: float, pin: dict[str, float]) -> int | None:
+        """Add a root at ``q`` and time ``t``; None if its restrictions are empty."""
+        timeline = tree.timeline
+        restrictions = timeline.initial(pin)
+        if restrictions is None:
+            return None
+        self.space.kin.update(q)
+        invalid, bits = self._seen_bits(timeline.candidates(restrictions, t))
+        if not self.baseline:
+            restrictions = timeline.restrict(restrictions, t, invalid)
+            if restrictions is None:
+                for k in invalid:
+                    self.stats.emptied[k] += 1
+                return None
+        return tree.add(Node(q.copy(), t, restrictions, -1, bits))
+
+    # ---- Fig. 5: RandomConfiguration / ConstrainedSample ----------------------------
+    def random_configuration(self, tree: Tree) -> np.ndarray:
+        if self.baseline or self.rng.random() >= self.options.constrained_sample or not self.arcs:
+            return self.space.random_configuration(self.rng)
+        node = tree.nodes[int(self.rng.integers(len(tree)))]
+        t = node.time + self.options.step_time * self.rng.uniform(0.5, self.options.slowdown)
+        arcs = tree.timeline.constraints(node.restrictions, t, self.rng)
+        evaluators = self._evaluators(arcs)
+        if not evaluators:
+            return self.space.random_configuration(self.rng)
+        return self.constrained_sample(evaluators)
+
+    def constrained_sample(self, evaluators) -> np.ndarray:
+        """A configuration from the regions of ``evaluators``: joint regions sampled directly,
+        a position (and orientation) of one manipulator by IK, then projected onto all."""
+        space, rng = self.space, self.rng
+        q = space.random_configuration(rng)
+        joints = [e for e in evaluators if isinstance(e, JointEvaluator)]
+        for e in joints:
+            try:
+                q[e.columns] = e.region.sample(rng, 1)[0]
+            except ValueError:
+                pass
+        posed = [e for e in evaluators if isinstance(e, (PositionEvaluator, DirectionConeEvaluator, RotationCubeEvaluator))
+                 and e.obj.moves]
+        if posed and rng.random() < self.options.ik_sample:
+            q = self._ik_sample(q, posed)
+        projected = self.projector.project(q, evaluators)
+        return projected if projected is not None else q
+
+    def _ik_sample(self, q: np.ndarray, posed) -> np.ndarray:
+        from stratgraph_cli.regions.frames import orientation_from_direction, rotvec_to_orientation
+
+        space, rng = self.space, self.rng
+        kin = space.kin
+        kin.update(q)
+        pick = posed[int(rng.integers(len(posed)))]
+        same = [e for e in posed if e.obj.frame == pick.obj.frame and e.obj.local == pick.obj.local]
+        position = orientation = None
+        for e in same:
+            frame = kin.placement(e.region_frame)
+            try:
+                value = e.region.sample(rng, 1)[0]
+            except ValueError:
+                continue
+            if isinstance(e, PositionEvaluator) and position is None:
+                position = frame.act(np.asarray(value, dtype=float))
+            elif isinstance(e, DirectionConeEvaluator) and orientation is None:
+                local = orientation_from_direction(value, e.axis, rng.uniform(-math.pi, math.pi))
+                orientation = frame.rotation @ local
+            elif isinstance(e, RotationCubeEvaluator) and orientation is None:
+                orientation = frame.rotation @ rotvec_to_orientation(value)
+        if position is None:
+            return q
+        target = position
+        if orientation is not None:
+            target = np.eye(4)
+            target[:3, :3] = orientation
+            target[:3, 3] = position
+        robot = space.robot
+        solution = robot.ik(pick.obj.frame, target, q0=kin.full(q), rng=rng, joints=self._joints_of(pick.obj.frame),
+                            offset=pick.obj.local.homogeneous, restarts=0, max_iters=60)
+        return q if solution is None else solution[space.active_q]
+
+    def _joints_of(self, frame: int) -> np.ndarray | None:
+        for name in self.space.manipulators:
+            m = self.space.robot.manipulators[name]
+            if m.tip_id == frame:
+                return m.q_indices
+        return None
+
+    # ---- ConstrainedExtend -----------------------------------------------------------
+    def extend(self, tree: Tree, index: int, target: np.ndarray) -> tuple[str, int]:
+        """One ConstrainedExtend step of ``tree`` from node ``index`` towards ``target``."""
+        space, opts, stats = self.space, self.options, self.stats
+        stats.extensions += 1
+        node = tree.nodes[index]
+        full = space.motion_time(node.q, target)
+        if full <= 1e-9:
+            return REACHED, index
+        reached = full <= opts.step_time
+        q_step = target if reached else node.q + (target - node.q) * (opts.step_time / full)
+        dt = max(min(full, opts.step_time), opts.min_dt) * self.rng.uniform(1.0, opts.slowdown)
+        t_new = node.time + dt
+        timeline = tree.timeline
+        if self.baseline:
+            arcs: list[int] = []
+        else:
+            arcs = timeline.constraints(node.restrictions, t_new, self.rng)
+        q_new = self.projector.project(q_step, self._evaluators(arcs))
+        if q_new is None:
+            stats.projection_failed[tuple(arcs)] += 1
+            return TRAPPED, index
+        motion = space.motion_time(node.q, q_new)
+        if motion > 2.0 * opts.step_time or motion < 1e-6:
+            return TRAPPED, index
+        t_new = node.time + max(dt, motion)
+        if space.in_collision(q_new) or self._motion_collides(node.q, q_new):
+            stats.collisions += 1
+            return TRAPPED, index
+        space.kin.update(q_new)
+        if self.baseline:
+            restrictions = None
+            _, bits = self._seen_bits(self.arcs)
+        else:
+            invalid, bits = self._seen_bits(timeline.candidates(node.restrictions, t_new))
+            restrictions = timeline.restrict(node.restrictions, t_new, invalid)
+            if restrictions is None:
+                for k in invalid:
+                    stats.emptied[k] += 1
+                return TRAPPED, index
+        if len(tree) >= opts.max_nodes:
+            return TRAPPED, index
+        new = tree.add(Node(q_new, t_new, restrictions, index, node.seen | bits))
+        close = reached and space.motion_time(q_new, target) < 1e-3
+        return (REACHED if close else ADVANCED), new
+
+    def _motion_collides(self, a: np.ndarray, b: np.ndarray) -> bool:
+        steps = int(np.max(np.abs(b - a)) / self.options.edge_resolution)
+        for i in range(1, steps + 1):
+            if self.space.in_collision(a + (b - a) * (i / (steps + 1))):
+                return True
+        return False
+
+    # ---- goal tests ------------------------------------------------------------------
+    def path_validity(self, configs: np.ndarray) -> dict[int, np.ndarray]:
+        """For each constrained arc, whether its constraints hold at each configuration."""
+        kin = self.space.kin
+        valid = {k: np.zeros(len(configs), dtype=bool) for k in self.arcs}
+        for i, q in enumerate(configs):
+            kin.update(q)
+            for k in self.arcs:
+                valid[k][i] = self.sets[k].satisfied(kin)
+        return valid
+
+    def goal_test(self, times: np.ndarray, configs: np.ndarray) -> dict[str, float] | None:
+        """Node times making the timed path consistent, or None."""
+        self.stats.goal_tests += 1
+        return assign_node_times(self.tdcsp, self.problem, times, self.path_validity(configs))
+
+    def _forward_goal(self, tree: Tree, index: int):
+        node = tree.nodes[index]
+        if node.seen != self.all_bits:
+            return None
+        if node.restrictions is not None and node.time not in tree.timeline.value(node.restrictions, self.tdcsp.target):
+            return None
+        kin = self.space.kin
+        kin.update(node.q)
+        if not all(self.sets[k].satisfied(kin) for k in self.into_target):
+            return None
+        ids = tree.branch(index)
+        times = np.array([tree.nodes[i].time for i in ids])
+        configs = np.array([tree.nodes[i].q for i in ids])
+        assignment = self.goal_test(times, configs)
+        return None if assignment is None else (times, configs, assignment)
+
+    def _join(self, forward: Tree, f: int, backward: Tree, b: int):
+        """The path through forward node ``f`` and backward node ``b`` (same configuration)."""
+        self.stats.joins += 1
+        fn, bn = forward.nodes[f], backward.nodes[b]
+        if (fn.seen | bn.seen) != self.all_bits:
+            return None
+        horizon = fn.time + bn.time
+        if not self.baseline:
+            for v in self.tdcsp.variables:
+                ahead = forward.timeline.value(fn.restrictions, v)
+                behind = backward.timeline.value(bn.restrictions, v).mirror().shift(horizon)
+                if not ahead.intersection(behind).intervals:
+                    return None
+        ids_f = forward.branch(f)
+        ids_b = backward.branch(b)[::-1][1:]  # b itself coincides with f
+        times = [forward.nodes[i].time for i in ids_f] + [horizon - backward.nodes[i].time for i in ids_b]
+        configs = [forward.nodes[i].q for i in ids_f] + [backward.nodes[i].q for i in ids_b]
+        times_a, configs_a = np.array(times), np.array(configs)
+        assignment = self.goal_test(times_a, configs_a)
+        return None if assignment is None else (times_a, configs_a, assignment)
+
+    # ---- the search ------------------------------------------------------------------
+    def sample_goal_root(self, tree: Tree) -> None:
+        """Add a goal configuration (a root of the backward tree) if one can be found."""
+        pin = {self.tdcsp.target: 0.0}
+        restrictions = tree.timeline.initial(pin)
+        if restrictions is None:
+            return
+        arcs = tree.timeline.constraints(restrictions, 0.0, self.rng)
+        evaluators = self._evaluators(arcs)
+        q = self.constrained_sample(evaluators) if evaluators else self.space.random_configuration(self.rng)
+        if evaluators and self.projector.project(q, evaluators) is None:
+            return
+        if self.space.in_collision(q):
+            return
+        self._root(tree, q, 0.0, pin)
+
+    def solve(self, q_start: np.ndarray, t_start: float, deadline: float, goal_q: np.ndarray | None = None,
+              progress=None):
+        """(times, configs, node times) of a consistent path from ``q_start`` at ``t_start``,
+        or None when ``deadline`` (a ``time.monotonic()`` value) passes."""
+        opts, stats = self.options, self.stats
+        forward = Tree(self.forward_timeline, self.space.kin.dof, self.weights, backward=False)
+        backward = Tree(self.backward_timeline, self.space.kin.dof, self.weights, backward=True)
+        self.trees = (forward, backward)
+        if self._root(forward, q_start, t_start, {self.tdcsp.start: t_start}) is None:
+            return None
+        found = None if self.baseline else self._forward_goal(forward, 0)
+        if found is not None:
+            return found
+        if goal_q is not None:
+            self._root(backward, goal_q, 0.0, {self.tdcsp.target: 0.0})
+        else:
+            self.sample_goal_root(backward)
+        tree_a, tree_b = forward, backward
+        while wallclock.monotonic() < deadline:
+            stats.iterations += 1
+            if progress is not None and stats.iterations % 25 == 0:
+                progress(self)
+            if (len(backward.roots) < opts.goal_roots and goal_q is None
+                    and (not backward.roots or self.rng.random() < opts.new_root)):
+                self.sample_goal_root(backward)
+            if not tree_a.nodes:
+                tree_a, tree_b = tree_b, tree_a
+                continue
+            q_rand = self.random_configuration(tree_a)
+            status, new = self.extend(tree_a, tree_a.nearest(q_rand), q_rand)
+            if status != TRAPPED:
+                if tree_a is forward and not self.baseline:
+                    found = self._forward_goal(forward, new)
+                    if found is not None:
+                        return found
+                found = self._connect(tree_b, tree_a, new)
+                if found is not None:
+                    return found
+            tree_a, tree_b = tree_b, tree_a
+        return None
+
+    def _connect(self, tree: Tree, other: Tree, index: int):
+        """CONNECT: extend ``tree`` towards node ``index`` of ``other`` until reached or trapped."""
+        if not tree.nodes:
+            return None
+        target = other.nodes[index].q
+        current = tree.nearest(target)
+        while True:
+            status, current = self.extend(tree, current, target)
+            if status == TRAPPED:
+                return None
+            if tree is self.trees[0] and not self.baseline:
+                found = self._forward_goal(tree, current)
+                if found is not None:
+                    return found
+            if status == REACHED:
+                if tree.backward:
+                    return self._join(other, index, tree, current)
+                return self._join(tree, current, other, index)

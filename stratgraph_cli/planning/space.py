@@ -1,0 +1,155 @@
+"""The planning space: which joints move, their limits, and where every subject sits.
+
+:class:`PlanningSpace` joins a TDCSP, a Robot and a Scene once before planning. The
+*active* joints are those of the manipulators the strategy's constraints involve: an
+arm named by a constraint (``H1.r``), the arm holding a constrained object or a region's
+frame object (the bottle in H1, the cup in H2), a hand whose joints are constrained
+(``G1.theta``); with none of these, every arm. Other joints keep their start values.
+It implements the :class:`~stratgraph_cli.planning.evaluation.SubjectFrames` protocol
+for compiling constraints, and checks collisions of active-joint vectors.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from stratgraph_cli.errors import PlanningFailed
+from stratgraph_cli.io.scene import Scene
+from stratgraph_cli.model.constraints import DomainConstraint, Quantity, is_manipulator
+from stratgraph_cli.model.tdcsp import TDCSP
+from stratgraph_cli.planning.evaluation import ConstraintEvaluator, ConstraintSet, compile_constraint
+from stratgraph_cli.planning.kinematics import Attachment, Kinematics
+from stratgraph_cli.pose import Pose
+from stratgraph_cli.robot.model import Robot
+
+#: Velocity limit (rad/s or m/s) assumed for joints whose URDF gives none.
+DEFAULT_VELOCITY = 1.0
+
+
+def _se3(pose: Pose) -> pin.SE3:
+    return pin.SE3(pose.rotation(), np.array(pose.xyz, dtype=float))
+
+
+def constraints_of(tdcsp: TDCSP) -> list[DomainConstraint]:
+    """Every domain constraint of a TDCSP's arcs, in arc order."""
+    return [c for arc in tdcsp.arcs for c in arc.constraints]
+
+
+class PlanningSpace:
+    """Robot + scene seen by the planner for one strategy (see the module documentation)."""
+
+    def __init__(self, tdcsp: TDCSP, robot: Robot, scene: Scene, extra: list[DomainConstraint] = ()) -> None:
+        self.robot = robot
+        self.scene = scene
+        self.bindings = scene.bind_for(tdcsp.parameters) if tdcsp.parameters else {}
+        constraints = constraints_of(tdcsp) + list(extra)
+        names = self._manipulators_of(constraints)
+        joints_q = np.concatenate([robot.manipulators[m].q_indices for m in names]) if names else np.zeros(0, int)
+        joints_v = np.concatenate([robot.manipulators[m].v_indices for m in names]) if names else np.zeros(0, int)
+        order = np.unique(joints_q, return_index=True)[1]
+        self.manipulators = names
+        self.active_q = joints_q[np.sort(order)]
+        self.active_v = joints_v[np.sort(order)]
+        self.joint_names = tuple(robot.joint_names[i] for i in self.active_q)
+        self.lower = robot.lower[self.active_q].copy()
+        self.upper = robot.upper[self.active_q].copy()
+        velocity = robot.velocity_limits[self.active_v].copy()
+        velocity[~np.isfinite(velocity) | (velocity <= 0)] = DEFAULT_VELOCITY
+        self.velocity = velocity
+        self.start_full = np.array(scene.start, dtype=float)
+        self.start = self.start_full[self.active_q].copy()
+        self.kin = Kinematics(robot.model, self.active_q, self.active_v, self.start_full)
+        self.world = scene.collision_world()
+        self._column = {int(q): c for c, q in enumerate(self.active_q)}
+        self.collision_checks = 0
+
+    # ---- which manipulators move ----------------------------------------------------
+    def _holder(self, subject: str) -> str | None:
+        if is_manipulator(subject):
+            return subject
+        obj = self.scene.object(self.bindings.get(subject, subject))
+        return obj.held_by
+
+    def _manipulators_of(self, constraints: list[DomainConstraint]) -> tuple[str, ...]:
+        found: list[str] = []
+        for c in constraints:
+            subjects = [c.obj.subject]
+            if c.region.frame.subject is not None:
+                subjects.append(c.region.frame.subject)
+            for subject in subjects:
+                if is_manipulator(subject) and subject not in self.robot.manipulators:
+                    have = ", ".join(self.robot.manipulators) or "none"
+                    raise PlanningFailed(f"robot {self.robot.name} has no manipulator {subject} (has {have}), "
+                                         f"needed by `{c}`", reason=f"missing manipulator {subject}")
+                holder = self._holder(subject)
+                if holder is not None and holder.startswith("F"):
+                    continue
+                if holder is not None and holder not in found:
+                    if holder.startswith("G") and c.obj.quantity is not Quantity.JOINTS:
+                        continue
+                    found.append(holder)
+        if not found:
+            found = [m for m in self.robot.manipulators if m.startswith("H")]
+        return tuple(sorted(found))
+
+    # ---- SubjectFrames ----------------------------------------------------------------
+    def attachment(self, subject: str, frame: str | None, where: str) -> Attachment:
+        """The rigid frame of a manipulator (its tip) or a scene object (or its named frame)."""
+        if is_manipulator(subject):
+            m = self.robot.manipulators[subject]
+            if frame is not None:
+                return Attachment(self.robot.frame_id(frame), pin.SE3.Identity())
+            if m.tip_id < 0:
+                raise PlanningFailed(f"{where}: manipulator {subject} has no tip frame", reason=f"{subject} has no tip")
+            return Attachment(m.tip_id, pin.SE3.Identity())
+        obj = self.scene.object(self.bindings.get(subject, subject))
+        try:
+            offset = _se3(obj.type.frame(frame))
+        except KeyError as exc:
+            raise PlanningFailed(f"{where}: {exc.args[0]}", reason=str(exc.args[0])) from None
+        if obj.held_by is not None:
+            tip = self.robot.manipulators[obj.held_by].tip_id
+            return Attachment(tip, _se3(obj.grasp) * offset)
+        return Attachment(None, _se3(obj.pose) * offset)
+
+    def axis(self, subject: str) -> tuple[float, float, float]:
+        if is_manipulator(subject):
+            return (0.0, 0.0, 1.0)
+        return tuple(self.scene.object(self.bindings.get(subject, subject)).type.axis)
+
+    def joint_columns(self, manipulator: str, indices: tuple[int, ...] | None, where: str) -> np.ndarray:
+        m = self.robot.manipulators[manipulator]
+        q_idx = m.q_indices if indices is None else m.q_indices[list(indices)]
+        missing = [int(i) for i in q_idx if int(i) not in self._column]
+        if missing:
+            raise PlanningFailed(f"{where}: joints of {manipulator} are not planned", reason=where)
+        return np.array([self._column[int(i)] for i in q_idx], dtype=int)
+
+    # ---- compiled constraints, collisions, metric -------------------------------------
+    def compile(self, constraint: DomainConstraint) -> ConstraintEvaluator:
+        try:
+            return compile_constraint(constraint, self)
+        except ValueError as exc:
+            raise PlanningFailed(f"{constraint}: {exc}", reason=str(constraint)) from None
+
+    def compile_arcs(self, tdcsp: TDCSP) -> dict[int, ConstraintSet]:
+        """Compiled constraint sets of every arc with plannable domain constraints."""
+        out: dict[int, ConstraintSet] = {}
+        for arc in tdcsp.arcs:
+            evaluators = tuple(e for e in (self.compile(c) for c in arc.constraints) if e.plannable)
+            if evaluators:
+                out[arc.index] = ConstraintSet(arc.index, evaluators)
+        return out
+
+    def in_collision(self, q: np.ndarray) -> bool:
+        """True if the active joint vector ``q`` collides (robot, scene, held objects)."""
+        self.collision_checks += 1
+        return self.world.in_collision(self.kin.full(q))
+
+    def motion_time(self, a: np.ndarray, b: np.ndarray) -> float:
+        """Shortest time (s) to move from ``a`` to ``b`` within the joint velocity limits."""
+        return float(np.max(np.abs(b - a) / self.velocity)) if len(a) else 0.0
+
+    def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
+        return rng.uniform(self.lower, self.upper)

@@ -1,0 +1,101 @@
+"""The temporal side of one search tree: restrictions, Constraints(q) (Fig. 6), pruning (Fig. 7/8).
+
+A :class:`Timeline` wraps the temporal problem of a TDCSP — the original one for the
+forward tree, the inverted one (time counted backwards from the target, §VII end) for
+the backward tree — and answers, for a tree node's restrictions and a time:
+
+* which arcs with domain constraints may cover that time (``candidates``);
+* a random admissible set of mutually parallel arcs (``constraints``, Fig. 6): arcs in
+  a random order, an arc joins unless it is ordered before or after an arc already in
+  the set (``IsConnected``), and only if it may cover the time; when a split node's
+  [0, 0] arc joins, the arcs meeting it at that instant join too (eq. 3 with closed
+  intervals: at x_n the arcs into and out of the node hold as well);
+* the restrictions after a new configuration at that time, given which arcs' domain
+  constraints fail there (``restrict``: Fig. 7 with the split of Fig. 8, then AC-3).
+"""
+
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+
+from stratgraph_cli.model.tdcsp import TDCSP
+from stratgraph_cli.temporal.ac3 import Restrictions, initial_restrictions, may_be_active, restrict_at
+from stratgraph_cli.temporal.problem import TemporalProblem
+
+
+def reachability(tdcsp: TDCSP) -> dict[str, set[str]]:
+    """For each variable, the variables reachable from it along arcs (itself included)."""
+    g = nx.DiGraph()
+    g.add_nodes_from(tdcsp.variables)
+    g.add_edges_from((a.source, a.target) for a in tdcsp.arcs)
+    return {v: set(nx.descendants(g, v)) | {v} for v in tdcsp.variables}
+
+
+class Timeline:
+    """Restriction bookkeeping of one tree on ``tdcsp`` (``inverted`` for the backward tree).
+
+    ``arcs`` are the indices (``TemporalArc.index``) of the arcs whose domain constraints
+    the planner evaluates, in TDCSP order.
+    """
+
+    def __init__(self, tdcsp: TDCSP, arcs: list[int], inverted: bool = False,
+                 problem: TemporalProblem | None = None) -> None:
+        forward = problem if problem is not None else TemporalProblem.from_tdcsp(tdcsp)
+        self.tdcsp = tdcsp
+        self.inverted = inverted
+        self.problem = forward.inverted() if inverted else forward
+        self.arcs = list(arcs)
+        by_index = {a.index: a for a in tdcsp.arcs}
+        self.constraint = {k: forward.constraint_of_arc(k) for k in self.arcs}
+        reach = reachability(tdcsp)
+        ends = {k: (by_index[k].source, by_index[k].target) for k in self.arcs}
+        # ordered[k]: the arcs entirely before or after arc k (IsConnected), k itself included
+        self.ordered: dict[int, frozenset[int]] = {
+            k: frozenset(m for m in self.arcs
+                         if m == k or ends[m][0] in reach[ends[k][1]] or ends[k][0] in reach[ends[m][1]])
+            for k in self.arcs}
+        # a split node's [0, 0] arc n -> n.out holds at one instant x_n = x_n.out, at which
+        # (closed intervals, eq. 3) the arcs into n and out of n.out hold too
+        self.instant: dict[int, tuple[int, ...]] = {
+            k: tuple(m for m in self.arcs if m != k and (ends[m][1] == ends[k][0] or ends[m][0] == ends[k][1]))
+            for k in self.arcs if by_index[k].intervals == ((0.0, 0.0),)}
+        self.index = self.problem.index
+
+    def initial(self, pin: dict[str, float]) -> Restrictions | None:
+        """Arc-consistent restrictions with variables pinned to times (s), or None."""
+        return initial_restrictions(self.problem, pin)
+
+    def candidates(self, restrictions: Restrictions, time: float) -> list[int]:
+        """Arcs (indices) that may cover ``time`` under ``restrictions``, in TDCSP order."""
+        problem, constraint = self.problem, self.constraint
+        return [k for k in self.arcs if may_be_active(problem, restrictions, constraint[k], time)]
+
+    def constraints(self, restrictions: Restrictions, time: float, rng: np.random.Generator) -> list[int]:
+        """Fig. 6: a random admissible set of parallel arcs that may be active at ``time``."""
+        chosen: list[int] = []
+        blocked: set[int] = set()
+        problem, constraint = self.problem, self.constraint
+        for position in rng.permutation(len(self.arcs)):
+            k = self.arcs[int(position)]
+            if k in blocked:
+                continue
+            if may_be_active(problem, restrictions, constraint[k], time):
+                chosen.append(k)
+                blocked |= self.ordered[k]
+        for k in list(chosen):
+            for m in self.instant.get(k, ()):
+                if m not in chosen and may_be_active(problem, restrictions, constraint[m], time):
+                    chosen.append(m)
+        chosen.sort()
+        return chosen
+
+    def restrict(self, restrictions: Restrictions, time: float, invalid: list[int]) -> Restrictions | None:
+        """Restrictions after a configuration at ``time`` where the arcs ``invalid`` fail."""
+        if not invalid:
+            return restrictions
+        return restrict_at(self.problem, restrictions, time, [self.constraint[k] for k in invalid])
+
+    def value(self, restrictions: Restrictions, var: str):
+        """The restriction (IntervalUnion) of variable ``var``."""
+        return restrictions[self.index[var]]
