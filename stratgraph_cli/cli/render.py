@@ -8,7 +8,8 @@ import typer
 
 from stratgraph_cli.cli.app import app
 from stratgraph_cli.model.graph import StrategyGraph
-from stratgraph_cli.model.render import output_format, render_graph, tightened, write_rendering
+from stratgraph_cli.errors import InputError
+from stratgraph_cli.model.render import LAYOUTS, output_format, render_graph, tightened, write_rendering
 
 
 def load_graph(file: Path, strategy: str | None) -> tuple[StrategyGraph, dict[str, StrategyGraph]]:
@@ -27,13 +28,17 @@ def render(
     strategy: str | None = typer.Option(None, "--strategy", help="Strategy to draw (default: the file's last)."),
     expand: bool = typer.Option(False, "--expand", help="Inline sub-strategy calls instead of drawing them as clusters."),
     tight: bool = typer.Option(False, "--tightened", help="Label arcs and nodes with the minimal network's intervals (implies --expand)."),
+    layout: str = typer.Option("lr", "--layout", help="lr: left to right (as in the paper's figures); tb: top down."),
 ) -> None:
     """Draw a strategy graph with its windows, intervals and constraints (Graphviz)."""
     output_format(output)
+    if layout not in LAYOUTS:
+        raise InputError(f"unknown layout {layout!r}; use {' or '.join(LAYOUTS)}")
     graph, available = load_graph(file, strategy)
     arc_intervals = node_windows = None
     if tight:
         arc_intervals, node_windows = tightened(graph, available)
-    source = render_graph(graph, available, expand=expand or tight, arc_intervals=arc_intervals, node_windows=node_windows)
+    source = render_graph(graph, available, expand=expand or tight, arc_intervals=arc_intervals,
+                          node_windows=node_windows, layout=layout)
     write_rendering(source, output)
     typer.echo(f"wrote {output}", err=True)

@@ -35,8 +35,9 @@ INSTALL_HINT = "install Graphviz: `apt-get install graphviz` (Debian/Ubuntu) or 
 START_STYLE = {"style": "filled,bold", "fillcolor": "#cfe3ff", "peripheries": "2"}
 TARGET_STYLE = {"style": "filled,bold", "fillcolor": "#ffdcb0", "peripheries": "2"}
 CONDITIONAL_STYLE = {"color": "grey60", "fontcolor": "grey45", "constraint": "false", "arrowhead": "vee"}
-CLUSTER_STYLE = {"style": "rounded,dashed", "color": "grey40", "fontcolor": "grey25"}
+CLUSTER_STYLE = {"style": "rounded,dashed", "color": "grey40", "fontcolor": "grey25", "fontsize": "11"}
 ANGLE_PARAMS = ("a0", "a1")
+LAYOUTS = {"lr": "LR", "tb": "TB"}
 
 
 def format_time(seconds: float) -> str:
@@ -100,9 +101,9 @@ class _Drawing:
     """Accumulates one graphviz Digraph."""
 
     def __init__(self, title: str, strategies: Mapping[str, StrategyGraph], arc_intervals: Mapping[int, tuple[Interval, ...]] | None,
-                 node_windows: Mapping[str, tuple[Interval, ...]] | None) -> None:
+                 node_windows: Mapping[str, tuple[Interval, ...]] | None, rankdir: str) -> None:
         self.dot = graphviz.Digraph(name=title, graph_attr={
-            "rankdir": "LR", "label": title, "labelloc": "t", "fontname": "DejaVu Sans", "nodesep": "0.4"},
+            "rankdir": rankdir, "label": title, "labelloc": "t", "fontname": "DejaVu Sans", "nodesep": "0.4"},
             node_attr={"fontname": "DejaVu Sans", "fontsize": "11", "shape": "ellipse"},
             edge_attr={"fontname": "DejaVu Sans", "fontsize": "10"})
         self.strategies = strategies
@@ -177,8 +178,8 @@ def call_text(call: StrategyCall) -> str:
 
 def render_graph(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | None = None, *, expand: bool = False,
                  arc_intervals: Mapping[int, tuple[Interval, ...]] | None = None,
-                 node_windows: Mapping[str, tuple[Interval, ...]] | None = None) -> str:
-    """The Graphviz DOT source of ``g``.
+                 node_windows: Mapping[str, tuple[Interval, ...]] | None = None, layout: str = "lr") -> str:
+    """The Graphviz DOT source of ``g``, laid out left to right (``layout="lr"``) or top down (``"tb"``).
 
     ``strategies`` are the strategies its calls may name (drawn as clusters; a call of
     an unknown strategy is a bold arc labelled with the call). With ``expand`` the
@@ -186,8 +187,10 @@ def render_graph(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | Non
     ``arc_intervals`` and ``node_windows`` replace the drawn intervals of arcs (by
     index) and windows of nodes (by name), e.g. with the minimal network's.
     """
+    if layout not in LAYOUTS:
+        raise InputError(f"unknown layout {layout!r}; use {' or '.join(LAYOUTS)}")
     strategies = strategies or {}
-    drawing = _Drawing(g.name, strategies, arc_intervals, node_windows)
+    drawing = _Drawing(g.name, strategies, arc_intervals, node_windows, LAYOUTS[layout])
     if expand:
         g = expand_graph(g, strategies)
         clusters = _origin_clusters(drawing, g)
@@ -227,10 +230,13 @@ def tightened(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | None =
     Returns ``(arc_intervals, node_windows)`` for :func:`render_graph` with
     ``expand=True``; JobFailed if the strategy is temporally inconsistent.
     """
+    from stratgraph_cli import temporal
     from stratgraph_cli.model.lower import lower
     from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
-    from stratgraph_cli.temporal import minimal_network
 
+    minimal_network = getattr(temporal, "minimal_network", None)
+    if minimal_network is None:
+        raise JobFailed("--tightened needs the temporal solver's minimal network, which this build does not have yet")
     expanded = expand_graph(g, strategies or {})
     tdcsp = lower(expanded)
     network = minimal_network(tdcsp)

@@ -167,3 +167,10 @@ def test_dot_works_without_graphviz_and_other_formats_explain_how_to_install(tmp
 def test_unsupported_suffix_is_an_input_error(tmp_path):
     with pytest.raises(InputError, match="unsupported output format '.jpg'"):
         write_rendering("digraph {}", tmp_path / "g.jpg")
+
+
+def test_top_down_layout_and_unknown_layout():
+    assert "rankdir=TB" in render_graph(pour(), layout="tb")
+    assert "rankdir=LR" in render_graph(pour())
+    with pytest.raises(InputError, match="layout"):
+        render_graph(pour(), layout="diagonal")
