@@ -24,6 +24,10 @@ def _limits(joint: dict) -> str:
     return f"[{joint['lower']:.4g}, {joint['upper']:.4g}]"
 
 
+def _joint_list(joints: list[str]) -> str:
+    return ", ".join(joints) if len(joints) <= 3 else f"{len(joints)}: {joints[0]} … {joints[-1]}"
+
+
 @robot_app.command("info")
 def info(robot: str = ROBOT_ARGUMENT,
          as_json: bool = typer.Option(False, "--json", help="Print JSON instead of tables.")) -> None:
@@ -50,7 +54,7 @@ def info(robot: str = ROBOT_ARGUMENT,
     for column in ("name", "tip", "joints", "fingertips"):
         manipulators.add_column(column)
     for name, m in data["manipulators"].items():
-        manipulators.add_row(name, m["tip"] or "", ", ".join(m["joints"]), ", ".join(m["fingertips"]))
+        manipulators.add_row(name, m["tip"] or "", _joint_list(m["joints"]), ", ".join(m["fingertips"]))
     console.print(manipulators)
     if data["sensors"]:
         sensors = Table(title="Sensors")

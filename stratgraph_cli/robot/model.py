@@ -9,6 +9,9 @@ matrices mapping frame coordinates to world coordinates. Jacobians are 6×nv, ro
 
 from __future__ import annotations
 
+import os
+import sys
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -57,9 +60,24 @@ class Sensor:
     frame_id: int
 
 
+@contextmanager
+def quiet_stderr():
+    """Silence C++ libraries (urdfdom prints parse errors itself) by closing fd 2 for a moment."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 2)
+            yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
 def _build_model(desc: RobotDescription) -> pin.Model:
     try:
-        model = pin.buildModelFromUrdf(str(desc.urdf), mimic=True)
+        with quiet_stderr():
+            model = pin.buildModelFromUrdf(str(desc.urdf), mimic=True)
     except (RuntimeError, ValueError) as exc:
         raise RobotError(f"{desc.urdf}: not a loadable URDF: {str(exc).splitlines()[0]}") from None
     if model.nq != model.nv:
