@@ -8,6 +8,7 @@ from stratgraph_cli.cli.app import app
 # Keep this list in the order commands should appear in ``stratgraph --help``.
 COMMAND_MODULES: list[str] = [
     "version",
+    "check", "fmt", "lower",
     "robot",
     "scene",
     "view",

@@ -1,0 +1,92 @@
+"""``stratgraph fmt PATH...``: rewrite strategy files in the canonical layout.
+
+``-`` formats standard input to standard output. ``--check`` writes nothing and
+exits 1 when a file would change; ``--diff`` prints a unified diff instead of
+writing. A file that does not parse is reported and left alone (exit 1).
+"""
+
+from __future__ import annotations
+
+import difflib
+import sys
+from pathlib import Path
+
+import typer
+
+from stratgraph_cli.cli.app import EXIT_FAILED, app
+from stratgraph_cli.cli.check import OutputFormat, collect_files, render_diagnostics
+from stratgraph_cli.errors import LanguageError
+from stratgraph_cli.io.files import write_atomic
+from stratgraph_cli.lang.compiler import decode_source
+from stratgraph_cli.lang.formatter import format_source
+
+STDIN = "-"
+
+
+def _report(diagnostics, path: str, text: str) -> None:
+    typer.echo(render_diagnostics(diagnostics, OutputFormat.text, {path: text}), err=True)
+
+
+def _format(raw: bytes, path: str) -> tuple[str, str | None]:
+    """(source text, formatted text or None when it does not parse; diagnostics printed)."""
+    text, diagnostics = decode_source(raw, path)
+    if diagnostics:
+        _report(diagnostics, path, text)
+        return text, None
+    try:
+        return text, format_source(text, path)
+    except LanguageError as exc:
+        _report(exc.diagnostics, path, text)
+        return text, None
+
+
+@app.command()
+def fmt(
+    paths: list[str] = typer.Argument(..., help="Strategy files or folders; '-' reads standard input."),
+    check: bool = typer.Option(False, "--check", help="Write nothing; exit 1 if a file would change."),
+    diff: bool = typer.Option(False, "--diff", help="Print a unified diff instead of writing."),
+) -> None:
+    """Format strategy files in place in the one canonical layout, keeping comments."""
+    failed = False
+    if STDIN in paths:
+        if len(paths) > 1:
+            raise typer.BadParameter("'-' (standard input) cannot be combined with other paths")
+        text, formatted = _format(sys.stdin.buffer.read(), "<stdin>")
+        if formatted is None:
+            raise typer.Exit(EXIT_FAILED)
+        if diff:
+            sys.stdout.write("".join(difflib.unified_diff(text.splitlines(True), formatted.splitlines(True),
+                                                          "<stdin>", "<stdin> (formatted)")))
+        elif not check:
+            sys.stdout.write(formatted)
+        if check and formatted != text:
+            raise typer.Exit(EXIT_FAILED)
+        return
+    files, _objects = collect_files([Path(p) for p in paths])
+    changed = 0
+    for path in files:
+        try:
+            raw = path.read_bytes()
+        except OSError as exc:
+            typer.echo(f"stratgraph: error: {path}: cannot read: {exc.strerror or exc}", err=True)
+            failed = True
+            continue
+        text, formatted = _format(raw, str(path))
+        if formatted is None:
+            failed = True
+            continue
+        if formatted == text:
+            continue
+        changed += 1
+        if diff:
+            typer.echo("".join(difflib.unified_diff(text.splitlines(True), formatted.splitlines(True),
+                                                    str(path), f"{path} (formatted)")), nl=False)
+        if check:
+            typer.echo(f"would reformat {path}", err=True)
+        elif not diff:
+            write_atomic(path, formatted)
+            typer.echo(f"reformatted {path}", err=True)
+    if check and changed:
+        failed = True
+    if failed:
+        raise typer.Exit(EXIT_FAILED)
