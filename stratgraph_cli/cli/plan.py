@@ -1,0 +1,92 @@
+"""``stratgraph plan FILE.sg --robot NAME``: plan a strategy into a trajectory (TDCSP-RRT)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from stratgraph_cli.cli.app import app
+from stratgraph_cli.errors import InputError, PlanningFailed
+
+
+def _progress_printer(console: Console):
+    state = {"last": -1}
+
+    def report(search) -> None:
+        forward, backward = search.trees
+        line = (f"{search.tdcsp.strategy}: {search.stats.iterations} iterations, "
+                f"trees {len(forward)}/{len(backward)}")
+        if search.stats.iterations // 250 != state["last"]:
+            state["last"] = search.stats.iterations // 250
+            console.print(line, style="dim")
+
+    return report
+
+
+@app.command()
+def plan(
+    file: Path = typer.Argument(..., help="Strategy source (.sg)."),
+    robot: str = typer.Option(..., "--robot", help="Shipped robot name or path to a robot.yaml."),
+    strategy: str | None = typer.Option(None, "--strategy", help="Strategy to plan (default: the file's last)."),
+    scene: Path | None = typer.Option(None, "--scene", help="Scene YAML (default: the robot's default scene)."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the planner's random generator."),
+    timeout: float = typer.Option(60.0, "--timeout", help="Wall-time limit in seconds."),
+    planner: str = typer.Option("tdcsp-rrt", "--planner", help="tdcsp-rrt or rrt (the plain baseline)."),
+    output: Path | None = typer.Option(None, "-o", "--output", help="Trajectory JSON (default: <strategy>.traj.json)."),
+) -> None:
+    """Plan a strategy for a robot in a scene; write the trajectory JSON.
+
+    Exit 0 solved, 1 not solved within the timeout (with the reason), 2 bad input.
+    """
+    from stratgraph_cli.io.scene import default_scene, load_scene
+    from stratgraph_cli.io.trajectory import save_trajectory
+    from stratgraph_cli.lang.compiler import compile_file, pick_strategy
+    from stratgraph_cli.model.expand import expand
+    from stratgraph_cli.model.lower import lower
+    from stratgraph_cli.planning import PLANNERS, planning_pieces
+    from stratgraph_cli.planning import plan as run_plan
+    from stratgraph_cli.robot import load_robot
+
+    if planner not in PLANNERS:
+        raise InputError(f"--planner: expected one of {', '.join(PLANNERS)}, got {planner!r}")
+    if not timeout > 0:
+        raise InputError(f"--timeout: expected a positive number of seconds, got {timeout}")
+    console = Console(stderr=True)
+    result = compile_file(file)
+    if result.errors:
+        from stratgraph_cli.errors import LanguageError
+
+        first = result.errors[0]
+        raise LanguageError(result.errors, f"{first.span}: {first.message} [{first.code}]")
+    graph = expand(pick_strategy(result, strategy), result.available)
+    tdcsp = lower(graph)
+    pieces = planning_pieces(graph)
+    loaded_robot = load_robot(robot)
+    scene_path = scene if scene is not None else default_scene(loaded_robot)
+    loaded_scene = load_scene(scene_path, loaded_robot)
+    console.print(f"planning {tdcsp.strategy} on {loaded_robot.name} in {Path(scene_path).name} "
+                  f"({len(pieces)} piece{'s' if len(pieces) != 1 else ''}, {planner}, seed {seed})")
+    try:
+        trajectory = run_plan(tdcsp, loaded_robot, loaded_scene, seed=seed, timeout=timeout, planner=planner,
+                              pieces=pieces, progress=_progress_printer(console),
+                              warn=lambda m: console.print(f"warning: {m}", style="yellow"))
+    except PlanningFailed as exc:
+        console.print(f"not solved: {exc.reason}", style="red")
+        raise
+    out = output if output is not None else Path.cwd() / f"{tdcsp.strategy}.traj.json"
+    save_trajectory(trajectory, out)
+    table = Table(title=f"{tdcsp.strategy}: solved", show_header=False)
+    info = trajectory.planner
+    table.add_row("planning time", f"{info.wall_time:.2f} s")
+    table.add_row("iterations", str(info.iterations))
+    table.add_row("tree sizes", " / ".join(str(n) for n in info.tree_sizes) + " (forward / backward)")
+    table.add_row("duration", f"{trajectory.duration:.2f} s, {len(trajectory.times)} samples")
+    for name, t in sorted(trajectory.node_times.items(), key=lambda item: item[1]):
+        table.add_row(f"node {name}", f"{t:.3f} s")
+    for b in trajectory.branches:
+        table.add_row(f"branch {b.source} -> {b.target}", f"priority {b.priority}, {b.path.duration:.2f} s")
+    table.add_row("written", str(out))
+    console.print(table)
