@@ -94,7 +94,7 @@ def composite_inertia(shapes: list[Shape], mass: float) -> tuple[np.ndarray, np.
 
 
 def _fmt(values) -> str:
-    return " ".join(f"{float(v):.6g}" if abs(float(v)) > 1e-12 else "0" for v in values)
+    return " ".join(f"{float(v):.9g}" if abs(float(v)) > 1e-12 else "0" for v in values)
 
 
 @dataclass

@@ -12,32 +12,32 @@
   </material>
   <link name="mount">
     <inertial>
-      <origin xyz="0 0 0.69283" rpy="0 0 0" />
+      <origin xyz="0 0 0.692830189" rpy="0 0 0" />
       <mass value="40" />
       <inertia ixx="6.18262" ixy="1.36329e-18" ixz="8.34772e-35" iyy="6.16036" iyz="-1.36329e-18" izz="0.29517" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.64" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.64" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.12" length="1.28" />
       </geometry>
       <material name="mount" />
     </visual>
     <visual>
-      <origin xyz="0 0 1.2" rpy="0 -1.5708 -1.5708" />
+      <origin xyz="0 0 1.2" rpy="0 -1.57079633 -1.57079633" />
       <geometry>
         <cylinder radius="0.08" length="0.3" />
       </geometry>
       <material name="mount" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.64" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.64" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.12" length="1.28" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 1.2" rpy="0 -1.5708 -1.5708" />
+      <origin xyz="0 0 1.2" rpy="0 -1.57079633 -1.57079633" />
       <geometry>
         <cylinder radius="0.08" length="0.3" />
       </geometry>
@@ -47,7 +47,7 @@
   <joint name="H1_mount" type="fixed">
     <parent link="mount" />
     <child link="H1_link0" />
-    <origin xyz="0 -0.15 1.2" rpy="2.0944 0 0.523599" />
+    <origin xyz="0 -0.15 1.2" rpy="2.0943951 0 0.523598776" />
   </joint>
   <link name="H1_link0">
     <inertial>
@@ -56,14 +56,14 @@
       <inertia ixx="0.00446667" ixy="1.8599e-36" ixz="0" iyy="0.00446667" iyz="0" izz="0.0049" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
@@ -83,14 +83,14 @@
       <inertia ixx="0.0123526" ixy="2.54126e-35" ixz="0" iyy="0.0123526" iyz="0" izz="0.006615" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
@@ -105,7 +105,7 @@
   </joint>
   <link name="H1_link2">
     <inertial>
-      <origin xyz="0 0 0.0681818" rpy="0 0 0" />
+      <origin xyz="0 0 0.0681818182" rpy="0 0 0" />
       <mass value="2.7" />
       <inertia ixx="0.0159327" ixy="-4.79141e-35" ixz="0" iyy="0.0159327" iyz="0" izz="0.00619405" />
     </inertial>
@@ -117,7 +117,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -130,7 +130,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -150,14 +150,14 @@
       <inertia ixx="0.0113958" ixy="3.34467e-36" ixz="0" iyy="0.0113958" iyz="0" izz="0.006125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -172,7 +172,7 @@
   </joint>
   <link name="H1_link4">
     <inertial>
-      <origin xyz="0 0 0.0659393" rpy="0 0 0" />
+      <origin xyz="0 0 0.0659393064" rpy="0 0 0" />
       <mass value="2.5" />
       <inertia ixx="0.0142176" ixy="-8.33924e-36" ixz="0" iyy="0.0142176" iyz="0" izz="0.00572847" />
     </inertial>
@@ -184,7 +184,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -197,7 +197,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -217,14 +217,14 @@
       <inertia ixx="0.0071825" ixy="-3.07133e-35" ixz="0" iyy="0.0071825" iyz="0" izz="0.00359125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
@@ -239,7 +239,7 @@
   </joint>
   <link name="H1_link6">
     <inertial>
-      <origin xyz="0 0 0.00323077" rpy="0 0 0" />
+      <origin xyz="0 0 0.00323076923" rpy="0 0 0" />
       <mass value="1.6" />
       <inertia ixx="0.00294441" ixy="1.92116e-36" ixz="0" iyy="0.00294441" iyz="0" izz="0.00331692" />
     </inertial>
@@ -251,7 +251,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -264,7 +264,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -284,14 +284,14 @@
       <inertia ixx="0.0001825" ixy="-7.01703e-37" ixz="0" iyy="0.0001825" iyz="0" izz="0.00024" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
@@ -311,58 +311,58 @@
   </joint>
   <link name="G1_palm">
     <inertial>
-      <origin xyz="-0.00205816 0 0.0661133" rpy="0 0 0" />
+      <origin xyz="-0.0020581604 0 0.0661133197" rpy="0 0 0" />
       <mass value="1.5" />
       <inertia ixx="0.00388702" ixy="0" ixz="6.86789e-05" iyy="0.00301469" iyz="0" izz="0.00160398" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
@@ -377,7 +377,7 @@
   <joint name="G1_index_abd" type="revolute">
     <parent link="G1_palm" />
     <child link="G1_index_knuckle" />
-    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972 0 0" />
+    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972435 0 0" />
     <axis xyz="1 0 0" />
     <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
   </joint>
@@ -415,14 +415,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -437,7 +437,7 @@
   </joint>
   <link name="G1_index_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -449,7 +449,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -462,7 +462,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -478,7 +478,7 @@
   </joint>
   <link name="G1_index_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -490,7 +490,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -510,7 +510,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -569,14 +569,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -591,7 +591,7 @@
   </joint>
   <link name="G1_middle_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -603,7 +603,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -616,7 +616,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -632,7 +632,7 @@
   </joint>
   <link name="G1_middle_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -644,7 +644,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -664,7 +664,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -685,7 +685,7 @@
   <joint name="G1_ring_abd" type="revolute">
     <parent link="G1_palm" />
     <child link="G1_ring_knuckle" />
-    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307178 0 0" />
+    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307177948 0 0" />
     <axis xyz="1 0 0" />
     <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
   </joint>
@@ -723,14 +723,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -745,7 +745,7 @@
   </joint>
   <link name="G1_ring_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -757,7 +757,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -770,7 +770,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -786,7 +786,7 @@
   </joint>
   <link name="G1_ring_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -798,7 +798,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -818,7 +818,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -850,14 +850,14 @@
       <inertia ixx="2.56e-05" ixy="0" ixz="-3.59459e-21" iyy="8.43042e-05" iyz="0" izz="8.43042e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.05275 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0.05275 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
@@ -866,7 +866,7 @@
   <joint name="G1_thumb_abd" type="revolute">
     <parent link="G1_thumb_arm" />
     <child link="G1_thumb_knuckle" />
-    <origin xyz="0.0855 0 0" rpy="0 0 3.14159" />
+    <origin xyz="0.0855 0 0" rpy="0 0 3.14159265" />
     <axis xyz="1 0 0" />
     <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
   </joint>
@@ -904,14 +904,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -926,7 +926,7 @@
   </joint>
   <link name="G1_thumb_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -938,7 +938,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -951,7 +951,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -967,7 +967,7 @@
   </joint>
   <link name="G1_thumb_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -979,7 +979,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -999,7 +999,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1021,7 +1021,7 @@
   <joint name="H2_mount" type="fixed">
     <parent link="mount" />
     <child link="H2_link0" />
-    <origin xyz="0 0.15 1.2" rpy="-2.0944 0 -0.523599" />
+    <origin xyz="0 0.15 1.2" rpy="-2.0943951 0 -0.523598776" />
   </joint>
   <link name="H2_link0">
     <inertial>
@@ -1030,14 +1030,14 @@
       <inertia ixx="0.00446667" ixy="1.8599e-36" ixz="0" iyy="0.00446667" iyz="0" izz="0.0049" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
@@ -1057,14 +1057,14 @@
       <inertia ixx="0.0123526" ixy="2.54126e-35" ixz="0" iyy="0.0123526" iyz="0" izz="0.006615" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
@@ -1079,7 +1079,7 @@
   </joint>
   <link name="H2_link2">
     <inertial>
-      <origin xyz="0 0 0.0681818" rpy="0 0 0" />
+      <origin xyz="0 0 0.0681818182" rpy="0 0 0" />
       <mass value="2.7" />
       <inertia ixx="0.0159327" ixy="-4.79141e-35" ixz="0" iyy="0.0159327" iyz="0" izz="0.00619405" />
     </inertial>
@@ -1091,7 +1091,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -1104,7 +1104,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -1124,14 +1124,14 @@
       <inertia ixx="0.0113958" ixy="3.34467e-36" ixz="0" iyy="0.0113958" iyz="0" izz="0.006125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -1146,7 +1146,7 @@
   </joint>
   <link name="H2_link4">
     <inertial>
-      <origin xyz="0 0 0.0659393" rpy="0 0 0" />
+      <origin xyz="0 0 0.0659393064" rpy="0 0 0" />
       <mass value="2.5" />
       <inertia ixx="0.0142176" ixy="-8.33924e-36" ixz="0" iyy="0.0142176" iyz="0" izz="0.00572847" />
     </inertial>
@@ -1158,7 +1158,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -1171,7 +1171,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -1191,14 +1191,14 @@
       <inertia ixx="0.0071825" ixy="-3.07133e-35" ixz="0" iyy="0.0071825" iyz="0" izz="0.00359125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
@@ -1213,7 +1213,7 @@
   </joint>
   <link name="H2_link6">
     <inertial>
-      <origin xyz="0 0 0.00323077" rpy="0 0 0" />
+      <origin xyz="0 0 0.00323076923" rpy="0 0 0" />
       <mass value="1.6" />
       <inertia ixx="0.00294441" ixy="1.92116e-36" ixz="0" iyy="0.00294441" iyz="0" izz="0.00331692" />
     </inertial>
@@ -1225,7 +1225,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -1238,7 +1238,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -1258,14 +1258,14 @@
       <inertia ixx="0.0001825" ixy="-7.01703e-37" ixz="0" iyy="0.0001825" iyz="0" izz="0.00024" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
@@ -1285,58 +1285,58 @@
   </joint>
   <link name="G2_palm">
     <inertial>
-      <origin xyz="-0.00205816 0 0.0661133" rpy="0 0 0" />
+      <origin xyz="-0.0020581604 0 0.0661133197" rpy="0 0 0" />
       <mass value="1.5" />
       <inertia ixx="0.00388702" ixy="0" ixz="6.86789e-05" iyy="0.00301469" iyz="0" izz="0.00160398" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.5708" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
@@ -1351,7 +1351,7 @@
   <joint name="G2_index_abd" type="revolute">
     <parent link="G2_palm" />
     <child link="G2_index_knuckle" />
-    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972 0 0" />
+    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972435 0 0" />
     <axis xyz="1 0 0" />
     <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
   </joint>
@@ -1389,14 +1389,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1411,7 +1411,7 @@
   </joint>
   <link name="G2_index_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1423,7 +1423,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1436,7 +1436,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1452,7 +1452,7 @@
   </joint>
   <link name="G2_index_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1464,7 +1464,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1484,7 +1484,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1543,14 +1543,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1565,7 +1565,7 @@
   </joint>
   <link name="G2_middle_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1577,7 +1577,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1590,7 +1590,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1606,7 +1606,7 @@
   </joint>
   <link name="G2_middle_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1618,7 +1618,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1638,7 +1638,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1659,7 +1659,7 @@
   <joint name="G2_ring_abd" type="revolute">
     <parent link="G2_palm" />
     <child link="G2_ring_knuckle" />
-    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307178 0 0" />
+    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307177948 0 0" />
     <axis xyz="1 0 0" />
     <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
   </joint>
@@ -1697,14 +1697,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1719,7 +1719,7 @@
   </joint>
   <link name="G2_ring_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1731,7 +1731,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1744,7 +1744,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1760,7 +1760,7 @@
   </joint>
   <link name="G2_ring_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1772,7 +1772,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1792,7 +1792,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1824,14 +1824,14 @@
       <inertia ixx="2.56e-05" ixy="0" ixz="-3.59459e-21" iyy="8.43042e-05" iyz="0" izz="8.43042e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.05275 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0.05275 0 0" rpy="0 1.5708 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
@@ -1840,7 +1840,7 @@
   <joint name="G2_thumb_abd" type="revolute">
     <parent link="G2_thumb_arm" />
     <child link="G2_thumb_knuckle" />
-    <origin xyz="0.0855 0 0" rpy="0 0 3.14159" />
+    <origin xyz="0.0855 0 0" rpy="0 0 3.14159265" />
     <axis xyz="1 0 0" />
     <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
   </joint>
@@ -1878,14 +1878,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1900,7 +1900,7 @@
   </joint>
   <link name="G2_thumb_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612" rpy="0 0 0" />
+      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1912,7 +1912,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1925,7 +1925,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1941,7 +1941,7 @@
   </joint>
   <link name="G2_thumb_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1953,7 +1953,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1973,7 +1973,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.5708" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
