@@ -32,10 +32,15 @@ def cut_nodes(g: StrategyGraph) -> list[str]:
     start, target = g.start, g.target
     if not nx.has_path(u, start, target):
         return []
-    articulation = set(nx.articulation_points(u))
+    blocks = list(nx.biconnected_components(u))
+    seen: set[str] = set()
+    articulation: set[str] = set()
+    for block in blocks:
+        articulation |= seen & block
+        seen |= block
     tree = nx.Graph()
     home: dict[str, tuple[str, object]] = {}
-    for index, block in enumerate(nx.biconnected_components(u)):
+    for index, block in enumerate(blocks):
         tree.add_node(("block", index))
         for node in block:
             if node in articulation:
@@ -67,12 +72,11 @@ def nodes_off_path(g: StrategyGraph) -> list[str]:
 
 def find_cycle(g: StrategyGraph) -> list[int] | None:
     """Indices into ``g.arcs`` of one directed cycle of normal arcs, in cycle order; None if acyclic."""
-    d = nx.MultiDiGraph()
+    d = nx.DiGraph()
     d.add_nodes_from(g.nodes)
     for index, arc in enumerate(g.arcs):
-        d.add_edge(arc.source, arc.target, key=index)
-    try:
-        edges = nx.find_cycle(d, orientation="original")
-    except nx.NetworkXNoCycle:
+        if not d.has_edge(arc.source, arc.target):
+            d.add_edge(arc.source, arc.target, arc=index)
+    if nx.is_directed_acyclic_graph(d):
         return None
-    return [key for _source, _target, key, _direction in edges]
+    return [d.edges[u, v]["arc"] for u, v in nx.find_cycle(d)]

@@ -56,22 +56,25 @@ def linearise(g: StrategyGraph) -> list[StrategyGraph]:
             return piece_of[target]
         return min(rank[source], rank[target], last)
 
+    members: list[list[str]] = [[] for _ in range(last + 1)]
+    for name in g.nodes:
+        if name not in rank:
+            members[piece_of[name]].append(name)
+    arcs: list[list] = [[] for _ in range(last + 1)]
+    for arc in g.arcs:
+        arcs[arc_piece(arc.source, arc.target)].append(arc)
+    declared = {name: i for i, name in enumerate(g.nodes)}
     pieces = []
     for k in range(last + 1):
         first, final = boundaries[k], boundaries[k + 1]
-        nodes = {}
-        for name, node in g.nodes.items():
-            if name == first:
-                nodes[name] = dataclasses.replace(node, kind=NodeKind.START)
-            elif name == final:
-                nodes[name] = dataclasses.replace(node, kind=NodeKind.TARGET)
-            elif name not in rank and piece_of[name] == k:
-                nodes[name] = dataclasses.replace(node, kind=NodeKind.INNER)
+        names = sorted([first, final, *members[k]], key=declared.__getitem__)
+        kinds = {first: NodeKind.START, final: NodeKind.TARGET}
+        nodes = {name: dataclasses.replace(g.nodes[name], kind=kinds.get(name, NodeKind.INNER)) for name in names}
         pieces.append(StrategyGraph(
             name=f"{g.name}.{k + 1}",
             parameters=g.parameters,
             nodes=nodes,
-            arcs=[a for a in g.arcs if arc_piece(a.source, a.target) == k],
+            arcs=arcs[k],
             conditional_arcs=[c for c in g.conditional_arcs if c.source in nodes and c.target in nodes],
             span=g.span,
         ))
