@@ -51,90 +51,112 @@ class AxisymmetricRegion(Region):
 
     # ---- vectorised -------------------------------------------------------------------
     def _meridian(self, x):
+        """(s, z, unit radial direction) of points (…, n) flattened to rows; on the axis
+        the unit is +x_0. Also returns the batch shape to restore."""
         pts = as_points(x, self.dim)
-        perp = pts[..., :-1]
+        shape = pts.shape[:-1]
+        pts = pts.reshape(-1, self.dim)
+        perp = pts[:, :-1]
         s = np.linalg.norm(perp, axis=-1)
         unit = np.zeros_like(perp)
-        unit[..., 0] = 1.0
+        unit[:, 0] = 1.0
         nz = s > 0.0
         unit[nz] = perp[nz] / s[nz][:, None]
-        return np.stack([s, pts[..., -1]], axis=-1), unit
+        return s, pts[:, -1], unit, shape
 
-    def _section_query(self, p):
-        """Signed distance, unit gradient and closest point in the section for (…, 2) points."""
-        rel = p[..., None, :] - self._ea  # (..., E, 2)
-        t = np.clip(np.sum(rel * self._ed, axis=-1), 0.0, self._elen)
-        closest = self._ea + t[..., None] * self._ed
-        v = p[..., None, :] - closest
-        dist = np.linalg.norm(v, axis=-1)
-        inside = np.all(p @ self._hn.T <= self._hc, axis=-1)
-        masked = np.where(self._eboundary, dist, np.inf)
-        k = np.where(inside, np.argmin(masked, axis=-1), np.argmin(dist, axis=-1))
-        dk = np.take_along_axis(dist, k[..., None], axis=-1)[..., 0]
-        vk = np.take_along_axis(v, k[..., None, None], axis=-2)[..., 0, :]
-        ck = np.take_along_axis(closest, k[..., None, None], axis=-2)[..., 0, :]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            grad = np.where((dk > _ZERO)[..., None], vk / dk[..., None], self._en[k])
-        grad = np.where(inside[..., None] & (dk > _ZERO)[..., None], -grad, grad)
-        signed = np.where(inside, -dk, dk)
-        proj = np.where(inside[..., None], p, ck)
-        return signed, grad, proj
+    def _section_query(self, s, z):
+        """Signed distance, unit gradient (gs, gz) and closest point (cs, cz) in the section."""
+        inside = np.ones(s.shape, dtype=bool)
+        for ns, nz, c in self._halfplanes:
+            inside &= ns * s + nz * z <= c
+        best = np.full(s.shape, np.inf)
+        cs, cz, ns_, nz_ = np.zeros(s.shape), np.zeros(s.shape), np.zeros(s.shape), np.zeros(s.shape)
+        for a_s, a_z, d_s, d_z, length, n_s, n_z, boundary in self._edge_rows:
+            t = np.clip((s - a_s) * d_s + (z - a_z) * d_z, 0.0, length)
+            es, ez = a_s + t * d_s, a_z + t * d_z
+            dist = np.hypot(s - es, z - ez)
+            if not boundary:
+                dist[inside] = np.inf
+            better = dist < best
+            best[better], cs[better], cz[better] = dist[better], es[better], ez[better]
+            ns_[better], nz_[better] = n_s, n_z
+        flat = best <= _ZERO
+        safe = np.where(flat, 1.0, best)
+        sign = np.where(inside, -1.0, 1.0)
+        gs = np.where(flat, ns_, sign * (s - cs) / safe)
+        gz = np.where(flat, nz_, sign * (z - cz) / safe)
+        return sign * best, gs, gz, np.where(inside, s, cs), np.where(inside, z, cz)
 
     def distance_and_gradient(self, x):
-        p, unit = self._meridian(x)
-        d, g, _ = self._section_query(p)
-        return d, np.concatenate([unit * g[..., :1], g[..., 1:]], axis=-1)
+        s, z, unit, shape = self._meridian(x)
+        d, gs, gz, _, _ = self._section_query(s, z)
+        grad = np.concatenate([unit * gs[:, None], gz[:, None]], axis=1)
+        return d.reshape(shape), grad.reshape(shape + (self.dim,))
 
     def distance(self, x):
-        return self.distance_and_gradient(x)[0]
+        s, z, _, shape = self._meridian(x)
+        return self._section_query(s, z)[0].reshape(shape)
 
     def project(self, x):
-        p, unit = self._meridian(x)
-        _, _, q = self._section_query(p)
-        return np.concatenate([unit * q[..., :1], q[..., 1:]], axis=-1)
+        s, z, unit, shape = self._meridian(x)
+        _, _, _, cs, cz = self._section_query(s, z)
+        return np.concatenate([unit * cs[:, None], cz[:, None]], axis=1).reshape(shape + (self.dim,))
 
     # ---- scalar -----------------------------------------------------------------------
     def _section_one(self, s: float, z: float):
+        """Signed distance, gradient (gs, gz), inside flag and closest point of one (s, z)."""
         inside = True
         for ns, nz, c in self._halfplanes:
             if ns * s + nz * z > c:
                 inside = False
                 break
         best = math.inf
-        best_row = None
-        best_c = (0.0, 0.0)
         for a_s, a_z, d_s, d_z, length, n_s, n_z, boundary in self._edge_rows:
             if inside and not boundary:
                 continue
             t = (s - a_s) * d_s + (z - a_z) * d_z
             t = 0.0 if t < 0.0 else (length if t > length else t)
-            cs, cz = a_s + t * d_s, a_z + t * d_z
-            dist = math.hypot(s - cs, z - cz)
+            es, ez = a_s + t * d_s, a_z + t * d_z
+            dist = math.hypot(s - es, z - ez)
             if dist < best:
-                best, best_row, best_c = dist, (n_s, n_z), (cs, cz)
+                best, cs, cz, gs, gz = dist, es, ez, n_s, n_z
         if best > _ZERO:
-            gs, gz = (s - best_c[0]) / best, (z - best_c[1]) / best
+            gs, gz = (s - cs) / best, (z - cz) / best
             if inside:
-                gs, gz = -gs, -gz
-        else:
-            gs, gz = best_row
-        return (-best if inside else best), gs, gz, inside, best_c
-
-    def _meridian_one(self, x):
-        self._check_one(x)
-        perp = x[:-1]
-        s = math.hypot(*perp)
-        unit = tuple(v / s for v in perp) if s > 0.0 else (1.0,) + (0.0,) * (len(perp) - 1)
-        return s, float(x[-1]), unit
+                return -best, -gs, -gz, True, cs, cz
+        return (-best if inside else best), gs, gz, inside, cs, cz
 
     def distance_and_gradient_one(self, x):
-        s, z, unit = self._meridian_one(x)
-        d, gs, gz, _, _ = self._section_one(s, z)
-        return d, tuple(u * gs for u in unit) + (gz,)
+        n = len(x)
+        if n != self.dim:
+            self._check_one(x)
+        z = x[-1]
+        if n == 3:
+            x0, x1 = x[0], x[1]
+            s = math.hypot(x0, x1)
+            d, gs, gz, _, _, _ = self._section_one(s, z)
+            if s > 0.0:
+                return d, (x0 / s * gs, x1 / s * gs, gz)
+            return d, (gs, 0.0, gz)
+        perp = x[:-1]
+        s = math.hypot(*perp)
+        d, gs, gz, _, _, _ = self._section_one(s, z)
+        unit = [v / s for v in perp] if s > 0.0 else [1.0] + [0.0] * (n - 2)
+        return d, tuple([u * gs for u in unit]) + (gz,)
+
+    def distance_one(self, x):
+        if len(x) != self.dim:
+            self._check_one(x)
+        return self._section_one(math.hypot(*x[:-1]), x[-1])[0]
 
     def project_one(self, x):
-        s, z, unit = self._meridian_one(x)
-        _, _, _, inside, (cs, cz) = self._section_one(s, z)
+        n = len(x)
+        if n != self.dim:
+            self._check_one(x)
+        perp = x[:-1]
+        s = math.hypot(*perp)
+        _, _, _, inside, cs, cz = self._section_one(s, x[-1])
         if inside:
-            return tuple(float(v) for v in x)
-        return tuple(u * cs for u in unit) + (cz,)
+            return tuple([float(v) for v in x])
+        unit = [v / s for v in perp] if s > 0.0 else [1.0] + [0.0] * (n - 2)
+        return tuple([u * cs for u in unit]) + (cz,)

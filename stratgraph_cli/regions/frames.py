@@ -74,6 +74,28 @@ def orientation_to_rotvec(R_region_object) -> np.ndarray:
     return v
 
 
+def orientation_to_rotvec_one(R_region_object) -> tuple[float, float, float]:
+    """:func:`orientation_to_rotvec` of one 3×3 rotation (nested sequences or an array),
+    with ``math`` on floats for hot loops."""
+    rows = R_region_object.tolist() if isinstance(R_region_object, np.ndarray) else R_region_object
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rows
+    wx, wy, wz = r21 - r12, r02 - r20, r10 - r01
+    sin2 = math.sqrt(wx * wx + wy * wy + wz * wz)
+    cos_t = (r00 + r11 + r22 - 1.0) / 2.0
+    theta = math.atan2(sin2 / 2.0, cos_t)
+    if theta <= _NEAR_PI:
+        k = 0.5 + theta * theta / 12.0 if theta < 1e-6 else theta / sin2
+        return (wx * k, wy * k, wz * k)
+    diag = (r00 - cos_t, r11 - cos_t, r22 - cos_t)  # (1 − cos θ) n nᵀ, as in the batch version
+    i = diag.index(max(diag))
+    col = ((r00 - cos_t, (r01 + r10) / 2, (r02 + r20) / 2), ((r01 + r10) / 2, r11 - cos_t, (r12 + r21) / 2),
+           ((r02 + r20) / 2, (r12 + r21) / 2, r22 - cos_t))[i]
+    norm = math.sqrt(col[0] ** 2 + col[1] ** 2 + col[2] ** 2)
+    sign = -1.0 if col[0] * wx + col[1] * wy + col[2] * wz < 0.0 else 1.0
+    k = sign * theta / norm
+    return (col[0] * k, col[1] * k, col[2] * k)
+
+
 def rotvec_to_orientation(v) -> np.ndarray:
     """Exp map of SO(3): rotation vectors (..., 3) (rad) → rotation matrices (..., 3, 3)."""
     v = np.asarray(v, dtype=float)

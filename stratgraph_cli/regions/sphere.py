@@ -73,23 +73,34 @@ class Sphere(Region):
         return uniform_directions(rng, count, k) * rho[:, None]
 
     # ---- scalar -----------------------------------------------------------------------
-    def _radial_one(self, x: Sequence[float]):
-        rho = math.hypot(*x)
-        if rho > 0.0:
-            return rho, tuple(v / rho for v in x)
-        return 0.0, (0.0,) * (len(x) - 1) + (1.0,)
-
     def distance_and_gradient_one(self, x):
-        self._check_one(x)
-        rho, unit = self._radial_one(x)
+        if len(x) != self.dim:
+            self._check_one(x)
+        rho = math.hypot(*x)
+        if rho == 0.0:
+            unit = [0.0] * (self.dim - 1) + [1.0]
+            return (self.r0, tuple([-u for u in unit])) if self.r0 > 0.0 else (-self.r1, tuple(unit))
         outer = rho - self.r1
         inner = self.r0 - rho
         if self.r0 > 0.0 and inner > outer:
-            return inner, tuple(-u for u in unit)
-        return outer, unit
+            k = -1.0 / rho
+            return inner, tuple([v * k for v in x])
+        k = 1.0 / rho
+        return outer, tuple([v * k for v in x])
+
+    def distance_one(self, x):
+        if len(x) != self.dim:
+            self._check_one(x)
+        rho = math.hypot(*x)
+        outer = rho - self.r1
+        inner = self.r0 - rho
+        return inner if self.r0 > 0.0 and inner > outer else outer
 
     def project_one(self, x):
-        self._check_one(x)
-        rho, unit = self._radial_one(x)
+        if len(x) != self.dim:
+            self._check_one(x)
+        rho = math.hypot(*x)
+        if rho == 0.0:
+            return (0.0,) * (self.dim - 1) + (self.r0,)
         r = min(max(rho, self.r0), self.r1)
-        return tuple(u * r for u in unit)
+        return tuple([v * (r / rho) for v in x])

@@ -16,6 +16,7 @@ from stratgraph_cli.regions import (
     orientation_from_direction,
     orientation_to_region_frame,
     orientation_to_rotvec,
+    orientation_to_rotvec_one,
     rotvec_to_orientation,
     to_region_frame,
     vector_to_region_frame,
@@ -49,6 +50,8 @@ def test_rotation_vector_of_known_rotations(axis, angle):
     a = np.asarray(axis, float) / np.linalg.norm(axis)
     R = Rotation.from_rotvec(a * angle).as_matrix()
     assert orientation_to_rotvec(R) == pytest.approx(a * angle, abs=1e-9)
+    assert orientation_to_rotvec_one(R) == pytest.approx(a * angle, abs=1e-9)
+    assert orientation_to_rotvec_one(R.tolist()) == pytest.approx(a * angle, abs=1e-9)
     assert rotvec_to_orientation(a * angle) == pytest.approx(R, abs=1e-12)
 
 
@@ -63,6 +66,11 @@ def test_log_and_exp_are_inverse_on_random_rotations():
     assert np.all(np.linalg.norm(v, axis=1) <= math.pi + 1e-12)
     assert rotvec_to_orientation(v) == pytest.approx(R, abs=1e-9)
     assert v == pytest.approx(Rotation.from_matrix(R).as_rotvec(), abs=1e-9)
+    axes = np.random.default_rng(4).standard_normal((200, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    near_pi = Rotation.from_rotvec(axes * np.linspace(3.10, math.pi, 200)[:, None]).as_matrix()
+    for rot in np.concatenate([R[:100], near_pi]):
+        assert orientation_to_rotvec_one(rot) == pytest.approx(orientation_to_rotvec(rot), abs=1e-12)
 
 
 def test_cube_on_orientation_bounds_the_rotation_vector():
