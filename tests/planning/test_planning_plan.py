@@ -1,0 +1,106 @@
+"""End to end: strategies of the library planned on their robots and default scenes; the
+result checked independently of the planner (scene kinematics, regions, collisions,
+limits); the same seed reproduces the same trajectory; the CLI's exit codes."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from stratgraph_cli.cli.main import app
+from stratgraph_cli.errors import PlanningFailed
+from stratgraph_cli.io.trajectory import load_trajectory, save_trajectory
+from stratgraph_cli.model.constraints import Quantity
+from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
+from stratgraph_cli.planning import plan, planning_pieces
+from stratgraph_cli.regions import region_from_spec
+
+from conftest import POUR_IN
+
+
+def _value_distance(scene, constraint, q: np.ndarray) -> float:
+    """Signed distance of a constraint at full configuration q, from the scene's own FK."""
+    obj, spec = constraint.obj, constraint.region
+    frame = np.eye(4) if spec.frame.is_world else scene.frame_pose(spec.frame.subject, spec.frame.frame, q)
+    frame = frame @ spec.frame.offset.matrix()
+    pose = scene.frame_pose(obj.subject, obj.frame, q)
+    if obj.quantity is Quantity.POSITION:
+        local = np.linalg.solve(frame, np.append(pose[:3, 3], 1.0))[:3]
+        return float(region_from_spec(spec).distance(local))
+    assert obj.quantity is Quantity.ORIENTATION and spec.kind.value == "Cone"
+    axis = pose[:3, :3] @ np.array(scene.object(obj.subject).type.axis)
+    return float(region_from_spec(spec, Quantity.ORIENTATION).distance(frame[:3, :3].T @ axis))
+
+
+def check_trajectory(trajectory, tdcsp, robot, scene, tolerance=2e-3):
+    """Every sample satisfies the constraints active at its time (eq. 3), is collision-free,
+    within joint limits; consecutive samples respect the velocity limits; node times are
+    consistent with the arcs' intervals."""
+    nodes = trajectory.node_times
+    time_of = {v: nodes[v[: -len(SPLIT_SUFFIX)] if v.endswith(SPLIT_SUFFIX) else v] for v in tdcsp.variables}
+    for arc in tdcsp.arcs:
+        gap = time_of[arc.target] - time_of[arc.source]
+        assert any(lo - 1e-6 <= gap <= hi + 1e-6 for lo, hi in arc.intervals), arc.label
+    worst = 0.0
+    for t, q in zip(trajectory.times, trajectory.positions):
+        assert robot.within_limits(q, 1e-6)
+        assert not scene.in_collision(q), f"collision at t = {t:.3f} s: {scene.collisions(q)}"
+        for arc in tdcsp.arcs:
+            if time_of[arc.source] - 1e-9 <= t <= time_of[arc.target] + 1e-9:
+                for c in arc.constraints:
+                    if c.obj.quantity in (Quantity.POSITION, Quantity.ORIENTATION):
+                        worst = max(worst, _value_distance(scene, c, q))
+    assert worst <= tolerance, f"a constraint is violated by {worst:.4f}"
+    dt = np.diff(trajectory.times)
+    speed = np.abs(np.diff(trajectory.positions, axis=0)) / np.maximum(dt, 1e-12)[:, None]
+    assert np.all(speed <= robot.velocity_limits * 1.05 + 1e-6)
+
+
+def test_pour_in_on_the_panda(panda, panda_scene, pour_graph, pour_tdcsp, tmp_path):
+    trajectory = plan(pour_tdcsp, panda, panda_scene, seed=1, timeout=30, pieces=planning_pieces(pour_graph))
+    check_trajectory(trajectory, pour_tdcsp, panda, panda_scene)
+    assert trajectory.node_times["s"] == 0.0
+    assert trajectory.node_times["tilted"] - trajectory.node_times["above"] >= 0.5 - 1e-6
+    save_trajectory(trajectory, tmp_path / "pour.json")
+    assert load_trajectory(tmp_path / "pour.json").to_dict() == trajectory.to_dict()
+
+
+def test_the_same_seed_gives_the_same_trajectory(panda, panda_scene, pour_graph, pour_tdcsp):
+    pieces = planning_pieces(pour_graph)
+    a = plan(pour_tdcsp, panda, panda_scene, seed=4, timeout=30, pieces=pieces)
+    b = plan(pour_tdcsp, panda, panda_scene, seed=4, timeout=30, pieces=pieces)
+    c = plan(pour_tdcsp, panda, panda_scene, seed=5, timeout=30, pieces=pieces)
+    assert np.array_equal(a.positions, b.positions) and a.node_times == b.node_times
+    assert not (len(a.times) == len(c.times) and np.array_equal(a.positions, c.positions))
+
+
+def test_an_unreachable_region_fails_with_the_arc_named(panda, panda_scene, tmp_path):
+    from stratgraph_cli.lang.compiler import load_tdcsp
+
+    source = tmp_path / "far.sg"
+    source.write_text('use Bottle from "objects"\n'
+                      "strategy Far(bottle: Bottle) {\n    start s\n    target t {\n"
+                      "        bottle.r in Sphere(r0 = 5 m, r1 = 6 m) at world\n    }\n"
+                      "    s -> t [0 s, 5 s] { }\n}\n")
+    tdcsp = load_tdcsp(source)
+    with pytest.raises(PlanningFailed) as info:
+        plan(tdcsp, panda, panda_scene, seed=0, timeout=1.0)
+    assert "node t" in info.value.reason
+
+
+def test_cli_plans_writes_json_and_reports_exit_codes(tmp_path):
+    runner = CliRunner()
+    out = tmp_path / "pour.traj.json"
+    ok = runner.invoke(app, ["plan", str(POUR_IN), "--robot", "panda", "--seed", "2", "--timeout", "30", "-o", str(out)])
+    assert ok.exit_code == 0, ok.output
+    data = json.loads(out.read_text())
+    assert data["format"] == "stratgraph.trajectory/1" and data["strategy"] == "PourIn"
+    assert data["planner"]["name"] == "tdcsp-rrt" and data["planner"]["seed"] == 2
+    bad = runner.invoke(app, ["plan", str(POUR_IN), "--robot", "panda", "--planner", "prm"])
+    assert bad.exit_code == 2 and "--planner" in bad.output
+    missing = runner.invoke(app, ["plan", str(tmp_path / "nope.sg"), "--robot", "panda"])
+    assert missing.exit_code == 2 and "no such file" in missing.output
