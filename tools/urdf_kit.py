@@ -111,11 +111,14 @@ class UrdfBuilder:
         self.root.append(ET.Comment(f" {text} "))
 
     def link(self, name: str, shapes: list[Shape] | None = None, mass: float = 0.0,
-             material: str = "grey") -> None:
-        """A link with primitive collision (= visual) ``shapes`` and ``mass`` (kg) spread by volume."""
+             material: str = "grey", inertial: ET.Element | None = None) -> None:
+        """A link with primitive collision (= visual) ``shapes`` and ``mass`` (kg) spread by
+        volume, or a given URDF ``inertial`` element."""
         el = ET.SubElement(self.root, "link", name=name)
         shapes = shapes or []
-        if shapes and mass > 0.0:
+        if inertial is not None:
+            el.append(inertial)
+        elif shapes and mass > 0.0:
             com, inertia = composite_inertia(shapes, mass)
             inertial = ET.SubElement(el, "inertial")
             ET.SubElement(inertial, "origin", xyz=_fmt(com), rpy="0 0 0")
@@ -156,6 +159,12 @@ class UrdfBuilder:
         if mimic is not None:
             ET.SubElement(el, "mimic", joint=mimic[0], multiplier=f"{mimic[1]:.6g}",
                           offset=f"{mimic[2]:.6g}")
+
+    def append(self, element: ET.Element) -> None:
+        """Append a copy of a ready-made URDF element (e.g. a joint of another URDF)."""
+        import copy
+
+        self.root.append(copy.deepcopy(element))
 
     def materials(self, colours: dict[str, tuple[float, float, float, float]]) -> None:
         """Declare named RGBA materials at the top of the document."""
