@@ -24,7 +24,7 @@ import graphviz
 
 from stratgraph_cli.errors import InputError, JobFailed
 from stratgraph_cli.io.files import write_atomic
-from stratgraph_cli.model.constraints import DomainConstraint, Quantity, RegionKind, RegionSpec
+from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionSpec
 from stratgraph_cli.model.expand import call_id_parent, call_id_strategy, expand as expand_graph
 from stratgraph_cli.model.graph import UNBOUNDED, Arc, Interval, Node, NodeKind, StrategyCall, StrategyGraph
 
@@ -59,21 +59,40 @@ def _number(v: float) -> str:
 
 
 def _length(v: float) -> str:
-    return f"{_number(v * 1000)} mm" if v != 0 and abs(v) < 1 else f"{_number(v)} m"
+    return f"{_number(v * 1000)} mm" if abs(v) < 1 else f"{_number(v)} m"
+
+
+def _degrees(v: float) -> str:
+    return f"{_number(math.degrees(v))}°"
 
 
 def _value(v: float, quantity: Quantity, name: str) -> str:
     if name in ANGLE_PARAMS:
-        return f"{_number(math.degrees(v))}°"
+        return _degrees(v)
     if quantity is Quantity.POSITION:
         return _length(v)
     if quantity is Quantity.FORCE:
         return f"{_number(v)} N"
     if quantity is Quantity.VELOCITY:
         return f"{_number(v)} m/s"
-    if quantity is Quantity.ORIENTATION and name == "r":  # rotation vector bounds
-        return f"{_number(math.degrees(v))}°"
-    return _number(v)  # joint values, and the unitless extents of an orientation region
+    if quantity is Quantity.JOINTS and name in ("r0", "r1", "r"):
+        return _degrees(v)
+    if quantity is Quantity.ORIENTATION and name == "r":  # rotation-vector bounds
+        return _degrees(v)
+    return _number(v)  # the unitless extents of a direction or joint region
+
+
+def format_frame(frame: FrameRef) -> str:
+    """``world``, ``cup.opening``, ``box.top * Pose(xyz = [0 mm, 0 mm, 150 mm])``."""
+    base = "world" if frame.is_world else ".".join(p for p in (frame.subject, frame.frame) if p)
+    if frame.offset.is_identity:
+        return base
+    parts = []
+    if any(frame.offset.xyz):
+        parts.append("xyz = [" + ", ".join(_length(v) for v in frame.offset.xyz) + "]")
+    if any(frame.offset.rpy):
+        parts.append("rpy = [" + ", ".join(_degrees(v) for v in frame.offset.rpy) + "]")
+    return f"{base} * Pose({', '.join(parts)})"
 
 
 def format_region(region: RegionSpec, quantity: Quantity) -> str:
@@ -85,7 +104,7 @@ def format_region(region: RegionSpec, quantity: Quantity) -> str:
         shown = "[" + ", ".join(_value(v, quantity, name) for v in value) + "]" if isinstance(value, tuple) \
             else _value(value, quantity, name)
         parts.append(f"{name} = {shown}")
-    return f"{region.kind.value}({', '.join(parts)}) at {region.frame}"
+    return f"{region.kind.value}({', '.join(parts)}) at {format_frame(region.frame)}"
 
 
 def format_constraint(c: DomainConstraint) -> str:
@@ -115,7 +134,8 @@ class _Drawing:
         window = self.node_windows.get(window_key, node.window) if window_key is not None else node.window
         lines = [node.name.rpartition("/")[2] if style is None else node.name]
         if window is not None:
-            lines.append(f"at {format_intervals(window)}")
+            # a node inside a call cluster counts its window from the callee's start
+            lines.append(f"at {format_intervals(window)}" if style is not None else f"at start + {format_intervals(window)}")
         lines.extend(format_constraint(c) for c in node.constraints)
         attrs = dict(style or {})
         if node.constraints:
@@ -123,8 +143,9 @@ class _Drawing:
             attrs.setdefault("style", "rounded")
         where.node(node_id, label=_label(lines), **attrs)
 
-    def arc(self, source: str, target: str, arc: Arc, intervals: tuple[Interval, ...] | None = None) -> None:
-        lines = []
+    def arc(self, source: str, target: str, arc: Arc, intervals: tuple[Interval, ...] | None = None,
+            header: list[str] | None = None) -> None:
+        lines = list(header or [])
         shown = intervals if intervals is not None else arc.intervals
         if shown != UNBOUNDED or not arc.constraints:
             lines.append(format_intervals(shown))
@@ -136,8 +157,11 @@ class _Drawing:
         self.dot.edge(source, target, label=_label(lines), taillabel=str(priority), **CONDITIONAL_STYLE)
 
     def graph(self, g: StrategyGraph, where: graphviz.Digraph, ids: dict[str, str], prefix: str,
-              stack: tuple[str, ...], top: bool) -> None:
-        """Draw ``g`` into ``where``; ``ids`` maps g's node names to drawn ids (start/target given)."""
+              stack: tuple[str, ...], top: bool, header: list[str] | None = None) -> None:
+        """Draw ``g`` into ``where``; ``ids`` maps g's node names to drawn ids (start/target given).
+
+        ``header`` lines head the label of every arc (a callee drawn without a cluster).
+        """
         for name, node in g.nodes.items():
             if name in ids:
                 continue
@@ -150,7 +174,7 @@ class _Drawing:
             if arc.call is not None:
                 self.call(arc, ids[arc.source], ids[arc.target], f"{prefix}call{index}/", stack)
             else:
-                self.arc(ids[arc.source], ids[arc.target], arc, self.arc_intervals.get(index) if top else None)
+                self.arc(ids[arc.source], ids[arc.target], arc, self.arc_intervals.get(index) if top else None, header)
         for c in g.conditional_arcs:
             self.conditional(ids[c.source], ids[c.target], c.condition, c.priority)
 
@@ -160,15 +184,20 @@ class _Drawing:
         if callee is None or call.strategy in stack:
             self.dot.edge(source, target, label=_label([call_text(call)]), style="bold")
             return
-        self.clusters += 1
         lines = [call_text(call)]
         lines += [f"pre: {format_constraint(c)}" for c in callee.nodes[callee.start].constraints]
         lines += [f"post: {format_constraint(c)}" for c in callee.nodes[callee.target].constraints]
         if arc.intervals != UNBOUNDED or arc.constraints:
             self.arc(source, target, arc)
+        ends = {callee.start: source, callee.target: target}
+        if all(node.kind is not NodeKind.INNER for node in callee.nodes.values()):
+            # nothing to put in a cluster: the callee's arcs carry the call as their heading
+            self.graph(callee, self.dot, ends, prefix, stack + (call.strategy,), top=False, header=lines)
+            return
+        self.clusters += 1
         with self.dot.subgraph(name=f"cluster_{self.clusters}") as cluster:
             cluster.attr(label=_label(lines), **CLUSTER_STYLE)
-            self.graph(callee, cluster, {callee.start: source, callee.target: target}, prefix, stack + (call.strategy,), top=False)
+            self.graph(callee, cluster, ends, prefix, stack + (call.strategy,), top=False)
 
 
 def call_text(call: StrategyCall) -> str:

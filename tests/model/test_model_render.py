@@ -12,6 +12,7 @@ from stratgraph_cli.errors import InputError
 from stratgraph_cli.model.constraints import REGION_ICONS, ConstrainedObject, DomainConstraint, Quantity, RegionKind, RegionSpec
 from stratgraph_cli.model.graph import Arc, ConditionalArc, Parameter, StrategyCall
 from stratgraph_cli.model.render import format_intervals, render_graph, write_rendering
+from stratgraph_cli.pose import Pose
 
 SVG = "{http://www.w3.org/2000/svg}"
 PARAMS = {
@@ -174,3 +175,28 @@ def test_top_down_layout_and_unknown_layout():
     assert "rankdir=LR" in render_graph(pour())
     with pytest.raises(InputError, match="layout"):
         render_graph(pour(), layout="diagonal")
+
+
+def test_callee_windows_in_clusters_count_from_the_call_start():
+    callee = grasp()
+    callee.nodes["approach"].window = ((1.0, 2.0),)
+    assert "at start + [1 s, 2 s]" in render_graph(serve(), {"Grasp": callee})
+
+
+def test_callee_without_inner_nodes_heads_its_arcs_with_the_call():
+    callee = build([("s", "t")], name="Close")
+    callee.nodes["t"].constraints = (position_in("G1"),)
+    g = build([("s", "m"), ("m", "t")], name="Main")
+    g.arcs[0] = Arc("s", "m", call=StrategyCall("Close", ()))
+    source = render_graph(g, {"Close": callee})
+    assert "cluster" not in source
+    assert '"Close()\\npost: ○ G1.r ∈ Sphere(r0 = 0 mm, r1 = 100 mm) at world\\n[0 s, ∞]"' in source
+
+
+def test_frame_offsets_are_shown_in_units():
+    c = position_in("H1", "box", "top")
+    offset = dataclasses.replace(c.region.frame, offset=Pose((0.0, 0.0, 0.15), (0.0, 0.0, 1.5707963267948966)))
+    c = dataclasses.replace(c, region=dataclasses.replace(c.region, frame=offset))
+    g = build([("s", "t")])
+    g.arcs[0].constraints = (c,)
+    assert "at box.top * Pose(xyz = [0 mm, 0 mm, 150 mm], rpy = [0°, 0°, 90°])" in render_graph(g)
