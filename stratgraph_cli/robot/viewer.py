@@ -85,10 +85,14 @@ def triangulate(geometry: coal.CollisionGeometry) -> tuple[list, list]:
 
 
 def _robot_kind(robot: Robot, world: CollisionWorld, index: int) -> tuple[str, str]:
+    """Colour class of a robot geometry: on an arm's joints, on a hand's joints (mimics included), or fixed."""
+    model = robot.model
     joint = world.geometry.geometryObjects[index].parentJoint
+    for mimicking, mimicked in zip(model.mimicking_joints, model.mimicked_joints):
+        if joint == mimicking:
+            joint = mimicked
     for manipulator in robot.manipulators.values():
-        joint_ids = {robot.model.getJointId(j) for j in manipulator.joints}
-        if joint in joint_ids:
+        if joint in {model.getJointId(j) for j in manipulator.joints}:
             return ("arm" if manipulator.is_arm else "hand"), manipulator.name
     return "robot", ""
 
