@@ -15,6 +15,7 @@ COMMAND_MODULES: list[str] = [
     "render",
     "linearise",
     "plan",
+    "learn",
 ]
 
 

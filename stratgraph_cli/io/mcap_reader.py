@@ -467,3 +467,39 @@ def _compose(p: Path, base: PoseSeries, child: PoseSeries) -> PoseSeries:
     return PoseSeries(child.times, pos + rot.apply(child.positions), world_rot.as_quat(),
                       child.source)
 
+
+
+def parse_mapping(items: list[str] | None = None, map_file: str | os.PathLike | None = None) -> dict[str, str]:
+    """The topic/frame → subject mapping of ``--map TOPIC=OBJECT`` (repeatable) and
+    ``--map-file F`` (a YAML mapping ``{"/topic": object, frame: object}``); ``-`` as the
+    object ignores the topic or frame. Entries of ``--map`` override the file's."""
+    mapping: dict[str, str] = {}
+    if map_file is not None:
+        import yaml
+
+        from stratgraph_cli.io.files import read_text
+
+        path = Path(map_file)
+        try:
+            data = yaml.safe_load(read_text(path))
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            where = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
+            raise InputError(f"{path}{where}: not valid YAML ({getattr(exc, 'problem', None) or exc})") from None
+        if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
+            raise InputError(f"{path}: expected a YAML mapping of topic or frame names to object names")
+        for key, value in data.items():
+            mapping[key] = _mapped_subject(value, f"{path}: {key}")
+    for item in items or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key or not value:
+            raise InputError(f"--map {item!r}: expected TOPIC=OBJECT (or TOPIC=- to ignore it)")
+        mapping[key] = _mapped_subject(value, f"--map {item}")
+    return mapping
+
+
+def _mapped_subject(value: str, where: str) -> str:
+    value = value.strip()
+    if value != IGNORE and not _IDENTIFIER.match(value):
+        raise InputError(f"{where}: {value!r} is not an object name (letters, digits, '_') or '-'")
+    return value

@@ -110,7 +110,7 @@ class LearnResult:
     notes: list[str] = field(default_factory=list)
 
     def summary(self) -> list[str]:
-        """Short lines on what was learned (for stderr)."""
+        """Short lines on what was learned (for stderr); the .sg file has the numbers."""
         g = self.graph
         kept = [c for c in self.candidates if c.kept]
         lines = [f"learned strategy {g.name}({', '.join(f'{p.name}: {p.type_name}' for p in g.parameters)}) "
@@ -119,10 +119,10 @@ class LearnResult:
         for arc in g.arcs:
             lo, hi = arc.intervals[0]
             lines.append(f"  {arc.source} -> {arc.target} [{lo:.2f} s, {hi:.2f} s]: "
-                         + ("; ".join(constraint_text(c) for c in arc.constraints) or "no constraints"))
+                         + ("; ".join(_brief(c) for c in arc.constraints) or "no constraints"))
         for node in g.nodes.values():
             if node.constraints:
-                lines.append(f"  {node.name}: " + "; ".join(constraint_text(c) for c in node.constraints))
+                lines.append(f"  node {node.name}: " + "; ".join(_brief(c) for c in node.constraints))
         return lines
 
     def explanation(self) -> list[str]:
@@ -140,6 +140,15 @@ class LearnResult:
             lines.append(f"  {c.where}: {constraint_text(c.constraint)}  μ={c.volume:.3g} ratio={c.ratio:.3g} {mark}"
                          + (f" ({c.note})" if c.note else ""))
         return lines
+
+
+def _brief(c: DomainConstraint) -> str:
+    """``bottle.q in Cone at world``: a constraint without its numbers."""
+    if c.region.named:
+        return f"{c.obj} in {c.region.named}"
+    frame = c.region.frame
+    base = "world" if frame.is_world else ".".join(p for p in (frame.subject, frame.frame) if p)
+    return f"{c.obj} in {c.region.kind.value} at {base}"
 
 
 # --- rounding of written values ------------------------------------------------------
