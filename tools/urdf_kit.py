@@ -94,7 +94,7 @@ def composite_inertia(shapes: list[Shape], mass: float) -> tuple[np.ndarray, np.
 
 
 def _fmt(values) -> str:
-    return " ".join(f"{float(v):.9g}" if abs(float(v)) > 1e-12 else "0" for v in values)
+    return " ".join(f"{float(v):.12g}" if abs(float(v)) > 1e-12 else "0" for v in values)
 
 
 @dataclass
@@ -154,7 +154,7 @@ class UrdfBuilder:
             ET.SubElement(el, "axis", xyz=_fmt(axis))
         if limits is not None:
             lo, hi, effort, velocity = limits
-            ET.SubElement(el, "limit", lower=f"{lo:.9g}", upper=f"{hi:.9g}", effort=f"{effort:.6g}",
+            ET.SubElement(el, "limit", lower=f"{lo:.12g}", upper=f"{hi:.12g}", effort=f"{effort:.6g}",
                           velocity=f"{velocity:.6g}")
         if mimic is not None:
             ET.SubElement(el, "mimic", joint=mimic[0], multiplier=f"{mimic[1]:.6g}",

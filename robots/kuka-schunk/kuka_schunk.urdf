@@ -12,32 +12,32 @@
   </material>
   <link name="mount">
     <inertial>
-      <origin xyz="0 0 0.692830189" rpy="0 0 0" />
+      <origin xyz="0 0 0.692830188679" rpy="0 0 0" />
       <mass value="40" />
       <inertia ixx="6.18262" ixy="1.36329e-18" ixz="8.34772e-35" iyy="6.16036" iyz="-1.36329e-18" izz="0.29517" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.64" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.64" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.12" length="1.28" />
       </geometry>
       <material name="mount" />
     </visual>
     <visual>
-      <origin xyz="0 0 1.2" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0 1.2" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.08" length="0.3" />
       </geometry>
       <material name="mount" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.64" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.64" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.12" length="1.28" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 1.2" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0 1.2" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.08" length="0.3" />
       </geometry>
@@ -47,7 +47,7 @@
   <joint name="H1_mount" type="fixed">
     <parent link="mount" />
     <child link="H1_link0" />
-    <origin xyz="0 -0.15 1.2" rpy="2.0943951 0 0.523598776" />
+    <origin xyz="0 -0.15 1.2" rpy="2.09439510239 0 0.523598775598" />
   </joint>
   <link name="H1_link0">
     <inertial>
@@ -56,14 +56,14 @@
       <inertia ixx="0.00446667" ixy="1.8599e-36" ixz="0" iyy="0.00446667" iyz="0" izz="0.0049" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
@@ -74,7 +74,7 @@
     <child link="H1_link1" />
     <origin xyz="0 0 0.11" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="176" velocity="1.91986" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="176" velocity="1.91986" />
   </joint>
   <link name="H1_link1">
     <inertial>
@@ -83,14 +83,14 @@
       <inertia ixx="0.0123526" ixy="2.54126e-35" ixz="0" iyy="0.0123526" iyz="0" izz="0.006615" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
@@ -101,11 +101,11 @@
     <child link="H1_link2" />
     <origin xyz="0 0 0.2005" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-2.0943951" upper="2.0943951" effort="176" velocity="1.91986" />
+    <limit lower="-2.09439510239" upper="2.09439510239" effort="176" velocity="1.91986" />
   </joint>
   <link name="H1_link2">
     <inertial>
-      <origin xyz="0 0 0.0681818182" rpy="0 0 0" />
+      <origin xyz="0 0 0.0681818181818" rpy="0 0 0" />
       <mass value="2.7" />
       <inertia ixx="0.0159327" ixy="-4.79141e-35" ixz="0" iyy="0.0159327" iyz="0" izz="0.00619405" />
     </inertial>
@@ -117,7 +117,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -130,7 +130,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -141,7 +141,7 @@
     <child link="H1_link3" />
     <origin xyz="0 0 0.2" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="100" velocity="2.23402" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="100" velocity="2.23402" />
   </joint>
   <link name="H1_link3">
     <inertial>
@@ -150,14 +150,14 @@
       <inertia ixx="0.0113958" ixy="3.34467e-36" ixz="0" iyy="0.0113958" iyz="0" izz="0.006125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -168,11 +168,11 @@
     <child link="H1_link4" />
     <origin xyz="0 0 0.2" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-2.0943951" upper="2.0943951" effort="100" velocity="2.23402" />
+    <limit lower="-2.09439510239" upper="2.09439510239" effort="100" velocity="2.23402" />
   </joint>
   <link name="H1_link4">
     <inertial>
-      <origin xyz="0 0 0.0659393064" rpy="0 0 0" />
+      <origin xyz="0 0 0.0659393063584" rpy="0 0 0" />
       <mass value="2.5" />
       <inertia ixx="0.0142176" ixy="-8.33924e-36" ixz="0" iyy="0.0142176" iyz="0" izz="0.00572847" />
     </inertial>
@@ -184,7 +184,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -197,7 +197,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -208,7 +208,7 @@
     <child link="H1_link5" />
     <origin xyz="0 0 0.195" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="100" velocity="3.56047" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="100" velocity="3.56047" />
   </joint>
   <link name="H1_link5">
     <inertial>
@@ -217,14 +217,14 @@
       <inertia ixx="0.0071825" ixy="-3.07133e-35" ixz="0" iyy="0.0071825" iyz="0" izz="0.00359125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
@@ -235,11 +235,11 @@
     <child link="H1_link6" />
     <origin xyz="0 0 0.195" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-2.0943951" upper="2.0943951" effort="38" velocity="3.21141" />
+    <limit lower="-2.09439510239" upper="2.09439510239" effort="38" velocity="3.21141" />
   </joint>
   <link name="H1_link6">
     <inertial>
-      <origin xyz="0 0 0.00323076923" rpy="0 0 0" />
+      <origin xyz="0 0 0.00323076923077" rpy="0 0 0" />
       <mass value="1.6" />
       <inertia ixx="0.00294441" ixy="1.92116e-36" ixz="0" iyy="0.00294441" iyz="0" izz="0.00331692" />
     </inertial>
@@ -251,7 +251,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -264,7 +264,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -275,7 +275,7 @@
     <child link="H1_link7" />
     <origin xyz="0 0 0.028" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="38" velocity="3.21141" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="38" velocity="3.21141" />
   </joint>
   <link name="H1_link7">
     <inertial>
@@ -284,14 +284,14 @@
       <inertia ixx="0.0001825" ixy="-7.01703e-37" ixz="0" iyy="0.0001825" iyz="0" izz="0.00024" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
@@ -311,58 +311,58 @@
   </joint>
   <link name="G1_palm">
     <inertial>
-      <origin xyz="-0.0020581604 0 0.0661133197" rpy="0 0 0" />
+      <origin xyz="-0.00205816039512 0 0.0661133197493" rpy="0 0 0" />
       <mass value="1.5" />
       <inertia ixx="0.00388702" ixy="0" ixz="6.86789e-05" iyy="0.00301469" iyz="0" izz="0.00160398" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
@@ -377,9 +377,9 @@
   <joint name="G1_index_abd" type="revolute">
     <parent link="G1_palm" />
     <child link="G1_index_knuckle" />
-    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972435 0 0" />
+    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972435439 0 0" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G1_index_knuckle">
     <inertial>
@@ -406,7 +406,7 @@
     <child link="G1_index_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_index_proximal">
     <inertial>
@@ -415,14 +415,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -433,11 +433,11 @@
     <child link="G1_index_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_index_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -449,7 +449,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -462,7 +462,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -473,12 +473,12 @@
     <child link="G1_index_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G1_index_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G1_index_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -490,7 +490,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -510,7 +510,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -533,7 +533,7 @@
     <child link="G1_middle_knuckle" />
     <origin xyz="-0.003 0 0.1606" rpy="0 0 0" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G1_middle_knuckle">
     <inertial>
@@ -560,7 +560,7 @@
     <child link="G1_middle_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_middle_proximal">
     <inertial>
@@ -569,14 +569,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -587,11 +587,11 @@
     <child link="G1_middle_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_middle_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -603,7 +603,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -616,7 +616,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -627,12 +627,12 @@
     <child link="G1_middle_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G1_middle_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G1_middle_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -644,7 +644,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -664,7 +664,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -685,9 +685,9 @@
   <joint name="G1_ring_abd" type="revolute">
     <parent link="G1_palm" />
     <child link="G1_ring_knuckle" />
-    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307177948 0 0" />
+    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307177948351 0 0" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G1_ring_knuckle">
     <inertial>
@@ -714,7 +714,7 @@
     <child link="G1_ring_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_ring_proximal">
     <inertial>
@@ -723,14 +723,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -741,11 +741,11 @@
     <child link="G1_ring_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_ring_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -757,7 +757,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -770,7 +770,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -781,12 +781,12 @@
     <child link="G1_ring_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G1_ring_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G1_ring_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -798,7 +798,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -818,7 +818,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -841,7 +841,7 @@
     <child link="G1_thumb_arm" />
     <origin xyz="-0.003 0.0271 0.1028" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_thumb_arm">
     <inertial>
@@ -850,14 +850,14 @@
       <inertia ixx="2.56e-05" ixy="0" ixz="-3.59459e-21" iyy="8.43042e-05" iyz="0" izz="8.43042e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
@@ -866,9 +866,9 @@
   <joint name="G1_thumb_abd" type="revolute">
     <parent link="G1_thumb_arm" />
     <child link="G1_thumb_knuckle" />
-    <origin xyz="0.0855 0 0" rpy="0 0 3.14159265" />
+    <origin xyz="0.0855 0 0" rpy="0 0 3.14159265359" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G1_thumb_knuckle">
     <inertial>
@@ -895,7 +895,7 @@
     <child link="G1_thumb_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_thumb_proximal">
     <inertial>
@@ -904,14 +904,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -922,11 +922,11 @@
     <child link="G1_thumb_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G1_thumb_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -938,7 +938,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -951,7 +951,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -962,12 +962,12 @@
     <child link="G1_thumb_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G1_thumb_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G1_thumb_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -979,7 +979,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -999,7 +999,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1021,7 +1021,7 @@
   <joint name="H2_mount" type="fixed">
     <parent link="mount" />
     <child link="H2_link0" />
-    <origin xyz="0 0.15 1.2" rpy="-2.0943951 0 -0.523598776" />
+    <origin xyz="0 0.15 1.2" rpy="-2.09439510239 0 -0.523598775598" />
   </joint>
   <link name="H2_link0">
     <inertial>
@@ -1030,14 +1030,14 @@
       <inertia ixx="0.00446667" ixy="1.8599e-36" ixz="0" iyy="0.00446667" iyz="0" izz="0.0049" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.055" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.055" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.11" />
       </geometry>
@@ -1048,7 +1048,7 @@
     <child link="H2_link1" />
     <origin xyz="0 0 0.11" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="176" velocity="1.91986" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="176" velocity="1.91986" />
   </joint>
   <link name="H2_link1">
     <inertial>
@@ -1057,14 +1057,14 @@
       <inertia ixx="0.0123526" ixy="2.54126e-35" ixz="0" iyy="0.0123526" iyz="0" izz="0.006615" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.10025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2005" />
       </geometry>
@@ -1075,11 +1075,11 @@
     <child link="H2_link2" />
     <origin xyz="0 0 0.2005" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-2.0943951" upper="2.0943951" effort="176" velocity="1.91986" />
+    <limit lower="-2.09439510239" upper="2.09439510239" effort="176" velocity="1.91986" />
   </joint>
   <link name="H2_link2">
     <inertial>
-      <origin xyz="0 0 0.0681818182" rpy="0 0 0" />
+      <origin xyz="0 0 0.0681818181818" rpy="0 0 0" />
       <mass value="2.7" />
       <inertia ixx="0.0159327" ixy="-4.79141e-35" ixz="0" iyy="0.0159327" iyz="0" izz="0.00619405" />
     </inertial>
@@ -1091,7 +1091,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -1104,7 +1104,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -1115,7 +1115,7 @@
     <child link="H2_link3" />
     <origin xyz="0 0 0.2" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="100" velocity="2.23402" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="100" velocity="2.23402" />
   </joint>
   <link name="H2_link3">
     <inertial>
@@ -1124,14 +1124,14 @@
       <inertia ixx="0.0113958" ixy="3.34467e-36" ixz="0" iyy="0.0113958" iyz="0" izz="0.006125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.1" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.1" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.2" />
       </geometry>
@@ -1142,11 +1142,11 @@
     <child link="H2_link4" />
     <origin xyz="0 0 0.2" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-2.0943951" upper="2.0943951" effort="100" velocity="2.23402" />
+    <limit lower="-2.09439510239" upper="2.09439510239" effort="100" velocity="2.23402" />
   </joint>
   <link name="H2_link4">
     <inertial>
-      <origin xyz="0 0 0.0659393064" rpy="0 0 0" />
+      <origin xyz="0 0 0.0659393063584" rpy="0 0 0" />
       <mass value="2.5" />
       <inertia ixx="0.0142176" ixy="-8.33924e-36" ixz="0" iyy="0.0142176" iyz="0" izz="0.00572847" />
     </inertial>
@@ -1158,7 +1158,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -1171,7 +1171,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.195" />
       </geometry>
@@ -1182,7 +1182,7 @@
     <child link="H2_link5" />
     <origin xyz="0 0 0.195" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="100" velocity="3.56047" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="100" velocity="3.56047" />
   </joint>
   <link name="H2_link5">
     <inertial>
@@ -1191,14 +1191,14 @@
       <inertia ixx="0.0071825" ixy="-3.07133e-35" ixz="0" iyy="0.0071825" iyz="0" izz="0.00359125" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0975" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.065" length="0.195" />
       </geometry>
@@ -1209,11 +1209,11 @@
     <child link="H2_link6" />
     <origin xyz="0 0 0.195" rpy="0 0 0" />
     <axis xyz="0 -1 0" />
-    <limit lower="-2.0943951" upper="2.0943951" effort="38" velocity="3.21141" />
+    <limit lower="-2.09439510239" upper="2.09439510239" effort="38" velocity="3.21141" />
   </joint>
   <link name="H2_link6">
     <inertial>
-      <origin xyz="0 0 0.00323076923" rpy="0 0 0" />
+      <origin xyz="0 0 0.00323076923077" rpy="0 0 0" />
       <mass value="1.6" />
       <inertia ixx="0.00294441" ixy="1.92116e-36" ixz="0" iyy="0.00294441" iyz="0" izz="0.00331692" />
     </inertial>
@@ -1225,7 +1225,7 @@
       <material name="lwr" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -1238,7 +1238,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.014" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.014" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.07" length="0.028" />
       </geometry>
@@ -1249,7 +1249,7 @@
     <child link="H2_link7" />
     <origin xyz="0 0 0.028" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="-2.96705973" upper="2.96705973" effort="38" velocity="3.21141" />
+    <limit lower="-2.96705972839" upper="2.96705972839" effort="38" velocity="3.21141" />
   </joint>
   <link name="H2_link7">
     <inertial>
@@ -1258,14 +1258,14 @@
       <inertia ixx="0.0001825" ixy="-7.01703e-37" ixz="0" iyy="0.0001825" iyz="0" izz="0.00024" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
       <material name="lwr" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.025" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.025" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.04" length="0.05" />
       </geometry>
@@ -1285,58 +1285,58 @@
   </joint>
   <link name="G2_palm">
     <inertial>
-      <origin xyz="-0.0020581604 0 0.0661133197" rpy="0 0 0" />
+      <origin xyz="-0.00205816039512 0 0.0661133197493" rpy="0 0 0" />
       <mass value="1.5" />
       <inertia ixx="0.00388702" ixy="0" ixz="6.86789e-05" iyy="0.00301469" iyz="0" izz="0.00160398" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0175" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.035" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 0 0.09" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.11" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079633" />
+      <origin xyz="-0.003 -0.036 0.0875" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.022" length="0.105" />
       </geometry>
@@ -1351,9 +1351,9 @@
   <joint name="G2_index_abd" type="revolute">
     <parent link="G2_palm" />
     <child link="G2_index_knuckle" />
-    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972435 0 0" />
+    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972435439 0 0" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_index_knuckle">
     <inertial>
@@ -1380,7 +1380,7 @@
     <child link="G2_index_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_index_proximal">
     <inertial>
@@ -1389,14 +1389,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1407,11 +1407,11 @@
     <child link="G2_index_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_index_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1423,7 +1423,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1436,7 +1436,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1447,12 +1447,12 @@
     <child link="G2_index_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G2_index_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G2_index_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1464,7 +1464,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1484,7 +1484,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1507,7 +1507,7 @@
     <child link="G2_middle_knuckle" />
     <origin xyz="-0.003 0 0.1606" rpy="0 0 0" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_middle_knuckle">
     <inertial>
@@ -1534,7 +1534,7 @@
     <child link="G2_middle_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_middle_proximal">
     <inertial>
@@ -1543,14 +1543,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1561,11 +1561,11 @@
     <child link="G2_middle_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_middle_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1577,7 +1577,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1590,7 +1590,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1601,12 +1601,12 @@
     <child link="G2_middle_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G2_middle_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G2_middle_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1618,7 +1618,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1638,7 +1638,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1659,9 +1659,9 @@
   <joint name="G2_ring_abd" type="revolute">
     <parent link="G2_palm" />
     <child link="G2_ring_knuckle" />
-    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307177948 0 0" />
+    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307177948351 0 0" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_ring_knuckle">
     <inertial>
@@ -1688,7 +1688,7 @@
     <child link="G2_ring_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_ring_proximal">
     <inertial>
@@ -1697,14 +1697,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1715,11 +1715,11 @@
     <child link="G2_ring_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_ring_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1731,7 +1731,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1744,7 +1744,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1755,12 +1755,12 @@
     <child link="G2_ring_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G2_ring_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G2_ring_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1772,7 +1772,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1792,7 +1792,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1815,7 +1815,7 @@
     <child link="G2_thumb_arm" />
     <origin xyz="-0.003 0.0271 0.1028" rpy="0 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_thumb_arm">
     <inertial>
@@ -1824,14 +1824,14 @@
       <inertia ixx="2.56e-05" ixy="0" ixz="-3.59459e-21" iyy="8.43042e-05" iyz="0" izz="8.43042e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0.05275 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.05275 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.016" length="0.0655" />
       </geometry>
@@ -1840,9 +1840,9 @@
   <joint name="G2_thumb_abd" type="revolute">
     <parent link="G2_thumb_arm" />
     <child link="G2_thumb_knuckle" />
-    <origin xyz="0.0855 0 0" rpy="0 0 3.14159265" />
+    <origin xyz="0.0855 0 0" rpy="0 0 3.14159265359" />
     <axis xyz="1 0 0" />
-    <limit lower="-0.34906585" upper="0.34906585" effort="2" velocity="2" />
+    <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_thumb_knuckle">
     <inertial>
@@ -1869,7 +1869,7 @@
     <child link="G2_thumb_proximal" />
     <origin xyz="0 0 0" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="-0.331612558" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="-0.331612557879" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_thumb_proximal">
     <inertial>
@@ -1878,14 +1878,14 @@
       <inertia ixx="3.30801e-05" ixy="1.11215e-37" ixz="0" iyy="3.30801e-05" iyz="0" izz="4.84e-06" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
       <material name="sah" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.033908" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.011" length="0.067816" />
       </geometry>
@@ -1896,11 +1896,11 @@
     <child link="G2_thumb_middle" />
     <origin xyz="0 0 0.067816" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_thumb_middle">
     <inertial>
-      <origin xyz="0 0 0.00941612376" rpy="0 0 0" />
+      <origin xyz="0 0 0.0094161237603" rpy="0 0 0" />
       <mass value="0.04" />
       <inertia ixx="5.32938e-06" ixy="8.60025e-39" ixz="0" iyy="5.32938e-06" iyz="0" izz="1.9762e-06" />
     </inertial>
@@ -1912,7 +1912,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1925,7 +1925,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.01499" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.02998" />
       </geometry>
@@ -1936,12 +1936,12 @@
     <child link="G2_thumb_distal" />
     <origin xyz="0 0 0.02998" rpy="0 0 0" />
     <axis xyz="0 1 0" />
-    <limit lower="0" upper="1.57079633" effort="2" velocity="2" />
+    <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
     <mimic joint="G2_thumb_mid" multiplier="1" offset="0" />
   </joint>
   <link name="G2_thumb_distal">
     <inertial>
-      <origin xyz="0 0 0.0101778485" rpy="0 0 0" />
+      <origin xyz="0 0 0.0101778485331" rpy="0 0 0" />
       <mass value="0.03" />
       <inertia ixx="2.91929e-06" ixy="-8.76891e-41" ixz="0" iyy="2.91929e-06" iyz="0" izz="1.69559e-06" />
     </inertial>
@@ -1953,7 +1953,7 @@
       <material name="sah" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>
@@ -1973,7 +1973,7 @@
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.008" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.008" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.01" length="0.016" />
       </geometry>

@@ -18,14 +18,14 @@
       <inertia ixx="0.00443333156" ixy="0.0" ixz="0.0" iyy="0.00443333156" iyz="0.0" izz="0.0072" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.043" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.043" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.075" length="0.086" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.043" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.043" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.075" length="0.086" />
       </geometry>
@@ -38,14 +38,14 @@
       <inertia ixx="0.010267495893" ixy="0.0" ixz="0.0" iyy="0.010267495893" iyz="0.0" izz="0.00666" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.015" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.015" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.06" length="0.11" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.015" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.015" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.06" length="0.11" />
       </geometry>
@@ -58,40 +58,40 @@
       <inertia ixx="0.22689067591" ixy="0.0" ixz="0.0" iyy="0.22689067591" iyz="0.0" izz="0.0151074" />
     </inertial>
     <visual>
-      <origin xyz="0 0.005 0" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.005 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.06" length="0.14" />
       </geometry>
       <material name="ur5" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.215" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.215" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.054" length="0.31" />
       </geometry>
       <material name="ur5" />
     </visual>
     <visual>
-      <origin xyz="0 -0.0625 0.425" rpy="0 1.57079633 -1.57079633" />
+      <origin xyz="0 -0.0625 0.425" rpy="0 1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.06" length="0.125" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0.005 0" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.005 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.06" length="0.14" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.215" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.215" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.054" length="0.31" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 -0.0625 0.425" rpy="0 1.57079633 -1.57079633" />
+      <origin xyz="0 -0.0625 0.425" rpy="0 1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.06" length="0.125" />
       </geometry>
@@ -104,27 +104,27 @@
       <inertia ixx="0.049443313556" ixy="0.0" ixz="0.0" iyy="0.049443313556" iyz="0.0" izz="0.004095" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.2" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.2" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.04" length="0.3" />
       </geometry>
       <material name="ur5" />
     </visual>
     <visual>
-      <origin xyz="0 0.005 0.39225" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.005 0.39225" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.1" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.2" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.04" length="0.3" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0.005 0.39225" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.005 0.39225" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.1" />
       </geometry>
@@ -137,14 +137,14 @@
       <inertia ixx="0.111172755531" ixy="0.0" ixz="0.0" iyy="0.111172755531" iyz="0.0" izz="0.21942" />
     </inertial>
     <visual>
-      <origin xyz="0 0.09 0" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.09 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.08" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0.09 0" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.09 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.08" />
       </geometry>
@@ -157,14 +157,14 @@
       <inertia ixx="0.111172755531" ixy="0.0" ixz="0.0" iyy="0.111172755531" iyz="0.0" izz="0.21942" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.085" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.085" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.09" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.085" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.085" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.045" length="0.09" />
       </geometry>
@@ -177,14 +177,14 @@
       <inertia ixx="0.0171364731454" ixy="0.0" ixz="0.0" iyy="0.0171364731454" iyz="0.0" izz="0.033822" />
     </inertial>
     <visual>
-      <origin xyz="0 0.06115 0" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.06115 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.0375" length="0.0423" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0.06115 0" rpy="0 -1.57079633 -1.57079633" />
+      <origin xyz="0 0.06115 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
         <cylinder radius="0.0375" length="0.0423" />
       </geometry>
@@ -293,14 +293,14 @@
       <inertia ixx="0.000132694" ixy="5.23206e-37" ixz="0" iyy="0.000132694" iyz="0" izz="0.000210937" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.0165" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0165" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.0375" length="0.033" />
       </geometry>
       <material name="sensor" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.0165" rpy="0 0 -1.57079633" />
+      <origin xyz="0 0 0.0165" rpy="0 0 -1.57079632679" />
       <geometry>
         <cylinder radius="0.0375" length="0.033" />
       </geometry>
@@ -347,9 +347,9 @@
   <joint name="G1_f1_spread" type="revolute">
     <parent link="G1_palm" />
     <child link="G1_f1_knuckle" />
-    <origin xyz="-0.025 0 0.076" rpy="0 0 -1.57079633" />
+    <origin xyz="-0.025 0 0.076" rpy="0 0 -1.57079632679" />
     <axis xyz="0 0 -1" />
-    <limit lower="0" upper="3.14159265" effort="5" velocity="2" />
+    <limit lower="0" upper="3.14159265359" effort="5" velocity="2" />
   </joint>
   <link name="G1_f1_knuckle">
     <inertial>
@@ -358,14 +358,14 @@
       <inertia ixx="7.2e-06" ixy="0" ixz="-1.05524e-21" iyy="2.44333e-05" iyz="0" izz="2.44333e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.025 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.025 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.05" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.025 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.025 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.05" />
       </geometry>
@@ -374,9 +374,9 @@
   <joint name="G1_f1_prox" type="revolute">
     <parent link="G1_f1_knuckle" />
     <child link="G1_f1_proximal" />
-    <origin xyz="0.05 0 0" rpy="1.57079633 0 0" />
+    <origin xyz="0.05 0 0" rpy="1.57079632679 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="2.44346095" effort="5" velocity="2" />
+    <limit lower="0" upper="2.44346095279" effort="5" velocity="2" />
   </joint>
   <link name="G1_f1_proximal">
     <inertial>
@@ -385,14 +385,14 @@
       <inertia ixx="7.2e-06" ixy="0" ixz="-2.27988e-21" iyy="4.44333e-05" iyz="0" izz="4.44333e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.035 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.035 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.07" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.035 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.035 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.07" />
       </geometry>
@@ -401,9 +401,9 @@
   <joint name="G1_f1_dist" type="revolute">
     <parent link="G1_f1_proximal" />
     <child link="G1_f1_distal" />
-    <origin xyz="0.07 0 0" rpy="0 0 0.733038286" />
+    <origin xyz="0.07 0 0" rpy="0 0 0.733038285838" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="0.837758041" effort="5" velocity="2" />
+    <limit lower="0" upper="0.837758040957" effort="5" velocity="2" />
     <mimic joint="G1_f1_prox" multiplier="0.344" offset="0" />
   </joint>
   <link name="G1_f1_distal">
@@ -413,14 +413,14 @@
       <inertia ixx="3.10548e-06" ixy="-8.47181e-07" ixz="-5.4851e-22" iyy="1.19427e-05" iyz="-5.21084e-23" izz="1.20232e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.025 0.002375 0" rpy="0 1.57079633 0.094715746" />
+      <origin xyz="0.025 0.002375 0" rpy="0 1.57079632679 0.0947157459885" />
       <geometry>
         <cylinder radius="0.011" length="0.0502251" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.025 0.002375 0" rpy="0 1.57079633 0.094715746" />
+      <origin xyz="0.025 0.002375 0" rpy="0 1.57079632679 0.0947157459885" />
       <geometry>
         <cylinder radius="0.011" length="0.0502251" />
       </geometry>
@@ -429,15 +429,15 @@
   <joint name="G1_f1_tip_joint" type="fixed">
     <parent link="G1_f1_distal" />
     <child link="G1_f1_tip" />
-    <origin xyz="0.05 0.0095 0" rpy="-1.57079633 0 0" />
+    <origin xyz="0.05 0.0095 0" rpy="-1.57079632679 0 0" />
   </joint>
   <link name="G1_f1_tip" />
   <joint name="G1_f2_spread" type="revolute">
     <parent link="G1_palm" />
     <child link="G1_f2_knuckle" />
-    <origin xyz="0.025 0 0.076" rpy="0 0 -1.57079633" />
+    <origin xyz="0.025 0 0.076" rpy="0 0 -1.57079632679" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="3.14159265" effort="5" velocity="2" />
+    <limit lower="0" upper="3.14159265359" effort="5" velocity="2" />
     <mimic joint="G1_f1_spread" multiplier="1" offset="0" />
   </joint>
   <link name="G1_f2_knuckle">
@@ -447,14 +447,14 @@
       <inertia ixx="7.2e-06" ixy="0" ixz="-1.05524e-21" iyy="2.44333e-05" iyz="0" izz="2.44333e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.025 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.025 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.05" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.025 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.025 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.05" />
       </geometry>
@@ -463,9 +463,9 @@
   <joint name="G1_f2_prox" type="revolute">
     <parent link="G1_f2_knuckle" />
     <child link="G1_f2_proximal" />
-    <origin xyz="0.05 0 0" rpy="1.57079633 0 0" />
+    <origin xyz="0.05 0 0" rpy="1.57079632679 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="2.44346095" effort="5" velocity="2" />
+    <limit lower="0" upper="2.44346095279" effort="5" velocity="2" />
   </joint>
   <link name="G1_f2_proximal">
     <inertial>
@@ -474,14 +474,14 @@
       <inertia ixx="7.2e-06" ixy="0" ixz="-2.27988e-21" iyy="4.44333e-05" iyz="0" izz="4.44333e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.035 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.035 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.07" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.035 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.035 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.07" />
       </geometry>
@@ -490,9 +490,9 @@
   <joint name="G1_f2_dist" type="revolute">
     <parent link="G1_f2_proximal" />
     <child link="G1_f2_distal" />
-    <origin xyz="0.07 0 0" rpy="0 0 0.733038286" />
+    <origin xyz="0.07 0 0" rpy="0 0 0.733038285838" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="0.837758041" effort="5" velocity="2" />
+    <limit lower="0" upper="0.837758040957" effort="5" velocity="2" />
     <mimic joint="G1_f2_prox" multiplier="0.344" offset="0" />
   </joint>
   <link name="G1_f2_distal">
@@ -502,14 +502,14 @@
       <inertia ixx="3.10548e-06" ixy="-8.47181e-07" ixz="-5.4851e-22" iyy="1.19427e-05" iyz="-5.21084e-23" izz="1.20232e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.025 0.002375 0" rpy="0 1.57079633 0.094715746" />
+      <origin xyz="0.025 0.002375 0" rpy="0 1.57079632679 0.0947157459885" />
       <geometry>
         <cylinder radius="0.011" length="0.0502251" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.025 0.002375 0" rpy="0 1.57079633 0.094715746" />
+      <origin xyz="0.025 0.002375 0" rpy="0 1.57079632679 0.0947157459885" />
       <geometry>
         <cylinder radius="0.011" length="0.0502251" />
       </geometry>
@@ -518,13 +518,13 @@
   <joint name="G1_f2_tip_joint" type="fixed">
     <parent link="G1_f2_distal" />
     <child link="G1_f2_tip" />
-    <origin xyz="0.05 0.0095 0" rpy="-1.57079633 0 0" />
+    <origin xyz="0.05 0.0095 0" rpy="-1.57079632679 0 0" />
   </joint>
   <link name="G1_f2_tip" />
   <joint name="G1_f3_knuckle_joint" type="fixed">
     <parent link="G1_palm" />
     <child link="G1_f3_knuckle" />
-    <origin xyz="0 0 0.076" rpy="0 0 1.57079633" />
+    <origin xyz="0 0 0.076" rpy="0 0 1.57079632679" />
   </joint>
   <link name="G1_f3_knuckle">
     <inertial>
@@ -533,14 +533,14 @@
       <inertia ixx="7.2e-06" ixy="0" ixz="-1.05524e-21" iyy="2.44333e-05" iyz="0" izz="2.44333e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.025 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.025 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.05" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.025 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.025 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.05" />
       </geometry>
@@ -549,9 +549,9 @@
   <joint name="G1_f3_prox" type="revolute">
     <parent link="G1_f3_knuckle" />
     <child link="G1_f3_proximal" />
-    <origin xyz="0.05 0 0" rpy="1.57079633 0 0" />
+    <origin xyz="0.05 0 0" rpy="1.57079632679 0 0" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="2.44346095" effort="5" velocity="2" />
+    <limit lower="0" upper="2.44346095279" effort="5" velocity="2" />
   </joint>
   <link name="G1_f3_proximal">
     <inertial>
@@ -560,14 +560,14 @@
       <inertia ixx="7.2e-06" ixy="0" ixz="-2.27988e-21" iyy="4.44333e-05" iyz="0" izz="4.44333e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.035 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.035 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.07" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.035 0 0" rpy="0 1.57079633 0" />
+      <origin xyz="0.035 0 0" rpy="0 1.57079632679 0" />
       <geometry>
         <cylinder radius="0.012" length="0.07" />
       </geometry>
@@ -576,9 +576,9 @@
   <joint name="G1_f3_dist" type="revolute">
     <parent link="G1_f3_proximal" />
     <child link="G1_f3_distal" />
-    <origin xyz="0.07 0 0" rpy="0 0 0.733038286" />
+    <origin xyz="0.07 0 0" rpy="0 0 0.733038285838" />
     <axis xyz="0 0 1" />
-    <limit lower="0" upper="0.837758041" effort="5" velocity="2" />
+    <limit lower="0" upper="0.837758040957" effort="5" velocity="2" />
     <mimic joint="G1_f3_prox" multiplier="0.344" offset="0" />
   </joint>
   <link name="G1_f3_distal">
@@ -588,14 +588,14 @@
       <inertia ixx="3.10548e-06" ixy="-8.47181e-07" ixz="-5.4851e-22" iyy="1.19427e-05" iyz="-5.21084e-23" izz="1.20232e-05" />
     </inertial>
     <visual>
-      <origin xyz="0.025 0.002375 0" rpy="0 1.57079633 0.094715746" />
+      <origin xyz="0.025 0.002375 0" rpy="0 1.57079632679 0.0947157459885" />
       <geometry>
         <cylinder radius="0.011" length="0.0502251" />
       </geometry>
       <material name="bh" />
     </visual>
     <collision>
-      <origin xyz="0.025 0.002375 0" rpy="0 1.57079633 0.094715746" />
+      <origin xyz="0.025 0.002375 0" rpy="0 1.57079632679 0.0947157459885" />
       <geometry>
         <cylinder radius="0.011" length="0.0502251" />
       </geometry>
@@ -604,7 +604,7 @@
   <joint name="G1_f3_tip_joint" type="fixed">
     <parent link="G1_f3_distal" />
     <child link="G1_f3_tip" />
-    <origin xyz="0.05 0.0095 0" rpy="-1.57079633 0 0" />
+    <origin xyz="0.05 0.0095 0" rpy="-1.57079632679 0 0" />
   </joint>
   <link name="G1_f3_tip" />
 </robot>

@@ -27,3 +27,15 @@ def frame_pose(model: pin.Model, q, frame: str) -> pin.SE3:
     data = model.createData()
     pin.framesForwardKinematics(model, data, q)
     return data.oMf[model.getFrameId(frame)]
+
+
+UR5_BARRETT_DIR = ROBOTS / "ur5-barrett"
+UR5_BARRETT_URDF = UR5_BARRETT_DIR / "ur5_barrett.urdf"
+UR5_BARRETT_SRDF = UR5_BARRETT_DIR / "ur5_barrett.srdf"
+
+
+def example_robot_data_share() -> Path:
+    """``<prefix>/share`` of the installed example-robot-data (for package:// URIs)."""
+    import cmeel
+
+    return Path(cmeel.__file__).resolve().parent.parent / "cmeel.prefix" / "share"

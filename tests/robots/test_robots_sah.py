@@ -92,7 +92,7 @@ def test_index_and_ring_splay_outwards_by_their_tilt(kuka_model):
     q = set_joints(kuka_model, {})
     for finger, tilt in (("index", 2.2), ("ring", -1.76), ("middle", 0.0)):
         z = in_palm(kuka_model, q, "G1", f"G1_{finger}_knuckle").rotation[:, 2]
-        assert math.degrees(math.atan2(z[1], z[2])) == pytest.approx(tilt, abs=1e-6)   # URDF has 9 digits
+        assert math.degrees(math.atan2(z[1], z[2])) == pytest.approx(tilt, abs=1e-9)
         assert z[0] == pytest.approx(0.0, abs=1e-12)
 
 
