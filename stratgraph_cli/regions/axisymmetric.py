@@ -33,20 +33,13 @@ class Edge:
 class AxisymmetricRegion(Region):
     """A region of revolution given by a convex section in the (s, z) half-plane.
 
-    Subclasses set ``self.dim`` and call :meth:`_set_section` with the edges and the
-    half-planes ``n · (s, z) ≤ c`` whose intersection (with s ≥ 0) is the section.
+    Subclasses set ``self.dim`` and either call :meth:`_set_section` with the edges and
+    the half-planes ``n · (s, z) ≤ c`` whose intersection (with s ≥ 0) is the section,
+    or override :meth:`_section_query` and :meth:`_section_one` with a closed form.
     """
 
     def _set_section(self, edges: list[Edge], halfplanes: list[tuple[float, float, float]]) -> None:
-        self._edges = edges
         self._halfplanes = halfplanes
-        self._ea = np.array([e.a for e in edges])
-        self._ed = np.array([e.d for e in edges])
-        self._elen = np.array([e.length for e in edges])
-        self._en = np.array([e.n for e in edges])
-        self._eboundary = np.array([e.boundary for e in edges])
-        self._hn = np.array([h[:2] for h in halfplanes])
-        self._hc = np.array([h[2] for h in halfplanes])
         self._edge_rows = [(*e.a, *e.d, e.length, *e.n, e.boundary) for e in edges]
 
     # ---- vectorised -------------------------------------------------------------------

@@ -84,7 +84,7 @@ class Cube(Region):
             return worst, tuple(g)
         excess = [v if v > 0.0 else 0.0 for v in q]
         out = math.hypot(*excess)
-        return out, tuple((-e if v < 0.0 else e) / out for e, v in zip(excess, x))
+        return out, tuple([(-e if v < 0.0 else e) / out for e, v in zip(excess, x)])
 
     def distance_one(self, x):
         r = self.r
@@ -93,8 +93,8 @@ class Cube(Region):
         worst = max(q)
         if worst <= 0.0:
             return worst
-        return math.hypot(*(v for v in q if v > 0.0))
+        return math.hypot(*[v for v in q if v > 0.0])
 
     def project_one(self, x):
         self._check_one(x)
-        return tuple(min(max(v, -h), h) for v, h in zip(x, self.r))
+        return tuple([min(max(v, -h), h) for v, h in zip(x, self.r)])

@@ -5,10 +5,12 @@ In Rⁿ the axis is the last coordinate and ``s`` the norm of the other n − 1.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from stratgraph_cli.model.constraints import RegionKind
-from stratgraph_cli.regions.axisymmetric import AxisymmetricRegion, Edge
+from stratgraph_cli.regions.axisymmetric import AxisymmetricRegion
 from stratgraph_cli.regions.base import ball_volume, check_count, finite_nonnegative, uniform_directions
 
 
@@ -30,16 +32,40 @@ class Cylinder(AxisymmetricRegion):
         if self.r1 < self.r0:
             raise ValueError(f"Cylinder needs r1 ≥ r0, got r0={self.r0}, r1={self.r1}")
         self.dim = int(dim)
-        r0, r1, h = self.r0, self.r1, self.h
-        self._set_section(
-            [
-                Edge((r0, 0.0), (0.0, 1.0), h, (-1.0, 0.0), r0 > 0.0),
-                Edge((r1, 0.0), (0.0, 1.0), h, (1.0, 0.0), True),
-                Edge((r0, 0.0), (1.0, 0.0), r1 - r0, (0.0, -1.0), True),
-                Edge((r0, h), (1.0, 0.0), r1 - r0, (0.0, 1.0), True),
-            ],
-            [(-1.0, 0.0, -r0), (1.0, 0.0, r1), (0.0, -1.0, 0.0), (0.0, 1.0, h)],
-        )
+        self._hollow = self.r0 > 0.0
+
+    # The section is the rectangle [r0, r1] × [0, h]: the 2-D box distance, in closed form.
+    def _section_query(self, s, z):
+        du, dl, dt, db = s - self.r1, self.r0 - s, z - self.h, -z
+        ss = np.where(du >= dl, 1.0, -1.0)
+        sz = np.where(dt >= db, 1.0, -1.0)
+        qs, qz = np.maximum(du, dl), np.maximum(dt, db)
+        es, ez = np.maximum(qs, 0.0), np.maximum(qz, 0.0)
+        out = np.hypot(es, ez)
+        outside = out > 0.0
+        safe = np.where(outside, out, 1.0)
+        if not self._hollow:  # the axis is no boundary
+            qs, ss = du, np.ones_like(du)
+        radial = qs >= qz
+        d = np.where(outside, out, np.maximum(qs, qz))
+        gs = np.where(outside, ss * es / safe, np.where(radial, ss, 0.0))
+        gz = np.where(outside, sz * ez / safe, np.where(radial, 0.0, sz))
+        return d, gs, gz, s - ss * es, z - sz * ez
+
+    def _section_one(self, s: float, z: float):
+        du, dl, dt, db = s - self.r1, self.r0 - s, z - self.h, -z
+        qs, ss = (du, 1.0) if du >= dl else (dl, -1.0)
+        qz, sz = (dt, 1.0) if dt >= db else (db, -1.0)
+        if qs > 0.0 or qz > 0.0:
+            es = qs if qs > 0.0 else 0.0
+            ez = qz if qz > 0.0 else 0.0
+            out = math.hypot(es, ez)
+            return out, ss * es / out, sz * ez / out, False, s - ss * es, z - sz * ez
+        if not self._hollow:
+            qs, ss = du, 1.0
+        if qs >= qz:
+            return qs, ss, 0.0, True, s, z
+        return qz, 0.0, sz, True, s, z
 
     def spec_params(self):
         return (("r0", self.r0), ("r1", self.r1), ("h", self.h))

@@ -41,10 +41,12 @@ def _number(value) -> float | None:
     return float(value)
 
 
-def validate_params(kind: RegionKind, params, dim: int | None = None) -> list[str]:
+def validate_params(kind: RegionKind, params, dim: int | None = None, quantity: Quantity | None = None) -> list[str]:
     """Problems of ``params`` (a mapping or the contract's tuple of pairs) for ``kind``
     under Table I; empty if valid. ``dim``, if given, is the dimension n of the
-    constrained value's space. Messages are single lines in SI units."""
+    constrained value's space; ``quantity``, if given, adds the rules of its reading
+    (a Cone on anything but an orientation is a solid cone and needs a0 < 90°; an
+    orientation lives in 3 dimensions). Messages are single lines in SI units."""
     kind = RegionKind(kind)
     given = dict(params)
     names = PARAMETERS[kind]
@@ -86,6 +88,13 @@ def validate_params(kind: RegionKind, params, dim: int | None = None) -> list[st
             problems.append(f"Cone angle a0 must be < 180° (an angle from the axis is at most 180°), got {math.degrees(a0):g}°")
     if dim is not None and dim < MIN_DIMENSION[kind]:
         problems.append(f"{kind.value} needs a space of n ≥ {MIN_DIMENSION[kind]} dimensions, got {dim}")
+    if quantity is Quantity.ORIENTATION and dim is not None and dim != 3:
+        problems.append(f"a region on an orientation lives in 3 dimensions, got {dim}")
+    solid_cone = kind is RegionKind.CONE and quantity is not None and quantity is not Quantity.ORIENTATION
+    if solid_cone and "a0" in values and math.pi / 2 <= values["a0"] < math.pi:
+        problems.append(
+            f"a Cone on {quantity.name.lower()} is a solid cone above z = 0 and needs a0 < 90°, got {math.degrees(values['a0']):g}°"
+        )
     return problems
 
 
@@ -105,9 +114,7 @@ def region_from_spec(spec: RegionSpec, quantity: Quantity = Quantity.POSITION, d
         n = dim if dim is not None else (3 if quantity is Quantity.ORIENTATION else cube_dim)
     else:
         n = 3 if dim is None else dim
-    problems = validate_params(kind, params, n)
-    if quantity is Quantity.ORIENTATION and n != 3:
-        problems.append(f"a region on an orientation lives in 3 dimensions, got {n}")
+    problems = validate_params(kind, params, n, quantity)
     if problems:
         where = f" ({spec.named})" if spec.named else ""
         raise ValueError(f"invalid {kind.value}{where}: " + "; ".join(problems))

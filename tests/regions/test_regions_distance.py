@@ -180,12 +180,22 @@ def test_direction_projection_is_the_closest_direction(direction_cone, rng):
     assert np.all(angle_to_proj <= nearest + 1e-7)
 
 
-@pytest.mark.parametrize("name", list(BOUNDED) + list(DIRECTIONS) + ["cone-unbounded"])
+DEGENERATE = {
+    "cone-unbounded": Cone(0.2, math.radians(100), 0.5),
+    "cone-flat": Cone(0.1, 0.3, 0.0),
+    "cylinder-flat": Cylinder(0.1, 0.3, 0.0),
+    "cylinder-thin": Cylinder(0.2, 0.2, 0.4),
+    "sphere-thin": Sphere(0.5, 0.5),
+}
+
+
+@pytest.mark.parametrize("name", list(BOUNDED) + list(DIRECTIONS) + list(DEGENERATE))
 def test_scalar_path_agrees_with_vectorised_path(name, rng):
-    region = {**BOUNDED, **DIRECTIONS}.get(name) or Cone(0.2, math.radians(100), 0.5)
+    region = {**BOUNDED, **DIRECTIONS, **DEGENERATE}[name]
     pts = rng.uniform(-1.0, 1.0, size=(400, region.dim))
     pts[:5] = 0.0  # centre, apex, axis: the singular points
     pts[5:10, :-1] = 0.0
+    pts[10:15, -1] = 0.0  # the base plane
     d, g = region.distance_and_gradient(pts)
     proj = region.project(pts)
     for i, row in enumerate(pts.tolist()):

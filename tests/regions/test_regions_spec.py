@@ -57,6 +57,14 @@ def test_dimension_rules_of_table_one():
     assert "2 half-extents" in validate_params(RegionKind.CUBE, {"r": (1, 1)}, dim=3)[0]
 
 
+def test_quantity_rules():
+    wide = {"a0": math.radians(100), "a1": math.radians(170), "h": 1.0}
+    assert validate_params(RegionKind.CONE, wide) == []
+    assert validate_params(RegionKind.CONE, wide, quantity=Quantity.ORIENTATION) == []
+    assert "needs a0 < 90°" in validate_params(RegionKind.CONE, wide, quantity=Quantity.FORCE)[0]
+    assert "3 dimensions" in validate_params(RegionKind.SPHERE, {"r0": 0, "r1": 1}, 4, Quantity.ORIENTATION)[0]
+
+
 def _spec(kind, **params):
     return RegionSpec(kind, tuple(params.items()))
 
@@ -82,7 +90,7 @@ def test_bad_specs_raise_one_clear_value_error():
         region_from_spec(RegionSpec(RegionKind.SPHERE, (("r0", 1.0), ("r1", 0.5)), named="cup.opening"))
     with pytest.raises(ValueError, match="2 half-extents but the constrained value has 3 dimensions"):
         region_from_spec(_spec(RegionKind.CUBE, r=(0.1, 0.1)), Quantity.ORIENTATION)
-    with pytest.raises(ValueError, match="a position Cone needs a0 < 90°"):
+    with pytest.raises(ValueError, match="a Cone on position is a solid cone above z = 0 and needs a0 < 90°"):
         region_from_spec(_spec(RegionKind.CONE, a0=math.radians(100), a1=math.radians(120), h=1.0))
     # the same cone is fine on a direction
     assert region_from_spec(_spec(RegionKind.CONE, a0=math.radians(100), a1=math.radians(120), h=1.0), Quantity.ORIENTATION)
