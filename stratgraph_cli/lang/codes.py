@@ -11,6 +11,7 @@ SYNTAX_TOKEN = "E001"
 SYNTAX_CHARACTER = "E002"
 SYNTAX_EOF = "E003"
 NOT_UTF8 = "E004"
+NO_STRATEGY = "W001"
 # -- names
 UNKNOWN_OBJECT_TYPE = "E101"
 UNKNOWN_IMPORTED_STRATEGY = "E102"
@@ -70,6 +71,7 @@ TITLES: dict[str, str] = {
     SYNTAX_CHARACTER: "syntax error: a character the language does not use",
     SYNTAX_EOF: "syntax error: input ends too early",
     NOT_UTF8: "the file is not UTF-8 text",
+    NO_STRATEGY: "(warning) the file defines no strategy",
     UNKNOWN_OBJECT_TYPE: "`use` names an object type the knowledge base does not have",
     UNKNOWN_IMPORTED_STRATEGY: "`use` names a strategy the used .sg file does not define",
     BAD_USE_SOURCE: "the source of a `use` cannot be read or has errors",

@@ -141,6 +141,8 @@ class Compiler:
         for decl in decls:
             strategies[decl.name.text] = StrategyResolver(decl, scope, diagnostics).resolve()
         available.update(strategies)
+        if not source.strategies and not parsed.diagnostics:
+            diagnostics.append(warning(codes.NO_STRATEGY, "the file defines no strategy", Span(path, 1, 1)))
         if self.check_time and not any(d.is_error for d in diagnostics):
             for graph in strategies.values():
                 diagnostics.extend(temporal_diagnostics(graph, available))

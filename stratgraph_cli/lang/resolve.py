@@ -59,6 +59,11 @@ def param_dimensions(quantity: Quantity, kind: RegionKind, name: str) -> tuple[D
     return QUANTITY_UNITS[quantity]
 
 
+def _a(noun: str) -> str:
+    """'a position', 'an orientation'."""
+    return ("an " if noun[0] in "aeio" else "a ") + noun
+
+
 def _suggest(word: str, candidates) -> tuple[str, ...]:
     close = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
     return (f"did you mean '{close[0]}'?",) if close else ()
@@ -172,7 +177,7 @@ class StrategyResolver:
                                                (targets, "target", codes.MISSING_TARGET, codes.REPEATED_TARGET)):
             if not items:
                 self.err(missing, f"strategy '{self.decl.name.text}' has no {what} node", self.decl.name.span,
-                         f"declare one with '{what} NAME'")
+                         f"declare one, e.g. '{what} {what[0]}'")
             for extra in items[1:]:
                 self.err(repeated, f"a second {what} node '{extra.name.text}'; a strategy has exactly one",
                          extra.name.span, f"the {what} node is '{items[0].name.text}' ({items[0].name.span})")
@@ -191,8 +196,9 @@ class StrategyResolver:
         call = self.call(stmt.call) if stmt.call is not None else None
         intervals = self.intervals(stmt.intervals, "an arc interval") if stmt.intervals else UNBOUNDED
         constraints = self.block(stmt.block) if stmt.block else ()
-        if source is None or target is None or (stmt.call is not None and call is None):
+        if source is None or target is None:
             return None
+        # a call that failed to resolve keeps its arc (without the call) for the structure checks
         return Arc(source.name, target.name, intervals, constraints, call, span=stmt.span)
 
     def cond_arc(self, graph: StrategyGraph, stmt: syntax.CondArcDecl) -> ConditionalArc | None:
@@ -473,7 +479,7 @@ class StrategyResolver:
         values: dict[str, float | tuple[float, ...]] = {}
         for pname, value in given.items():
             dims = param_dimensions(obj.quantity, kind, pname)
-            what = f"{kind.value} parameter {pname} on a {QUANTITY_WORDS[obj.quantity]}"
+            what = f"{kind.value} parameter {pname} on {_a(QUANTITY_WORDS[obj.quantity])}"
             if kind is RegionKind.CUBE:
                 if not isinstance(value, syntax.Vector):
                     self.err(codes.BAD_VALUE_SHAPE, "Cube r is a list of half-extents such as [10 mm, 10 mm, 5 mm]",
