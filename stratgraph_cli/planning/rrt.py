@@ -56,7 +56,8 @@ class Options:
     constrained_sample: float = 0.5  #: probability of ConstrainedSample in RandomConfiguration
     ik_sample: float = 0.5  #: probability of IK for a position/orientation pair in ConstrainedSample
     goal_roots: int = 8  #: most roots of the backward tree (goal configurations)
-    new_root: float = 0.05  #: probability per iteration of sampling another goal root
+    new_root: float = 0.1  #: probability per iteration of sampling another goal root
+    goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
     edge_resolution: float = 0.04  #: joint step (rad) between collision checks along a motion
     projection: str = "newton"  #: "newton" (Jacobian pseudo-inverse) or "rgd" (Stilman)
     goal_test_every: int = 1  #: forward single-tree goal test at most every this many candidates
@@ -191,11 +192,12 @@ class TDCSPRRT:
             return self.space.random_configuration(self.rng)
         return self.constrained_sample(evaluators)
 
-    def constrained_sample(self, evaluators) -> np.ndarray:
+    def constrained_sample(self, evaluators, base: np.ndarray | None = None) -> np.ndarray:
         """A configuration from the regions of ``evaluators``: joint regions sampled directly,
-        a position (and orientation) of one manipulator by IK, then projected onto all."""
+        a position (and orientation) of one manipulator by IK, then projected onto all.
+        The joints not set by a region start uniform at random, or at ``base``."""
         space, rng = self.space, self.rng
-        q = space.random_configuration(rng)
+        q = space.random_configuration(rng) if base is None else base.copy()
         joints = [e for e in evaluators if isinstance(e, JointEvaluator)]
         for e in joints:
             try:
@@ -365,7 +367,11 @@ class TDCSPRRT:
             return
         arcs = tree.timeline.constraints(restrictions, 0.0, self.rng)
         evaluators = self._evaluators(arcs)
-        q = self.constrained_sample(evaluators) if evaluators else self.space.random_configuration(self.rng)
+        forward = self.trees[0]
+        base = None
+        if forward.nodes and self.rng.random() < self.options.goal_near_tree:
+            base = forward.nodes[int(self.rng.integers(len(forward)))].q
+        q = self.constrained_sample(evaluators, base) if evaluators else self.space.random_configuration(self.rng)
         if evaluators and self.projector.project(q, evaluators) is None:
             return
         if self.space.in_collision(q):

@@ -104,3 +104,18 @@ def test_cli_plans_writes_json_and_reports_exit_codes(tmp_path):
     assert bad.exit_code == 2 and "--planner" in bad.output
     missing = runner.invoke(app, ["plan", str(tmp_path / "nope.sg"), "--robot", "panda"])
     assert missing.exit_code == 2 and "no such file" in missing.output
+
+
+def test_pour_in_on_kuka_schunk_the_readme_main_job(pour_graph, pour_tdcsp):
+    """`stratgraph plan library/strategies/pour_in.sg --robot kuka-schunk`: both arms move
+    (bottle in H1, cup in H2, the cup opening region moving with H2)."""
+    from stratgraph_cli.io.scene import default_scene, load_scene
+    from stratgraph_cli.robot import load_robot
+
+    robot = load_robot("kuka-schunk")
+    scene = load_scene(default_scene(robot), robot)
+    trajectory = plan(pour_tdcsp, robot, scene, seed=0, timeout=40, pieces=planning_pieces(pour_graph))
+    check_trajectory(trajectory, pour_tdcsp, robot, scene)
+    moved = np.ptp(trajectory.positions, axis=0) > 1e-3
+    names = np.array(trajectory.joint_names)
+    assert any(n.startswith("H1_") for n in names[moved]) and any(n.startswith("H2_") for n in names[moved])
