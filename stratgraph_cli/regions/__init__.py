@@ -12,12 +12,15 @@ from stratgraph_cli.regions.cylinder import Cylinder
 from stratgraph_cli.regions.fit import InfeasibleFit, fit, fit_volume
 from stratgraph_cli.regions.frames import (
     axis_direction,
+    from_region_frame,
     orientation_from_direction,
+    orientation_from_region_frame,
     orientation_to_region_frame,
     orientation_to_rotvec,
     orientation_to_rotvec_one,
     rotvec_to_orientation,
     to_region_frame,
+    vector_from_region_frame,
     vector_to_region_frame,
 )
 from stratgraph_cli.regions.spec import MIN_DIMENSION, PARAMETERS, region_from_spec, validate_params
@@ -37,7 +40,9 @@ __all__ = [
     "axis_direction",
     "fit",
     "fit_volume",
+    "from_region_frame",
     "orientation_from_direction",
+    "orientation_from_region_frame",
     "orientation_to_region_frame",
     "orientation_to_rotvec",
     "orientation_to_rotvec_one",
@@ -45,5 +50,6 @@ __all__ = [
     "rotvec_to_orientation",
     "to_region_frame",
     "validate_params",
+    "vector_from_region_frame",
     "vector_to_region_frame",
 ]

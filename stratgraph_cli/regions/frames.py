@@ -1,8 +1,10 @@
 """Values into a region's local frame, and the orientation maps the regions use.
 
-``frame_matrix`` is always the 4×4 pose of the region frame in the world frame
-(world_T_region, as :meth:`stratgraph_cli.pose.Pose.matrix` returns). Orientations are
-3×3 rotation matrices; arrays may carry leading batch axes.
+``frame_matrix`` is always the pose of the region frame in the world frame
+(world_T_region): a 4×4 matrix as :meth:`stratgraph_cli.pose.Pose.matrix` returns, or a
+:class:`~stratgraph_cli.pose.Pose`. Orientations are 3×3 rotation matrices; arrays may
+carry leading batch axes. The ``*_from_region_frame`` helpers go back to the world, e.g.
+for samples drawn in a region.
 
 * Positions: ``to_region_frame`` (rotation and translation).
 * Free vectors (velocity, force, a direction): ``vector_to_region_frame`` (rotation only).
@@ -18,27 +20,46 @@ import math
 
 import numpy as np
 
+from stratgraph_cli.pose import Pose
+
 #: Above this angle (rad) the log map reads the axis from the symmetric part.
 _NEAR_PI = math.pi - 1e-2
 
 
+def _matrix(frame) -> np.ndarray:
+    return frame.matrix() if isinstance(frame, Pose) else np.asarray(frame, dtype=float)
+
+
 def to_region_frame(x_world, frame_matrix) -> np.ndarray:
     """Positions (..., 3) in world coordinates → coordinates in the region frame (m)."""
-    m = np.asarray(frame_matrix, dtype=float)
-    x = np.asarray(x_world, dtype=float)
-    return (x - m[:3, 3]) @ m[:3, :3]
+    m = _matrix(frame_matrix)
+    return (np.asarray(x_world, dtype=float) - m[:3, 3]) @ m[:3, :3]
+
+
+def from_region_frame(x_region, frame_matrix) -> np.ndarray:
+    """Positions (..., 3) in region coordinates → world coordinates (m)."""
+    m = _matrix(frame_matrix)
+    return np.asarray(x_region, dtype=float) @ m[:3, :3].T + m[:3, 3]
 
 
 def vector_to_region_frame(v_world, frame_matrix) -> np.ndarray:
     """Free vectors (..., 3) (velocity, force, direction) → region-frame components."""
-    m = np.asarray(frame_matrix, dtype=float)
-    return np.asarray(v_world, dtype=float) @ m[:3, :3]
+    return np.asarray(v_world, dtype=float) @ _matrix(frame_matrix)[:3, :3]
+
+
+def vector_from_region_frame(v_region, frame_matrix) -> np.ndarray:
+    """Free vectors (..., 3) in region-frame components → world components."""
+    return np.asarray(v_region, dtype=float) @ _matrix(frame_matrix)[:3, :3].T
 
 
 def orientation_to_region_frame(R_world_object, frame_matrix) -> np.ndarray:
     """Object orientations (..., 3, 3) in the world → region_T_object rotations."""
-    m = np.asarray(frame_matrix, dtype=float)
-    return m[:3, :3].T @ np.asarray(R_world_object, dtype=float)
+    return _matrix(frame_matrix)[:3, :3].T @ np.asarray(R_world_object, dtype=float)
+
+
+def orientation_from_region_frame(R_region_object, frame_matrix) -> np.ndarray:
+    """region_T_object rotations (..., 3, 3) → object orientations in the world."""
+    return _matrix(frame_matrix)[:3, :3] @ np.asarray(R_region_object, dtype=float)
 
 
 def axis_direction(R_region_object, axis=(0.0, 0.0, 1.0)) -> np.ndarray:

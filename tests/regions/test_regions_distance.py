@@ -223,3 +223,21 @@ def test_direction_cone_ignores_length_and_whole_sphere_has_no_boundary():
     everything = DirectionCone(0.0, math.pi)
     assert everything.contains(np.eye(3)).all()
     assert everything.distance_and_gradient_one((1.0, 0.0, 0.0)) == (-math.pi, (0.0, 0.0, 0.0))
+
+
+def test_inside_distance_is_the_radius_of_the_largest_inscribed_ball(region, rng):
+    pts = region.sample(rng, 200)
+    d, g = region.distance_and_gradient(pts)
+    depth = -d
+    assert np.all(depth >= 0.0)
+    u = _random_directions(rng, 200, region.dim)
+    for x, r in zip(pts, depth):
+        assert region.contains(x + u * (r * (1 - 1e-6)), tol=1e-12).all()
+    # one step past the depth along the gradient leaves the region
+    assert not region.contains(pts + g * (depth + 1e-6)[:, None], tol=0.0).any()
+
+
+def test_distance_is_one_lipschitz(region, rng):
+    a = _random_points(region, rng, 2000)
+    b = a + rng.normal(scale=0.05, size=a.shape)
+    assert np.all(np.abs(region.distance(a) - region.distance(b)) <= np.linalg.norm(a - b, axis=1) + 1e-12)

@@ -13,12 +13,15 @@ from stratgraph_cli.regions import (
     Cube,
     DirectionCone,
     axis_direction,
+    from_region_frame,
     orientation_from_direction,
+    orientation_from_region_frame,
     orientation_to_region_frame,
     orientation_to_rotvec,
     orientation_to_rotvec_one,
     rotvec_to_orientation,
     to_region_frame,
+    vector_from_region_frame,
     vector_to_region_frame,
 )
 
@@ -33,6 +36,16 @@ def test_positions_move_into_the_region_frame():
 
 def test_free_vectors_only_rotate():
     assert vector_to_region_frame([0.0, 5.0, 0.0], FRAME) == pytest.approx([5.0, 0.0, 0.0])
+
+
+def test_from_region_frame_inverts_and_poses_are_accepted():
+    pose = Pose((0.3, -0.2, 1.0), (0.4, -0.7, 2.0))
+    x = np.random.default_rng(0).normal(size=(10, 3))
+    R = Rotation.random(10, random_state=1).as_matrix()
+    assert from_region_frame(to_region_frame(x, pose), pose) == pytest.approx(x)
+    assert to_region_frame(x, pose) == pytest.approx(to_region_frame(x, pose.matrix()))
+    assert vector_from_region_frame(vector_to_region_frame(x, pose), pose) == pytest.approx(x)
+    assert orientation_from_region_frame(orientation_to_region_frame(R, pose), pose) == pytest.approx(R)
 
 
 def test_orientations_move_into_the_region_frame():
