@@ -89,7 +89,7 @@ ARMS = {
 TCP_IN_PALM = (0.045, 0.0, 0.14)   # grasp centre in front of the palm (palm frame)
 
 # Named configuration ``home``: both arms raised in front of the torso, hands open.
-# The TCPs are then at about (0.72, ∓0.2, 1.0) m, fingers pointing forward, inward and
+# The TCPs are then at about (0.76, ∓0.23, 1.01) m, fingers pointing forward, inward and
 # slightly down, palms facing each other; H2 mirrors H1 (a1, a3, a5, a7 negated).
 HOME_ARM = {
     "H1": (0.9, -0.3, -0.7, 1.9, 0.75, 0.8, -0.7),
