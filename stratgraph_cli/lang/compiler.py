@@ -167,10 +167,12 @@ class Compiler:
             if where.endswith(".sg"):
                 result = self._used_file(use, scope.path, diagnostics)
                 if result is None:
+                    scope.broken.update(n.text for n in use.names)
                     continue
                 for name in use.names:
                     graph = result.strategies.get(name.text)
                     if graph is None:
+                        scope.broken.add(name.text)
                         diagnostics.append(error(codes.UNKNOWN_IMPORTED_STRATEGY,
                                                  f"{where} defines no strategy '{name.text}'", name.span,
                                                  f"it defines: {', '.join(result.strategies) or 'nothing'}"))
@@ -183,9 +185,11 @@ class Compiler:
                 continue
             kb = self._used_kb(use, scope.path, diagnostics)
             if kb is None:
+                scope.failed_types.update(n.text for n in use.names)
                 continue
             for name in use.names:
                 if name.text not in kb.types:
+                    scope.failed_types.add(name.text)
                     known = ", ".join(sorted(kb.types)) or "none"
                     diagnostics.append(error(codes.UNKNOWN_OBJECT_TYPE,
                                              f"the knowledge base has no object type '{name.text}'", name.span,

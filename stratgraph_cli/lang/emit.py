@@ -12,19 +12,17 @@ import math
 import re
 
 from stratgraph_cli.lang.formatter import format_source
+from stratgraph_cli.lang.syntax import KEYWORDS
 from stratgraph_cli.lang.resolve import REGION_PARAMETERS, param_dimensions
 from stratgraph_cli.lang.units import Dimension, format_quantity
 from stratgraph_cli.model.constraints import DomainConstraint, Quantity, RegionKind, RegionSpec
 from stratgraph_cli.model.graph import UNBOUNDED, Interval, NodeKind, StrategyGraph
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
-#: Words the grammar reserves; they cannot name nodes, parameters or strategies.
-RESERVED = {"use", "from", "strategy", "start", "target", "node", "cond", "priority", "when", "in", "at",
-            "world", "inf"}
 
 
 def _name(text: str, what: str) -> str:
-    if not _IDENTIFIER.match(text) or text in RESERVED:
+    if not _IDENTIFIER.match(text) or text in KEYWORDS:
         raise ValueError(f"{what} {text!r} cannot be written in the strategy language "
                          "(letters, digits and '_', not a keyword)")
     return text

@@ -48,7 +48,8 @@ def parse_source(text: str, path: str) -> ParseResult:
         tree = parser.parse(text)
     except UnexpectedInput:
         return _parse_by_blocks(text, path)
-    return ParseResult(syntax.SourceFile(path, syntax.build_source(tree, path)))
+    items, diagnostics = syntax.build_source(tree, path)
+    return ParseResult(syntax.SourceFile(path, items), diagnostics)
 
 
 def _top_level_chunks(text: str) -> list[tuple[int, int]]:
@@ -112,5 +113,7 @@ def _parse_by_blocks(text: str, path: str) -> ParseResult:
             if match:
                 result.broken_strategies.add(match.group(1))
             continue
-        result.source.items.extend(syntax.build_source(tree, path))
+        items, diagnostics = syntax.build_source(tree, path)
+        result.source.items.extend(items)
+        result.diagnostics.extend(diagnostics)
     return result

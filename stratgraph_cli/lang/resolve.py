@@ -85,7 +85,8 @@ class FileScope:
     path: str
     types: dict = field(default_factory=dict)  # type name → kb ObjectType
     signatures: dict[str, Signature] = field(default_factory=dict)
-    broken: set[str] = field(default_factory=set)  # strategies that did not parse
+    broken: set[str] = field(default_factory=set)  # strategies that did not parse or import
+    failed_types: set[str] = field(default_factory=set)  # types whose `use` was reported
 
 
 class StrategyResolver:
@@ -164,7 +165,7 @@ class StrategyResolver:
                          f"parameter '{name}' has the name of a manipulator; manipulators are bound by the robot",
                          p.name.span)
                 continue
-            if type_name not in self.scope.types:
+            if type_name not in self.scope.types and type_name not in self.scope.failed_types:
                 self.err(codes.UNKNOWN_PARAMETER_TYPE, f"type '{type_name}' is not imported",
                          p.type.span, f'add it to a use line, e.g. use {type_name} from "objects"',
                          *_suggest(type_name, self.scope.types))

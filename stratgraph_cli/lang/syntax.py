@@ -11,7 +11,14 @@ from dataclasses import dataclass, field
 
 from lark import Token, Tree
 
-from stratgraph_cli.diagnostics import Span
+from stratgraph_cli.diagnostics import Diagnostic, Span, error
+
+#: Words of the grammar; the contextual lexer would accept some of them as names, the
+#: language does not (so a name means the same everywhere).
+KEYWORDS = frozenset({"use", "from", "strategy", "start", "target", "node", "cond", "priority", "when", "in",
+                      "at", "world", "inf"})
+#: Code of a keyword used as a name (a syntax error).
+KEYWORD_AS_NAME = "E001"
 
 
 @dataclass(slots=True)
@@ -222,6 +229,7 @@ class _Builder:
 
     def __init__(self, path: str) -> None:
         self.path = path
+        self.diagnostics: list[Diagnostic] = []
 
     def tok_span(self, tok: Token) -> Span:
         return Span(self.path, tok.line, tok.column, tok.end_line, tok.end_column)
@@ -231,7 +239,11 @@ class _Builder:
         return Span(self.path, m.line, m.column, m.end_line, m.end_column)
 
     def name(self, tok: Token) -> Name:
-        return Name(str(tok), self.tok_span(tok))
+        text = str(tok)
+        if text in KEYWORDS:
+            self.diagnostics.append(error(KEYWORD_AS_NAME, f"unexpected keyword '{text}'; expected a name",
+                                          self.tok_span(tok), "keywords cannot be used as names"))
+        return Name(text, self.tok_span(tok))
 
     def items(self, tree: Tree) -> list:
         out = []
@@ -373,6 +385,9 @@ class _Builder:
         return self.name(tree.children[0])  # name_value
 
 
-def build_source(tree: Tree, path: str) -> list:
-    """The top-level items (UseDecl / StrategyDecl) of a parsed ``start`` tree."""
-    return _Builder(path).items(tree)
+def build_source(tree: Tree, path: str) -> tuple[list, list[Diagnostic]]:
+    """The top-level items (UseDecl / StrategyDecl) of a parsed ``start`` tree, and
+    the syntax errors the grammar leaves to it (keywords used as names)."""
+    builder = _Builder(path)
+    items = builder.items(tree)
+    return items, builder.diagnostics

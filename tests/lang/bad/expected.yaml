@@ -1,0 +1,94 @@
+# Expected diagnostics of every file in this folder: CODE LINE:COL, in source order.
+# Each file exercises one family of checks; tests/lang/test_lang_bad_corpus.py compares
+# the compiler's findings with these lists exactly (no more, no fewer).
+
+binary.sg:
+  - E002 1:1
+calls.sg:
+  - E601 13:14
+  - E602 14:14
+  - E603 15:46
+  - E604 16:27
+  - E606 17:35
+  - E602 18:14
+  - E607 18:27
+  - E604 18:39
+  - E605 24:14
+  - E605 30:14
+  - E605 36:14
+empty.sg:
+  - W001 1:1
+inconsistent.sg: []
+missing_brace.sg:
+  - E003 7:56
+  - E108 12:10
+names.sg:
+  - E113 2:5
+  - E101 3:5
+  - E105 5:22
+  - E106 5:40
+  - E107 8:13
+  - E108 11:10
+  - E108 12:5
+  - E104 15:10
+not_utf8.sg:
+  - E004 3:14
+objects.sg:
+  - E109 7:9
+  - E110 8:13
+  - E112 9:13
+  - E112 10:13
+  - E111 11:33
+  - E110 12:58
+  - E110 13:12
+  - E114 14:18
+  - E114 15:17
+  - E114 16:9
+  - E111 17:17
+regions.sg:
+  - E501 7:18
+  - E502 8:18
+  - E504 9:42
+  - E503 10:47
+  - E504 11:40
+  - E402 12:31
+  - E504 13:34
+  - E505 14:18
+  - E506 15:27
+  - E402 16:54
+  - E505 17:24
+  - E505 18:27
+  - E507 19:39
+  - E506 20:58
+  - E506 21:69
+  - E402 21:92
+  - E504 22:43
+  - E402 23:42
+structure.sg:
+  - E201 3:10
+  - E203 3:10
+  - E202 9:11
+  - E204 11:12
+  - E205 18:13
+  - E205 18:21
+  - E206 29:5
+  - E207 42:5
+  - E208 42:26
+syntax_errors.sg:
+  - E002 6:22
+  - E001 12:17
+time.sg:
+  - E301 3:17
+  - E303 4:16
+  - E302 4:33
+  - E301 5:12
+  - W301 6:12
+  - E402 7:15
+  - E403 7:27
+  - E401 7:40
+truncated.sg:
+  - E003 4:19
+uses.sg:
+  - E102 2:13
+  - E103 3:16
+  - E103 4:17

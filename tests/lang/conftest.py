@@ -1,0 +1,34 @@
+"""Shared fixtures of the language tests: the shipped library and a CLI runner."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import stratgraph_cli.cli.main  # noqa: F401  (registers every command on the app)
+from stratgraph_cli.resources import strategies_dir
+
+LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))
+
+
+@pytest.fixture
+def runner() -> CliRunner:
+    return CliRunner()
+
+
+@pytest.fixture
+def write(tmp_path: Path):
+    """Write a file under the test's tmp folder and return its path."""
+
+    def _write(name: str, text: str | bytes) -> Path:
+        path = tmp_path / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(text, bytes):
+            path.write_bytes(text)
+        else:
+            path.write_text(text, encoding="utf-8")
+        return path
+
+    return _write

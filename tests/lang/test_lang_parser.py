@@ -1,0 +1,145 @@
+"""The grammar and parser: what parses, and syntax errors in words at the right place."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from stratgraph_cli.lang import syntax
+from stratgraph_cli.lang.parser import lark_parser, parse_source
+from stratgraph_cli.lang.syntax_errors import TERMINAL_WORDS
+
+DESIGN_EXAMPLE = '''
+use Cup, Bottle from "objects"            # knowledge-base object types
+
+strategy PourIn(bottle: Bottle, cup: Cup) {
+    start s
+    target t
+    node ready, above, tilted, upright
+
+    s -> ready [0 s, 5 s] {
+        cup.opening.r in Sphere(r0 = 250 mm, r1 = 2 m) at world
+    }
+    ready -> above [0 s, 4 s] {
+        bottle.q in Cone(a0 = 0 deg, a1 = 30 deg, h = 1) at world   # upright, no spill
+    }
+    above { bottle.opening.r in cup.opening }
+    above -> tilted [500 ms, 3 s] {
+        bottle.opening.r in cup.opening
+        bottle.q in Cone(a0 = 70 deg, a1 = 120 deg, h = 1) at world
+    }
+    tilted -> upright [500 ms, 3 s] { bottle.opening.r in cup.opening }
+    upright -> t [0 s, 5 s] { bottle.q in Cone(a0 = 0 deg, a1 = 30 deg, h = 1) at world }
+    cond tilted -> upright priority 2 when { H1.f in Cube(r = [2 N, 2 N, 50 N]) }
+}
+
+strategy Serve(bottle: Bottle, cup: Cup) {
+    start s
+    target t
+    node poured
+    s -> poured : PourIn(bottle = bottle, cup = cup)
+    poured -> t [0 s, 10 s] { }
+}
+'''
+
+
+def parse_ok(text: str) -> syntax.SourceFile:
+    result = parse_source(text, "t.sg")
+    assert result.diagnostics == []
+    return result.source
+
+
+def test_parser_is_built_once():
+    assert lark_parser() is lark_parser()
+
+
+def test_every_terminal_has_words():
+    names = {t.name for t in lark_parser().terminals}
+    assert names - set(TERMINAL_WORDS) == set()
+    assert not any(n.startswith("__ANON") for n in names)
+
+
+def test_design_example_parses():
+    source = parse_ok(DESIGN_EXAMPLE)
+    assert [s.name.text for s in source.strategies] == ["PourIn", "Serve"]
+    assert [n.text for n in source.uses[0].names] == ["Cup", "Bottle"]
+    pour = source.strategies[0]
+    kinds = [type(s).__name__ for s in pour.statements]
+    assert kinds.count("ArcDecl") == 5 and kinds.count("CondArcDecl") == 1
+    serve_call = source.strategies[1].statements[3]
+    assert serve_call.call.name.text == "PourIn"
+    assert [a.value.text for a in serve_call.call.arguments] == ["bottle", "cup"]
+
+
+def test_constrained_objects_selections_and_composed_frames():
+    source = parse_ok('''strategy A() {
+        start s
+        target t at [1 s, 2 s] | [3 s, inf]
+        s -> t [0 s, 1 s] | [2 s, 3 s] {
+            H1.theta[0..3, 5] in Cube(r = [1 deg, 1 deg, 1 deg, 1 deg, 1 deg])
+            H1.theta[2] in Cube(r = [1 deg])
+            X.frame.r in Cylinder(r0 = 0 mm, r1 = 1 cm, h = 2 m) at cup.opening * Pose(xyz = [0 mm, 0 mm, 20 mm], rpy = [0 deg, 0 deg, 90 deg])
+            H1.v in Sphere(r0 = 0 mm/s, r1 = 1 m/s) at world
+        }
+    }''')
+    stmts = source.strategies[0].statements
+    assert len(stmts[1].items[0].window.items) == 2
+    block = stmts[2].block.constraints
+    assert [(i.lo.number, i.hi.number if i.hi else None) for i in block[0].obj.selection] == [("0", "3"), ("5", None)]
+    placement = block[2].region.placement
+    assert [p.text for p in placement.parts] == ["cup", "opening"] and placement.poses[0].name.text == "Pose"
+    assert block[3].region.call.arguments[1].value.unit == "m/s"
+
+
+def test_positions_are_one_based_and_exact():
+    source = parse_ok("strategy A() {\n  start s\n  target t\n  s -> t [0 s, 5 s]\n}\n")
+    arc = source.strategies[0].statements[2]
+    assert (arc.span.line, arc.span.col) == (4, 3)
+    assert (arc.target.span.line, arc.target.span.col, arc.target.span.end_col) == (4, 8, 9)
+
+
+@pytest.mark.parametrize("text, line, col, words", [
+    ("strategy A() { a -> b [0 s, 1 s %] }", 1, 33, "unexpected character '%'"),
+    ("strategy A() { node 5 }", 1, 21, "unexpected number '5'; expected a name"),
+    ("strategy A() { s -> t [0 s, 5", 1, 30, "expected a unit such as mm, s or deg"),
+    ("strategy A( { }", 1, 13, "unexpected '{'; expected a name or ')'"),
+    ("strategy A() { start s target t s -> t : }", 1, 42, "unexpected '}'; expected a name"),
+    ("strategy strategy() {}", 1, 10, "unexpected keyword 'strategy'; expected a name"),
+    ("use Cup from objects", 1, 14, 'expected a quoted source such as "objects"'),
+])
+def test_syntax_errors_say_what_was_expected_in_words(text, line, col, words):
+    result = parse_source(text, "t.sg")
+    assert len(result.diagnostics) == 1
+    d = result.diagnostics[0]
+    assert (d.span.line, d.span.col) == (line, col)
+    assert words in d.message
+    assert not re.search(r"\b_?[A-Z]{3,}\b|__ANON|\$END", d.message), d.message
+
+
+def test_a_syntax_error_does_not_hide_other_blocks():
+    text = ("strategy A() { start s target t s -> t [0 s 1 s] }\n"
+            "strategy B() { node x, }\n"
+            "strategy C() { start s target t s -> t }\n")
+    result = parse_source(text, "t.sg")
+    assert [(d.span.line, d.code) for d in result.diagnostics] == [(1, "E001"), (2, "E001")]
+    assert result.broken_strategies == {"A", "B"}
+    assert [s.name.text for s in result.source.strategies] == ["C"]
+
+
+def test_a_missing_closing_brace_is_contained_by_the_next_top_level_line():
+    text = "strategy A() {\n  start s\n\nstrategy B() { start s target t s -> t }\n"
+    result = parse_source(text, "t.sg")
+    assert [d.code for d in result.diagnostics] == ["E003"]
+    assert "end of block" in result.diagnostics[0].message
+    assert [s.name.text for s in result.source.strategies] == ["B"]
+
+
+@pytest.mark.parametrize("text", ["", "   \n\n", "# only a comment\n"])
+def test_empty_input_parses_to_nothing(text):
+    assert parse_ok(text).items == []
+
+
+def test_keywords_are_reserved():
+    result = parse_source("strategy A() { node at }", "t.sg")
+    assert result.diagnostics and "keyword 'at'" in result.diagnostics[0].message
