@@ -1,0 +1,58 @@
+"""``stratgraph learn``: writes a checked strategy next to the input, clear errors, exit codes."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+import stratgraph_cli.cli.main  # noqa: F401  (registers every command on the app)
+from stratgraph_cli.cli.app import app
+
+from learning_data import DEMOS
+
+runner = CliRunner()
+
+
+def test_learn_writes_a_strategy_next_to_the_input_that_passes_check(tmp_path: Path) -> None:
+    demo = tmp_path / "pour_in_1.mcap"
+    shutil.copy(DEMOS / "pour_in_1.mcap", demo)
+    result = runner.invoke(app, ["learn", str(demo), "--name", "PourLearned", "--explain"])
+    assert result.exit_code == 0, result.output
+    out = tmp_path / "pour_in_1.sg"
+    text = out.read_text()
+    assert "strategy PourLearned(bottle: Bottle, cup: Cup)" in text
+    assert "bottle.opening.r in cup.opening" in text
+    assert "learned strategy PourLearned" in result.stderr
+    assert "node n1 at" in result.stderr and "candidates" in result.stderr  # --explain
+    checked = runner.invoke(app, ["check", str(out)])
+    assert checked.exit_code == 0, checked.output
+
+
+def test_learn_from_several_demonstrations_with_options(tmp_path: Path) -> None:
+    out = tmp_path / "learned.sg"
+    mapping = tmp_path / "map.yaml"
+    mapping.write_text('"/F1/wrench": "-"\n')
+    result = runner.invoke(app, ["learn", str(DEMOS / "pour_in_1.mcap"), str(DEMOS / "pour_in_2.mcap"),
+                                 "-o", str(out), "--map-file", str(mapping), "--map", "/G1/joint_states=-",
+                                 "--margin", "1cm", "--angle-margin", "5deg", "--optimizer", "nelder-mead"])
+    assert result.exit_code == 0, result.output
+    text = out.read_text()
+    assert "F1.f" not in text and "G1.theta" not in text
+    assert "from 2 demonstration(s)" in result.stderr
+
+
+def test_bad_input_exits_2_with_one_line(tmp_path: Path) -> None:
+    missing = runner.invoke(app, ["learn", str(tmp_path / "none.mcap")])
+    assert missing.exit_code == 2 and "none.mcap: no such file" in missing.stderr
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes((DEMOS / "place_1.mcap").read_bytes()[:5000])
+    truncated = runner.invoke(app, ["learn", str(cut)])
+    assert truncated.exit_code == 2 and "cut.mcap: truncated or corrupt MCAP" in truncated.stderr
+    assert "Traceback" not in truncated.output
+    bad = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--margin", "5deg"])
+    assert bad.exit_code == 2 and "--margin '5deg'" in bad.stderr
+    bad_map = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--map", "nothing"])
+    assert bad_map.exit_code == 2 and "TOPIC=OBJECT" in bad_map.stderr
+    assert not list(tmp_path.glob("*.sg"))
