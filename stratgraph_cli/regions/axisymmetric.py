@@ -120,9 +120,8 @@ class AxisymmetricRegion(Region):
         return (-best if inside else best), gs, gz, inside, cs, cz
 
     def distance_and_gradient_one(self, x):
+        x = self._one(x)
         n = len(x)
-        if n != self.dim:
-            self._check_one(x)
         z = x[-1]
         if n == 3:
             x0, x1 = x[0], x[1]
@@ -138,18 +137,16 @@ class AxisymmetricRegion(Region):
         return d, tuple([u * gs for u in unit]) + (gz,)
 
     def distance_one(self, x):
-        if len(x) != self.dim:
-            self._check_one(x)
+        x = self._one(x)
         return self._section_one(math.hypot(*x[:-1]), x[-1])[0]
 
     def project_one(self, x):
+        x = self._one(x)
         n = len(x)
-        if n != self.dim:
-            self._check_one(x)
         perp = x[:-1]
         s = math.hypot(*perp)
         _, _, _, inside, cs, cz = self._section_one(s, x[-1])
         if inside:
-            return tuple([float(v) for v in x])
+            return tuple(x)
         unit = [v / s for v in perp] if s > 0.0 else [1.0] + [0.0] * (n - 2)
         return tuple([u * cs for u in unit]) + (cz,)

@@ -113,9 +113,16 @@ class Region(ABC):
     def project_one(self, x: Sequence[float]) -> tuple[float, ...]:
         """Closest point of the region to one point, as a tuple."""
 
-    def _check_one(self, x: Sequence[float]) -> None:
+    def _one(self, x: Sequence[float]) -> Sequence[float]:
+        """One point as a sequence of Python floats (arrays and NumPy scalars are
+        converted; a tuple or list whose first entry is a float is taken as is)."""
+        if type(x) is np.ndarray:
+            x = x.tolist()
+        elif len(x) and type(x[0]) is not float:
+            x = [float(v) for v in x]
         if len(x) != self.dim:
             raise ValueError(f"expected a point with {self.dim} coordinates, got {len(x)}")
+        return x
 
     def distance_one(self, x: Sequence[float]) -> float:
         """Signed distance of one point, a Python float."""

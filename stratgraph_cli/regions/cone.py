@@ -207,10 +207,10 @@ class DirectionCone(Region):
 
     # ---- scalar -----------------------------------------------------------------------
     def _polar_one(self, x):
-        self._check_one(x)
+        x = self._one(x)
         perp = x[:-1]
         s = math.hypot(*perp)
-        z = float(x[-1])
+        z = x[-1]
         theta = math.atan2(s, z) if (s > 0.0 or z != 0.0) else 0.0
         w = tuple(v / s for v in perp) if s > 0.0 else (1.0,) + (0.0,) * (len(perp) - 1)
         return theta, w

@@ -74,7 +74,7 @@ class Cube(Region):
     # ---- scalar -----------------------------------------------------------------------
     def distance_and_gradient_one(self, x):
         r = self.r
-        self._check_one(x)
+        x = self._one(x)
         q = [abs(v) - h for v, h in zip(x, r)]
         worst = max(q)
         if worst <= 0.0:
@@ -88,7 +88,7 @@ class Cube(Region):
 
     def distance_one(self, x):
         r = self.r
-        self._check_one(x)
+        x = self._one(x)
         q = [abs(v) - h for v, h in zip(x, r)]
         worst = max(q)
         if worst <= 0.0:
@@ -96,5 +96,5 @@ class Cube(Region):
         return math.hypot(*[v for v in q if v > 0.0])
 
     def project_one(self, x):
-        self._check_one(x)
+        x = self._one(x)
         return tuple([min(max(v, -h), h) for v, h in zip(x, self.r)])

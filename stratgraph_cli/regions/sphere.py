@@ -74,8 +74,7 @@ class Sphere(Region):
 
     # ---- scalar -----------------------------------------------------------------------
     def distance_and_gradient_one(self, x):
-        if len(x) != self.dim:
-            self._check_one(x)
+        x = self._one(x)
         rho = math.hypot(*x)
         if rho == 0.0:
             unit = [0.0] * (self.dim - 1) + [1.0]
@@ -89,16 +88,14 @@ class Sphere(Region):
         return outer, tuple([v * k for v in x])
 
     def distance_one(self, x):
-        if len(x) != self.dim:
-            self._check_one(x)
+        x = self._one(x)
         rho = math.hypot(*x)
         outer = rho - self.r1
         inner = self.r0 - rho
         return inner if self.r0 > 0.0 and inner > outer else outer
 
     def project_one(self, x):
-        if len(x) != self.dim:
-            self._check_one(x)
+        x = self._one(x)
         rho = math.hypot(*x)
         if rho == 0.0:
             return (0.0,) * (self.dim - 1) + (self.r0,)

@@ -208,6 +208,19 @@ def test_scalar_path_agrees_with_vectorised_path(name, rng):
         assert region.contains_one(row) == bool(d[i] <= 1e-9)
 
 
+@pytest.mark.parametrize("name", list(BOUNDED) + list(DIRECTIONS))
+def test_scalar_path_returns_python_floats_for_numpy_input(name):
+    region = {**BOUNDED, **DIRECTIONS}[name]
+    arr = np.linspace(0.05, 0.2, region.dim)
+    for given in (arr, tuple(arr), list(arr)):
+        d, g = region.distance_and_gradient_one(given)
+        p = region.project_one(given)
+        assert type(d) is float and all(type(v) is float for v in g + p)
+        assert d == region.distance_one(arr.tolist())
+    with pytest.raises(ValueError, match="coordinates"):
+        region.distance_one(())
+
+
 def test_singular_points_have_unit_gradients():
     assert Sphere(0.5, 1.0).distance_and_gradient_one((0.0, 0.0, 0.0)) == (0.5, (-0.0, -0.0, -1.0))
     d, g = Cylinder(0.2, 0.5, 1.0).distance_and_gradient_one((0.0, 0.0, 0.5))
