@@ -47,3 +47,20 @@ def test_library_strategy_clustered_rendering_has_every_own_node(path, tmp_path)
         calls = [a for a in graph.arcs if a.call is not None]
         inner = sum(len(result.available[a.call.strategy].nodes) - 2 for a in calls)
         assert len(nodes) >= len(graph.nodes) + inner
+
+
+def test_docs_diagram_is_up_to_date_with_the_library(tmp_path):
+    """docs/pour_in.svg shows the current pour_in.sg (regenerate with tools/render_docs.sh)."""
+    docs = strategies_dir().parents[1] / "docs" / "pour_in.svg"
+    if not docs.is_file():
+        pytest.skip("not a checkout (docs/ is not shipped in the wheel)")
+    result = compile_file(strategies_dir() / "pour_in.sg")
+    fresh = tmp_path / "fresh.svg"
+    write_rendering(render_graph(result.strategies["PourIn"], result.available, layout="tb"), fresh)
+
+    def content(path):
+        root = ET.parse(path).getroot()
+        return sorted(" ".join(t.text or "" for t in g.iter(f"{SVG}text")) + g.find(f"{SVG}title").text
+                      for g in root.iter(f"{SVG}g") if g.get("class") in ("node", "edge", "cluster"))
+
+    assert content(docs) == content(fresh), "run tools/render_docs.sh"
