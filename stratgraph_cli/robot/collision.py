@@ -109,34 +109,60 @@ def build_robot_geometry(desc: RobotDescription, model: pin.Model) -> pin.Geomet
 class CollisionWorld:
     """Robot geometry plus scene objects, checked at a configuration with a broad phase.
 
-    Active pairs: the robot's own pairs; every scene object against every robot
-    geometry on another joint that it does not ignore; scene objects against each
-    other unless both are fixed to the same joint (e.g. two obstacles in the world).
+    Build one with :meth:`build`. Active pairs: the robot's own pairs; every scene
+    object against every robot geometry on another joint that it does not ignore;
+    scene objects against each other unless both are fixed to the same joint (e.g. two
+    obstacles in the world). The broad phase is coal's sweep-and-prune (SSaP), which
+    measured faster than the dynamic AABB tree on every shipped robot.
     """
 
-    def __init__(self, model: pin.Model, robot_geometry: pin.GeometryModel, objects: list[WorldObject] = ()) -> None:
+    def __init__(self, model: pin.Model, geometry: pin.GeometryModel, names: list[str]) -> None:
         self.model = model
         self.data = model.createData()
-        self.geometry = robot_geometry.copy()
+        self.geometry = geometry
+        self.names = names
+        self.geometry_data = pin.GeometryData(self.geometry)
+        self.manager = pin.BroadPhaseManager_SSaPCollisionManager(self.model, self.geometry, self.geometry_data)
+
+    @classmethod
+    def build(cls, model: pin.Model, robot_geometry: pin.GeometryModel, objects: list[WorldObject] = ()) -> "CollisionWorld":
+        """The world of the robot (its filtered pairs) and ``objects``."""
+        geometry = robot_geometry.copy()
         n_robot = robot_geometry.ngeoms
-        self.names = [link_of_geometry(model, robot_geometry, i) for i in range(n_robot)]
+        names = [link_of_geometry(model, robot_geometry, i) for i in range(n_robot)]
         robot_joints = [robot_geometry.geometryObjects[i].parentJoint for i in range(n_robot)]
         added: list[tuple[int, WorldObject]] = []
         for obj in objects:
-            index = self.geometry.addGeometryObject(
+            index = geometry.addGeometryObject(
                 pin.GeometryObject(f"scene/{obj.name}/{len(added)}", obj.parent_joint, obj.parent_frame,
                                    obj.placement, obj.geometry))
-            self.names.append(obj.name)
+            names.append(obj.name)
             for i in range(n_robot):
                 if robot_joints[i] != obj.parent_joint and robot_joints[i] not in obj.ignore_joints:
-                    self.geometry.addCollisionPair(pin.CollisionPair(i, index))
+                    geometry.addCollisionPair(pin.CollisionPair(i, index))
             for other_index, other in added:
                 if other.parent_joint != obj.parent_joint and other.name != obj.name:
-                    self.geometry.addCollisionPair(pin.CollisionPair(other_index, index))
+                    geometry.addCollisionPair(pin.CollisionPair(other_index, index))
             added.append((index, obj))
-        self.geometry_data = pin.GeometryData(self.geometry)
-        self.manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
-            self.model, self.geometry, self.geometry_data)
+        return cls(model, geometry, names)
+
+    def moving(self, q_indices: np.ndarray) -> "CollisionWorld":
+        """A world checking only the pairs whose relative pose changes when the joints at
+        ``q_indices`` move (mimic joints follow their joint).
+
+        The other pairs are rigid with respect to each other while only those joints
+        move: check them once (e.g. with :meth:`in_collision` on the start) and use the
+        returned world in a planner's inner loop.
+        """
+        model = self.model
+        moving = {j for j in range(1, model.njoints)
+                  if model.joints[j].nq > 0 and model.joints[j].idx_q in set(int(i) for i in q_indices)}
+        moving |= {a for a, b in zip(model.mimicking_joints, model.mimicked_joints) if b in moving}
+        support = [frozenset(model.supports[j]) & moving for j in range(model.njoints)]
+        geometry = self.geometry.copy()
+        joints = [obj.parentJoint for obj in geometry.geometryObjects]
+        _remove_pairs(geometry, lambda a, b: support[joints[a]] == support[joints[b]])
+        return CollisionWorld(model, geometry, list(self.names))
 
     @property
     def active_pairs(self) -> list[tuple[int, int]]:

@@ -7,6 +7,7 @@ Errors are measured in the world: position error in m, orientation error as the 
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -18,6 +19,8 @@ from stratgraph_cli.robot.model import WORLD_ALIGNED
 if TYPE_CHECKING:
     from stratgraph_cli.io.scene import Scene
     from stratgraph_cli.robot.model import Robot
+
+STALL_ITERATIONS = 12  # iterations without a 2 % drop of the squared error before a restart
 
 
 def _columns(robot: "Robot", frame: str | int, joints: np.ndarray | str | None) -> tuple[int, np.ndarray]:
@@ -83,6 +86,7 @@ def solve_ik(
         q = base.copy()
         if attempt > 0:
             q[cols] = rng.uniform(lower, upper)
+        best, since_best = math.inf, 0
         for _ in range(max_iters):
             jacobian = pin.computeFrameJacobian(model, data, q, fid, WORLD_ALIGNED)
             placement = data.oMf[fid]
@@ -104,6 +108,13 @@ def solve_ik(
                 if scene is None or not robot.in_collision(q, scene):
                     return q
                 break
+            size = float(error @ error)
+            if size < 0.98 * best:
+                best, since_best = size, 0
+            else:
+                since_best += 1
+                if since_best > STALL_ITERATIONS:  # stuck (a joint limit or a singularity): restart
+                    break
             sub = jacobian[:rows, cols]
             step = sub.T @ np.linalg.solve(sub @ sub.T + regulariser, error)
             largest = np.abs(step).max()

@@ -250,7 +250,7 @@ class Robot:
         if scene is not None:
             return scene.collision_world()
         if self._self_world is None:
-            self._self_world = CollisionWorld(self.model, self.geometry)
+            self._self_world = CollisionWorld.build(self.model, self.geometry)
         return self._self_world
 
     def in_collision(self, q: np.ndarray, scene: "Scene | None" = None) -> bool:

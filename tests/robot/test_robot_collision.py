@@ -63,3 +63,41 @@ def test_adjacent_and_srdf_pairs_are_not_checked(panda):
     assert frozenset(("panda_link1", "panda_link5")) in pairs
     assert frozenset(("panda_link2", "panda_hand")) in pairs
     assert all(len(p) == 2 for p in pairs)  # no link is checked against itself
+
+
+def test_two_arms_with_held_objects_match_pairwise_coal():
+    from stratgraph_cli import resources
+    from stratgraph_cli.io.scene import load_scene
+
+    scene = load_scene(resources.scenes_dir() / "kitchen_pour.yaml")
+    robot, world = scene.robot, scene.collision_world()
+    names = world.names
+    pairs = {frozenset((names[a], names[b])) for a, b in world.active_pairs}
+    assert frozenset(("H1_link4", "H2_link4")) in pairs  # arm against arm
+    assert frozenset(("bottle", "mug")) in pairs  # held object against held object
+    assert frozenset(("bottle", "H2_link5")) in pairs  # held object against the other arm
+    rng = np.random.default_rng(9)
+    outcomes = set()
+    for i in range(40):
+        q = scene.start + rng.normal(0.0, 0.4, robot.nq) if i % 2 else robot.random_configuration(rng)
+        reference = _pairwise(world, q)
+        assert scene.in_collision(q) == bool(reference)
+        outcomes.add(bool(reference))
+    assert outcomes == {True, False}
+
+
+def test_moving_world_drops_only_rigid_pairs(panda, panda_scene):
+    world = panda_scene.collision_world()
+    arm = panda.manipulator("H1").q_indices[3:]  # joints 4..7 move, 1..3 and the fingers stay
+    moving = world.moving(arm)
+    assert 0 < len(moving.active_pairs) < len(world.active_pairs)
+    names = moving.names
+    kept = {frozenset((names[a], names[b])) for a, b in moving.active_pairs}
+    assert frozenset(("panda_link1", "table")) not in kept  # rigid while joints 4..7 move
+    assert frozenset(("panda_link1", "panda_link5")) in kept
+    rng = np.random.default_rng(10)
+    base = panda_scene.start
+    for _ in range(100):
+        q = base.copy()
+        q[arm] = rng.uniform(panda.lower[arm], panda.upper[arm])
+        assert moving.in_collision(q) == world.in_collision(q)  # the start is collision-free
