@@ -303,7 +303,7 @@
     <origin xyz="0 0 0.05" rpy="0 0 0" />
   </joint>
   <link name="H1_flange" />
-  <!-- Schunk SAH hand G1 on H1 -->
+  <!-- Schunk SAH right hand G1 on H1 -->
   <joint name="G1_palm_joint" type="fixed">
     <parent link="H1_flange" />
     <child link="G1_palm" />
@@ -1277,7 +1277,7 @@
     <origin xyz="0 0 0.05" rpy="0 0 0" />
   </joint>
   <link name="H2_flange" />
-  <!-- Schunk SAH hand G2 on H2 -->
+  <!-- Schunk SAH left hand G2 on H2 -->
   <joint name="G2_palm_joint" type="fixed">
     <parent link="H2_flange" />
     <child link="G2_palm" />
@@ -1351,8 +1351,8 @@
   <joint name="G2_index_abd" type="revolute">
     <parent link="G2_palm" />
     <child link="G2_index_knuckle" />
-    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0383972435439 0 0" />
-    <axis xyz="1 0 0" />
+    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0383972435439 0 0" />
+    <axis xyz="-1 0 0" />
     <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_index_knuckle">
@@ -1506,7 +1506,7 @@
     <parent link="G2_palm" />
     <child link="G2_middle_knuckle" />
     <origin xyz="-0.003 0 0.1606" rpy="0 0 0" />
-    <axis xyz="1 0 0" />
+    <axis xyz="-1 0 0" />
     <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_middle_knuckle">
@@ -1659,8 +1659,8 @@
   <joint name="G2_ring_abd" type="revolute">
     <parent link="G2_palm" />
     <child link="G2_ring_knuckle" />
-    <origin xyz="-0.003 -0.0403 0.1558" rpy="0.0307177948351 0 0" />
-    <axis xyz="1 0 0" />
+    <origin xyz="-0.003 0.0403 0.1558" rpy="-0.0307177948351 0 0" />
+    <axis xyz="-1 0 0" />
     <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_ring_knuckle">
@@ -1813,8 +1813,8 @@
   <joint name="G2_thumb_rot" type="revolute">
     <parent link="G2_palm" />
     <child link="G2_thumb_arm" />
-    <origin xyz="-0.003 0.0271 0.1028" rpy="0 0 0" />
-    <axis xyz="0 0 1" />
+    <origin xyz="-0.003 -0.0271 0.1028" rpy="0 0 0" />
+    <axis xyz="0 0 -1" />
     <limit lower="0" upper="1.57079632679" effort="2" velocity="2" />
   </joint>
   <link name="G2_thumb_arm">
@@ -1841,7 +1841,7 @@
     <parent link="G2_thumb_arm" />
     <child link="G2_thumb_knuckle" />
     <origin xyz="0.0855 0 0" rpy="0 0 3.14159265359" />
-    <axis xyz="1 0 0" />
+    <axis xyz="-1 0 0" />
     <limit lower="-0.349065850399" upper="0.349065850399" effort="2" velocity="2" />
   </joint>
   <link name="G2_thumb_knuckle">

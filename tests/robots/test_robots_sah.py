@@ -16,6 +16,8 @@ HANDS = ("G1", "G2")
 BASES = {"index": (-0.003, 0.0403, 0.1558), "middle": (-0.003, 0.0, 0.1606), "ring": (-0.003, -0.0403, 0.1558)}
 THUMB_BASE_AT_ZERO = (0.0825, 0.0271, 0.1028)
 THUMB_AXIS_POINT = (-0.003, 0.0271)
+MIRROR = np.diag([1.0, -1.0, 1.0])   # G1 is a right hand (published numbers), G2 its mirror image
+HANDEDNESS = {"G1": np.eye(3), "G2": MIRROR}
 
 
 def in_palm(model, q, hand, frame):
@@ -47,18 +49,19 @@ def test_palm_frame_is_the_flange_frame(kuka_model, hand):
 @pytest.mark.parametrize("hand", HANDS)
 def test_finger_bases_are_at_the_published_places(kuka_model, hand):
     q = set_joints(kuka_model, {})
+    flip = HANDEDNESS[hand]
     for finger, xyz in BASES.items():
-        np.testing.assert_allclose(in_palm(kuka_model, q, hand, f"{hand}_{finger}_knuckle").translation, xyz,
-                                   atol=1e-9)
+        np.testing.assert_allclose(in_palm(kuka_model, q, hand, f"{hand}_{finger}_knuckle").translation,
+                                   flip @ xyz, atol=1e-12)
     np.testing.assert_allclose(in_palm(kuka_model, q, hand, f"{hand}_thumb_knuckle").translation,
-                               THUMB_BASE_AT_ZERO, atol=1e-9)
+                               flip @ THUMB_BASE_AT_ZERO, atol=1e-12)
 
 
 @pytest.mark.parametrize("hand", HANDS)
 def test_thumb_base_turns_about_an_axis_parallel_to_z_with_the_published_arm(kuka_model, hand):
     for angle in (0.0, 0.5, math.pi / 2):
         q = set_joints(kuka_model, {f"{hand}_thumb_rot": angle})
-        base = in_palm(kuka_model, q, hand, f"{hand}_thumb_knuckle").translation
+        base = HANDEDNESS[hand] @ in_palm(kuka_model, q, hand, f"{hand}_thumb_knuckle").translation
         offset = base[:2] - THUMB_AXIS_POINT
         assert np.linalg.norm(offset) == pytest.approx(0.0855, abs=1e-9)
         assert math.atan2(offset[1], offset[0]) == pytest.approx(angle, abs=1e-9)
@@ -94,6 +97,23 @@ def test_index_and_ring_splay_outwards_by_their_tilt(kuka_model):
         z = in_palm(kuka_model, q, "G1", f"G1_{finger}_knuckle").rotation[:, 2]
         assert math.degrees(math.atan2(z[1], z[2])) == pytest.approx(tilt, abs=1e-9)
         assert z[0] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_left_hand_is_the_mirror_image_of_the_right_hand(kuka_model, kuka_yaml):
+    rng = np.random.default_rng(5)
+    joints = [j.removeprefix("G1_") for j in kuka_yaml["manipulators"]["G1"]["joints"]]
+    lo = np.array([kuka_model.lowerPositionLimit[kuka_model.joints[kuka_model.getJointId(f"G1_{j}")].idx_q]
+                   for j in joints])
+    hi = np.array([kuka_model.upperPositionLimit[kuka_model.joints[kuka_model.getJointId(f"G1_{j}")].idx_q]
+                   for j in joints])
+    links = [f"{f}_{part}" for f in FINGERS for part in ("knuckle", "proximal", "middle", "distal", "tip")]
+    for _ in range(20):
+        values = dict(zip(joints, rng.uniform(lo, hi)))
+        q = set_joints(kuka_model, {f"{h}_{j}": v for h in ("G1", "G2") for j, v in values.items()})
+        for link in links + ["thumb_arm"]:
+            right = in_palm(kuka_model, q, "G1", f"G1_{link}").translation
+            left = in_palm(kuka_model, q, "G2", f"G2_{link}").translation
+            np.testing.assert_allclose(left, MIRROR @ right, atol=1e-12, err_msg=link)
 
 
 @pytest.mark.parametrize("finger", FINGERS)
