@@ -16,7 +16,15 @@ import timeit
 
 import numpy as np
 
-from stratgraph_cli.regions import Cone, Cube, Cylinder, DirectionCone, Sphere, orientation_to_rotvec, orientation_to_rotvec_one
+from stratgraph_cli.regions import (
+    Cone,
+    Cube,
+    Cylinder,
+    DirectionCone,
+    Sphere,
+    orientation_to_rotvec,
+    orientation_to_rotvec_one,
+)
 
 REGIONS = {
     "Sphere": Sphere(0.25, 2.0),

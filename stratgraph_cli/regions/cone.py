@@ -85,7 +85,7 @@ class Cone(AxisymmetricRegion):
             [
                 Edge((0.0, 0.0), (s0, c0), h / c0, (-c0, s0), a0 > 0.0),
                 side,
-                Edge(top_left, (1.0, 0.0), h * (self._t1 - self._t0), (0.0, 1.0), True),
+                Edge(top_left, (1.0, 0.0), math.inf if self.unbounded else h * (self._t1 - self._t0), (0.0, 1.0), True),
             ],
             [(-c0, s0, 0.0), side_plane, (0.0, 1.0, h)],
         )

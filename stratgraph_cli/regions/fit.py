@@ -48,7 +48,9 @@ def _base_check(kind: RegionKind, z: np.ndarray) -> None:
         )
 
 
-def fit(kind: RegionKind, points, margin: float = 0.0, *, directions: bool = False, angle_margin: float = 0.0) -> Region:
+def fit(
+    kind: RegionKind, points, margin: float = 0.0, *, directions: bool = False, angle_margin: float = 0.0
+) -> Region:
     """Smallest ``kind`` region in the points' frame that encloses all ``points`` (N, n).
 
     ``margin`` (m, or the points' unit) widens length bounds (r0 − margin clipped at 0,

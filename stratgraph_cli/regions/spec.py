@@ -85,7 +85,9 @@ def validate_params(kind: RegionKind, params, dim: int | None = None, quantity: 
         if a1 > _TWO_PI + _ANGLE_SLACK:
             problems.append(f"Cone angle a1 must be ≤ 360°, got {math.degrees(a1):g}°")
         if a0 >= math.pi:
-            problems.append(f"Cone angle a0 must be < 180° (an angle from the axis is at most 180°), got {math.degrees(a0):g}°")
+            problems.append(
+                f"Cone angle a0 must be < 180° (an angle from the axis is at most 180°), got {math.degrees(a0):g}°"
+            )
     if dim is not None and dim < MIN_DIMENSION[kind]:
         problems.append(f"{kind.value} needs a space of n ≥ {MIN_DIMENSION[kind]} dimensions, got {dim}")
     if quantity is Quantity.ORIENTATION and dim is not None and dim != 3:
@@ -93,7 +95,8 @@ def validate_params(kind: RegionKind, params, dim: int | None = None, quantity: 
     solid_cone = kind is RegionKind.CONE and quantity is not None and quantity is not Quantity.ORIENTATION
     if solid_cone and "a0" in values and math.pi / 2 <= values["a0"] < math.pi:
         problems.append(
-            f"a Cone on {quantity.name.lower()} is a solid cone above z = 0 and needs a0 < 90°, got {math.degrees(values['a0']):g}°"
+            f"a Cone on {quantity.name.lower()} is a solid cone above z = 0 and needs a0 < 90°, "
+            f"got {math.degrees(values['a0']):g}°"
         )
     return problems
 

@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-
 import numpy as np
 
 from stratgraph_cli.model.constraints import RegionKind
-from stratgraph_cli.regions.base import Region, as_points, ball_volume, check_count, finite_nonnegative, uniform_directions
+from stratgraph_cli.regions.base import (
+    Region,
+    as_points,
+    ball_volume,
+    check_count,
+    finite_nonnegative,
+    uniform_directions,
+)
 
 
 class Sphere(Region):

@@ -117,5 +117,6 @@ def test_orientation_from_direction_aligns_the_axis(direction, axis):
         assert R @ R.T == pytest.approx(np.eye(3), abs=1e-12)
         assert np.linalg.det(R) == pytest.approx(1.0)
         assert axis_direction(R, axis) == pytest.approx(d, abs=1e-12)
-    turned = orientation_from_direction(direction, axis=axis, spin=1.3) @ orientation_from_direction(direction, axis=axis).T
+    plain = orientation_from_direction(direction, axis=axis)
+    turned = orientation_from_direction(direction, axis=axis, spin=1.3) @ plain.T
     assert orientation_to_rotvec(turned) == pytest.approx(d * 1.3, abs=1e-12)

@@ -44,7 +44,8 @@ def _cells(region):
         return index, np.full(k**region.dim, region.volume() / k**region.dim)
     if isinstance(region, Cylinder):
         radial = lambda x: np.linalg.norm(x[:, :-1], axis=1)  # noqa: E731
-        return _height_grid(region, radial, _bands(region.r0, region.r1, 5), lambda a, b, z: Cylinder(a, b, z, region.dim))
+        edges = _bands(region.r0, region.r1, 5)
+        return _height_grid(region, radial, edges, lambda a, b, z: Cylinder(a, b, z, region.dim))
     if isinstance(region, Cone):
         angle = lambda x: np.arctan2(np.linalg.norm(x[:, :-1], axis=1), x[:, -1])  # noqa: E731
         return _height_grid(region, angle, _bands(region.a0, region.a1, 5), lambda a, b, z: Cone(a, b, z, region.dim))

@@ -93,4 +93,5 @@ def test_bad_specs_raise_one_clear_value_error():
     with pytest.raises(ValueError, match="a Cone on position is a solid cone above z = 0 and needs a0 < 90°"):
         region_from_spec(_spec(RegionKind.CONE, a0=math.radians(100), a1=math.radians(120), h=1.0))
     # the same cone is fine on a direction
-    assert region_from_spec(_spec(RegionKind.CONE, a0=math.radians(100), a1=math.radians(120), h=1.0), Quantity.ORIENTATION)
+    wide = _spec(RegionKind.CONE, a0=math.radians(100), a1=math.radians(120), h=1.0)
+    assert region_from_spec(wide, Quantity.ORIENTATION) == DirectionCone(math.radians(100), math.radians(120))
