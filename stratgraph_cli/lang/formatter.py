@@ -195,27 +195,33 @@ def format_tree(source: syntax.SourceFile, text: str) -> str:
             before.setdefault(following, []).append((line_no, comment))
 
     out: list[str] = []
+    previous = 0  # the last source line emitted so far
 
-    def emit(indent: int, body: str, source_line: int, allow_blank: bool) -> None:
-        if allow_blank and out and out[-1] != "" and not out[-1].endswith("{") and source_line - 1 in blank:
+    def emit(indent: int, body: str, first: int, last: int, allow_blank: bool) -> None:
+        nonlocal previous
+        gap = any(n in blank for n in range(previous + 1, first))
+        if allow_blank and gap and out and out[-1] != "" and not out[-1].endswith("{"):
             out.append("")
         out.append(INDENT * indent + body)
+        previous = max(previous, last)
 
     for index, line in enumerate(lines):
         comments = before.get(index, [])
         if line.top_level and out:
+            gap = any(n in blank for n in range(previous + 1, line.first))
             if out[-1] != "" and (line.text.startswith("strategy ") or not out[-1].startswith("use ")
-                                  or (line.first - 1 in blank and not comments)):
+                                  or (gap and not comments)):
                 out.append("")
         comment_indent = line.indent + 1 if line.closing else line.indent
-        for number, (line_no, comment) in enumerate(comments):
-            emit(comment_indent, comment, line_no, allow_blank=True)
+        for line_no, comment in comments:
+            emit(comment_indent, comment, line_no, line_no, allow_blank=True)
         body = line.text
         if index in trailing:
             body += "  " + "  ".join(trailing[index])
-        emit(line.indent, body, line.first, allow_blank=not line.closing and not line.top_level and not comments)
+        emit(line.indent, body, line.first, line.last,
+             allow_blank=not line.closing and not line.top_level and not comments)
     for line_no, comment in end_comments:
-        emit(0, comment, line_no, allow_blank=True)
+        emit(0, comment, line_no, line_no, allow_blank=True)
     while out and out[-1] == "":
         out.pop()
     return "\n".join(out) + "\n" if out else ""

@@ -1,0 +1,125 @@
+"""The check, fmt and lower commands through typer's runner: output and exit codes."""
+
+from __future__ import annotations
+
+import json
+
+from stratgraph_cli.cli.app import app
+from stratgraph_cli.resources import strategies_dir
+
+GOOD = "strategy A() {\n    start s\n    target t\n    s -> t [0 s, 5 s]\n}\n"
+BAD = "strategy A() {\n    start s\n    target t\n    s -> x [0 s, 5 s]\n}\n"
+
+
+def test_check_clean_library_exits_0(runner):
+    result = runner.invoke(app, ["check", str(strategies_dir().parent)])
+    assert result.exit_code == 0, result.output
+    assert "0 error(s)" in result.output
+
+
+def test_check_reports_errors_with_source_and_caret_and_exits_1(runner, write):
+    path = write("bad.sg", BAD)
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code == 1
+    assert f"{path}:4:10: error[E108]: node 'x' is not declared" in result.output
+    assert "   4 |     s -> x [0 s, 5 s]" in result.output
+    assert "\n" + " " * 16 + "^\n" in result.output
+
+
+def test_check_walks_folders_for_strategies_and_object_files(runner, write):
+    write("lib/a.sg", GOOD)
+    write("lib/sub/b.sg", BAD)
+    write("lib/objects/broken.yaml", "name: Broken\n")
+    write("lib/robot.yaml", "urdf: x.urdf\n")  # not an object file: ignored in a folder walk
+    result = runner.invoke(app, ["check", "--format", "json", str(write("lib/a.sg", GOOD).parent)])
+    assert result.exit_code == 1
+    found = json.loads(result.stdout)
+    assert {d["code"] for d in found} >= {"E108"}
+    assert any(d["path"].endswith("broken.yaml") and d["code"].startswith("K") for d in found)
+    assert not any(d["path"].endswith("robot.yaml") for d in found)
+
+
+def test_check_github_format_writes_annotations(runner, write):
+    path = write("bad.sg", BAD)
+    result = runner.invoke(app, ["check", "--format", "github", str(path)])
+    assert result.exit_code == 1
+    assert result.stdout.strip() == (f"::error file={path},line=4,col=10,endLine=4,endColumn=11,title=E108::"
+                                     "[E108] node 'x' is not declared")
+
+
+def test_warnings_fail_only_with_strict(runner, write):
+    path = write("empty.sg", "# nothing here\n")
+    assert runner.invoke(app, ["check", str(path)]).exit_code == 0
+    assert runner.invoke(app, ["check", "--strict", str(path)]).exit_code == 1
+
+
+def test_check_missing_path_and_bad_option_exit_2(runner, tmp_path):
+    result = runner.invoke(app, ["check", str(tmp_path / "nope.sg")])
+    assert result.exit_code == 2 and "no such file" in result.output
+    assert runner.invoke(app, ["check", "--format", "xml", str(tmp_path)]).exit_code == 2
+    assert runner.invoke(app, ["check"]).exit_code == 2
+
+
+def test_check_survives_binary_and_non_utf8_files(runner, write):
+    write("b/bin.sg", bytes(range(256)))
+    write("b/latin.sg", "strategy Ä() {}".encode("latin-1"))
+    result = runner.invoke(app, ["check", str(write("b/x.sg", GOOD).parent)])
+    assert result.exit_code == 1
+    assert "E004" in result.output and "Traceback" not in result.output
+
+
+def test_fmt_rewrites_in_place_and_check_mode_exits_1(runner, write):
+    path = write("a.sg", "strategy A(){start s target t s->t[0 s,5 s]}")
+    result = runner.invoke(app, ["fmt", "--check", str(path)])
+    assert result.exit_code == 1 and "would reformat" in result.output
+    assert path.read_text() == "strategy A(){start s target t s->t[0 s,5 s]}"
+    result = runner.invoke(app, ["fmt", str(path)])
+    assert result.exit_code == 0
+    assert path.read_text() == GOOD
+    assert runner.invoke(app, ["fmt", "--check", str(path)]).exit_code == 0
+
+
+def test_fmt_diff_prints_a_unified_diff_without_writing(runner, write):
+    path = write("a.sg", "strategy A(){start s target t s->t[0 s,5 s]}\n")
+    result = runner.invoke(app, ["fmt", "--diff", str(path)])
+    assert result.exit_code == 0
+    assert "-strategy A(){start s" in result.stdout and "+    s -> t [0 s, 5 s]" in result.stdout
+    assert path.read_text().startswith("strategy A(){")
+
+
+def test_fmt_stdin_to_stdout(runner):
+    result = runner.invoke(app, ["fmt", "-"], input="strategy A(){start s target t s->t[0 s,5 s]}")
+    assert result.exit_code == 0 and result.stdout == GOOD
+    assert runner.invoke(app, ["fmt", "--check", "-"], input=GOOD).exit_code == 0
+    assert runner.invoke(app, ["fmt", "--check", "-"], input="strategy A(){start s target t s->t}").exit_code == 1
+
+
+def test_fmt_reports_syntax_errors_and_leaves_the_file(runner, write):
+    path = write("a.sg", "strategy A( {\n")
+    result = runner.invoke(app, ["fmt", str(path)])
+    assert result.exit_code == 1 and "E001" in result.output
+    assert path.read_text() == "strategy A( {\n"
+
+
+def test_lower_json_is_the_tdcsp(runner):
+    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["format"] == "stratgraph.tdcsp/1" and data["strategy"] == "PourIn"
+    assert "above.out" in data["variables"]
+    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--strategy", "BringOver"])
+    assert result.exit_code == 0 and result.stdout.startswith("strategy BringOver:")
+
+
+def test_lower_writes_json_to_a_file(runner, tmp_path):
+    out = tmp_path / "out" / "d1.json"
+    result = runner.invoke(app, ["lower", str(strategies_dir() / "d1_two_objects.sg"), "-o", str(out)])
+    assert result.exit_code == 0
+    assert json.loads(out.read_text())["strategy"] == "D1"
+
+
+def test_lower_of_a_bad_file_prints_diagnostics_and_exits_2(runner, write):
+    result = runner.invoke(app, ["lower", str(write("bad.sg", BAD))])
+    assert result.exit_code == 2 and "E108" in result.output
+    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--strategy", "Nope"])
+    assert result.exit_code == 2 and "no strategy named 'Nope'" in result.output
