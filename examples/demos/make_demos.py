@@ -97,10 +97,13 @@ def tilt(angle: float, yaw: float = 0.0) -> Rotation:
     return Rotation.from_euler("z", yaw) * Rotation.from_euler("x", -angle)
 
 
-def pour_plan(rng: np.random.Generator, opening: np.ndarray, cup_opening: np.ndarray):
-    """Moves of the bottle opening and of the cup origin for one pour-in, and the duration."""
-    scale = rng.uniform(0.85, 1.2)
-    pause = lambda: rng.uniform(0.35, 0.7)  # noqa: E731 - a pause at a node (s)
+def pour_plan(rng: np.random.Generator, opening: np.ndarray, cup_opening: np.ndarray, tempo: float = 1.0):
+    """Moves of the bottle opening and of the cup origin for one pour-in, and the duration.
+
+    ``tempo`` stretches every motion and pause (2.3 gives a 30-second demonstration).
+    """
+    scale = rng.uniform(0.85, 1.2) * tempo
+    pause = lambda: rng.uniform(0.35, 0.7) * tempo  # noqa: E731 - a pause at a node (s)
     cup_start = np.array([0.42, 0.22, 0.78]) + rng.uniform(-0.02, 0.02, 3) * (1, 1, 0.5)
     cup_pour = np.array([0.55, 0.04, 0.92]) + rng.uniform(-0.02, 0.02, 3)
     cup_yaw = rng.uniform(-0.3, 0.3)
@@ -137,7 +140,7 @@ def pour_plan(rng: np.random.Generator, opening: np.ndarray, cup_opening: np.nda
     bottle_moves.append(Move(t, t + d, p_above, p_poured, r_above, r_poured))
     t += d
     nodes.append(t)
-    pour_time = rng.uniform(1.6, 2.4)
+    pour_time = rng.uniform(1.6, 2.4) * tempo
     pour = (t, t + pour_time)
     t += pour_time
     d = 1.2 * scale

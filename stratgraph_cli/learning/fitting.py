@@ -28,12 +28,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
-
 from stratgraph_cli.learning.optimize import minimise
 from stratgraph_cli.model.constraints import RegionKind
 from stratgraph_cli.pose import IDENTITY, Pose
-from stratgraph_cli.regions import InfeasibleFit, Region, fit
+from stratgraph_cli.regions import InfeasibleFit, Region, fit, rotvec_to_orientation
 
 SPACES = ("point", "direction", "vector", "joints")
 
@@ -81,7 +79,7 @@ def _margins(space: str, options: FitOptions, vector_margin: float | None) -> di
 
 
 def _rot(v) -> np.ndarray:
-    return Rotation.from_rotvec(v).as_matrix()
+    return rotvec_to_orientation(np.asarray(v, dtype=float))
 
 
 def _right_handed(columns: np.ndarray) -> np.ndarray:

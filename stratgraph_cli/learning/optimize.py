@@ -84,9 +84,10 @@ def nelder_mead(f: Callable[[np.ndarray], float], x0: np.ndarray, steps: np.ndar
     simplex = np.vstack([x0, x0 + np.diag(np.asarray(steps, dtype=float))])
     scale = abs(f(x0))
     scale = scale if np.isfinite(scale) else 0.0
-    res = minimize(f, x0, method="Nelder-Mead",
-                   options={"initial_simplex": simplex, "maxfev": max_evals,
-                            "xatol": tol * float(np.min(np.abs(steps))), "fatol": tol * scale})
+    with np.errstate(invalid="ignore"):  # vertices of infinite volume (no region fits there)
+        res = minimize(f, x0, method="Nelder-Mead",
+                       options={"initial_simplex": simplex, "maxfev": max_evals,
+                                "xatol": tol * float(np.min(np.abs(steps))), "fatol": tol * scale})
     return Minimum(np.asarray(res.x), float(res.fun), int(res.nfev) + 1)
 
 
