@@ -6,6 +6,6 @@ objects:
   glass: {type: Glass, pose: {xyz: [0.5, -0.2, 0.0]}}
   bottle: {type: Bottle, held_by: H1, grasp: grasp}
 obstacles:
-  - {name: wall, shape: box, size: [1.4, 0.02, 0.8], pose: {xyz: [0.5, 0.65, 0.4]}}
+  - {name: wall, shape: box, size: [1.4, 0.02, 0.8], pose: {xyz: [0.5, -0.65, 0.4]}}
 start: {panda_joint1: 0.1126, panda_joint2: -0.6474, panda_joint3: 0.4403, panda_joint4: -2.9218, panda_joint5: -2.4421, panda_joint6: 2.3902, panda_joint7: 0.5244, panda_finger_joint1: 0.03}   # bottle upright
 bind: {bottle: bottle, cup: glass}

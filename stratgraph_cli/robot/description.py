@@ -16,7 +16,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from stratgraph_cli import resources
-from stratgraph_cli.errors import RobotError
+from stratgraph_cli.errors import InputError, RobotError
 from stratgraph_cli.io.files import read_text
 from stratgraph_cli.robot.yaml_input import read_yaml_mapping
 
@@ -130,7 +130,11 @@ def _resolve_file(value: object, base: Path, key: str, yaml_path: Path) -> Path:
 def _package_dirs(urdf: Path, yaml_path: Path) -> tuple[Path, ...]:
     """Folders that resolve ``package://NAME/...`` URIs of the URDF (installed packages)."""
     dirs: list[Path] = [yaml_path.parent, yaml_path.parent.parent]
-    for name in sorted(set(re.findall(r"package://([^/\"']+)/", read_text(urdf)))):
+    try:
+        text = read_text(urdf)
+    except InputError as exc:
+        raise RobotError(str(exc)) from None
+    for name in sorted(set(re.findall(r"package://([^/\"']+)/", text))):
         root = _package_root(name)
         if root is not None:
             dirs.append(root.parent)

@@ -54,7 +54,7 @@ def test_scene_check(tmp_path):
     scene = resources.scenes_dir() / "panda_pour.yaml"
     ok = runner.invoke(app, ["scene", "check", str(scene), "--robot", "panda"])
     assert ok.exit_code == 0 and "ok" in ok.stdout
-    colliding = scene.read_text().replace("xyz: [0.5, 0.65, 0.4]", "xyz: [0.4, 0.15, 0.4]")
+    colliding = scene.read_text().replace("xyz: [0.5, -0.65, 0.4]", "xyz: [0.4, 0.15, 0.4]")
     (tmp_path / "s.yaml").write_text(colliding)
     result = runner.invoke(app, ["scene", "check", str(tmp_path / "s.yaml"), "--robot", "panda"])
     assert result.exit_code == 1 and "in collision" in result.stderr and "wall" in result.stderr

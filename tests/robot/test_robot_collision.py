@@ -5,6 +5,7 @@ from __future__ import annotations
 import coal
 import numpy as np
 import pinocchio as pin
+import pytest
 
 from stratgraph_cli.robot.collision import link_of_geometry
 
@@ -101,3 +102,15 @@ def test_moving_world_drops_only_rigid_pairs(panda, panda_scene):
         q = base.copy()
         q[arm] = rng.uniform(panda.lower[arm], panda.upper[arm])
         assert moving.in_collision(q) == world.in_collision(q)  # the start is collision-free
+
+
+@pytest.mark.parametrize("scene_name", ["baxter_pour.yaml", "force_grasp.yaml", "d3_table.yaml"])
+def test_shipped_scene_collisions_match_pairwise_coal(scene_name):
+    from stratgraph_cli import resources
+    from stratgraph_cli.io.scene import load_scene
+
+    scene = load_scene(resources.scenes_dir() / scene_name)
+    world, rng = scene.collision_world(), np.random.default_rng(15)
+    for i in range(16):
+        q = scene.robot.clip(scene.start + rng.normal(0.0, 0.3, scene.robot.nq)) if i % 2 else scene.robot.random_configuration(rng)
+        assert scene.in_collision(q) == bool(_pairwise(world, q))
