@@ -424,9 +424,9 @@ def learn(recordings: list[Recording], kb: KnowledgeBase, name: str | None = Non
     if not recordings:
         raise InputError("learn: no demonstrations given")
     learner = _Learner(recordings, kb, options)
-    if not learner.types:
-        raise InputError(f"{recordings[0].path}: no tracked object has a knowledge-base type "
-                         f"(types: {', '.join(sorted(kb.types))})")
+    if not learner.subjects:
+        raise InputError(f"{recordings[0].path}: no tracked subject is a knowledge-base object "
+                         f"({', '.join(sorted(kb.types))}) or a manipulator (H1, G1, F1, ...)")
     segs = [segment(sig, options.segmentation) for sig in learner.signals]
     activities = [subject_activity(sig, options.segmentation) for sig in learner.signals]
     matched, notes = match_nodes(segs, activities)

@@ -52,17 +52,18 @@ class Signals:
 
 def resample(recording: Recording, rate: float | None = None) -> Signals:
     """All tracks on one grid at ``rate`` Hz (default: the recording's median rate),
-    over the time span that every series covers."""
+    over the time span that every series covers; a series of one sample (a static
+    transform) is held constant."""
     series = [s for tr in recording.tracks.values() for s in (tr.pose, tr.joints, tr.wrench) if s is not None]
-    short = [s.source for s in series if len(s.times) < 2]
-    if short:
-        raise InputError(f"{recording.path}: {short[0]} has fewer than 2 samples")
-    lo = max(float(s.times[0]) for s in series)
-    hi = min(float(s.times[-1]) for s in series)
+    timed = [s for s in series if len(s.times) > 1]
+    if not timed:
+        raise InputError(f"{recording.path}: no topic has more than one sample")
+    lo = max(float(s.times[0]) for s in timed)
+    hi = min(float(s.times[-1]) for s in timed)
     if hi - lo <= 0.0:
         raise InputError(f"{recording.path}: the topics do not overlap in time")
     if rate is None:
-        rate = float(np.median([1.0 / np.median(np.diff(s.times)) for s in series]))
+        rate = float(np.median([1.0 / np.median(np.diff(s.times)) for s in timed]))
     count = int(np.floor((hi - lo) * rate + 1e-9)) + 1
     times = lo + np.arange(count) / rate
     out = Signals(str(recording.path), times)
@@ -70,8 +71,11 @@ def resample(recording: Recording, rate: float | None = None) -> Signals:
         if track.pose is not None:
             p = track.pose
             out.positions[subject] = _interp(times, p.times, p.positions)
-            inside = np.clip(times, p.times[0], p.times[-1])
-            out.rotations[subject] = Slerp(p.times, Rotation.from_quat(p.quaternions))(inside).as_matrix()
+            if len(p.times) == 1:
+                out.rotations[subject] = np.repeat(Rotation.from_quat(p.quaternions).as_matrix(), count, axis=0)
+            else:
+                inside = np.clip(times, p.times[0], p.times[-1])
+                out.rotations[subject] = Slerp(p.times, Rotation.from_quat(p.quaternions))(inside).as_matrix()
         if track.joints is not None:
             out.joints[subject] = (track.joints.names, _interp(times, track.joints.times, track.joints.positions))
         if track.wrench is not None:
@@ -80,6 +84,8 @@ def resample(recording: Recording, rate: float | None = None) -> Signals:
 
 
 def _interp(t: np.ndarray, ts: np.ndarray, values: np.ndarray) -> np.ndarray:
+    if len(ts) == 1:
+        return np.repeat(values[:1], len(t), axis=0)
     return np.column_stack([np.interp(t, ts, values[:, k]) for k in range(values.shape[1])])
 
 

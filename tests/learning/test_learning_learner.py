@@ -147,5 +147,5 @@ def test_learning_needs_an_object_of_the_knowledge_base(tmp_path, kb) -> None:
     with McapWriter(path, "ros2") as w:
         for i in range(100):
             w.write_pose("/widget/pose", 10 + 0.01 * i, "world", (0.001 * i, 0, 0), (0, 0, 0, 1))
-    with pytest.raises(InputError, match="no tracked object has a knowledge-base type"):
+    with pytest.raises(InputError, match="no tracked subject is a knowledge-base object"):
         learn([read_recording(path)], kb)
