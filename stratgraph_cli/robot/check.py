@@ -10,11 +10,23 @@ def check_robot(robot: Robot) -> list[str]:
 
     Every named configuration must be within the joint limits and free of
     self-collision; locked joints within their limits; the default scene must exist;
-    the robot needs at least one arm.
+    the robot needs at least one arm; no joint belongs to two manipulators; an arm's
+    joints move its tip.
     """
     problems: list[str] = []
     if not any(m.is_arm for m in robot.manipulators.values()):
         problems.append("no arm: robot.yaml names no manipulator H1 with a tip frame")
+    owner: dict[str, str] = {}
+    for manipulator in robot.manipulators.values():
+        for joint in manipulator.joints:
+            if joint in owner:
+                problems.append(f"joint {joint} belongs to both {owner[joint]} and {manipulator.name}")
+            owner[joint] = manipulator.name
+        if manipulator.is_arm:
+            support = set(robot.model.supports[robot.model.frames[manipulator.tip_id].parentJoint])
+            idle = [j for j in manipulator.joints if robot.model.getJointId(j) not in support]
+            if idle:
+                problems.append(f"{manipulator.name}: joint {idle[0]} does not move the tip {manipulator.tip}")
     for joint, value in robot.locked_joints.items():
         i = robot.q_index(joint)
         if not robot.lower[i] <= value <= robot.upper[i]:

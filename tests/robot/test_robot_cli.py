@@ -74,3 +74,13 @@ def test_view_writes_a_self_contained_page(tmp_path):
     data = json.loads(page.split("const DATA = ", 1)[1].split(";\n", 1)[0])
     names = {m["name"].split(" ")[0] for m in data["meshes"]}
     assert {"bottle", "glass", "table", "wall", "panda_link3"} <= names
+
+
+def test_robot_check_reports_shared_and_idle_joints(tmp_path):
+    text = (resources.robots_dir() / "baxter" / "robot.yaml").read_text()
+    text = text.replace("joints: [left_s0, left_s1,", "joints: [right_s0, left_s1,")
+    (tmp_path / "robot.yaml").write_text(text)
+    result = runner.invoke(app, ["robot", "check", str(tmp_path / "robot.yaml")])
+    assert result.exit_code == 1
+    assert "joint right_s0 belongs to both H1 and H2" in result.stderr
+    assert "H2: joint right_s0 does not move the tip left_gripper" in result.stderr

@@ -19,6 +19,9 @@ def test_shipped_robot_checks(name):
     assert check_robot(robot) == []
     assert any(m.is_arm for m in robot.manipulators.values())
     assert default_scene(robot).is_file()
+    assert [robot.q_index(j) for j in robot.joint_names] == list(range(robot.nq))
+    for manipulator in robot.manipulators.values():
+        assert [robot.joint_names[i] for i in manipulator.q_indices] == list(manipulator.joints)
 
 
 @pytest.mark.parametrize("name", SCENES)
