@@ -13,6 +13,7 @@ import math
 import numpy as np
 import pytest
 from regions_catalogue import BOUNDED, DIRECTIONS, bounding_box
+from scipy.spatial import cKDTree
 
 from stratgraph_cli.regions import Cone, Cube, Cylinder, DirectionCone, Sphere
 
@@ -161,8 +162,7 @@ def test_projection_lands_inside_and_is_the_closest_point(region, rng):
     outside = ~inside
     assert np.allclose(np.linalg.norm(pts[outside] - proj[outside], axis=1), region.distance(pts[outside]))
     # ... and no point of a dense sample of the region is closer
-    dense = region.sample(rng, 20000)
-    nearest = np.min(np.linalg.norm(pts[:, None, :] - dense[None, :, :], axis=2), axis=1)
+    nearest, _ = cKDTree(region.sample(rng, 20000)).query(pts)
     assert np.all(np.linalg.norm(pts - proj, axis=1) <= nearest + 1e-12)
 
 
