@@ -67,7 +67,8 @@ class FittedRegion:
     evaluations: int
 
 
-def _margins(space: str, options: FitOptions, vector_margin: float | None) -> dict:
+def fit_margins(space: str, options: FitOptions, vector_margin: float | None = None) -> dict:
+    """Keyword arguments of :func:`stratgraph_cli.regions.fit` for values of ``space``."""
     if space == "direction":
         return {"margin": 0.0, "angle_margin": options.angle_margin, "directions": True}
     if space == "joints":
@@ -193,7 +194,7 @@ def fit_minimal(kind: RegionKind, values: np.ndarray, space: str, options: FitOp
         raise ValueError(f"unknown value space {space!r}")
     if space == "joints" and kind not in KINDS["joints"]:
         return None
-    margins = _margins(space, options, vector_margin)
+    margins = fit_margins(space, options, vector_margin)
     step = max(1, int(math.ceil(len(vals) / options.max_points)))
     sub = vals[::step]
     problem = _Problem(kind, space, sub if space != "joints" else sub[:, :3])

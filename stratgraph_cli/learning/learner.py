@@ -40,7 +40,7 @@ from stratgraph_cli.io.mcap_reader import Recording
 from stratgraph_cli.kb import KnowledgeBase, ObjectType
 from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.learning.align import match_nodes
-from stratgraph_cli.learning.fitting import FitOptions, FittedRegion, fit_best
+from stratgraph_cli.learning.fitting import FitOptions, FittedRegion, fit_best, fit_margins
 from stratgraph_cli.learning.segment import SegmentationParams, Segmentation, segment, subject_activity
 from stratgraph_cli.learning.signals import Observer, Signals, resample
 from stratgraph_cli.model.constraints import (
@@ -233,7 +233,6 @@ _SPACE = {Quantity.POSITION: "point", Quantity.ORIENTATION: "direction", Quantit
 class _Learner:
     def __init__(self, recordings: list[Recording], kb: KnowledgeBase, options: LearnOptions) -> None:
         self.options = options
-        self.kb = kb
         subjects = [set(r.tracks) for r in recordings]
         common = set.intersection(*subjects)
         self.notes: list[str] = []
@@ -256,13 +255,9 @@ class _Learner:
         axes = {s: np.asarray(t.axis, dtype=float) for s, t in self.types.items()}
         self.signals: list[Signals] = [resample(r, options.rate) for r in recordings]
         for sig in self.signals:
-            for s in list(sig.positions):
-                if s not in self.subjects:
-                    sig.positions.pop(s), sig.rotations.pop(s)
-            for d in (sig.joints, sig.forces):
-                for s in list(d):
-                    if s not in self.subjects:
-                        d.pop(s)
+            for series in (sig.positions, sig.rotations, sig.joints, sig.forces):
+                for s in [s for s in series if s not in self.subjects]:
+                    del series[s]
         self.observers = [Observer(sig, frames, axes) for sig in self.signals]
         self.whole = _Piece("whole", [(obs, np.arange(len(sig.times))) for obs, sig in zip(self.observers, self.signals)])
         self._reference: dict = {}
@@ -303,10 +298,12 @@ class _Learner:
         return frames
 
     # -- fitting -------------------------------------------------------------------
+    def _vector_margin(self, obj: ConstrainedObject) -> float | None:
+        return self.options.fit.force_margin if obj.quantity is Quantity.FORCE else None
+
     def _fit(self, piece: _Piece, obj: ConstrainedObject, ref: FrameRef) -> FittedRegion | None:
         values = piece.values(obj, ref)
-        force_margin = self.options.fit.force_margin if obj.quantity is Quantity.FORCE else None
-        fits = fit_best(values, _SPACE[obj.quantity], self.options.fit, force_margin)
+        fits = fit_best(values, _SPACE[obj.quantity], self.options.fit, self._vector_margin(obj))
         return _canonical_cone(fits[0]) if fits else None
 
     def _reference_volume(self, obj: ConstrainedObject, ref: FrameRef) -> float:
@@ -323,11 +320,7 @@ class _Learner:
         offset = _rounded_pose(fitted.offset) if obj.quantity is not Quantity.JOINTS else fitted.offset
         frame = FrameRef(ref.subject, ref.frame, offset)
         kind = fitted.region.kind
-        margins = {"margin": self.options.fit.force_margin if obj.quantity is Quantity.FORCE else
-                   self.options.fit.joint_margin if obj.quantity is Quantity.JOINTS else self.options.fit.margin,
-                   "angle_margin": self.options.fit.angle_margin}
-        if obj.quantity is Quantity.ORIENTATION:
-            margins = {"margin": 0.0, "angle_margin": self.options.fit.angle_margin, "directions": True}
+        margins = fit_margins(_SPACE[obj.quantity], self.options.fit, self._vector_margin(obj))
         values = piece.values(obj, frame)
         try:
             region = region_fit(kind, values, **margins)

@@ -46,8 +46,11 @@ class Signals:
         return 1.0 / float(np.median(np.diff(self.times))) if len(self.times) > 1 else 0.0
 
     def window(self, lo: float, hi: float) -> np.ndarray:
-        """Indices of grid samples with lo ≤ t ≤ hi."""
-        return np.flatnonzero((self.times >= lo - 1e-9) & (self.times <= hi + 1e-9))
+        """Indices of grid samples with lo ≤ t ≤ hi (the nearest sample if none is)."""
+        idx = np.flatnonzero((self.times >= lo - 1e-9) & (self.times <= hi + 1e-9))
+        if idx.size == 0:
+            idx = np.array([int(np.argmin(np.abs(self.times - (lo + hi) / 2)))])
+        return idx
 
 
 def resample(recording: Recording, rate: float | None = None) -> Signals:
