@@ -9,7 +9,8 @@ Link pairs are disabled when they are
 * ``Always``: in collision in at least 95 % of the first 1000 random configurations;
 * ``Never``: never closer than ``NEVER_MARGIN`` in any of the random configurations.
 
-Random configurations vary one sampled group set at a time (e.g. one arm with its hand)
+Random configurations (uniform, each joint near a limit with probability 0.3) vary one
+sampled group set at a time (e.g. one arm with its hand)
 with everything else at ``home``; pairs between different sampled sets (the two arms)
 are never disabled as ``Never``, since bimanual tasks bring them together on purpose
 and random sampling under-samples such contacts.
@@ -24,8 +25,10 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-NEVER_MARGIN = 0.01   # m: a pair counts as "never" only if it stayed this far apart
+NEVER_MARGIN = 0.05   # m: a pair counts as "never" only if it stayed this far apart
 ALWAYS_FRACTION = 0.95
+EDGE_PROBABILITY = 0.3   # per joint and sample: a value within EDGE_BAND of a limit
+EDGE_BAND = 0.1
 ALWAYS_SAMPLES = 1000   # the first samples decide "always"; later ones only refute "never"
 
 
@@ -119,7 +122,7 @@ def classify_pairs(urdf_path: Path, home: dict[str, float], sampled_sets: list[l
         _set_margin(gdata, 0.0)   # the first samples count true collisions ("always")
         for k in range(samples):
             q = q_home.copy()
-            q[idx_q] = rng.uniform(lo, hi)
+            q[idx_q] = sample_joints(rng, lo, hi)
             if active_count != len(live):
                 _set_active(gdata, [i for ids in live.values() for i in ids], len(geom.collisionPairs))
                 active_count = len(live)
@@ -141,6 +144,18 @@ def classify_pairs(urdf_path: Path, home: dict[str, float], sampled_sets: list[l
         for pair in live:
             reasons[pair] = "Never"
     return reasons
+
+
+def sample_joints(rng: np.random.Generator, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Uniform joint values, with each joint put near one of its limits with probability
+    ``EDGE_PROBABILITY``: folded configurations (several joints at their limits, where a
+    hand reaches back to its own shoulder) are rare under uniform sampling alone."""
+    values = rng.uniform(lo, hi)
+    edge = rng.random(len(lo)) < EDGE_PROBABILITY
+    near = rng.uniform(0.0, EDGE_BAND, len(lo)) * (hi - lo)
+    at_upper = rng.random(len(lo)) < 0.5
+    values[edge] = np.where(at_upper, hi - near, lo + near)[edge]
+    return values
 
 
 def _set_margin(gdata: pin.GeometryData, margin: float) -> None:

@@ -180,7 +180,7 @@ def groups() -> dict[str, dict]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--samples", type=int, default=20000, help="random configurations for the collision matrix")
+    parser.add_argument("--samples", type=int, default=50000, help="random configurations for the collision matrix")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--no-srdf", action="store_true", help="write the URDF only")
     args = parser.parse_args()

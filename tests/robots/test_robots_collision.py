@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from robots_helpers import KUKA_SRDF, KUKA_URDF, set_joints
+from robots_helpers import KUKA_SRDF, KUKA_URDF, never_pairs_in_collision, set_joints
 
 TOOLS = Path(__file__).resolve().parents[2] / "tools"
 
@@ -141,3 +141,7 @@ def test_generated_files_are_up_to_date():
         sys.path.remove(str(TOOLS))
     assert KUKA_URDF.read_text() == make_kuka_schunk.build_urdf()
     assert (KUKA_URDF.parent / "robot.yaml").read_text() == make_kuka_schunk.robot_yaml()
+
+
+def test_no_pair_disabled_as_never_collides_in_fresh_random_configurations(kuka_model):
+    assert never_pairs_in_collision(kuka_model, KUKA_URDF, KUKA_SRDF, seed=2024, samples=1500) == set()

@@ -11,7 +11,7 @@ import pinocchio as pin
 import pytest
 
 from robots_helpers import UR5_BARRETT_DIR, UR5_BARRETT_SRDF, UR5_BARRETT_URDF, example_robot_data_share, \
-    frame_pose, set_joints
+    frame_pose, never_pairs_in_collision, set_joints
 
 UR5_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
               "wrist_3_joint")
@@ -145,6 +145,10 @@ def test_srdf_disables_adjacent_links(model):
     for pair in (("base_link", "shoulder_link"), ("wrist_3_link", "F1_body"), ("F1_body", "G1_palm"),
                  ("G1_palm", "G1_f1_knuckle"), ("G1_f2_proximal", "G1_f2_distal")):
         assert disabled.get(frozenset(pair)) == "Adjacent", pair
+
+
+def test_no_pair_disabled_as_never_collides_in_fresh_random_configurations(model):
+    assert never_pairs_in_collision(model, UR5_BARRETT_URDF, UR5_BARRETT_SRDF, seed=2024, samples=3000) == set()
 
 
 def test_generated_urdf_is_up_to_date():
