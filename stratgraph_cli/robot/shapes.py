@@ -32,19 +32,6 @@ def coal_shape(shape: str, size: tuple[float, ...]) -> coal.ShapeBase:
     return coal.Capsule(s[0], s[1])
 
 
-def describe_shape(geometry: coal.CollisionGeometry) -> tuple[str, tuple[float, ...]]:
-    """``(shape, size)`` of a coal primitive (inverse of :func:`coal_shape`); meshes give ``("mesh", ())``."""
-    if isinstance(geometry, coal.Box):
-        return "box", tuple(float(2.0 * v) for v in geometry.halfSide)
-    if isinstance(geometry, coal.Sphere):
-        return "sphere", (float(geometry.radius),)
-    if isinstance(geometry, coal.Capsule):
-        return "capsule", (float(geometry.radius), float(2.0 * geometry.halfLength))
-    if isinstance(geometry, coal.Cylinder):
-        return "cylinder", (float(geometry.radius), float(2.0 * geometry.halfLength))
-    return "mesh", ()
-
-
 def se3(pose: Pose | np.ndarray) -> pin.SE3:
     """A pinocchio SE3 of a :class:`Pose` or a 4×4 homogeneous matrix."""
     matrix = pose.matrix() if isinstance(pose, Pose) else np.asarray(pose, dtype=float)
