@@ -1,0 +1,27 @@
+"""Random disjunctive temporal problems from the generator of Stergiou & Koubarakis.
+
+⟨k, N, M, L⟩: N variables, M constraints, each a disjunction of k terms
+``x_i − x_j ≤ b`` with i ≠ j drawn uniformly and b a uniform integer in [−L, L]
+(seconds here). The ratio R = M / N controls hardness; the phase transition for k = 2
+is near R ≈ 6. Used by the tests and by ``benchmarks/temporal_vs_z3.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stratgraph_cli.temporal.intervals import INF
+from stratgraph_cli.temporal.problem import Constraint, Disjunct, TemporalProblem
+
+
+def stergiou_koubarakis(rng: np.random.Generator, n: int, m: int, k: int = 2, bound: int = 100) -> TemporalProblem:
+    """One random ⟨k, n, m, bound⟩ problem (variables ``x0`` … ``x{n-1}``)."""
+    constraints = []
+    for _ in range(m):
+        disjuncts = []
+        for _ in range(k):
+            i, j = (int(v) for v in rng.choice(n, size=2, replace=False))
+            b = float(rng.integers(-bound, bound + 1))
+            disjuncts.append(Disjunct(j, i, -INF, b))  # x_i − x_j ≤ b
+        constraints.append(Constraint(tuple(disjuncts)))
+    return TemporalProblem(tuple(f"x{v}" for v in range(n)), tuple(constraints))

@@ -1,0 +1,584 @@
+"""A complete solver for disjunctive temporal problems (§III-B: consistency is NP-hard).
+
+Meta-CSP in the spirit of Epilitis (Tsamardinos & Pollack 2003): the meta-variables
+are the constraints, their values the disjuncts; a partial choice is a simple temporal
+problem kept as an incremental shortest-path matrix (:class:`IncrementalSTP`).
+
+- Forward checking: after every choice all disjuncts of open constraints are tested
+  against the matrix at once (numpy); a disjunct that would close a negative cycle is
+  pruned, with the cycle's edges as its explanation.
+- Unit propagation: a constraint with one live disjunct takes it; a constraint entailed
+  by the matrix needs no choice at all.
+- Nogood recording with conflict-directed backjumping: a dead end is analysed back to
+  its first unique implication point (as in CDCL SAT solvers); the learned nogood
+  (a set of choices that cannot hold together) prunes later branches.
+- Unsatisfiable cores: every derivation carries the set of constraints whose
+  disjunction it used, so "inconsistent" comes with the constraints that explain it;
+  small cores are then minimised by deletion filtering.
+
+Decision heuristic: fewest live disjuncts first (ties: most active in recent
+conflicts); value: the disjunct with the most slack in the current network.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from stratgraph_cli.temporal.intervals import IntervalUnion
+from stratgraph_cli.temporal.problem import TemporalProblem
+from stratgraph_cli.temporal.stp import IncrementalSTP, interval_edges
+
+if TYPE_CHECKING:
+    from stratgraph_cli.model.tdcsp import TDCSP
+
+INF = math.inf
+
+
+@dataclass(frozen=True)
+class Solution:
+    """Result of :func:`solve`.
+
+    ``status``: "consistent", "inconsistent" or "unknown" (timeout).
+    ``assignment``: variable → time (s), when consistent (every x ≥ 0, every
+    constraint satisfied; checked before returning). ``domains``: variable → the values
+    it takes in some solution (exact when ``domains_exact``, else an arc-consistent
+    superset), when consistent and requested. ``core``: constraint indices of an
+    unsatisfiable subset, when inconsistent (empty: x ≥ 0 alone is contradicted, which
+    cannot happen, or a constraint contradicts itself).
+    """
+
+    status: str
+    assignment: dict[str, float] | None = None
+    domains: dict[str, IntervalUnion] | None = None
+    core: tuple[int, ...] | None = None
+    domains_exact: bool = False
+    stats: dict | None = None
+
+    @property
+    def consistent(self) -> bool | None:
+        return {"consistent": True, "inconsistent": False}.get(self.status)
+
+
+class _Compiled:
+    """Array form of a problem for the search (built once per problem, cached).
+
+    Atom g is disjunct g (numbered across constraints in order). Literal 2g asserts
+    the disjunct, literal 2g + 1 its negation; for a one-sided disjunct the negation's
+    closure is an edge too (semantic branching), for a two-sided one it has none.
+    """
+
+    def __init__(self, problem: TemporalProblem) -> None:
+        n = len(problem.variables)
+        self.n = n
+        self.nodes = n + 1
+        self.origin = n
+        source, target, lo, hi, owner, starts = [], [], [], [], [], []
+        self.disjuncts_of: list[list[int]] = []
+        for k, c in enumerate(problem.constraints):
+            starts.append(len(source))
+            ids = []
+            for d in c.disjuncts:
+                ids.append(len(source))
+                source.append(n if d.source is None else d.source)
+                target.append(d.target)
+                lo.append(d.lo)
+                hi.append(d.hi)
+                owner.append(k)
+            self.disjuncts_of.append(ids)
+        nn = self.nodes
+        self.source = np.array(source, dtype=np.int64)
+        self.target = np.array(target, dtype=np.int64)
+        self.lo = np.array(lo, dtype=float)
+        self.hi = np.array(hi, dtype=float)
+        self.owner = np.array(owner, dtype=np.int64)
+        self.owner_list = owner
+        self.starts = np.array(starts, dtype=np.int64)
+        self.idx_ts = self.target * nn + self.source  # D[t, s]
+        self.idx_st = self.source * nn + self.target  # D[s, t]
+        self.edges: list[list] = []  # per literal
+        for s_, t_, a_, b_ in zip(source, target, lo, hi):
+            self.edges.append(interval_edges(s_, t_, a_, b_))
+            if a_ == -INF and b_ != INF:  # ¬(x_t − x_s ≤ hi), closed: x_t − x_s ≥ hi
+                self.edges.append([(t_, s_, -b_)])
+            elif b_ == INF and a_ != -INF:  # ¬(x_t − x_s ≥ lo), closed: x_t − x_s ≤ lo
+                self.edges.append([(s_, t_, a_)])
+            else:
+                self.edges.append([])
+        self.base_edges = [(v, n, 0.0) for v in range(n)]  # x_v ≥ 0
+
+
+def _compiled(problem: TemporalProblem) -> _Compiled:
+    c = problem.cache.get("solver")
+    if c is None:
+        c = problem.cache["solver"] = _Compiled(problem)
+    return c
+
+
+class _Timeout(Exception):
+    pass
+
+
+#: Conflicts before the first restart; later restarts follow the Luby sequence.
+RESTART_BASE = 64
+
+
+def _luby(i: int) -> int:
+    """The i-th term (1-based) of the Luby sequence 1 1 2 1 1 2 4 …"""
+    k = 1
+    while (1 << k) - 1 < i:
+        k += 1
+    while True:
+        if i == (1 << k) - 1:
+            return 1 << (k - 1)
+        i -= (1 << (k - 1)) - 1
+        k = 1
+        while (1 << k) - 1 < i:
+            k += 1
+
+
+UNKNOWN, TRUE, NEGATED, REFUTED = 0, 1, 2, 3  # atom states; REFUTED: the theory rules it out
+
+
+class _Search:
+    """One run of the CDCL-style search (DPLL(T) over disjunct atoms, difference logic)."""
+
+    def __init__(self, problem: TemporalProblem, deadline: float | None) -> None:
+        self.p = problem
+        self.c = c = _compiled(problem)
+        self.deadline = deadline
+        n_g = len(c.owner_list)
+        n_c = len(problem.constraints)
+        self.stp = IncrementalSTP(c.nodes, c.base_edges, track=True, capacity=2 * n_g + 8)
+        self.st = [UNKNOWN] * n_g
+        self.unknown = np.ones(n_g, dtype=bool)
+        self.size = [len(ids) for ids in c.disjuncts_of]
+        self.nsat = [0] * n_c
+        self.sat_mask = np.zeros(n_c, dtype=bool)
+        self.nfalse = [0] * n_c
+        self.activity = np.zeros(n_c)
+        self.bump = 1.0
+        self.phase = [-1] * n_c
+        n_l = 2 * n_g
+        self.trail: list[int] = []
+        self.level_of = [0] * n_l
+        self.pos_of = [0] * n_l
+        self.reason: list = [frozenset()] * n_l  # frozenset of literals, or the constraint a unit came from
+        self.root_mask: dict[int, int] = {}
+        self.kmask = [0] * n_l
+        self.undo_log: list[int] = []  # literal l (≥ 0) put on the trail, or ~g for a refuted atom
+        self.level_starts: list[tuple[int, int, int]] = []  # (trail len, stp state, undo len)
+        self.refuted_at = [0] * n_g
+        self.expl_cache: dict[int, frozenset] = {}
+        self.nogoods: list[tuple[list[int], int]] = []
+        self.watches: list[list[int]] = [[] for _ in range(n_l)]
+        self.pending: list[int] = []  # constraints to test for unit / dead end
+        self.conflicts = 0
+        self.decisions = 0
+
+    @property
+    def level(self) -> int:
+        return len(self.level_starts)
+
+    # --- literal values ---------------------------------------------------------
+    def is_true(self, lit: int) -> bool:
+        return self.st[lit >> 1] == (NEGATED if lit & 1 else TRUE)
+
+    def falsity(self, g: int) -> frozenset:
+        """Literals on the trail that make disjunct g false."""
+        if self.st[g] == NEGATED:
+            return frozenset((2 * g + 1,))
+        cached = self.expl_cache.get(g)
+        if cached is None:
+            c = self.c
+            state = self.refuted_at[g]
+            d = self.stp.matrix_at(state)
+            s, t = int(c.source[g]), int(c.target[g])
+            if c.hi[g] + d[t, s] < 0:
+                cached = frozenset(self.stp.path_tags(t, s, state))
+            else:
+                cached = frozenset(self.stp.path_tags(s, t, state))
+            self.expl_cache[g] = cached
+        return cached
+
+    def reason_of(self, lit: int) -> frozenset:
+        """The literals that implied ``lit`` (computed on demand for unit literals)."""
+        r = self.reason[lit]
+        if isinstance(r, int):
+            g = lit >> 1
+            out: set = set()
+            for x in self.c.disjuncts_of[r]:
+                if x != g:
+                    out |= self.falsity(x)
+            r = self.reason[lit] = frozenset(out)
+        return r
+
+    def mask_at_root(self, lit: int) -> int:
+        """Constraint mask of the whole derivation of a root-level literal."""
+        m = self.root_mask.get(lit)
+        if m is None:
+            m = self.kmask[lit]
+            for x in self.reason_of(lit):
+                m |= self.mask_at_root(x)
+            self.root_mask[lit] = m
+        return m
+
+    # --- assignment -------------------------------------------------------------
+    def assign(self, lit: int, reason, mask: int) -> tuple[set, int] | None:
+        """Put a literal on the trail (``reason``: literals, or the index of the constraint
+        it is the unit of); a conflict (literals, constraint mask) or None."""
+        g = lit >> 1
+        state = self.st[g]
+        if state != UNKNOWN and state != REFUTED:
+            if state == (NEGATED if lit & 1 else TRUE):
+                return None
+            self.reason[lit] = reason
+            return set(self.reason_of(lit)) | {lit ^ 1}, mask
+        stp = self.stp
+        mark = stp.state
+        for u, v, w in self.c.edges[lit]:
+            d = stp.matrix
+            if d[u, v] <= w:
+                continue
+            if not stp.add_edge(u, v, w, lit):
+                lits = stp.path_tags(v, u)
+                lits.discard(lit)
+                stp.undo(mark)
+                self.reason[lit] = reason
+                return lits | self.reason_of(lit), mask
+        k = self.c.owner_list[g]
+        if state == REFUTED:  # consistent after all: cannot happen, the refutation still holds
+            raise AssertionError("refuted atom became consistent")
+        self.unknown[g] = False
+        if lit & 1:
+            self.st[g] = NEGATED
+            self.nfalse[k] += 1
+            self.pending.append(k)
+        else:
+            self.st[g] = TRUE
+            self.nsat[k] += 1
+            self.sat_mask[k] = True
+            self.phase[k] = g
+        self.level_of[lit] = len(self.level_starts)
+        self.pos_of[lit] = len(self.trail)
+        self.reason[lit] = reason
+        self.kmask[lit] = mask
+        self.trail.append(lit)
+        self.undo_log.append(lit)
+        return self.watch(lit)
+
+    def watch(self, lit: int) -> tuple[set, int] | None:
+        """Visit the nogoods watching a literal that just became true."""
+        watchers = self.watches[lit]
+        if not watchers:
+            return None
+        keep = []
+        conflict = None
+        is_true = self.is_true
+        for i, ng in enumerate(watchers):
+            if conflict is not None:
+                keep.extend(watchers[i:])
+                break
+            lits, mask = self.nogoods[ng]
+            if lits[0] == lit:
+                lits[0], lits[1] = lits[1], lits[0]
+            other = lits[0]
+            if self._is_false(other):
+                keep.append(ng)
+                continue
+            for j in range(2, len(lits)):
+                if not is_true(lits[j]):
+                    lits[1], lits[j] = lits[j], lits[1]
+                    self.watches[lits[1]].append(ng)
+                    break
+            else:
+                keep.append(ng)
+                reason = frozenset(lits[1:])
+                conflict = self.assign(other ^ 1, reason, mask)
+        self.watches[lit] = keep
+        return conflict
+
+    def _is_false(self, lit: int) -> bool:
+        state = self.st[lit >> 1]
+        if lit & 1:
+            return state == TRUE
+        return state == NEGATED or state == REFUTED
+
+    def forward_check(self) -> None:
+        """Refute every unknown disjunct that would close a negative cycle."""
+        c = self.c
+        d = self.stp.matrix.ravel()
+        ok = (c.hi + d[c.idx_ts] >= 0) & (d[c.idx_st] - c.lo >= 0)
+        dead = np.flatnonzero(self.unknown & ~ok)
+        if dead.size:
+            state = self.stp.state
+            self.unknown[dead] = False
+            st, nfalse, refuted_at, owner = self.st, self.nfalse, self.refuted_at, c.owner_list
+            for g in dead.tolist():
+                st[g] = REFUTED
+                refuted_at[g] = state
+                k = owner[g]
+                nfalse[k] += 1
+                self.pending.append(k)
+                self.undo_log.append(~g)
+
+    def propagate(self) -> tuple[set, int] | None:
+        """Unit propagation and forward checking to a fixpoint; a conflict or None."""
+        c = self.c
+        while True:
+            if not self.pending:
+                self.forward_check()
+                if not self.pending:
+                    return None
+            pending = self.pending
+            self.pending = []
+            for k in pending:
+                if self.nsat[k]:
+                    continue
+                size = self.size[k]
+                nf = self.nfalse[k]
+                if nf == size:
+                    lits: set = set()
+                    for g in c.disjuncts_of[k]:
+                        lits |= self.falsity(g)
+                    return lits, 1 << k
+                if nf == size - 1:
+                    target = next(g for g in c.disjuncts_of[k] if self.st[g] == UNKNOWN)
+                    conflict = self.assign(2 * target, k, 1 << k)
+                    if conflict is not None:
+                        return conflict
+
+    # --- conflict analysis ------------------------------------------------------
+    def analyse(self, lits: set, mask: int) -> tuple[list[int], int, int] | int:
+        """First-UIP analysis: (nogood with the UIP first, backjump level, mask), or the
+        constraint mask of a root-level refutation (an int) when inconsistent.
+
+        Root-level literals are dropped from the nogood (their derivations' constraints
+        join the mask); literals implied by others of the nogood are removed."""
+        level_of, pos_of, kmask, reason_of = self.level_of, self.pos_of, self.kmask, self.reason_of
+        work = set()
+        for x in lits:
+            if level_of[x] == 0:
+                mask |= self.mask_at_root(x)
+            else:
+                work.add(x)
+        while True:
+            if not work:
+                return mask
+            top = max(level_of[x] for x in work)
+            at_top = [x for x in work if level_of[x] == top]
+            if len(at_top) == 1:
+                break
+            x = max(at_top, key=pos_of.__getitem__)
+            work.remove(x)
+            mask |= kmask[x]
+            for y in reason_of(x):
+                if level_of[y] == 0:
+                    mask |= self.mask_at_root(y)
+                else:
+                    work.add(y)
+        uip = at_top[0]
+        for x in list(work):
+            if x == uip:
+                continue
+            r = reason_of(x)
+            if r and all(y in work or level_of[y] == 0 for y in r):
+                work.remove(x)
+                mask |= kmask[x]
+                for y in r:
+                    if level_of[y] == 0:
+                        mask |= self.mask_at_root(y)
+        rest = sorted((x for x in work if x != uip), key=level_of.__getitem__, reverse=True)
+        back = level_of[rest[0]] if rest else 0
+        return [uip] + rest, back, mask
+
+    def backjump(self, level: int) -> None:
+        trail_len, stp_state, log_len = self.level_starts[level]
+        del self.level_starts[level:]
+        c = self.c
+        owner = c.owner_list
+        st = self.st
+        for entry in reversed(self.undo_log[log_len:]):
+            if entry >= 0:
+                g = entry >> 1
+                k = owner[g]
+                if entry & 1:
+                    self.nfalse[k] -= 1
+                else:
+                    self.nsat[k] -= 1
+                    if not self.nsat[k]:
+                        self.sat_mask[k] = False
+            else:
+                g = ~entry
+                self.nfalse[owner[g]] -= 1
+                self.expl_cache.pop(g, None)
+            st[g] = UNKNOWN
+            self.unknown[g] = True
+        del self.undo_log[log_len:]
+        del self.trail[trail_len:]
+        self.stp.undo(stp_state)
+        self.pending = []
+
+    def learn(self, nogood: list[int], mask: int) -> tuple[set, int] | None:
+        """Record a nogood (UIP first) and assert the negation of its UIP."""
+        ng = len(self.nogoods)
+        self.nogoods.append((nogood, mask))
+        owner = self.c.owner_list
+        for x in nogood:
+            self.activity[owner[x >> 1]] += self.bump
+        self.bump *= 1.05
+        if self.bump > 1e100:
+            self.activity /= 1e100
+            self.bump /= 1e100
+        if len(nogood) == 1:
+            return self.assign(nogood[0] ^ 1, frozenset(), mask)
+        self.watches[nogood[0]].append(ng)
+        self.watches[nogood[1]].append(ng)
+        return self.assign(nogood[0] ^ 1, frozenset(nogood[1:]), mask)
+
+    # --- decisions --------------------------------------------------------------
+    def decide(self) -> int | None:
+        """The next decision literal, or None when every constraint is satisfied or entailed."""
+        c = self.c
+        d = self.stp.matrix.ravel()
+        d_st = d[c.idx_st]
+        d_ts = d[c.idx_ts]
+        entailed = (d_st <= c.hi) & (-d_ts >= c.lo)
+        ent_c = np.logical_or.reduceat(entailed, c.starts)
+        candidates = ~self.sat_mask & ~ent_c
+        if not candidates.any():
+            return None
+        key = np.where(candidates, self.activity, -1.0)
+        k = int(np.argmax(key))
+        ids = [g for g in c.disjuncts_of[k] if self.st[g] == UNKNOWN]
+        if self.phase[k] in ids:
+            return 2 * self.phase[k]
+        slack = {g: min(c.hi[g] + d_ts[g], d_st[g] - c.lo[g]) for g in ids}
+        return 2 * max(ids, key=slack.__getitem__)
+
+    def run(self) -> tuple[str, object]:
+        """("consistent", None) with the solution in the STP, or ("inconsistent", mask)."""
+        if not self.stp.initially_consistent:
+            return "inconsistent", 0
+        self.pending = list(range(len(self.p.constraints)))
+        checks = 0
+        restarts = 0
+        next_restart = RESTART_BASE
+        conflict = self.propagate()
+        while True:
+            while conflict is not None:
+                self.conflicts += 1
+                result = self.analyse(*conflict)
+                if isinstance(result, int):
+                    return "inconsistent", result
+                nogood, level, mask = result
+                self.backjump(level)
+                conflict = self.learn(nogood, mask) or self.propagate()
+                if conflict is None and self.conflicts >= next_restart and self.level > 0:
+                    restarts += 1
+                    next_restart = self.conflicts + RESTART_BASE * _luby(restarts)
+                    self.backjump(0)
+                    conflict = self.propagate()
+            checks += 1
+            if self.deadline is not None and checks % 16 == 0 and _time.perf_counter() > self.deadline:
+                raise _Timeout
+            lit = self.decide()
+            if lit is None:
+                return "consistent", None
+            self.decisions += 1
+            self.level_starts.append((len(self.trail), self.stp.state, len(self.undo_log)))
+            conflict = self.assign(lit, frozenset(), 0) or self.propagate()
+
+    def earliest(self) -> list[float]:
+        d = self.stp.matrix
+        return [max(0.0, -float(d[v, self.c.origin])) + 0.0 for v in range(self.c.n)]
+
+
+def _mask_to_indices(mask: int) -> list[int]:
+    out = []
+    k = 0
+    while mask:
+        if mask & 1:
+            out.append(k)
+        mask >>= 1
+        k += 1
+    return out
+
+
+def _search(problem: TemporalProblem, deadline: float | None) -> tuple[str, list[float] | list[int] | None, dict]:
+    search = _Search(problem, deadline)
+    try:
+        status, data = search.run()
+    except _Timeout:
+        return "unknown", None, {"decisions": search.decisions, "conflicts": search.conflicts}
+    stats = {"decisions": search.decisions, "conflicts": search.conflicts}
+    if status == "consistent":
+        return status, search.earliest(), stats
+    return status, _mask_to_indices(data), stats
+
+
+def solve(problem: TemporalProblem, timeout: float | None = None, *, domains: bool = True,
+          minimise_core: bool = True) -> Solution:
+    """Decide a disjunctive temporal problem (seconds; ``timeout`` in seconds of wall time).
+
+    Consistent: ``assignment`` (earliest times of the found scenario, verified against
+    every constraint) and, with ``domains``, each variable's feasible values (see
+    :func:`stratgraph_cli.temporal.network.feasible_domains`). Inconsistent: ``core``,
+    constraint indices of an unsatisfiable subset, minimised by deletion filtering when
+    small (``minimise_core``). "unknown" when the timeout expires.
+    """
+    start = _time.perf_counter()
+    deadline = None if timeout is None else start + timeout
+    status, data, stats = _search(problem, deadline)
+    if status == "unknown":
+        return Solution("unknown", stats=stats)
+    if status == "inconsistent":
+        core = data
+        if minimise_core:
+            core = _minimise(problem, core, deadline)
+        return Solution("inconsistent", core=tuple(core), stats=stats)
+    values = data
+    assignment = dict(zip(problem.variables, values))
+    bad = problem.violated(assignment)
+    if bad:
+        raise AssertionError(f"solver produced an assignment violating constraints {bad}")
+    doms, exact = None, False
+    if domains:
+        from stratgraph_cli.temporal.network import feasible_domains
+
+        doms, exact = feasible_domains(problem, deadline=deadline)
+    return Solution("consistent", assignment=assignment, domains=doms, core=None, domains_exact=exact, stats=stats)
+
+
+def _minimise(problem: TemporalProblem, core: Sequence[int], deadline: float | None,
+              max_size: int = 40) -> list[int]:
+    """Deletion filtering: drop each constraint whose removal keeps the rest inconsistent."""
+    core = list(core)
+    if len(core) > max_size:
+        return core
+    i = 0
+    while i < len(core):
+        if deadline is not None and _time.perf_counter() > deadline:
+            break
+        trial = core[:i] + core[i + 1:]
+        status, data, _ = _search(problem.subproblem(trial), deadline)
+        if status == "inconsistent":
+            core = [trial[j] for j in data]  # the sub-core indexes ``trial``
+            core.sort()
+            i = min(i, len(core))
+            continue
+        if status == "unknown":
+            break
+        i += 1
+    return core
+
+
+def check_tdcsp(tdcsp: TDCSP, timeout: float | None = None) -> Solution:
+    """:func:`solve` on the temporal part of a TDCSP; ``core`` indexes
+    ``tdcsp.to_dict()["constraints"]`` (windows first, then arcs)."""
+    return solve(TemporalProblem.from_tdcsp(tdcsp), timeout)
