@@ -210,3 +210,35 @@ def test_shipped_demonstrations_have_four_tracked_objects_at_100_hz(name: str) -
     for subject in ("bottle", "cup", "H1", "H2"):
         assert np.allclose(np.diff(rec.tracks[subject].pose.times), 0.01, atol=1e-6)
     assert (DEMOS / f"{name}.mcap").stat().st_size < 700_000
+
+
+def test_transform_stamped_and_foxglove_frame_transforms_are_read(tmp_path: Path) -> None:
+    ros = tmp_path / "ts.mcap"
+    with open(ros, "wb") as f:
+        w = Ros2Writer(f)
+        schema = w.register_msgdef("geometry_msgs/msg/TransformStamped",
+                                   ros2_msgdef("geometry_msgs/msg/TransformStamped"))
+        for i in range(3):
+            w.write_message("/mocap/cup", schema, {
+                "header": {"stamp": {"sec": 5, "nanosec": i * 10_000_000}, "frame_id": "world"},
+                "child_frame_id": "cup",
+                "transform": {"translation": {"x": 0.1 * i, "y": 0.0, "z": 0.0},
+                              "rotation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}}, log_time=1)
+        w.finish()
+    rec = read_recording(ros)
+    assert rec.subjects == ["cup"] and np.allclose(rec.tracks["cup"].pose.positions[:, 0], [0.0, 0.1, 0.2])
+    fox = tmp_path / "ft.mcap"
+    with open(fox, "wb") as f:
+        w = RawWriter(f)
+        w.start()
+        sid = w.register_schema("foxglove.FrameTransforms", "jsonschema", b"{}")
+        cid = w.register_channel("/tf", "json", sid)
+        for i in range(3):
+            body = ('{"transforms": [{"timestamp": {"sec": 7, "nsec": %d}, "parent_frame_id": "world", '
+                    '"child_frame_id": "bottle", "translation": {"x": 0, "y": %g, "z": 0}, '
+                    '"rotation": {"w": 1}}]}') % (i * 10_000_000, 0.5 * i)
+            w.add_message(cid, log_time=1, publish_time=1, data=body.encode())
+        w.finish()
+    rec = read_recording(fox)
+    assert np.allclose(rec.tracks["bottle"].pose.positions[:, 1], [0.0, 0.5, 1.0])
+    assert np.allclose(rec.tracks["bottle"].pose.times, [0.0, 0.01, 0.02])

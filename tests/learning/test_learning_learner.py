@@ -149,3 +149,14 @@ def test_learning_needs_an_object_of_the_knowledge_base(tmp_path, kb) -> None:
             w.write_pose("/widget/pose", 10 + 0.01 * i, "world", (0.001 * i, 0, 0), (0, 0, 0, 1))
     with pytest.raises(InputError, match="no tracked subject is a knowledge-base object"):
         learn([read_recording(path)], kb)
+
+
+def test_velocity_regions_are_learned_when_asked_and_hold_on_the_demonstration(recordings, kb) -> None:
+    recording = recordings[LEARNING[0]]
+    result = learn([recording], kb, options=LearnOptions(velocities=True))
+    velocity = [c for c in result.candidates if c.constraint.obj.quantity is Quantity.VELOCITY]
+    assert velocity and any(c.kept for c in velocity)
+    # still at the start: the kept velocity regions there are small (a box of ±0.1 m/s is 0.008 (m/s)³)
+    start = [c for c in velocity if c.where == "s" and c.kept]
+    assert start and all(c.volume < 0.008 for c in start)
+    assert check_demonstration(result.graph, recording, kb).accepted
