@@ -21,7 +21,7 @@ from stratgraph_cli.errors import InputError, KnowledgeBaseError, LanguageError
 from stratgraph_cli.io.files import read_text
 from stratgraph_cli.kb import KnowledgeBase, load_knowledge_base
 from stratgraph_cli.lang import codes, syntax
-from stratgraph_cli.lang.parser import parse_source
+from stratgraph_cli.lang.parser import gc_paused, parse_source
 from stratgraph_cli.lang.resolve import FileScope, Signature, StrategyResolver, check_recursion
 from stratgraph_cli.model.expand import expand
 from stratgraph_cli.model.graph import StrategyGraph
@@ -118,6 +118,10 @@ class Compiler:
 
     def compile_source(self, text: str, path: str) -> CompileResult:
         """Compile ``text`` as the contents of ``path`` (used files are relative to it)."""
+        with gc_paused():
+            return self._compile_source(text, path)
+
+    def _compile_source(self, text: str, path: str) -> CompileResult:
         parsed = parse_source(text, path)
         diagnostics = list(parsed.diagnostics)
         source = parsed.source

@@ -12,7 +12,7 @@ import math
 import re
 
 from stratgraph_cli.lang.formatter import format_source
-from stratgraph_cli.lang.syntax import KEYWORDS
+from stratgraph_cli.lang.lexer import KEYWORD_TERMINALS
 from stratgraph_cli.lang.resolve import REGION_PARAMETERS, param_dimensions
 from stratgraph_cli.lang.units import Dimension, format_quantity
 from stratgraph_cli.model.constraints import DomainConstraint, Quantity, RegionKind, RegionSpec
@@ -22,7 +22,7 @@ _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
 def _name(text: str, what: str) -> str:
-    if not _IDENTIFIER.match(text) or text in KEYWORDS:
+    if not _IDENTIFIER.match(text) or text in KEYWORD_TERMINALS:
         raise ValueError(f"{what} {text!r} cannot be written in the strategy language "
                          "(letters, digits and '_', not a keyword)")
     return text

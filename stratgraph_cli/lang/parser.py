@@ -1,4 +1,4 @@
-"""Parsing ``.sg`` text with lark (LALR, contextual lexer), with error recovery.
+"""Parsing ``.sg`` text with lark (LALR, the fast lexer of ``lexer.py``), with error recovery.
 
 The lark parser is built once per process. A file that does not parse is re-parsed
 block by block (each top-level ``use`` or ``strategy``), so a syntax error in one
@@ -8,7 +8,9 @@ words (see :mod:`stratgraph_cli.lang.syntax_errors`).
 
 from __future__ import annotations
 
+import gc
 import re
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -17,15 +19,30 @@ from lark.exceptions import UnexpectedInput
 
 from stratgraph_cli.diagnostics import Diagnostic
 from stratgraph_cli.lang import syntax
+from stratgraph_cli.lang.lexer import StrategyLexer
 from stratgraph_cli.lang.syntax_errors import syntax_diagnostic
 from stratgraph_cli.resources import grammar_path
 
 
+_BUILDER = syntax.SyntaxBuilder()
+
+
 @lru_cache(maxsize=1)
 def lark_parser() -> Lark:
-    """The process-wide lark parser of ``grammar/stratgraph.lark``."""
-    return Lark(grammar_path().read_text(encoding="utf-8"), parser="lalr", lexer="contextual",
-                propagate_positions=True, maybe_placeholders=True)
+    """The process-wide lark parser of ``grammar/stratgraph.lark``; parses to syntax items.
+
+    The syntax tree is built during the parse (an inline transformer that sees every
+    token), which avoids lark's intermediate tree on large files.
+    """
+    return Lark(grammar_path().read_text(encoding="utf-8"), parser="lalr", lexer=StrategyLexer,
+                propagate_positions=True, keep_all_tokens=True, maybe_placeholders=False,
+                transformer=_BUILDER)
+
+
+def _parse(text: str, path: str) -> list:
+    parser = lark_parser()
+    _BUILDER.path = path
+    return parser.parse(text)
 
 
 @dataclass
@@ -41,22 +58,34 @@ _TOP_LEVEL = re.compile(r"(use|strategy)\b")
 _STRATEGY_NAME = re.compile(r"strategy\s+([A-Za-z_][A-Za-z0-9_]*)")
 
 
+@contextmanager
+def gc_paused():
+    """Pause the cyclic garbage collector: building many small objects (a large file's
+    syntax tree) otherwise triggers it over and over; nothing here makes cycles."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def parse_source(text: str, path: str) -> ParseResult:
     """Parse ``text`` (the contents of ``path``); never raises on bad input."""
-    parser = lark_parser()
-    try:
-        tree = parser.parse(text)
-    except UnexpectedInput:
-        return _parse_by_blocks(text, path)
-    items, diagnostics = syntax.build_source(tree, path)
-    return ParseResult(syntax.SourceFile(path, items), diagnostics)
+    with gc_paused():
+        try:
+            items = _parse(text, path)
+        except UnexpectedInput:
+            return _parse_by_blocks(text, path)
+        return ParseResult(syntax.SourceFile(path, items))
 
 
 def _top_level_chunks(text: str) -> list[tuple[int, int]]:
     """Offsets of the top-level blocks: each starts at ``use``/``strategy``.
 
-    A block starts where the keyword stands at brace depth 0 outside comments and
-    strings, or at the beginning of a line (so a missing ``}`` is contained).
+    A block starts where the keyword begins a line (so a missing ``}`` is contained),
+    or stands at brace depth 0 right after a ``}``, a quoted source or the file start.
     """
     starts: list[int] = []
     depth = 0
@@ -79,8 +108,8 @@ def _top_level_chunks(text: str) -> list[tuple[int, int]]:
             depth = max(depth - 1, 0)
         elif c in "us" and _TOP_LEVEL.match(text, i):
             at_line_start = i == 0 or text[i - 1] == "\n"
-            after_word = i > 0 and (text[i - 1].isalnum() or text[i - 1] == "_")
-            if at_line_start or (depth == 0 and not after_word):
+            before = text[:i].rstrip()[-1:]
+            if at_line_start or (depth == 0 and before in ("", "}", '"')):
                 starts.append(i)
                 depth = 0
         i += 1
@@ -97,7 +126,6 @@ def _padding(text: str, offset: int) -> str:
 
 
 def _parse_by_blocks(text: str, path: str) -> ParseResult:
-    parser = lark_parser()
     result = ParseResult(syntax.SourceFile(path))
     chunks = _top_level_chunks(text)
     for number, (begin, end) in enumerate(chunks):
@@ -105,7 +133,7 @@ def _parse_by_blocks(text: str, path: str) -> ParseResult:
         if not chunk.strip():
             continue
         try:
-            tree = parser.parse(_padding(text, begin) + chunk)
+            items = _parse(_padding(text, begin) + chunk, path)
         except UnexpectedInput as exc:
             last = number == len(chunks) - 1
             result.diagnostics.append(syntax_diagnostic(exc, path, text[:end], at_file_end=last))
@@ -113,7 +141,5 @@ def _parse_by_blocks(text: str, path: str) -> ParseResult:
             if match:
                 result.broken_strategies.add(match.group(1))
             continue
-        items, diagnostics = syntax.build_source(tree, path)
         result.source.items.extend(items)
-        result.diagnostics.extend(diagnostics)
     return result

@@ -47,6 +47,10 @@ QUANTITY_UNITS = {
 QUANTITY_WORDS = {Quantity.POSITION: "position", Quantity.ORIENTATION: "orientation",
                   Quantity.VELOCITY: "velocity", Quantity.FORCE: "force", Quantity.JOINTS: "joint values"}
 TWO_PI = 2.0 * math.pi
+#: Enum members by their written name (a dict lookup is much faster than Enum(value)).
+QUANTITIES = {q.value: q for q in Quantity}
+REGION_KINDS = {k.value: k for k in RegionKind}
+NODE_KINDS = {k.value: k for k in NodeKind}
 _ANGLE_TOLERANCE = 1e-9
 
 
@@ -121,7 +125,7 @@ class StrategyResolver:
         for stmt in decl.statements:
             if not isinstance(stmt, syntax.NodeDecl):
                 continue
-            kind = NodeKind(stmt.kind)
+            kind = NODE_KINDS[stmt.kind]
             for item in stmt.items:
                 name = item.name.text
                 if name in declared:
@@ -375,9 +379,8 @@ class StrategyResolver:
         obj_type = self.subject_type(subject)
         if obj_type is False:
             return None
-        try:
-            quantity = Quantity(quantity_name.text)
-        except ValueError:
+        quantity = QUANTITIES.get(quantity_name.text)
+        if quantity is None:
             self.err(codes.BAD_CONSTRAINED_OBJECT, f"unknown quantity '{quantity_name.text}'", quantity_name.span,
                      "quantities: r (position), q (orientation), v (velocity), f (force), theta (joint values)",
                      *_suggest(quantity_name.text, [q.value for q in Quantity]))
@@ -451,9 +454,8 @@ class StrategyResolver:
 
     def shaped_region(self, region: syntax.ShapedRegion, obj: ConstrainedObject) -> RegionSpec | None:
         call = region.call
-        try:
-            kind = RegionKind(call.name.text)
-        except ValueError:
+        kind = REGION_KINDS.get(call.name.text)
+        if kind is None:
             self.err(codes.UNKNOWN_REGION_TYPE, f"unknown region type '{call.name.text}'", call.name.span,
                      "region types: Sphere, Cube, Cone, Cylinder",
                      *_suggest(call.name.text, [k.value for k in RegionKind]))

@@ -1,7 +1,8 @@
 """The syntax tree of a ``.sg`` file: what was written, with spans, before resolution.
 
-Built from lark's parse tree by :func:`build_source`; read by the resolver (which
-turns it into StrategyGraphs) and by the formatter (which prints it canonically).
+Built while lark parses, by :class:`SyntaxBuilder` (no intermediate lark tree); read
+by the resolver (which turns it into StrategyGraphs) and by the formatter (which
+prints it canonically).
 Numbers keep their source text so formatting never changes a value.
 """
 
@@ -9,16 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from lark import Token, Tree
+from lark import Token, Transformer
 
-from stratgraph_cli.diagnostics import Diagnostic, Span, error
-
-#: Words of the grammar; the contextual lexer would accept some of them as names, the
-#: language does not (so a name means the same everywhere).
-KEYWORDS = frozenset({"use", "from", "strategy", "start", "target", "node", "cond", "priority", "when", "in",
-                      "at", "world", "inf"})
-#: Code of a keyword used as a name (a syntax error).
-KEYWORD_AS_NAME = "E001"
+from stratgraph_cli.diagnostics import Span
 
 
 @dataclass(slots=True)
@@ -221,173 +215,172 @@ class SourceFile:
         return [i for i in self.items if isinstance(i, StrategyDecl)]
 
 
-# ---- building from lark's tree -------------------------------------------------------
+# ---- building during the parse -------------------------------------------------------
 
 
-class _Builder:
-    """Converts a lark tree (``propagate_positions=True``) into syntax dataclasses."""
+@dataclass(slots=True)
+class _FrameName:
+    parts: list[Name]
+    end: Token
 
-    def __init__(self, path: str) -> None:
-        self.path = path
-        self.diagnostics: list[Diagnostic] = []
 
-    def tok_span(self, tok: Token) -> Span:
-        return Span(self.path, tok.line, tok.column, tok.end_line, tok.end_column)
+@dataclass(slots=True)
+class _Selection:
+    indices: list[Index]
+    end: Token  # the closing ']'
 
-    def tree_span(self, tree: Tree) -> Span:
-        m = tree.meta
-        return Span(self.path, m.line, m.column, m.end_line, m.end_column)
 
-    def name(self, tok: Token) -> Name:
-        text = str(tok)
-        if text in KEYWORDS:
-            self.diagnostics.append(error(KEYWORD_AS_NAME, f"unexpected keyword '{text}'; expected a name",
-                                          self.tok_span(tok), "keywords cannot be used as names"))
-        return Name(text, self.tok_span(tok))
+class SyntaxBuilder(Transformer):
+    """lark callbacks (one per rule) that build the syntax dataclasses while parsing.
 
-    def items(self, tree: Tree) -> list:
-        out = []
-        for child in tree.children:
-            if child.data == "use_decl":
-                out.append(self.use_decl(child))
-            else:
-                out.append(self.strategy(child))
-        return out
+    Used as the parser's inline transformer with ``keep_all_tokens=True``: every
+    callback receives all tokens of its rule, punctuation included, so spans cover
+    the full text of a construct (a block from its ``{`` to its ``}``).
+    """
 
-    def use_decl(self, tree: Tree) -> UseDecl:
-        names_tree, string = tree.children
-        names = [self.name(t) for t in names_tree.children]
-        source = Name(str(string)[1:-1], self.tok_span(string))
-        return UseDecl(names, source, self.tree_span(tree))
+    def __init__(self, path: str = "<string>") -> None:
+        super().__init__(visit_tokens=False)
+        self.path = path  # set before each parse: spans name this file
 
-    def strategy(self, tree: Tree) -> StrategyDecl:
-        children = tree.children
-        name = self.name(children[0])
-        params: list[Param] = []
-        statements: list[Statement] = []
-        for child in children[1:]:
-            if child is None:
-                continue
-            if child.data == "param":
-                params.append(Param(self.name(child.children[0]), self.name(child.children[1]),
-                                    self.tree_span(child)))
-            else:
-                statements.append(self.statement(child))
-        return StrategyDecl(name, params, statements, self.tree_span(tree))
+    # -- spans
+    def span(self, first, last) -> Span:
+        """From the start of ``first`` to the end of ``last`` (tokens or syntax nodes)."""
+        if type(first) is Token:
+            line, col = first.line, first.column
+        else:
+            line, col = first.span.line, first.span.col
+        if type(last) is Token:
+            return Span(self.path, line, col, last.end_line, last.end_column)
+        b = last.span
+        return Span(self.path, line, col, b.end_line, b.end_col)
 
-    def statement(self, tree: Tree) -> Statement:
-        kind = tree.data
-        if kind in ("start_decl", "target_decl", "node_decl"):
-            return NodeDecl(kind[:-5], [self.node_item(c) for c in tree.children], self.tree_span(tree))
-        if kind == "node_constraints":
-            return NodeConstraints(self.name(tree.children[0]), self.block(tree.children[1]),
-                                   self.tree_span(tree))
-        if kind == "arc":
-            source, target, *rest = tree.children
-            intervals = block = call = None
-            for child in rest:
-                if child.data == "intervals":
-                    intervals = self.intervals(child)
-                elif child.data == "block":
-                    block = self.block(child)
-                else:  # call_label
-                    call = self.call(child.children[0])
-            return ArcDecl(self.name(source), self.name(target), intervals, block, call, self.tree_span(tree))
-        # cond_arc
-        source, target, *rest = tree.children
+    def tok(self, t: Token) -> Name:
+        return Name(str(t), Span(self.path, t.line, t.column, t.end_line, t.end_column))
+
+    # -- rules
+    def start(self, c):
+        return list(c)
+
+    def use_decl(self, c):
+        string = c[3]
+        return UseDecl(c[1], Name(str(string)[1:-1], self.span(string, string)), self.span(c[0], string))
+
+    def name_list(self, c):
+        return [self.tok(t) for t in c if t.type == "NAME"]
+
+    def strategy(self, c):
+        params = [x for x in c if isinstance(x, Param)]
+        statements = [x for x in c[3:] if not isinstance(x, (Token, Param))]
+        return StrategyDecl(self.tok(c[1]), params, statements, self.span(c[0], c[-1]))
+
+    def param(self, c):
+        return Param(self.tok(c[0]), self.tok(c[2]), self.span(c[0], c[2]))
+
+    def _node_decl(self, kind, c):
+        return NodeDecl(kind, [x for x in c[1:] if isinstance(x, NodeItem)], self.span(c[0], c[-1]))
+
+    def start_decl(self, c):
+        return self._node_decl("start", c)
+
+    def target_decl(self, c):
+        return self._node_decl("target", c)
+
+    def node_decl(self, c):
+        return self._node_decl("node", c)
+
+    def node_item(self, c):
+        window = next((x for x in c[1:] if isinstance(x, Intervals)), None)
+        block = next((x for x in c[1:] if isinstance(x, Block)), None)
+        return NodeItem(self.tok(c[0]), window, block, self.span(c[0], c[-1]))
+
+    def window(self, c):
+        return c[1]
+
+    def node_constraints(self, c):
+        return NodeConstraints(self.tok(c[0]), c[1], self.span(c[0], c[1]))
+
+    def arc(self, c):
+        intervals = next((x for x in c[3:] if isinstance(x, Intervals)), None)
+        call = next((x for x in c[3:] if isinstance(x, Call)), None)
+        block = next((x for x in c[3:] if isinstance(x, Block)), None)
+        return ArcDecl(self.tok(c[0]), self.tok(c[2]), intervals, block, call, self.span(c[0], c[-1]))
+
+    def call_label(self, c):
+        return c[1]
+
+    def cond_arc(self, c):
         priority = None
-        block = None
-        for child in rest:
-            if isinstance(child, Token):
-                priority = Quantity(str(child), None, self.tok_span(child))
-            else:
-                block = self.block(child)
-        return CondArcDecl(self.name(source), self.name(target), priority, block, self.tree_span(tree))
+        if c[4].type == "_PRIORITY":
+            t = c[5]
+            priority = Quantity(str(t), None, self.span(t, t))
+        return CondArcDecl(self.tok(c[1]), self.tok(c[3]), priority, c[-1], self.span(c[0], c[-1]))
 
-    def node_item(self, tree: Tree) -> NodeItem:
-        name = self.name(tree.children[0])
-        window = block = None
-        for child in tree.children[1:]:
-            if child.data == "window":
-                window = self.intervals(child.children[0])
-            else:
-                block = self.block(child)
-        return NodeItem(name, window, block, self.tree_span(tree))
+    def intervals(self, c):
+        items = [x for x in c if isinstance(x, Interval)]
+        return Intervals(items, self.span(items[0], items[-1]))
 
-    def intervals(self, tree: Tree) -> Intervals:
-        items = []
-        for iv in tree.children:
-            lo, hi = (self.bound(b) for b in iv.children)
-            items.append(Interval(lo, hi, self.tree_span(iv)))
-        return Intervals(items, self.tree_span(tree))
+    def interval(self, c):
+        return Interval(self.bound(c[1]), self.bound(c[3]), self.span(c[0], c[-1]))
 
-    def bound(self, node) -> Quantity | Infinity:
-        if isinstance(node, Token):  # INF
-            return Infinity(self.tok_span(node))
-        return self.quantity(node)
+    def bound(self, x):
+        if isinstance(x, Token):  # INF
+            return Infinity(self.span(x, x))
+        return x
 
-    def quantity(self, tree: Tree) -> Quantity:
-        number = tree.children[0]
-        unit = tree.children[1] if len(tree.children) > 1 else None
-        return Quantity(str(number), str(unit) if unit is not None else None, self.tree_span(tree),
-                        self.tok_span(unit) if unit is not None else None)
+    def block(self, c):
+        return Block([x for x in c if isinstance(x, Constraint)], self.span(c[0], c[-1]))
 
-    def block(self, tree: Tree) -> Block:
-        return Block([self.constraint(c) for c in tree.children], self.tree_span(tree))
+    def constraint(self, c):
+        return Constraint(c[0], c[2], self.span(c[0], c[2]))
 
-    def constraint(self, tree: Tree) -> Constraint:
-        obj_tree, region_tree = tree.children
-        return Constraint(self.object_ref(obj_tree), self.region(region_tree), self.tree_span(tree))
+    def constrained_object(self, c):
+        parts = [self.tok(t) for t in c if isinstance(t, Token) and t.type == "NAME"]
+        if isinstance(c[-1], _Selection):
+            return ObjectRef(parts, c[-1].indices, self.span(c[0], c[-1].end))
+        return ObjectRef(parts, None, self.span(c[0], c[-1]))
 
-    def object_ref(self, tree: Tree) -> ObjectRef:
-        parts: list[Name] = []
-        selection = None
-        for child in tree.children:
-            if isinstance(child, Token):
-                parts.append(self.name(child))
-            else:
-                selection = []
-                for index in child.children:
-                    lo = index.children[0]
-                    hi = index.children[1] if len(index.children) > 1 else None
-                    selection.append(Index(Quantity(str(lo), None, self.tok_span(lo)),
-                                           Quantity(str(hi), None, self.tok_span(hi)) if hi is not None else None,
-                                           self.tree_span(index)))
-        return ObjectRef(parts, selection, self.tree_span(tree))
+    def selection(self, c):
+        return _Selection([x for x in c if isinstance(x, Index)], c[-1])
 
-    def region(self, tree: Tree) -> ShapedRegion | NamedRegion:
-        if tree.data == "named_region":
-            subject, name = tree.children
-            return NamedRegion(self.name(subject), self.name(name), self.tree_span(tree))
-        call = self.call(tree.children[0])
-        placement = None
-        if len(tree.children) > 1:
-            p = tree.children[1]
-            frame_tree = p.children[0]
-            parts = [] if frame_tree.data == "world_frame" else [self.name(t) for t in frame_tree.children]
-            placement = FrameExpr(parts, [self.call(c) for c in p.children[1:]], self.tree_span(p))
-        return ShapedRegion(call, placement, self.tree_span(tree))
+    def index(self, c):
+        lo = Quantity(str(c[0]), None, self.span(c[0], c[0]))
+        hi = Quantity(str(c[2]), None, self.span(c[2], c[2])) if len(c) > 1 else None
+        return Index(lo, hi, self.span(c[0], c[-1]))
 
-    def call(self, tree: Tree) -> Call:
-        name = self.name(tree.children[0])
-        arguments = []
-        for arg in tree.children[1:]:
-            if arg is None:
-                continue
-            arguments.append(Argument(self.name(arg.children[0]), self.value(arg.children[1])))
-        return Call(name, arguments, self.tree_span(tree))
+    def shaped_region(self, c):
+        placement = c[1] if len(c) > 1 else None
+        return ShapedRegion(c[0], placement, self.span(c[0], c[-1]))
 
-    def value(self, tree: Tree) -> Value:
-        if tree.data == "quantity":
-            return self.quantity(tree)
-        if tree.data == "vector":
-            return Vector([self.quantity(q) for q in tree.children if q is not None], self.tree_span(tree))
-        return self.name(tree.children[0])  # name_value
+    def named_region(self, c):
+        return NamedRegion(self.tok(c[0]), self.tok(c[2]), self.span(c[0], c[2]))
 
+    def placement(self, c):
+        frame = c[1]
+        poses = [x for x in c[2:] if isinstance(x, Call)]
+        return FrameExpr(frame.parts, poses, self.span(c[0], c[-1] if poses else frame.end))
 
-def build_source(tree: Tree, path: str) -> tuple[list, list[Diagnostic]]:
-    """The top-level items (UseDecl / StrategyDecl) of a parsed ``start`` tree, and
-    the syntax errors the grammar leaves to it (keywords used as names)."""
-    builder = _Builder(path)
-    items = builder.items(tree)
-    return items, builder.diagnostics
+    def world_frame(self, c):
+        return _FrameName([], c[0])
+
+    def object_frame(self, c):
+        return _FrameName([self.tok(t) for t in c if t.type == "NAME"], c[-1])
+
+    def call(self, c):
+        arguments = [x for x in c if isinstance(x, Argument)]
+        return Call(self.tok(c[0]), arguments, self.span(c[0], c[-1]))
+
+    def argument(self, c):
+        return Argument(self.tok(c[0]), c[2])
+
+    def name_value(self, c):
+        return self.tok(c[0])
+
+    def vector(self, c):
+        return Vector([x for x in c if isinstance(x, Quantity)], self.span(c[0], c[-1]))
+
+    def quantity(self, c):
+        number = c[0]
+        if len(c) == 1:
+            return Quantity(str(number), None, self.span(number, number))
+        unit = c[1]
+        return Quantity(str(number), str(unit), self.span(number, unit), self.span(unit, unit))
