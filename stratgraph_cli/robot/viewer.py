@@ -168,7 +168,7 @@ const rgb = h => [parseInt(h.slice(1, 3), 16), parseInt(h.slice(3, 5), 16), pars
 const colours = DATA.meshes.map(m => rgb(m.colour));
 const centre = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2];
 const extent = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.5);
-let az = 0.7, el = 0.45, zoom = 1.0, pan = [0, 0];
+let az = 1.25, el = 0.35, zoom = 1.0, pan = [0, 0];
 const light = [0.4, -0.5, 0.77];
 function basis() {
   const ca = Math.cos(az), sa = Math.sin(az), ce = Math.cos(el), se = Math.sin(el);
