@@ -184,7 +184,7 @@ class Scene:
     def collision_world(self) -> CollisionWorld:
         """The robot with every object and obstacle of the scene (built once)."""
         if self._world is None:
-            self._world = CollisionWorld(self.robot.model, self.robot.geometry, self._world_objects())
+            self._world = CollisionWorld.build(self.robot.model, self.robot.geometry, self._world_objects())
         return self._world
 
     def in_collision(self, q: np.ndarray) -> bool:
