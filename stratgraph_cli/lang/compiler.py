@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-from stratgraph_cli import temporal
 from stratgraph_cli.diagnostics import Diagnostic, Span, error, warning
 from stratgraph_cli.errors import InputError, KnowledgeBaseError, LanguageError
 from stratgraph_cli.io.files import read_text
@@ -28,8 +27,12 @@ from stratgraph_cli.model.graph import StrategyGraph
 from stratgraph_cli.model.lower import lower
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.resources import strategies_dir
+from stratgraph_cli.temporal.solver import check_tdcsp
 
 KB_SOURCE = "objects"
+#: Wall time (s) the temporal consistency check of one strategy may take before it
+#: reports "undecided" (W310) instead.
+TEMPORAL_TIMEOUT = 5.0
 
 
 @dataclass
@@ -255,14 +258,11 @@ def temporal_diagnostics(graph: StrategyGraph, available: dict[str, StrategyGrap
     The diagnostic points at the first constraint of the conflict (the core) and lists
     the others as notes.
     """
-    check_tdcsp = getattr(temporal, "check_tdcsp", None)
-    if check_tdcsp is None:  # the temporal solver has not landed yet
-        return []
     tdcsp = lower(expand(graph, available))
-    solution = check_tdcsp(tdcsp)
+    solution = check_tdcsp(tdcsp, timeout=TEMPORAL_TIMEOUT)
     if solution.status == "consistent":
         return []
-    if solution.status != "consistent" and solution.status != "inconsistent":
+    if solution.status != "inconsistent":
         return [warning(codes.TEMPORAL_UNDECIDED, f"temporal consistency of {graph.name} could not be decided",
                         graph.span)]
     members = list(tdcsp.windows) + list(tdcsp.arcs)

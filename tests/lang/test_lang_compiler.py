@@ -207,3 +207,21 @@ def test_library_covers_the_paper_figures():
     expanded_motions = load_tdcsp(next(p for p in LIBRARY_FILES if p.name == "pour_in.sg"))
     assert sum(1 for a in expanded_motions.arcs if a.node is None) == 5
     assert pour["PourIn"].parameters[0].type_name == "Bottle"
+
+
+def test_temporally_inconsistent_strategies_point_at_the_conflict(write):
+    path = write("late.sg", "strategy Late() {\n    start s\n    target t at [0 s, 2 s]\n    node a\n"
+                 "    s -> a [1 s, 2 s]\n    a -> t [3 s, 4 s]\n}\n")
+    (d,) = compile_file(path).diagnostics
+    assert d.code == codes.TEMPORALLY_INCONSISTENT and (d.span.line, d.span.col) == (3, 12)
+    assert any(":6:5: arc a -> t" in note for note in d.notes)
+    with pytest.raises(LanguageError):
+        load_tdcsp(path)
+
+
+def test_temporal_conflicts_inside_sub_strategies_are_found(write):
+    path = write("sub.sg", "strategy Slow() { start s target t s -> t [10 s, 20 s] }\n"
+                 "strategy Main() { start s target t at [0 s, 5 s] s -> t : Slow() }\n")
+    found = compile_file(path).diagnostics
+    assert [d.code for d in found] == [codes.TEMPORALLY_INCONSISTENT]
+    assert "Main" in found[0].message

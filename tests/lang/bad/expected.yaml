@@ -18,7 +18,8 @@ calls.sg:
   - E605 36:14
 empty.sg:
   - W001 1:1
-inconsistent.sg: []
+inconsistent.sg:
+  - E310 3:12
 missing_brace.sg:
   - E003 7:56
   - E108 12:10
