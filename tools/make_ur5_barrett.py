@@ -5,9 +5,9 @@
 Writes ``ur5_barrett.urdf`` and ``ur5_barrett.srdf`` (and a draft ``robot.yaml`` if there
 is none; the robot part owns that file). The UR5's kinematics, limits and inertials
 are copied from ``ur_description/urdf/ur5_robot.urdf`` of the installed
-example-robot-data; its meshes are replaced by primitives derived from the link
-lengths (cylinders only, so that collision checks stay fast and the file needs no
-package paths). The sensor is a cylinder Ø 75 × 33 mm on ``tool0``; its hand-side face
+example-robot-data; its meshes are replaced by cylinders placed from the link offsets
+and the meshes' extents (primitives only, so that collision checks stay fast and the
+file needs no package paths). The sensor is a cylinder Ø 75 × 33 mm on ``tool0``; its hand-side face
 is the wrench frame ``F1_sensor`` (z along the tool axis). The Barrett hand
 ``G1_palm`` sits on that face and follows the BH8-282 DH table of
 shared/facts/robots.md (modified DH: Rx(α)·Tx(a)·Rz(θ)·Tz(d) per row). World = UR5
@@ -31,18 +31,20 @@ UR5_URDF = "robots/ur_description/urdf/ur5_robot.urdf"   # inside share/example-
 DEG = math.pi / 180.0
 UR5_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
               "wrist_3_joint")
-# UR5 link → primitives (link frame), from the joint offsets of ur5_robot.urdf
+# UR5 link → primitives (link frame), fitted to the extents of the UR5 collision meshes
+# (tests/robots check that the meshes' vertices lie within 2 cm of the primitives)
 UR5_SHAPES = {
-    "base_link": [cylinder_between((0, 0, 0), (0, 0, 0.086), 0.075)],
-    "shoulder_link": [cylinder_between((0, 0, -0.04), (0, 0, 0.07), 0.06)],
-    "upper_arm_link": [cylinder_between((0, -0.065, 0), (0, 0.075, 0), 0.06),          # shoulder housing
-                       cylinder_between((0, 0, 0.06), (0, 0, 0.37), 0.054),             # tube
-                       cylinder_between((0, 0.0, 0.425), (0, -0.125, 0.425), 0.06)],    # elbow housing
-    "forearm_link": [cylinder_between((0, 0, 0.05), (0, 0, 0.35), 0.04),
-                     cylinder_between((0, -0.045, 0.39225), (0, 0.055, 0.39225), 0.045)],
-    "wrist_1_link": [cylinder_between((0, 0.05, 0), (0, 0.13, 0), 0.045)],
-    "wrist_2_link": [cylinder_between((0, 0, 0.04), (0, 0, 0.13), 0.045)],
-    "wrist_3_link": [cylinder_between((0, 0.04, 0), (0, 0.0823, 0), 0.0375)],
+    "base_link": [cylinder_between((0, 0, -0.003), (0, 0, 0.021), 0.075)],                   # mounting disc
+    "shoulder_link": [cylinder_between((0, 0, -0.065), (0, 0, 0.068), 0.06)],
+    "upper_arm_link": [cylinder_between((0, -0.065, 0), (0, 0.069, 0), 0.06),                # shoulder housing
+                       cylinder_between((0, 0, 0.06), (0, 0, 0.365), 0.05),                  # tube
+                       cylinder_between((0, -0.065, 0.425), (0, 0.069, 0.425), 0.06)],       # elbow housing
+    "forearm_link": [cylinder_between((0, -0.04, 0), (0, 0.055, 0), 0.058),                  # elbow housing
+                     cylinder_between((0, 0, 0.05), (0, 0, 0.36), 0.039),                    # tube
+                     cylinder_between((0, -0.057, 0.39225), (0, 0.047, 0.39225), 0.04)],     # wrist 1 housing
+    "wrist_1_link": [cylinder_between((0, 0.09, -0.057), (0, 0.09, 0.047), 0.043)],
+    "wrist_2_link": [cylinder_between((0, -0.057, 0.09), (0, 0.047, 0.09), 0.043)],
+    "wrist_3_link": [cylinder_between((0, 0.047, 0), (0, 0.0823, 0), 0.038)],
 }
 
 SENSOR_RADIUS = 0.0375

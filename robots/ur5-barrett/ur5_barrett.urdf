@@ -18,16 +18,16 @@
       <inertia ixx="0.00443333156" ixy="0.0" ixz="0.0" iyy="0.00443333156" iyz="0.0" izz="0.0072" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.043" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0 0.009" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.075" length="0.086" />
+        <cylinder radius="0.075" length="0.024" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.043" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0 0.009" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.075" length="0.086" />
+        <cylinder radius="0.075" length="0.024" />
       </geometry>
     </collision>
   </link>
@@ -38,16 +38,16 @@
       <inertia ixx="0.010267495893" ixy="0.0" ixz="0.0" iyy="0.010267495893" iyz="0.0" izz="0.00666" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.015" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0 0.0015" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.06" length="0.11" />
+        <cylinder radius="0.06" length="0.133" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.015" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0 0.0015" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.06" length="0.11" />
+        <cylinder radius="0.06" length="0.133" />
       </geometry>
     </collision>
   </link>
@@ -58,42 +58,42 @@
       <inertia ixx="0.22689067591" ixy="0.0" ixz="0.0" iyy="0.22689067591" iyz="0.0" izz="0.0151074" />
     </inertial>
     <visual>
-      <origin xyz="0 0.005 0" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.002 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.06" length="0.14" />
+        <cylinder radius="0.06" length="0.134" />
       </geometry>
       <material name="ur5" />
     </visual>
     <visual>
-      <origin xyz="0 0 0.215" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0 0.2125" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.054" length="0.31" />
+        <cylinder radius="0.05" length="0.305" />
       </geometry>
       <material name="ur5" />
     </visual>
     <visual>
-      <origin xyz="0 -0.0625 0.425" rpy="0 1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.002 0.425" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.06" length="0.125" />
+        <cylinder radius="0.06" length="0.134" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0.005 0" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.002 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.06" length="0.14" />
+        <cylinder radius="0.06" length="0.134" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0 0.215" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0 0.2125" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.054" length="0.31" />
+        <cylinder radius="0.05" length="0.305" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 -0.0625 0.425" rpy="0 1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.002 0.425" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.06" length="0.125" />
+        <cylinder radius="0.06" length="0.134" />
       </geometry>
     </collision>
   </link>
@@ -104,29 +104,42 @@
       <inertia ixx="0.049443313556" ixy="0.0" ixz="0.0" iyy="0.049443313556" iyz="0.0" izz="0.004095" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.2" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0.0075 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.04" length="0.3" />
+        <cylinder radius="0.058" length="0.095" />
       </geometry>
       <material name="ur5" />
     </visual>
     <visual>
-      <origin xyz="0 0.005 0.39225" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0 0.205" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.045" length="0.1" />
+        <cylinder radius="0.039" length="0.31" />
+      </geometry>
+      <material name="ur5" />
+    </visual>
+    <visual>
+      <origin xyz="0 -0.005 0.39225" rpy="0 -1.57079632679 -1.57079632679" />
+      <geometry>
+        <cylinder radius="0.04" length="0.104" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.2" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 0.0075 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.04" length="0.3" />
+        <cylinder radius="0.058" length="0.095" />
       </geometry>
     </collision>
     <collision>
-      <origin xyz="0 0.005 0.39225" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0 0.205" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.045" length="0.1" />
+        <cylinder radius="0.039" length="0.31" />
+      </geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 -0.005 0.39225" rpy="0 -1.57079632679 -1.57079632679" />
+      <geometry>
+        <cylinder radius="0.04" length="0.104" />
       </geometry>
     </collision>
   </link>
@@ -137,16 +150,16 @@
       <inertia ixx="0.111172755531" ixy="0.0" ixz="0.0" iyy="0.111172755531" iyz="0.0" izz="0.21942" />
     </inertial>
     <visual>
-      <origin xyz="0 0.09 0" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.09 -0.005" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.045" length="0.08" />
+        <cylinder radius="0.043" length="0.104" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0.09 0" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.09 -0.005" rpy="0 0 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.045" length="0.08" />
+        <cylinder radius="0.043" length="0.104" />
       </geometry>
     </collision>
   </link>
@@ -157,16 +170,16 @@
       <inertia ixx="0.111172755531" ixy="0.0" ixz="0.0" iyy="0.111172755531" iyz="0.0" izz="0.21942" />
     </inertial>
     <visual>
-      <origin xyz="0 0 0.085" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 -0.005 0.09" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.045" length="0.09" />
+        <cylinder radius="0.043" length="0.104" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0 0.085" rpy="0 0 -1.57079632679" />
+      <origin xyz="0 -0.005 0.09" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.045" length="0.09" />
+        <cylinder radius="0.043" length="0.104" />
       </geometry>
     </collision>
   </link>
@@ -177,16 +190,16 @@
       <inertia ixx="0.0171364731454" ixy="0.0" ixz="0.0" iyy="0.0171364731454" iyz="0.0" izz="0.033822" />
     </inertial>
     <visual>
-      <origin xyz="0 0.06115 0" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.06465 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.0375" length="0.0423" />
+        <cylinder radius="0.038" length="0.0353" />
       </geometry>
       <material name="ur5" />
     </visual>
     <collision>
-      <origin xyz="0 0.06115 0" rpy="0 -1.57079632679 -1.57079632679" />
+      <origin xyz="0 0.06465 0" rpy="0 -1.57079632679 -1.57079632679" />
       <geometry>
-        <cylinder radius="0.0375" length="0.0423" />
+        <cylinder radius="0.038" length="0.0353" />
       </geometry>
     </collision>
   </link>

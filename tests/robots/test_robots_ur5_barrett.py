@@ -125,6 +125,51 @@ def test_collision_model_is_primitives_only(model):
     assert {"base_link", "upper_arm_link", "forearm_link", "wrist_3_link", "G1_palm", "G1_f3_distal"} <= links
 
 
+def _distance_to_primitives(points: np.ndarray, placements, shapes) -> np.ndarray:
+    """Distance (m) of world points to the union of cylinders/spheres at their world placements."""
+    best = np.full(len(points), np.inf)
+    for placement, shape in zip(placements, shapes):
+        local = (points - placement.translation) @ placement.rotation
+        if shape.getNodeType().name == "GEOM_CYLINDER":
+            radial = np.maximum(np.hypot(local[:, 0], local[:, 1]) - shape.radius, 0.0)
+            axial = np.maximum(np.abs(local[:, 2]) - shape.halfLength, 0.0)
+            best = np.minimum(best, np.hypot(radial, axial))
+        else:
+            best = np.minimum(best, np.maximum(np.linalg.norm(local, axis=1) - shape.radius, 0.0))
+    return best
+
+
+@pytest.mark.parametrize("seed", (0, 1))
+def test_arm_primitives_enclose_the_ur5_collision_meshes(model, seed):
+    share = example_robot_data_share()
+    original_path = share / "example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
+    original = pin.buildModelFromUrdf(str(original_path))
+    meshes = pin.buildGeomFromUrdf(original, str(original_path), pin.COLLISION, package_dirs=[str(share)])
+    ours = pin.buildGeomFromUrdf(model, str(UR5_BARRETT_URDF), pin.COLLISION)
+    values = dict(zip(UR5_JOINTS, np.random.default_rng(seed).uniform(-math.pi, math.pi, 6)))
+    q_original, q_ours = set_joints(original, values), set_joints(model, values)
+    mesh_data, our_data = pin.GeometryData(meshes), pin.GeometryData(ours)
+    pin.updateGeometryPlacements(original, original.createData(), meshes, mesh_data, q_original)
+    pin.updateGeometryPlacements(model, model.createData(), ours, our_data, q_ours)
+    arm = [i for i, g in enumerate(ours.geometryObjects) if model.frames[g.parentFrame].name in
+           {"base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link",
+            "wrist_3_link"}]
+    placements = [our_data.oMg[i] for i in arm]
+    shapes = [ours.geometryObjects[i].geometry for i in arm]
+    checked = 0
+    for index, obj in enumerate(meshes.geometryObjects):
+        if not hasattr(obj.geometry, "vertices"):
+            continue   # the UR5's tiny ee_link box
+        vertices = np.asarray(obj.geometry.vertices())
+        world = vertices @ mesh_data.oMg[index].rotation.T + mesh_data.oMg[index].translation
+        distance = _distance_to_primitives(world, placements, shapes)
+        name = original.frames[obj.parentFrame].name
+        assert np.mean(distance < 0.01) > 0.95, name
+        assert distance.max() < 0.04, name   # the base's cable connector sticks out 3.5 cm
+        checked += 1
+    assert checked == 7
+
+
 def test_home_is_free_within_limits_and_points_the_hand_down():
     from stratgraph_cli.robot import load_robot
 
