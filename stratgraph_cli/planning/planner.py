@@ -12,6 +12,7 @@ seeded with ``seed``; only the timeout depends on wall time.
 
 from __future__ import annotations
 
+import dataclasses
 import time as wallclock
 from collections import Counter
 from collections.abc import Callable
@@ -22,7 +23,7 @@ import numpy as np
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.io.scene import Scene
 from stratgraph_cli.io.trajectory import Branch, PlannerInfo, TimedPath, Trajectory
-from stratgraph_cli.model.graph import StrategyGraph
+from stratgraph_cli.model.graph import NodeKind, StrategyGraph
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.rrt import Options, TDCSPRRT
@@ -33,11 +34,53 @@ PLANNERS = ("tdcsp-rrt", "rrt")
 
 
 def planning_pieces(graph: StrategyGraph) -> list[TDCSP]:
-    """The TDCSPs of the pieces of an expanded graph between its cut nodes, in order."""
+    """The TDCSPs of the pieces of an expanded graph, cut at its subgoals, in order.
+
+    A subgoal is a cut node with node constraints (§VII end: "nodes representing
+    subgoals"); the pieces of :func:`~stratgraph_cli.model.linearise.linearise` that
+    meet at a cut node without constraints are planned together, since such a node
+    does not fix where one piece must end (D1–D3 have none and are planned whole).
+    """
     from stratgraph_cli.model.linearise import linearise
     from stratgraph_cli.model.lower import lower
 
-    return [lower(piece) for piece in linearise(graph)]
+    merged: list[StrategyGraph] = []
+    for piece in linearise(graph):
+        previous = merged[-1] if merged else None
+        if previous is not None and not graph.nodes[previous.target].constraints:
+            merged[-1] = _join_pieces(previous, piece)
+        else:
+            merged.append(piece)
+    for k in range(len(merged) - 1):
+        merged[k] = _with_boundary(merged[k], merged[k + 1])
+    return [lower(piece) for piece in merged]
+
+
+def _with_boundary(piece: StrategyGraph, following: StrategyGraph) -> StrategyGraph:
+    """``piece`` whose target also carries the constraints of the arcs leaving it in the
+    following piece: they hold from the boundary's time on, so at it too (eq. 3)."""
+    boundary = piece.target
+    leaving = tuple(c for a in following.arcs if a.source == boundary for c in a.constraints)
+    node = piece.nodes[boundary]
+    extra = tuple(c for c in leaving if c not in node.constraints)
+    if not extra:
+        return piece
+    nodes = dict(piece.nodes)
+    nodes[boundary] = dataclasses.replace(node, constraints=node.constraints + extra)
+    return dataclasses.replace(piece, nodes=nodes)
+
+
+def _join_pieces(first: StrategyGraph, second: StrategyGraph) -> StrategyGraph:
+    """Two consecutive pieces as one: the shared boundary becomes an inner node."""
+    nodes = dict(first.nodes)
+    boundary = first.target
+    nodes[boundary] = dataclasses.replace(first.nodes[boundary], kind=NodeKind.INNER)
+    for name, node in second.nodes.items():
+        if name != boundary:
+            nodes[name] = node
+    return StrategyGraph(name=first.name, parameters=first.parameters, nodes=nodes,
+                         arcs=[*first.arcs, *second.arcs],
+                         conditional_arcs=[*first.conditional_arcs, *second.conditional_arcs], span=first.span)
 
 
 @dataclass
@@ -101,16 +144,18 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
 
 def _root_reason(search: TDCSPRRT, q: np.ndarray, t: float) -> str:
     """Why the start state itself is inconsistent with the piece."""
+    start = search.tdcsp.start
+    restrictions = search.forward_timeline.initial({start: t})
+    if restrictions is None:
+        return f"the temporal restriction of {start} is empty when it is reached at t = {t:.3f} s"
     space = search.space
     space.kin.update(q)
-    failed = [f"`{e.constraint}` ({a.label})" for a in search.tdcsp.arcs if a.index in search.sets
-              for e in search.sets[a.index].evaluators if e.distance(space.kin) > e.tolerance
-              and a.source == search.tdcsp.start]
-    if search.forward_timeline.initial({search.tdcsp.start: t}) is None:
-        return f"the temporal restriction of {search.tdcsp.start} at t = {t:.3f} s is empty"
+    labels = {a.index: a.label for a in search.tdcsp.arcs}
+    failed = [f"`{e.constraint}` ({labels[k]})" for k in search.forward_timeline.candidates(restrictions, t)
+              for e in search.sets[k].evaluators if e.distance(space.kin) > e.tolerance]
     if failed:
-        return "the start configuration violates " + ", ".join(failed)
-    return "the start state is inconsistent with the strategy"
+        return f"the configuration at {start} (t = {t:.3f} s) violates " + ", ".join(failed)
+    return f"the state at {start} (t = {t:.3f} s) is inconsistent with the strategy"
 
 
 def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float = 60.0,

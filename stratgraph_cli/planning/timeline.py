@@ -5,8 +5,8 @@ forward tree, the inverted one (time counted backwards from the target, §VII en
 the backward tree — and answers, for a tree node's restrictions and a time:
 
 * which arcs with domain constraints may cover that time (``candidates``);
-* a random admissible set of mutually parallel arcs (``constraints``, Fig. 6): arcs in
-  a random order, an arc joins unless it is ordered before or after an arc already in
+* a random admissible set of mutually parallel arcs (``constraints``, Fig. 6): the
+  arcs that must cover the time first, then the others in a random order, an arc joins unless it is ordered before or after an arc already in
   the set (``IsConnected``), and only if it may cover the time; when a split node's
   [0, 0] arc joins, the arcs meeting it at that instant join too (eq. 3 with closed
   intervals: at x_n the arcs into and out of the node hold as well);
@@ -61,6 +61,7 @@ class Timeline:
             k: tuple(m for m in self.arcs if m != k and (ends[m][1] == ends[k][0] or ends[m][0] == ends[k][1]))
             for k in self.arcs if by_index[k].intervals == ((0.0, 0.0),)}
         self.index = self.problem.index
+        self.ends = {k: (self.index[ends[k][0]], self.index[ends[k][1]]) for k in self.arcs}
 
     def initial(self, pin: dict[str, float]) -> Restrictions | None:
         """Arc-consistent restrictions with variables pinned to times (s), or None."""
@@ -76,6 +77,11 @@ class Timeline:
         chosen: list[int] = []
         blocked: set[int] = set()
         problem, constraint = self.problem, self.constraint
+        for k in self.arcs:  # an arc that must cover the time is in every admissible set
+            source, target = restrictions[self.ends[k][0]], restrictions[self.ends[k][1]]
+            if source.hi <= time <= target.lo and k not in blocked:
+                chosen.append(k)
+                blocked |= self.ordered[k]
         for position in rng.permutation(len(self.arcs)):
             k = self.arcs[int(position)]
             if k in blocked:
