@@ -123,3 +123,23 @@ def test_lower_of_a_bad_file_prints_diagnostics_and_exits_2(runner, write):
     assert result.exit_code == 2 and "E108" in result.output
     result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--strategy", "Nope"])
     assert result.exit_code == 2 and "no strategy named 'Nope'" in result.output
+
+
+def test_pre_commit_hooks_and_ci_example_run_real_commands(runner):
+    import re
+    from pathlib import Path
+
+    import yaml
+
+    root = Path(__file__).resolve().parents[2]
+    hooks = yaml.safe_load((root / ".pre-commit-hooks.yaml").read_text())
+    assert {h["id"] for h in hooks} == {"stratgraph-check", "stratgraph-fmt"}
+    for hook in hooks:
+        args = hook["entry"].split()[1:]
+        assert runner.invoke(app, args + [str(strategies_dir() / "pour_in.sg")]).exit_code == 0
+        assert re.search(hook["files"], "library/strategies/pour_in.sg")
+    assert re.search(hooks[0]["files"], "library/objects/cup.yaml")
+    assert not re.search(hooks[0]["files"], "robots/panda/robot.yaml")
+    workflow = yaml.safe_load((root / "examples" / "ci" / "stratgraph-check.yml").read_text())
+    commands = [step.get("run", "") for step in workflow["jobs"]["check"]["steps"]]
+    assert "stratgraph check --format github ." in commands
