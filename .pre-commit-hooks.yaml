@@ -10,7 +10,7 @@
   description: Report every error of .sg strategy files and object YAML (exit 1 on errors).
   entry: stratgraph check
   language: python
-  files: \.(sg|ya?ml)$
+  files: (\.sg|(^|/)objects/[^/]+\.ya?ml)$
   require_serial: true
 - id: stratgraph-fmt
   name: stratgraph fmt --check
