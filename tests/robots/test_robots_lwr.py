@@ -92,3 +92,14 @@ def test_limits_are_the_lwr_ones_not_panda_or_swapped(kuka_model, arm):
     uppers = [kuka_model.upperPositionLimit[kuka_model.joints[kuka_model.getJointId(n)].idx_q]
               for n in arm_joints(arm)]
     assert min(uppers[0::2]) > max(uppers[1::2])
+
+
+def test_every_moving_body_has_a_physical_inertia_and_each_arm_weighs_like_an_lwr(kuka_model):
+    for jid in range(1, kuka_model.njoints):
+        inertia = kuka_model.inertias[jid]
+        moments = np.linalg.eigvalsh(inertia.inertia)
+        assert inertia.mass > 0.0, kuka_model.names[jid]
+        assert moments.min() > 0.0 and moments[0] + moments[1] >= moments[2] * (1 - 1e-9), kuka_model.names[jid]
+    # joints A1..A7 carry links 1..7 (A7 also the palm; the base is fixed to the mount): LWR 4 ≈ 16 kg
+    arm_mass = sum(kuka_model.inertias[kuka_model.getJointId(f"H1_a{i}")].mass for i in range(1, 8))
+    assert 12.0 < arm_mass < 20.0
