@@ -426,7 +426,15 @@ def learn(recordings: list[Recording], kb: KnowledgeBase, name: str | None = Non
     count = len(matched[0])
     names = ["s"] + [f"n{i}" for i in range(1, count - 1)] + ["t"]
     graph = StrategyGraph(name or _strategy_name(recordings))
-    result = LearnResult(graph, [], segs, matched, notes=learner.notes + notes)
+    sp, fo = options.segmentation, options.fit
+    settings = [f"segmentation: still below {sp.still_speed * 1000:g} mm/s, moving above {sp.move_speed * 1000:g} mm/s "
+                f"(activity = speed + {sp.lever:g} m/rad × angular speed, smoothed σ {sp.smoothing * 1000:g} ms), "
+                f"pauses ≥ {sp.min_pause * 1000:g} ms, motions ≥ {sp.min_segment * 1000:g} ms, "
+                f"force changes ≥ {sp.force_jump:g} N over {sp.force_window * 1000:g} ms",
+                f"regions: {fo.method} over frames, margins {fo.margin * 1000:g} mm, "
+                f"{math.degrees(fo.angle_margin):g}°, {fo.force_margin:g} N; keep if volume ≤ "
+                f"{options.keep_ratio:g} × reference; relative positions within {options.proximity * 1000:g} mm"]
+    result = LearnResult(graph, [], segs, matched, notes=settings + learner.notes + notes)
     used: set[str] = set()
 
     def keep(piece: _Piece) -> tuple:
