@@ -39,3 +39,9 @@ def test_corpus_messages_are_in_words(name):
         text = d.message + " ".join(d.notes)
         for internal in ("_RPAR", "_LBRACE", "__ANON", "NAME", "NUMBER", "UNIT", "$END", "Token("):
             assert internal not in text, d
+
+
+def test_docs_list_every_code():
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "readme" / "lang.md").read_text(encoding="utf-8")
+    for code, title in codes.TITLES.items():
+        assert f"| {code} | {title} |" in doc

@@ -225,3 +225,14 @@ def test_temporal_conflicts_inside_sub_strategies_are_found(write):
     found = compile_file(path).diagnostics
     assert [d.code for d in found] == [codes.TEMPORALLY_INCONSISTENT]
     assert "Main" in found[0].message
+
+
+def test_the_tour_of_the_docs_compiles_clean():
+    import re
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "readme" / "lang.md").read_text(encoding="utf-8")
+    tour = re.search(r"```\n(.*?)```", doc, re.S).group(1)
+    result = compile_text(tour, "docs/tour.sg")
+    assert result.diagnostics == [] and list(result.strategies) == ["Pour"]
+    assert result.strategies["Pour"].conditional_arcs[0].priority == 2
