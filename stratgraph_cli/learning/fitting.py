@@ -121,7 +121,6 @@ class _Problem:
         self.length = max(extent, 1e-3)
         mean = pts.mean(axis=0)
         self.seeds: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []  # (x0, steps, (R0, c0))
-        self.base: list[tuple[np.ndarray, np.ndarray]] = []
         ang = 0.3
         if space == "direction":
             normal = _axis_frames(pts, centred=True)[2][:, 2]  # least-variance axis: a band's normal

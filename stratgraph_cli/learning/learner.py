@@ -49,7 +49,6 @@ from stratgraph_cli.model.constraints import (
     DomainConstraint,
     FrameRef,
     Quantity,
-    RegionKind,
     RegionSpec,
     is_manipulator,
 )

@@ -68,10 +68,6 @@ class Segmentation:
     activity: np.ndarray
     movers: list[str] = field(default_factory=list)  # per arc: the subjects that moved most
 
-    @property
-    def durations(self) -> list[float]:
-        return [b.time - a.time for a, b in zip(self.nodes, self.nodes[1:])]
-
 
 def subject_activity(signals: Signals, params: SegmentationParams) -> dict[str, np.ndarray]:
     """Smoothed activity (m/s) of every subject along the grid."""
