@@ -142,7 +142,7 @@ class IntervalUnion:
 
     def to_list(self) -> list[list[float | None]]:
         """JSON form ``[[lo, hi], ...]`` with ``None`` for an infinite bound."""
-        return [[None if math.isinf(lo) else lo, None if math.isinf(hi) else hi] for lo, hi in self.intervals]
+        return [[None if math.isinf(lo) else lo + 0.0, None if math.isinf(hi) else hi + 0.0] for lo, hi in self.intervals]
 
     # --- set operations -----------------------------------------------------------
     def intersection(self, other: IntervalUnion) -> IntervalUnion:

@@ -1,0 +1,134 @@
+"""The complete disjunctive solver: agreement with brute force and with z3, verified
+assignments, unsatisfiable cores, timeouts, the TDCSP entry points and the minimal network."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from stratgraph_cli.errors import TemporallyInconsistent
+from stratgraph_cli.model.tdcsp import TDCSP, TemporalArc, TemporalWindow
+from stratgraph_cli.temporal.intervals import IntervalUnion
+from stratgraph_cli.temporal.network import minimal_network, tighten
+from stratgraph_cli.temporal.problem import TemporalProblem
+from stratgraph_cli.temporal.random_dtp import stergiou_koubarakis
+from stratgraph_cli.temporal.solver import check_tdcsp, solve
+from stratgraph_cli.temporal.z3_oracle import z3_consistent
+
+
+def random_tcsp(rng: np.random.Generator, n: int, m: int) -> TemporalProblem:
+    """Small mixed problems: windows and relative constraints with 1–3 interval disjuncts,
+    half-open bounds included."""
+    names = [f"v{i}" for i in range(n)]
+    cons = []
+    for _ in range(m):
+        if rng.random() < 0.2:
+            v = names[int(rng.integers(n))]
+            lo = float(rng.integers(0, 6))
+            cons.append([(v, lo, lo + float(rng.integers(0, 4)))])
+            continue
+        i, j = (names[int(x)] for x in rng.choice(n, size=2, replace=False))
+        pieces = []
+        for _ in range(int(rng.integers(1, 4))):
+            lo = float(rng.integers(-6, 7))
+            hi = lo + float(rng.integers(0, 4))
+            r = rng.random()
+            pieces.append((i, j, -math.inf if r < 0.1 else lo, math.inf if r > 0.9 else hi))
+        cons.append(pieces)
+    return TemporalProblem.build(names, cons)
+
+
+def assert_valid(problem: TemporalProblem, solution) -> None:
+    if solution.status == "consistent":
+        assert problem.violated(solution.assignment) == []
+        assert all(t >= 0 for t in solution.assignment.values())
+    else:
+        assert solution.status == "inconsistent"
+        core = problem.subproblem(solution.core)
+        assert solve(core, domains=False, minimise_core=False).status == "inconsistent"
+
+
+def test_agrees_with_brute_force_on_small_random_problems(rng, brute):
+    seen = {"consistent": 0, "inconsistent": 0}
+    for _ in range(150):
+        problem = random_tcsp(rng, int(rng.integers(2, 5)), int(rng.integers(1, 6)))
+        solution = solve(problem)
+        assert solution.consistent == brute.consistent(problem)
+        assert_valid(problem, solution)
+        seen[solution.status] += 1
+        if solution.consistent:  # exact feasible values: the union over component STPs
+            assert solution.domains_exact
+            assert list(solution.domains.values()) == brute.domains(problem)
+    assert min(seen.values()) > 20
+
+
+def test_cores_are_minimal_for_small_problems(rng):
+    for _ in range(60):
+        problem = random_tcsp(rng, 3, 5)
+        solution = solve(problem)
+        if solution.status != "inconsistent":
+            continue
+        for k in solution.core:  # deletion filtering: dropping any member makes it consistent
+            rest = [x for x in solution.core if x != k]
+            assert solve(problem.subproblem(rest), domains=False).status == "consistent"
+
+
+@pytest.mark.parametrize("n", [10, 20])
+@pytest.mark.parametrize("ratio", [4, 5, 6, 7, 8])
+def test_agrees_with_z3_on_stergiou_koubarakis_problems(n, ratio):
+    rng = np.random.default_rng(1000 * n + ratio)
+    for _ in range(3 if n == 10 else 2):
+        problem = stergiou_koubarakis(rng, n, ratio * n, k=2, bound=100)
+        solution = solve(problem, domains=False, minimise_core=False)
+        assert solution.consistent == z3_consistent(problem)
+        if solution.status == "consistent":
+            assert problem.violated(solution.assignment) == []
+        else:  # the core alone is unsatisfiable for z3 too
+            assert z3_consistent(problem.subproblem(solution.core)) is False
+
+
+def test_timeout_reports_unknown():
+    problem = stergiou_koubarakis(np.random.default_rng(7), 35, 6 * 35)
+    assert solve(problem, timeout=0.0).status == "unknown"
+
+
+def tdcsp(arc_ab=((1.0, 2.0),), window_b=((0.0, 10.0),)) -> TDCSP:
+    return TDCSP(strategy="S", variables=("s", "a", "b"), start="s", target="b",
+                 windows=(TemporalWindow("s", ((0.0, 0.0),)), TemporalWindow("b", window_b)),
+                 arcs=(TemporalArc(0, "s", "a", ((1.0, 3.0),), label="first"),
+                       TemporalArc(1, "a", "b", arc_ab, label="second")))
+
+
+def test_check_tdcsp_core_indexes_windows_then_arcs():
+    ok = check_tdcsp(tdcsp())
+    assert ok.consistent and ok.assignment["s"] == 0.0 and 2.0 <= ok.assignment["b"] <= 5.0
+    bad = check_tdcsp(tdcsp(window_b=((0.0, 1.5),)))
+    assert bad.status == "inconsistent"
+    constraints = tdcsp().to_dict()["constraints"]
+    # b ≥ s + 2 ≥ 2 (every time is ≥ 0): the window of b (index 1) and both arcs (2, 3)
+    assert list(bad.core) == [1, 2, 3]
+    assert [constraints[k]["kind"] for k in bad.core] == ["window", "arc", "arc"]
+
+
+def test_minimal_network_tightens_arcs_exactly():
+    net = minimal_network(tdcsp(arc_ab=((1.0, 2.0), (6.0, 8.0)), window_b=((0.0, 5.5),)))
+    assert net.exact
+    # a ∈ [1, 3]; b − a ∈ [1, 2] ∪ [6, 8] and b ≤ 5.5 → b − a ∈ [1, 2] only
+    assert net.arcs[1] == IntervalUnion.interval(1.0, 2.0)
+    assert net.arcs[0] == IntervalUnion.interval(1.0, 3.0)
+    assert net.variables["b"] == IntervalUnion.interval(2.0, 5.0)
+    with pytest.raises(TemporallyInconsistent) as info:
+        minimal_network(tdcsp(window_b=((0.0, 1.5),)))
+    assert info.value.core == [1, 2, 3]
+
+
+def test_tighten_falls_back_to_ac3_past_the_component_limit(rng):
+    problem = TemporalProblem.build(["a", "b", "c"], [
+        [("a", "b", 0, 1), ("a", "b", 3, 4)], [("b", "c", 0, 1), ("b", "c", 3, 4)], [("a", 0, 1)]])
+    exact = tighten(problem)
+    approx = tighten(problem, limit=1)
+    assert exact.exact and not approx.exact
+    for e, a in zip(exact.variables, approx.variables):
+        assert e.issubset(a)
