@@ -29,6 +29,7 @@ def render(
     expand: bool = typer.Option(False, "--expand", help="Inline sub-strategy calls instead of drawing them as clusters."),
     tight: bool = typer.Option(False, "--tightened", help="Label arcs and nodes with the minimal network's intervals (implies --expand)."),
     layout: str = typer.Option("lr", "--layout", help="lr: left to right (as in the paper's figures); tb: top down."),
+    timeout: float = typer.Option(30.0, "--timeout", help="Seconds allowed for the minimal network (--tightened)."),
 ) -> None:
     """Draw a strategy graph with its windows, intervals and constraints (Graphviz)."""
     output_format(output)
@@ -37,7 +38,9 @@ def render(
     graph, available = load_graph(file, strategy)
     arc_intervals = node_windows = None
     if tight:
-        arc_intervals, node_windows = tightened(graph, available)
+        arc_intervals, node_windows, exact = tightened(graph, available, timeout)
+        if not exact:
+            typer.echo("note: the minimal network was not completed in time; intervals shown are a sound superset", err=True)
     source = render_graph(graph, available, expand=expand or tight, arc_intervals=arc_intervals,
                           node_windows=node_windows, layout=layout)
     write_rendering(source, output)

@@ -12,6 +12,8 @@ the target includes satisfying its constraints.
 
 from __future__ import annotations
 
+import dataclasses
+
 import networkx as nx
 
 from stratgraph_cli.errors import InputError
@@ -49,15 +51,14 @@ def lower(g: StrategyGraph) -> TDCSP:
         source = exit_of(arc.source)
         pending.append((position[source], index, TemporalArc(
             index=0, source=source, target=arc.target, intervals=arc.intervals,
-            constraints=arc.constraints, label=arc.label, origin=arc.span)))
+            constraints=arc.constraints, label=arc.label, origin=arc.span, arc=index)))
     for name in split:
         node = g.nodes[name]
         pending.append((position[name], -1, TemporalArc(
             index=0, source=name, target=exit_of(name), intervals=((0.0, 0.0),),
             constraints=node.constraints, node=name, label=f"node {name}", origin=node.span)))
     pending.sort(key=lambda item: (item[0], item[1]))
-    arcs = tuple(TemporalArc(i, a.source, a.target, a.intervals, a.constraints, a.node, a.label, a.origin)
-                 for i, (_, _, a) in enumerate(pending))
+    arcs = tuple(dataclasses.replace(a, index=i) for i, (_, _, a) in enumerate(pending))
 
     windows = tuple(TemporalWindow(name, g.nodes[name].window, g.nodes[name].span)
                     for name in order if g.nodes[name].window is not None)
@@ -99,8 +100,7 @@ def invert(tdcsp: TDCSP) -> TDCSP:
     window t_v ∈ W becomes the arc ``v → start`` with the intervals W (indices after
     the arcs); a window on the start itself is dropped. Conditions are reversed too.
     """
-    arcs = [TemporalArc(a.index, a.target, a.source, a.intervals, a.constraints, a.node, a.label, a.origin)
-            for a in tdcsp.arcs]
+    arcs = [dataclasses.replace(a, source=a.target, target=a.source) for a in tdcsp.arcs]
     for w in tdcsp.windows:
         if w.var != tdcsp.start:
             arcs.append(TemporalArc(len(arcs), w.var, tdcsp.start, w.intervals, label=f"window {w.var}", origin=w.origin))

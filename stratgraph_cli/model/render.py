@@ -55,7 +55,7 @@ def format_intervals(intervals: tuple[Interval, ...]) -> str:
 
 
 def _number(v: float) -> str:
-    return f"{round(v, 6):g}"
+    return f"{round(v, 6) + 0.0:g}"  # + 0.0 turns -0.0 into 0
 
 
 def _length(v: float) -> str:
@@ -253,29 +253,27 @@ def _origin_clusters(drawing: _Drawing, g: StrategyGraph) -> dict[str, graphviz.
     return clusters
 
 
-def tightened(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | None = None):
-    """Arc intervals and node windows of the expanded ``g`` from the minimal network.
+def tightened(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | None = None, timeout: float | None = None):
+    """Arc intervals and node windows of the expanded ``g`` from its minimal temporal network.
 
-    Returns ``(arc_intervals, node_windows)`` for :func:`render_graph` with
-    ``expand=True``; JobFailed if the strategy is temporally inconsistent.
+    Returns ``(arc_intervals, node_windows, exact)`` for :func:`render_graph` with
+    ``expand=True``: per arc of the expanded graph the feasible values of
+    t_target − t_source, per node its feasible times (s); ``exact`` is False when the
+    temporal engine fell back to a sound superset. Raises TemporallyInconsistent
+    (JobFailed) when no times satisfy the strategy.
     """
     from stratgraph_cli import temporal
     from stratgraph_cli.model.lower import lower
-    from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
 
     minimal_network = getattr(temporal, "minimal_network", None)
     if minimal_network is None:
         raise JobFailed("--tightened needs the temporal solver's minimal network, which this build does not have yet")
     expanded = expand_graph(g, strategies or {})
     tdcsp = lower(expanded)
-    network = minimal_network(tdcsp)
-
-    def out(name: str) -> str:
-        return name + SPLIT_SUFFIX if name + SPLIT_SUFFIX in tdcsp.variables else name
-
-    arc_intervals = {i: network.between(out(a.source), a.target) for i, a in enumerate(expanded.arcs)}
-    node_windows = {name: network.window(name) for name in expanded.nodes}
-    return arc_intervals, node_windows
+    network = minimal_network(tdcsp, timeout=timeout)
+    arc_intervals = {a.arc: tuple(network.arcs[a.index]) for a in tdcsp.arcs if a.arc is not None and a.index in network.arcs}
+    node_windows = {name: tuple(network.variables[name]) for name in expanded.nodes if name in network.variables}
+    return arc_intervals, node_windows, network.exact
 
 
 def write_rendering(source: str, out: str | Path) -> None:

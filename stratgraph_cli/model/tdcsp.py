@@ -27,7 +27,8 @@ class TemporalArc:
     """Relative constraint ``t_target − t_source ∈ ∪ intervals`` with its C_r^d.
 
     ``node`` names the strategy node whose constraints this arc carries when it comes
-    from a split node (then ``intervals == ((0, 0),)``); ``origin`` is the source span.
+    from a split node (then ``intervals == ((0, 0),)``); ``origin`` is the source span;
+    ``arc`` the index of the StrategyGraph arc it was lowered from.
     """
 
     index: int
@@ -38,6 +39,9 @@ class TemporalArc:
     node: str | None = None
     label: str = ""
     origin: Span | None = field(default=None, compare=False)
+    #: Index into the lowered StrategyGraph's ``arcs`` of the arc this one comes from
+    #: (None for a split node's [0, 0] arc).
+    arc: int | None = None
 
 
 @dataclass(frozen=True)
