@@ -41,7 +41,7 @@ class TemporalArc:
     origin: Span | None = field(default=None, compare=False)
     #: Index into the lowered StrategyGraph's ``arcs`` of the arc this one comes from
     #: (None for a split node's [0, 0] arc).
-    arc: int | None = None
+    arc: int | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
