@@ -258,8 +258,16 @@ def temporal_diagnostics(graph: StrategyGraph, available: dict[str, StrategyGrap
     The diagnostic points at the first constraint of the conflict (the core) and lists
     the others as notes.
     """
-    tdcsp = lower(expand(graph, available))
-    solution = check_tdcsp(tdcsp, timeout=TEMPORAL_TIMEOUT)
+    try:
+        tdcsp = lower(expand(graph, available))
+    except InputError as exc:  # a structure the checks above let through
+        return [warning(codes.TEMPORAL_UNDECIDED, f"temporal consistency of {graph.name} could not be "
+                        f"checked: {exc}", graph.span)]
+    try:
+        solution = check_tdcsp(tdcsp, timeout=TEMPORAL_TIMEOUT)
+    except MemoryError:
+        return [warning(codes.TEMPORAL_UNDECIDED, f"temporal consistency of {graph.name} could not be "
+                        "checked: the problem is too large for the temporal solver", graph.span)]
     if solution.status == "consistent":
         return []
     if solution.status != "inconsistent":

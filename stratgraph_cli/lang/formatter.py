@@ -10,6 +10,7 @@ preceded or at the end of the line they ended.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
 from stratgraph_cli.errors import LanguageError
@@ -177,19 +178,22 @@ def format_tree(source: syntax.SourceFile, text: str) -> str:
             line.last = _header_last_line(src_lines, line.first)
     blank = {n for n, t in enumerate(src_lines, start=1) if not t.strip()}
 
+    owner: dict[int, int] = {}  # source line → the last printed line standing for it
+    for index, line in enumerate(lines):
+        for number in range(line.first, line.last + 1):
+            owner[number] = index
+    firsts = [line.first for line in lines]
     trailing: dict[int, list[str]] = {}
     before: dict[int, list[tuple[int, str]]] = {}
     end_comments: list[tuple[int, str]] = []
     for line_no, col, comment in scan_comments(text):
         code_before = src_lines[line_no - 1][: col - 1].strip() != ""
-        if code_before:
-            owners = [i for i, ln in enumerate(lines) if ln.first <= line_no <= ln.last]
-            if owners:
-                trailing.setdefault(owners[-1], []).append(comment)
-                continue
-        following = next((i for i, ln in enumerate(lines) if ln.first > line_no or
-                          (ln.first == line_no and not code_before)), None)
-        if following is None:
+        if code_before and line_no in owner:
+            trailing.setdefault(owner[line_no], []).append(comment)
+            continue
+        # the first printed line that starts after the comment (or on its line, after it)
+        following = bisect.bisect_left(firsts, line_no + 1 if code_before else line_no)
+        if following == len(lines):
             end_comments.append((line_no, comment))
         else:
             before.setdefault(following, []).append((line_no, comment))

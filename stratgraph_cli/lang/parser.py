@@ -142,4 +142,9 @@ def _parse_by_blocks(text: str, path: str) -> ParseResult:
                 result.broken_strategies.add(match.group(1))
             continue
         result.source.items.extend(items)
+    if not result.diagnostics:  # every block parses alone, but not the whole: report the whole
+        try:
+            _parse(text, path)
+        except UnexpectedInput as exc:
+            result.diagnostics.append(syntax_diagnostic(exc, path, text))
     return result

@@ -101,7 +101,6 @@ class StrategyResolver:
         self.scope = scope
         self.diagnostics = diagnostics
         self.subjects: dict[str, str] = {}  # parameter name → type name
-        self.errors_before = sum(1 for d in diagnostics if d.is_error)
 
     # -- reporting
     def err(self, code: str, message: str, span: Span | None, *notes: str) -> None:
@@ -109,10 +108,6 @@ class StrategyResolver:
 
     def warn(self, code: str, message: str, span: Span | None, *notes: str) -> None:
         self.diagnostics.append(warning(code, message, span, *notes))
-
-    @property
-    def had_errors(self) -> bool:
-        return sum(1 for d in self.diagnostics if d.is_error) > self.errors_before
 
     # -- the block
     def resolve(self) -> StrategyGraph:
@@ -399,8 +394,6 @@ class StrategyResolver:
                 self.err(codes.UNKNOWN_FRAME, f"object type {obj_type.name} has no frame '{frame.text}'",
                          frame.span, f"its frames: {', '.join(obj_type.frames) or 'none'}",
                          *_suggest(frame.text, obj_type.frames))
-                return None
-            if quantity is Quantity.JOINTS:
                 return None
         indices = self.selection(ref, quantity) if ref.selection is not None else None
         if ref.selection is not None and indices is None:
