@@ -287,7 +287,7 @@ class TDCSPRRT:
             _, bits = self._seen_bits(self.arcs)
         else:
             invalid, bits = self._seen_bits(timeline.candidates(node.restrictions, t_new))
-            restrictions = timeline.restrict(node.restrictions, t_new, invalid)
+            restrictions = timeline.restrict(node.restrictions, t_new, invalid, before=node.time)
             if restrictions is None:
                 for k in invalid:
                     stats.emptied[k] += 1

@@ -20,7 +20,10 @@ import networkx as nx
 import numpy as np
 
 from stratgraph_cli.model.tdcsp import TDCSP
-from stratgraph_cli.temporal.ac3 import Restrictions, initial_restrictions, may_be_active, restrict_at
+from stratgraph_cli.temporal.ac3 import (
+    DEFAULT_EPSILON, Restrictions, ac3, arc_table, initial_restrictions, may_be_active, restrict_at, revise, revise_target,
+)
+from stratgraph_cli.temporal.intervals import INF
 from stratgraph_cli.temporal.problem import TemporalProblem
 
 
@@ -96,11 +99,36 @@ class Timeline:
         chosen.sort()
         return chosen
 
-    def restrict(self, restrictions: Restrictions, time: float, invalid: list[int]) -> Restrictions | None:
-        """Restrictions after a configuration at ``time`` where the arcs ``invalid`` fail."""
+    def restrict(self, restrictions: Restrictions, time: float, invalid: list[int],
+                 before: float | None = None) -> Restrictions | None:
+        """Restrictions after a configuration at ``time`` where the arcs ``invalid`` fail.
+
+        Fig. 7/8 on a path of waypoints: the motion from the parent (at time ``before``)
+        to this waypoint has no waypoint in between, so a failing arc either ended by the
+        parent (x_to ≤ before) or starts after this waypoint (x_from ≥ time + ε); with
+        ``before=None`` (a root) the split of Fig. 8 at time ± ε. Then AC-3.
+        """
         if not invalid:
             return restrictions
-        return restrict_at(self.problem, restrictions, time, [self.constraint[k] for k in invalid])
+        if before is None:
+            return restrict_at(self.problem, restrictions, time, [self.constraint[k] for k in invalid])
+        table = arc_table(self.problem)
+        dom = list(restrictions)
+        changed: set[int] = set()
+        for k in invalid:
+            _, i, j, union = table.arcs[table.arc_of_constraint[self.constraint[k]]]
+            di, dj = dom[i], dom[j]
+            ended = dj.clip(-INF, before)
+            later = di.clip(time + DEFAULT_EPSILON, INF)
+            new_i = revise(di, ended, union).union(revise(later, dj, union))
+            new_j = revise_target(di, ended, union).union(revise_target(later, dj, union))
+            if not new_i.intervals or not new_j.intervals:
+                return None
+            for v, new in ((i, new_i), (j, new_j)):
+                if new != dom[v]:
+                    dom[v] = new
+                    changed.add(v)
+        return ac3(self.problem, tuple(dom), changed) if changed else restrictions
 
     def value(self, restrictions: Restrictions, var: str):
         """The restriction (IntervalUnion) of variable ``var``."""
