@@ -236,3 +236,23 @@ def test_the_tour_of_the_docs_compiles_clean():
     result = compile_text(tour, "docs/tour.sg")
     assert result.diagnostics == [] and list(result.strategies) == ["Pour"]
     assert result.strategies["Pour"].conditional_arcs[0].priority == 2
+
+
+def test_a_generated_strategy_of_1000_nodes_and_2000_arcs_compiles_and_lowers():
+    import importlib.util
+    from pathlib import Path
+
+    from stratgraph_cli.lang.compiler import Compiler
+    from stratgraph_cli.model.expand import expand
+    from stratgraph_cli.model.lower import lower
+
+    script = Path(__file__).resolve().parents[2] / "benchmarks" / "lang_compile.py"
+    spec = importlib.util.spec_from_file_location("lang_compile", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    result = Compiler(check_time=False).compile_source(module.generate(1000), "big.sg")
+    assert result.diagnostics == []
+    graph = result.strategies["Big"]
+    assert len(graph.nodes) == 1000 and len(graph.arcs) == 1997
+    tdcsp = lower(expand(graph, result.available))
+    assert len(tdcsp.variables) == 1000 and len(tdcsp.arcs) == 1997

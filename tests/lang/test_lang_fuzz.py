@@ -77,3 +77,9 @@ def test_formatting_a_mutated_file_keeps_its_meaning(text):
     after = COMPILER.compile_source(formatted, "fuzz.sg")
     assert before.strategies == after.strategies
     assert [d.code for d in before.diagnostics] == [d.code for d in after.diagnostics]
+
+
+@SETTINGS
+@given(st.lists(st.sampled_from(TOKENS + ["a", "b", "s", "t", "A", "r", "q"]), max_size=60).map(" ".join))
+def test_random_token_sequences_only_yield_diagnostics(text):
+    assert_well_formed(compile_any(text.encode("utf-8")))
