@@ -143,3 +143,24 @@ def test_empty_input_parses_to_nothing(text):
 def test_keywords_are_reserved():
     result = parse_source("strategy A() { node at }", "t.sg")
     assert result.diagnostics and "keyword 'at'" in result.diagnostics[0].message
+
+
+def test_the_fast_lexer_yields_the_tokens_of_the_grammar():
+    """The grammar is the authority: lark's own contextual lexer gives the same tokens."""
+    from types import SimpleNamespace
+
+    from lark import Lark
+
+    from stratgraph_cli.lang.lexer import StrategyLexer
+    from stratgraph_cli.resources import grammar_path
+
+    from conftest import LIBRARY_FILES
+
+    reference = Lark(grammar_path().read_text(encoding="utf-8"), parser="lalr", lexer="contextual")
+    fast = StrategyLexer(lark_parser().lexer_conf)
+    for path in LIBRARY_FILES:
+        text = path.read_text(encoding="utf-8")
+        expected = [(t.type, str(t), t.line, t.column, t.end_column)
+                    for t in reference.parse_interactive(text).iter_parse() if t.type != "$END"]
+        got = [(t.type, str(t), t.line, t.column, t.end_column) for t in fast.lex(SimpleNamespace(text=text), None)]
+        assert got == expected, path.name
