@@ -6,7 +6,8 @@ A simulated person holds the bottle in the right hand (H1, hand joints G1, wrist
 force sensor F1) and the cup in the left hand (H2) and
 
 1. moves the cup to a pouring pose (node ``ready``),
-2. moves the bottle, nearly upright, until its opening is above the cup opening (``above``),
+2. moves the bottle, nearly upright, until its opening is above the cup opening (``above``;
+   high and to the bottle's side, so that the bottle's body clears the cup's rim),
 3. tilts it while the opening stays in the cylinder above the cup opening, pours (``tilted``),
 4. erects it, the opening still above the cup (``upright``),
 5. moves the bottle back (target).
@@ -112,16 +113,19 @@ def pour_plan(rng: np.random.Generator, opening: np.ndarray, cup_opening: np.nda
     bottle_start = np.array([0.42, -0.26, 0.78]) + rng.uniform(-0.02, 0.02, 3) * (1, 1, 0.5)
     yaw = rng.uniform(-0.15, 0.15)
     r_upright = tilt(0.0, yaw)
-    r_above = tilt(math.radians(rng.uniform(12, 22)), yaw)
+    # nearly upright above the cup: the opening high and to the bottle's side, so that the
+    # bottle's body clears the cup's rim (collision-free, checked by the tests)
+    r_above = tilt(math.radians(rng.uniform(25, 28)), yaw)
     r_poured = tilt(math.radians(rng.uniform(96, 106)), yaw)
-    r_erect = tilt(math.radians(rng.uniform(10, 20)), yaw)
+    r_erect = tilt(math.radians(rng.uniform(25, 28)), yaw)
 
     cup_open_at_pour = cup_pour + cup_rot1.apply(cup_opening)
-    above_lift = rng.uniform(0.07, 0.10)
     p_bottle0 = bottle_start + r_upright.apply(opening)
-    p_above = cup_open_at_pour + np.array([0.0, rng.uniform(-0.008, 0.004), above_lift])
-    p_poured = cup_open_at_pour + np.array([0.0, rng.uniform(0.0, 0.01), rng.uniform(0.035, 0.05)])
-    p_erect = cup_open_at_pour + np.array([0.0, rng.uniform(-0.01, 0.0), rng.uniform(0.07, 0.10)])
+    p_above = cup_open_at_pour + np.array([rng.uniform(-0.005, 0.005), rng.uniform(-0.03, -0.022),
+                                           rng.uniform(0.13, 0.145)])
+    p_poured = cup_open_at_pour + np.array([0.0, rng.uniform(0.0, 0.01), rng.uniform(0.04, 0.05)])
+    p_erect = cup_open_at_pour + np.array([rng.uniform(-0.005, 0.005), rng.uniform(-0.03, -0.022),
+                                           rng.uniform(0.13, 0.145)])
     p_back = p_bottle0 + rng.uniform(-0.03, 0.03, 3) * (1, 1, 0.3)
 
     t = pause() + 0.3

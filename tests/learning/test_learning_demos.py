@@ -1,10 +1,15 @@
-"""The demonstration generator is deterministic: it reproduces the shipped files byte for byte."""
+"""The shipped demonstrations: reproducible from their generator, and physically plausible."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import coal
+import numpy as np
+import pytest
 from learning_data import DEMOS
+
+from stratgraph_cli.robot.shapes import coal_shape
 
 
 def test_make_demos_reproduces_the_shipped_demonstrations(tmp_path: Path, make_demos) -> None:
@@ -18,3 +23,28 @@ def test_make_demos_reproduces_the_shipped_demonstrations(tmp_path: Path, make_d
 def test_a_different_seed_gives_different_demonstrations(tmp_path: Path, make_demos) -> None:
     make_demos.main(["--out", str(tmp_path), "--seed", "8"])
     assert (tmp_path / "pour_in_1.mcap").read_bytes() != (DEMOS / "pour_in_1.mcap").read_bytes()
+
+
+def _placements(pose, geometry):
+    rotations = pose.rotations()
+    for i in range(len(pose.times)):
+        m = np.eye(4)
+        m[:3, :3], m[:3, 3] = rotations[i], pose.positions[i]
+        yield [(shape, m @ local) for shape, local in geometry]
+
+
+@pytest.mark.parametrize("name", ["pour_in_1", "pour_in_2", "pour_in_3", "pour_in_4", "place_1"])
+def test_the_bottle_never_passes_through_the_cup(recordings, kb, name: str) -> None:
+    def geometry(type_name):
+        return [(coal_shape(p.shape, p.size), p.pose.matrix()) for p in kb.get(type_name).geometry]
+
+    def transform(m):
+        return coal.Transform3s(m[:3, :3].copy(), m[:3, 3].copy())
+
+    rec = recordings[name]
+    closest = min(
+        coal.distance(sb, transform(mb), sc, transform(mc), coal.DistanceRequest(), coal.DistanceResult())
+        for bottle, cup in zip(_placements(rec.tracks["bottle"].pose, geometry("Bottle")),
+                               _placements(rec.tracks["cup"].pose, geometry("Cup")))
+        for sb, mb in bottle for sc, mc in cup)
+    assert closest > 0.0

@@ -26,9 +26,10 @@ def test_nodes_are_found_where_the_generated_motions_end(tmp_path: Path, make_de
     truth = data["nodes"]
     assert len(seg.nodes) == len(truth)
     for node, end in zip(seg.nodes[1:-1], truth[1:-1]):
-        # a motion ends, then the pause (the node's interval) begins
-        assert abs(node.lo - end) < 0.2
-        assert node.hi - node.lo > 0.2
+        # a motion ends, then the pause (the node's interval) begins; a minimum-jerk motion
+        # creeps below the still speed for its last tenth or so, so the pause may start a bit early
+        assert end - 0.35 < node.lo < end + 0.1
+        assert node.hi > end and node.hi - node.lo > 0.2
 
 
 def _still_then_move(path: Path, force_step_at: float | None = None) -> None:
