@@ -37,6 +37,7 @@ NODE_OFF_PATH = "E205"
 CYCLE = "E206"
 COND_TARGET_NOT_CUT = "E207"
 BAD_PRIORITY = "E208"
+TARGET_UNREACHABLE = "E209"
 # -- time
 BAD_INTERVAL = "E301"
 NEGATIVE_TIME = "E302"
@@ -95,6 +96,7 @@ TITLES: dict[str, str] = {
     CYCLE: "a cycle through normal arcs",
     COND_TARGET_NOT_CUT: "a conditional arc whose target is not a cut node",
     BAD_PRIORITY: "a priority that is not a non-negative integer",
+    TARGET_UNREACHABLE: "no path of normal arcs from start to target",
     BAD_INTERVAL: "an empty or reversed interval",
     NEGATIVE_TIME: "a negative time",
     INFINITE_LOWER_BOUND: "an interval that starts at inf",

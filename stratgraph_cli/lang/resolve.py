@@ -14,6 +14,8 @@ import difflib
 import math
 from dataclasses import dataclass, field
 
+import networkx as nx
+
 from stratgraph_cli.diagnostics import Diagnostic, Span, error, warning
 from stratgraph_cli.lang import codes, syntax
 from stratgraph_cli.lang.units import Dimension, UNITS, describe
@@ -101,6 +103,7 @@ class StrategyResolver:
         self.scope = scope
         self.diagnostics = diagnostics
         self.subjects: dict[str, str] = {}  # parameter name → type name
+        self.dropped_arcs = False  # an arc with an unknown end: path checks would only repeat that
 
     # -- reporting
     def err(self, code: str, message: str, span: Span | None, *notes: str) -> None:
@@ -197,6 +200,7 @@ class StrategyResolver:
         intervals = self.intervals(stmt.intervals, "an arc interval") if stmt.intervals else UNBOUNDED
         constraints = self.block(stmt.block) if stmt.block else ()
         if source is None or target is None:
+            self.dropped_arcs = True
             return None
         # a call that failed to resolve keeps its arc (without the call) for the structure checks
         return Arc(source.name, target.name, intervals, constraints, call, span=stmt.span)
@@ -214,6 +218,7 @@ class StrategyResolver:
                 priority = int(value)
         condition = self.block(stmt.block)
         if source is None or target is None:
+            self.dropped_arcs = True
             return None
         return ConditionalArc(source.name, target.name, condition, priority, span=stmt.span)
 
@@ -620,10 +625,17 @@ class StrategyResolver:
 
     # -- structure
     def structure(self, graph: StrategyGraph) -> None:
-        for name in analysis.nodes_off_path(graph):
-            node = graph.nodes[name]
-            self.err(codes.NODE_OFF_PATH, f"node '{name}' is on no path from '{graph.start}' to '{graph.target}'",
-                     node.span, "connect it with arcs or remove it")
+        connected = nx.has_path(graph.digraph(), graph.start, graph.target)
+        if self.dropped_arcs:
+            connected = False  # the graph is incomplete: only the cycle check still says something
+        elif not connected:
+            self.err(codes.TARGET_UNREACHABLE, f"no path of arcs leads from '{graph.start}' to "
+                     f"'{graph.target}'", graph.nodes[graph.target].span, "add arcs from the start to the target")
+        if connected:
+            for name in analysis.nodes_off_path(graph):
+                node = graph.nodes[name]
+                self.err(codes.NODE_OFF_PATH, f"node '{name}' is on no path from '{graph.start}' to "
+                         f"'{graph.target}'", node.span, "connect it with arcs or remove it")
         cycle = analysis.find_cycle(graph)
         if cycle:
             arcs = [graph.arcs[i] for i in cycle]
@@ -631,7 +643,7 @@ class StrategyResolver:
             self.err(codes.CYCLE, f"cycle through normal arcs: {path}", arcs[0].span,
                      *(f"arc {a.label} at {a.span}" for a in arcs[1:]),
                      "strategy graphs are acyclic; repeat with a conditional arc instead")
-        if graph.conditional_arcs:
+        if graph.conditional_arcs and connected:
             cuts = analysis.cut_nodes(graph)
             for carc in graph.conditional_arcs:
                 if carc.target not in cuts:

@@ -75,6 +75,7 @@ structure.sg:
   - E206 29:5
   - E207 42:5
   - E208 42:26
+  - E209 47:12
 syntax_errors.sg:
   - E002 6:22
   - E001 12:17
