@@ -14,7 +14,13 @@ times (node name → s), what the planner did, and one branch per conditional ar
                    "from": "tilted", "to": "upright",
                    "trajectory": {"times": [...], "positions": [[...]], "node_times": {...}}}]}
 
-``scene`` is optional (an extension: the scene file the plan was made in).
+``scene`` and ``pick_ups`` are optional extensions: the scene file the plan was made in,
+and the objects lying in the scene that the plan picks up — from ``time`` (s) on, the
+object is held by manipulator ``by`` at ``grasp`` (its pose in that manipulator's tip
+frame, m and rad)::
+
+    "pick_ups": [{"object": "box", "by": "G1", "time": 3.1,
+                  "grasp": {"xyz": [0, 0, 0.05], "rpy": [0, 0, 0]}}]
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ import numpy as np
 
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.io.files import read_text, write_atomic
+from stratgraph_cli.pose import Pose
 
 FORMAT = "stratgraph.trajectory/1"
 
@@ -42,6 +49,16 @@ class PlannerInfo:
     wall_time: float = 0.0
     iterations: int = 0
     tree_sizes: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class PickUp:
+    """An object lying in the scene, held by manipulator ``by`` from ``time`` (s) on at ``grasp``."""
+
+    object: str
+    by: str
+    time: float
+    grasp: Pose
 
 
 @dataclass
@@ -82,6 +99,7 @@ class Trajectory:
     planner: PlannerInfo
     branches: list[Branch] = field(default_factory=list)
     scene: str | None = None
+    pick_ups: list[PickUp] = field(default_factory=list)
 
     @property
     def duration(self) -> float:
@@ -122,6 +140,10 @@ class Trajectory:
         }
         if self.scene is not None:
             out["scene"] = self.scene
+        if self.pick_ups:
+            out["pick_ups"] = [{"object": p.object, "by": p.by, "time": float(p.time),
+                                "grasp": {"xyz": _floats(p.grasp.xyz), "rpy": _floats(p.grasp.rpy)}}
+                               for p in self.pick_ups]
         return out
 
 
@@ -199,8 +221,24 @@ def trajectory_from_dict(raw: object, where: str = "<trajectory>") -> Trajectory
     scene = obj.get("scene")
     if scene is not None and not isinstance(scene, str):
         raise InputError(f"{where}: scene: expected a string")
+    pick_ups_raw = obj.get("pick_ups", [])
+    if not isinstance(pick_ups_raw, list):
+        raise InputError(f"{where}: pick_ups: expected a list")
+    pick_ups = []
+    for i, p in enumerate(pick_ups_raw):
+        label = f"pick_ups[{i}]"
+        p = _object(p, label, where)
+        grasp = _object(p.get("grasp"), f"{label}.grasp", where)
+        xyz, rpy = grasp.get("xyz"), grasp.get("rpy", [0.0, 0.0, 0.0])
+        if not isinstance(xyz, list) or len(xyz) != 3 or not isinstance(rpy, list) or len(rpy) != 3:
+            raise InputError(f"{where}: {label}.grasp: expected {{xyz: [x, y, z], rpy: [r, p, y]}}")
+        pose = Pose(tuple(_number(v, f"{label}.grasp.xyz", where) for v in xyz),
+                    tuple(_number(v, f"{label}.grasp.rpy", where) for v in rpy))
+        pick_ups.append(PickUp(_string(p.get("object"), f"{label}.object", where),
+                               _string(p.get("by"), f"{label}.by", where),
+                               _number(p.get("time"), f"{label}.time", where), pose))
     return Trajectory(robot, strategy, tuple(names), path.times, path.positions, path.node_times,
-                      planner, branches, scene)
+                      planner, branches, scene, pick_ups)
 
 
 def _path(obj: dict, width: int, prefix: str, where: str) -> TimedPath:

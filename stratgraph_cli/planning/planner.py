@@ -22,7 +22,8 @@ import numpy as np
 
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.io.scene import Scene
-from stratgraph_cli.io.trajectory import Branch, PlannerInfo, TimedPath, Trajectory
+from stratgraph_cli.io.trajectory import Branch, PickUp, PlannerInfo, TimedPath, Trajectory
+from stratgraph_cli.model.constraints import is_manipulator
 from stratgraph_cli.model.graph import NodeKind, StrategyGraph
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.planning.postprocess import PathTools
@@ -85,7 +86,7 @@ def _join_pieces(first: StrategyGraph, second: StrategyGraph) -> StrategyGraph:
 
 @dataclass
 class PieceResult:
-    """A planned piece: waypoint times (s), configurations (active joints), node times."""
+    """A planned piece: its samples (times in s, active-joint rows), node times, search sizes."""
 
     tdcsp: TDCSP
     times: np.ndarray
@@ -93,6 +94,7 @@ class PieceResult:
     assignment: dict[str, float]
     iterations: int
     tree_sizes: tuple[int, int]
+    unrepaired: int = 0
 
 
 def _reason(search: TDCSPRRT) -> str:
@@ -128,18 +130,60 @@ def _per_arc(by_set: Counter) -> Counter:
 
 def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng: np.random.Generator,
                 deadline: float, options: Options, baseline: bool, progress) -> PieceResult:
+    """Search one piece from (q, t), then shortcut, re-time and sample it (in the space's
+    current scene, so objects picked up later do not change it)."""
     search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
     found = search.solve(q, t, deadline, progress=progress)
     if found is None:
-        if search.trees[0].nodes:
-            why = _reason(search)
-        else:
-            why = _root_reason(search, q, t)
+        why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
         raise PlanningFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
                              f"within the timeout: {why}", reason=why)
     times, configs, assignment = found
-    return PieceResult(piece, times, configs, assignment, search.stats.iterations,
-                       (len(search.trees[0]), len(search.trees[1])))
+    ends = {a.index: (a.source, a.target) for a in piece.arcs}
+    tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector)
+    times, configs = tools.shortcut(times, configs, assignment, rng)
+    times = tools.retime(times, configs, assignment)
+    stamps, samples, unrepaired = tools.sample(times, configs, assignment)
+    return PieceResult(piece, stamps, samples, assignment, search.stats.iterations,
+                       (len(search.trees[0]), len(search.trees[1])), unrepaired)
+
+
+def _leaving(piece: TDCSP) -> set:
+    """Constraints of the arcs that leave a piece's start (after its node arc)."""
+    exits = {a.target for a in piece.arcs if a.source == piece.start and a.node is not None} | {piece.start}
+    return {c for a in piece.arcs if a.source in exits and a.node is None for c in a.constraints}
+
+
+def _pick_ups(piece: TDCSP, following: TDCSP | None, space: PlanningSpace, q: np.ndarray, t: float) -> list[PickUp]:
+    """Objects lying in the scene whose own pose this piece constrains are picked up at
+    its start by the manipulator allowed to touch them (the space switches scenes).
+    Constraints the piece's end only carries for the following piece do not count."""
+    carried = _leaving(following) if following is not None else set()
+    out = []
+    subjects = dict.fromkeys(c.obj.subject for a in piece.arcs for c in a.constraints
+                             if c.obj.quantity.value in ("r", "q") and not is_manipulator(c.obj.subject)
+                             and not (a.target == piece.target and a.node is not None and c in carried))
+    for subject in subjects:
+        holder = space.holder_for_pick_up(subject)
+        if holder is None:
+            continue
+        scene, grasp = space.pick_up(subject, holder, q)
+        space.use_scene(scene)
+        out.append(PickUp(space.bindings.get(subject, subject), holder, t, grasp))
+    return out
+
+
+def _plan_pieces(pieces: list[TDCSP], space: PlanningSpace, q: np.ndarray, t: float, rng, deadline: float,
+                 options: Options, baseline: bool, progress) -> tuple[list[PieceResult], list[PickUp], list]:
+    """Plan pieces one after the other; also the scene each piece started in."""
+    results, pick_ups, scenes = [], [], []
+    for k, piece in enumerate(pieces):
+        scenes.append(space.scene)
+        pick_ups += _pick_ups(piece, pieces[k + 1] if k + 1 < len(pieces) else None, space, q, t)
+        result = _plan_piece(piece, space, q, t, rng, deadline, options, baseline, progress)
+        results.append(result)
+        q, t = result.configs[-1].copy(), float(result.times[-1])
+    return results, pick_ups, scenes
 
 
 def _root_reason(search: TDCSPRRT, q: np.ndarray, t: float) -> str:
@@ -178,27 +222,26 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     extra = [c for cond in tdcsp.conditions for c in cond.condition]
     space = PlanningSpace(tdcsp, robot, scene, extra=[c for c in extra if c.obj.quantity.value in ("r", "q", "theta")])
     baseline = planner == "rrt"
-    q, t = space.start.copy(), 0.0
-    results: list[PieceResult] = []
-    for piece in pieces:
-        result = _plan_piece(piece, space, q, t, rng, deadline, options, baseline, progress)
-        results.append(result)
-        q, t = result.configs[-1].copy(), float(result.times[-1])
-    times, configs, node_times, unrepaired = _assemble(results, space, rng)
+    scene_at_start = space.scene
+    results, pick_ups, scenes = _plan_pieces(pieces, space, space.start.copy(), 0.0, rng, deadline, options,
+                                             baseline, progress)
+    times, configs, node_times = _assemble(results)
     branches = []
     for cond in tdcsp.conditions:
-        branch = _plan_branch(cond, pieces, node_times, times, configs, space, rng, deadline, options, baseline)
+        branch = _plan_branch(cond, pieces, scenes, node_times, times, configs, space, rng, deadline, options, baseline)
         if isinstance(branch, str):
             if warn is not None:
                 warn(branch)
         else:
             branches.append(branch)
+    space.use_scene(scene_at_start)
+    unrepaired = sum(r.unrepaired for r in results)
     if unrepaired and warn is not None:
         warn(f"{unrepaired} output samples could not be projected back onto their constraints")
     info = PlannerInfo(planner, seed, wallclock.monotonic() - started, sum(r.iterations for r in results),
                        (sum(r.tree_sizes[0] for r in results), sum(r.tree_sizes[1] for r in results)))
     return Trajectory(robot.name, tdcsp.strategy, robot.joint_names, times, _full(space, configs),
-                      node_times, info, branches, str(scene.path))
+                      node_times, info, branches, str(scene.path), pick_ups)
 
 
 def _full(space: PlanningSpace, configs: np.ndarray) -> np.ndarray:
@@ -212,47 +255,32 @@ def _node_names(assignment: dict[str, float]) -> dict[str, float]:
     return {v: t for v, t in assignment.items() if not v.endswith(SPLIT_SUFFIX)}
 
 
-def _assemble(results: list[PieceResult], space: PlanningSpace, rng: np.random.Generator):
-    """Post-process every piece and join them into one sampled path."""
-    from stratgraph_cli.planning.projection import Projector
-
-    projector = Projector(space.kin, space.lower, space.upper)
-    all_times, all_configs, node_times, unrepaired = [], [], {}, 0
+def _assemble(results: list[PieceResult]) -> tuple[np.ndarray, np.ndarray, dict[str, float]]:
+    """The pieces' samples joined into one path (a shared boundary sample kept once)."""
+    times, configs, node_times = [], [], {}
     for n, result in enumerate(results):
-        sets = space.compile_arcs(result.tdcsp)
-        ends = {a.index: (a.source, a.target) for a in result.tdcsp.arcs}
-        tools = PathTools(space, sets, {k: ends[k] for k in sets}, projector)
-        times, configs = tools.shortcut(result.times, result.configs, result.assignment, rng)
-        times = tools.retime(times, configs, result.assignment)
-        stamps, samples, bad = tools.sample(times, configs, result.assignment)
-        unrepaired += bad
-        if n > 0:
-            stamps, samples = stamps[1:], samples[1:]
-        all_times.append(stamps)
-        all_configs.append(samples)
+        skip = 1 if n > 0 else 0
+        times.append(result.times[skip:])
+        configs.append(result.configs[skip:])
         node_times.update(_node_names(result.assignment))
-    return np.concatenate(all_times), np.concatenate(all_configs), node_times, unrepaired
+    return np.concatenate(times), np.concatenate(configs), node_times
 
 
-def _plan_branch(cond, pieces: list[TDCSP], node_times: dict[str, float], times: np.ndarray, configs: np.ndarray,
-                 space: PlanningSpace, rng, deadline: float, options: Options, baseline: bool):
+def _plan_branch(cond, pieces: list[TDCSP], scenes: list, node_times: dict[str, float], times: np.ndarray,
+                 configs: np.ndarray, space: PlanningSpace, rng, deadline: float, options: Options, baseline: bool):
     """The branch of a conditional arc, or a warning text when it cannot be planned."""
     source = cond.source[: -len(SPLIT_SUFFIX)] if cond.source.endswith(SPLIT_SUFFIX) else cond.source
     label = f"conditional arc {source} -> {cond.target}"
     start = next((k for k, p in enumerate(pieces) if p.start == cond.target), None)
     if start is None or source not in node_times:
-        return f"{label}: its target is not a piece boundary of the plan; branch not planned"
+        return f"{label}: its target is not a subgoal boundary of the plan; branch not planned"
     t = node_times[source]
-    k = int(np.argmin(np.abs(times - t)))
-    q = configs[k].copy()
-    results = []
+    q = configs[int(np.argmin(np.abs(times - t)))].copy()
+    space.use_scene(scenes[start])
     try:
-        for piece in pieces[start:]:
-            result = _plan_piece(piece, space, q, t, rng, deadline, options, baseline, None)
-            results.append(result)
-            q, t = result.configs[-1].copy(), float(result.times[-1])
+        results, pick_ups, _ = _plan_pieces(pieces[start:], space, q, t, rng, deadline, options, baseline, None)
     except PlanningFailed as exc:
         return f"{label}: branch not planned: {exc}"
-    b_times, b_configs, b_nodes, _ = _assemble(results, space, rng)
+    b_times, b_configs, b_nodes = _assemble(results)
     return Branch(source, cond.target, cond.priority, tuple(str(c) for c in cond.condition),
                   TimedPath(b_times, _full(space, b_configs), b_nodes))

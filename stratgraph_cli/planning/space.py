@@ -120,11 +120,55 @@ class PlanningSpace:
 
     def joint_columns(self, manipulator: str, indices: tuple[int, ...] | None, where: str) -> np.ndarray:
         m = self.robot.manipulators[manipulator]
+        if indices is not None and any(not 0 <= i < len(m.q_indices) for i in indices):
+            raise PlanningFailed(f"{where}: {manipulator} of robot {self.robot.name} has {len(m.q_indices)} joint(s), "
+                                 f"the constraint needs joint {max(indices)}",
+                                 reason=f"{manipulator} has {len(m.q_indices)} joint(s), not {max(indices) + 1}")
         q_idx = m.q_indices if indices is None else m.q_indices[list(indices)]
         missing = [int(i) for i in q_idx if int(i) not in self._column]
         if missing:
             raise PlanningFailed(f"{where}: joints of {manipulator} are not planned", reason=where)
         return np.array([self._column[int(i)] for i in q_idx], dtype=int)
+
+    # ---- picking objects up ------------------------------------------------------------
+    def use_scene(self, scene: Scene) -> None:
+        """Plan from now on in ``scene`` (the same robot and objects, some now held)."""
+        self.scene = scene
+        self.world = scene.collision_world()
+
+    def holder_for_pick_up(self, subject: str) -> str | None:
+        """The manipulator that picks up a lying object: the first of its ``allow_contact``
+        with a tip frame whose arm is planned, or None."""
+        obj = self.scene.object(self.bindings.get(subject, subject))
+        if obj.held_by is not None:
+            return None
+        model = self.robot.model
+        active = set(int(i) for i in self.active_q)
+        for name in obj.allow_contact:
+            m = self.robot.manipulators[name]
+            if m.tip_id < 0:
+                continue
+            carried_by = {int(model.joints[j].idx_q) for j in model.supports[model.frames[m.tip_id].parentJoint]
+                          if model.joints[j].nq > 0}
+            if carried_by & active:
+                return name
+        return None
+
+    def pick_up(self, subject: str, holder: str, q: np.ndarray) -> tuple[Scene, Pose]:
+        """A copy of the scene with ``subject`` held by ``holder`` at its current relative
+        pose (active joints ``q``), and that grasp pose (object in the holder's tip frame)."""
+        from stratgraph_cli.io.scene import SceneObject
+
+        name = self.bindings.get(subject, subject)
+        obj = self.scene.object(name)
+        full = self.kin.full(q)
+        tip = self.robot.frame_pose(self.robot.manipulators[holder].tip_id, full)
+        grasp = Pose.from_matrix(np.linalg.solve(tip, obj.pose.matrix()))
+        objects = dict(self.scene.objects)
+        objects[name] = SceneObject(name, obj.type, None, holder, grasp, obj.allow_contact)
+        old = self.scene
+        scene = Scene(old.path, old.robot, old.kb, objects, old.obstacles, old.start, old.start_name, old.bindings)
+        return scene, grasp
 
     # ---- compiled constraints, collisions, metric -------------------------------------
     def compile(self, constraint: DomainConstraint) -> ConstraintEvaluator:
