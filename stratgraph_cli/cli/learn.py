@@ -13,6 +13,8 @@ import re
 from pathlib import Path
 
 import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn
 
 from stratgraph_cli.cli.app import app
 from stratgraph_cli.errors import InputError
@@ -96,8 +98,19 @@ def learn(
         proximity=quantity(proximity, Dimension.LENGTH, "--proximity"),
         world_positions=world_positions, velocities=velocities, forces=forces, joints=joints,
     )
-    recordings = [read_recording(p, mapping) for p in demos]
-    result = learn_strategy(recordings, kb, name, options)
+    console = Console(stderr=True)
+    with Progress(TextColumn("{task.description}"), BarColumn(), console=console, transient=True) as bar:
+        task = bar.add_task("reading", total=len(demos))
+        recordings = []
+        for p in demos:
+            bar.update(task, description=f"reading {p.name}")
+            recordings.append(read_recording(p, mapping))
+            bar.advance(task)
+
+        def report(what: str, done: int, total: int) -> None:
+            bar.update(task, description=what, completed=done, total=total)
+
+        result = learn_strategy(recordings, kb, name, options, progress=report)
     try:
         text = emit_source([result.graph], result.uses)
     except ValueError as exc:

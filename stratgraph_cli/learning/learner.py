@@ -30,6 +30,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from itertools import combinations
 
@@ -411,8 +412,12 @@ def _strategy_name(recordings: list[Recording]) -> str:
 
 
 def learn(recordings: list[Recording], kb: KnowledgeBase, name: str | None = None,
-          options: LearnOptions = LearnOptions()) -> LearnResult:
-    """Learn one linear strategy graph from demonstrations of the same task (module docstring)."""
+          options: LearnOptions = LearnOptions(),
+          progress: Callable[[str, int, int], None] | None = None) -> LearnResult:
+    """Learn one linear strategy graph from demonstrations of the same task (module docstring).
+
+    ``progress(what, done, total)`` is called before each node and arc is fitted.
+    """
     if not recordings:
         raise InputError("learn: no demonstrations given")
     learner = _Learner(recordings, kb, options)
@@ -436,7 +441,11 @@ def learn(recordings: list[Recording], kb: KnowledgeBase, name: str | None = Non
     result = LearnResult(graph, [], segs, matched, notes=settings + learner.notes + notes)
     used: set[str] = set()
 
+    total = 2 * count - 1
+
     def keep(piece: _Piece) -> tuple:
+        if progress is not None:
+            progress(f"fitting {piece.where}", len(graph.nodes) + len(graph.arcs), total)
         cands = learner.candidates(piece)
         result.candidates.extend(cands)
         kept = tuple(c.constraint for c in cands if c.kept)
