@@ -270,7 +270,11 @@ def read_recording(path: str | os.PathLike, mapping: dict[str, str] | None = Non
             if decode is None:
                 decode = _decoder_for(p, topic, channel.message_encoding, schema, decoders)
                 decoder_cache[channel.id] = decode
-            msg = decode(message.data)
+            try:
+                msg = decode(message.data)
+            except Exception as exc:  # any decoder failure on a payload is this message's fault
+                raise InputError(f"{p}: topic {topic}: cannot decode a {schema_name} message "
+                                 f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
             _collect(p, topic, schema_name, msg, message.log_time, mapping, poses, joints, wrenches)
     except InputError:
         raise

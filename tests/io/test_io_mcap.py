@@ -242,3 +242,16 @@ def test_transform_stamped_and_foxglove_frame_transforms_are_read(tmp_path: Path
     rec = read_recording(fox)
     assert np.allclose(rec.tracks["bottle"].pose.positions[:, 1], [0.0, 0.5, 1.0])
     assert np.allclose(rec.tracks["bottle"].pose.times, [0.0, 0.01, 0.02])
+
+
+def test_a_message_that_does_not_decode_names_its_topic(tmp_path: Path) -> None:
+    path = tmp_path / "bad_payload.mcap"
+    with open(path, "wb") as f:
+        w = RawWriter(f)
+        w.start()
+        sid = w.register_schema("foxglove.PoseInFrame", "jsonschema", b"{}")
+        cid = w.register_channel("/bottle/pose", "json", sid)
+        w.add_message(cid, log_time=1, publish_time=1, data=b"{not json")
+        w.finish()
+    with pytest.raises(InputError, match=r"bad_payload\.mcap: topic /bottle/pose: cannot decode a foxglove\.PoseInFrame message"):
+        read_recording(path)
