@@ -7,7 +7,7 @@ here (a test checks it).
 
 from __future__ import annotations
 
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from stratgraph_cli.diagnostics import Diagnostic, Span, error
 from stratgraph_cli.lang.codes import SYNTAX_EOF, SYNTAX_TOKEN, SYNTAX_CHARACTER
@@ -106,6 +106,14 @@ def _end_position(text: str) -> tuple[int, int]:
     return line, col
 
 
+def _expected(exc: UnexpectedInput) -> set[str]:
+    """The terminals that could follow: exactly (lark's interactive parser) when known."""
+    interactive = getattr(exc, "interactive_parser", None)
+    if interactive is not None:
+        return set(interactive.accepts())
+    return set(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())
+
+
 def syntax_diagnostic(exc: UnexpectedInput, path: str, text: str, at_file_end: bool = True) -> Diagnostic:
     """One diagnostic for a lark parse error, positioned at the offending text.
 
@@ -114,17 +122,16 @@ def syntax_diagnostic(exc: UnexpectedInput, path: str, text: str, at_file_end: b
     if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
         tok = exc.token
         span = Span(path, tok.line, tok.column, tok.end_line, tok.end_column)
-        return error(SYNTAX_TOKEN, f"unexpected {_token_words(tok)}; expected {expected_words(exc.expected)}",
+        return error(SYNTAX_TOKEN, f"unexpected {_token_words(tok)}; expected {expected_words(_expected(exc))}",
                      span)
     if isinstance(exc, UnexpectedCharacters):
         char = exc.char or "?"
         shown = repr(char)[1:-1] if not char.isprintable() or char == "'" else char
         span = Span(path, exc.line, exc.column, exc.line, exc.column + 1)
-        allowed = exc.allowed or set()
-        return error(SYNTAX_CHARACTER, f"unexpected character '{shown}'; expected {expected_words(allowed)}", span)
+        return error(SYNTAX_CHARACTER, f"unexpected character '{shown}'; expected {expected_words(_expected(exc))}",
+                     span)
     # end of input (of the file, or of a block cut short before the next top-level block)
-    expected = exc.expected if isinstance(exc, (UnexpectedEOF, UnexpectedToken)) else set()
     line, col = _end_position(text)
     where = "end of file" if at_file_end else "end of block (before the next 'use' or 'strategy')"
-    return error(SYNTAX_EOF, f"unexpected {where}; expected {expected_words(set(expected or ()))}",
+    return error(SYNTAX_EOF, f"unexpected {where}; expected {expected_words(_expected(exc))}",
                  Span(path, line, col, line, col + 1))
