@@ -16,6 +16,7 @@ COMMAND_MODULES: list[str] = [
     "linearise",
     "plan",
     "learn",
+    "verify",
     "tcsp",
 ]
 

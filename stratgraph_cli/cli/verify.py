@@ -1,0 +1,95 @@
+"""``stratgraph verify TRAJ.json|RUN.mcap --strategy FILE.sg``: check a trajectory or a
+recording against a strategy (§VII eq. 3, §IX).
+
+Exit 0 consistent, 1 not consistent (the report says why), 2 bad input.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from stratgraph_cli.cli.app import app
+from stratgraph_cli.errors import InputError
+
+
+def _robot_and_scene(robot_name: str | None, scene_path: Path | str | None, source: Path):
+    from stratgraph_cli.io.scene import default_scene, load_scene
+    from stratgraph_cli.robot import load_robot
+
+    robot = load_robot(robot_name)
+    if scene_path is not None and not Path(scene_path).is_file():
+        raise InputError(f"{source}: scene {scene_path} not found (pass --scene FILE)")
+    return robot, load_scene(scene_path if scene_path is not None else default_scene(robot), robot)
+
+
+def _pick_name(strategy_file: Path, name: str | None, recorded: str | None) -> str | None:
+    """``--name``, else the input's own strategy name if the file defines it, else None (the last)."""
+    if name is not None or recorded is None:
+        return name
+    from stratgraph_cli.lang.compiler import compile_file
+
+    return recorded if recorded in compile_file(strategy_file).strategies else None
+
+
+@app.command()
+def verify(
+    source: Path = typer.Argument(..., help="Trajectory JSON or recorded run / demonstration (.mcap)."),
+    strategy: Path = typer.Option(..., "--strategy", help="Strategy source (.sg)."),
+    name: str | None = typer.Option(None, "--name", help="Strategy in the file (default: the input's, else the last)."),
+    robot: str | None = typer.Option(None, "--robot", help="Robot name or robot.yaml (default: the input's)."),
+    scene: Path | None = typer.Option(None, "--scene", help="Scene YAML (default: the input's, else the robot's)."),
+    maps: list[str] = typer.Option([], "--map", help="TOPIC=OBJECT or FRAME=OBJECT for MCAP input (as in learn)."),
+    map_file: Path | None = typer.Option(None, "--map-file", help="YAML mapping of topics/frames to objects."),
+    resolution: float = typer.Option(0.005, "--resolution", help="Grid step in seconds (default 5 ms)."),
+    as_json: bool = typer.Option(False, "--json", help="Print the report as JSON on stdout."),
+) -> None:
+    """Verify a trajectory or recording against a strategy: constraints, limits, collisions, node times.
+
+    Exit 0 consistent, 1 not consistent, 2 bad input.
+    """
+    from rich.console import Console
+
+    from stratgraph_cli.lang.compiler import load_tdcsp
+    from stratgraph_cli.verify import render, verify_recording, verify_trajectory
+
+    if not resolution > 0:
+        raise InputError(f"--resolution: expected a positive number of seconds, got {resolution}")
+    suffix = source.suffix.lower()
+    if suffix == ".json":
+        from stratgraph_cli.io.trajectory import load_trajectory
+
+        trajectory = load_trajectory(source)
+        tdcsp = load_tdcsp(strategy, _pick_name(strategy, name, trajectory.strategy))
+        scene_path = scene if scene is not None else trajectory.scene
+        loaded_robot, loaded_scene = _robot_and_scene(robot or trajectory.robot, scene_path, source)
+        report = verify_trajectory(trajectory, tdcsp, loaded_robot, loaded_scene, resolution, str(source))
+    elif suffix == ".mcap":
+        from stratgraph_cli.io.mcap_reader import parse_mapping, read_recording
+        from stratgraph_cli.kb import load_knowledge_base
+        from stratgraph_cli.verify.verifier import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata
+
+        metadata = recording_metadata(source)
+        mapping = parse_mapping(maps, map_file)
+        mapping.setdefault(JOINT_STATES_TOPIC, JOINT_STATES_SUBJECT)
+        recording = read_recording(source, mapping)
+        tdcsp = load_tdcsp(strategy, _pick_name(strategy, name, metadata.get("strategy")))
+        robot_name = robot or metadata.get("robot")
+        loaded_robot = loaded_scene = bindings = None
+        if robot_name is not None:
+            loaded_robot, loaded_scene = _robot_and_scene(robot_name, scene or metadata.get("scene"), source)
+        if scene is not None:  # a scene given for a demonstration binds parameters to recorded subjects
+            from stratgraph_cli.io.scene import load_scene
+
+            bindings = (loaded_scene or load_scene(scene)).bindings
+        report = verify_recording(recording, tdcsp, load_knowledge_base(), loaded_robot, loaded_scene,
+                                  resolution, str(source), bindings)
+    else:
+        raise InputError(f"{source}: expected a trajectory (.json) or a recording (.mcap)")
+    if as_json:
+        typer.echo(json.dumps(report.to_dict(), indent=1))
+    else:
+        render(report, Console())
+    raise typer.Exit(report.exit_code)

@@ -1,0 +1,16 @@
+"""Verification of trajectories and recordings against strategies (§VII eq. 3, §IX).
+
+``verify_trajectory(trajectory, tdcsp, robot, scene, resolution)`` and
+``verify_recording(recording, tdcsp, kb, robot, scene, resolution)`` return a
+:class:`~stratgraph_cli.verify.report.Report`; see :mod:`stratgraph_cli.verify.verifier`.
+"""
+
+from stratgraph_cli.verify.assignment import AssignmentSearch, SearchResult, Unplaced
+from stratgraph_cli.verify.report import Issue, Report, render
+from stratgraph_cli.verify.sampling import DEFAULT_RESOLUTION
+from stratgraph_cli.verify.verifier import recording_metadata, verify_recording, verify_trajectory
+
+__all__ = [
+    "DEFAULT_RESOLUTION", "AssignmentSearch", "Issue", "Report", "SearchResult", "Unplaced",
+    "recording_metadata", "render", "verify_recording", "verify_trajectory",
+]

@@ -1,0 +1,70 @@
+"""Checks of a robot motion that do not depend on the strategy: joint position limits,
+joint velocity limits and collisions (robot, scene, held objects).
+
+Each finding is an :class:`~stratgraph_cli.verify.report.Issue` with the time span it
+covers and, where it has one, by how much the limit is exceeded.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stratgraph_cli.verify.report import Issue
+from stratgraph_cli.verify.sampling import runs
+
+#: Position-limit tolerance (rad or m).
+LIMIT_TOLERANCE = 1e-6
+#: Relative tolerance on velocity limits (1 %: finite differences of rounded samples).
+VELOCITY_TOLERANCE = 0.01
+
+
+def joint_limit_issues(robot, grid: np.ndarray, configs: np.ndarray, columns: np.ndarray) -> list[Issue]:
+    """Spans where a joint of ``columns`` (q indices) is outside its position limits."""
+    out = []
+    for c in columns:
+        values = configs[:, c]
+        excess = np.maximum(robot.lower[c] - values, values - robot.upper[c])
+        for a, b in runs(excess > LIMIT_TOLERANCE):
+            name = robot.joint_names[c]
+            out.append(Issue("joint limit", name, float(grid[a]), float(grid[b]), float(excess[a:b + 1].max()), "rad",
+                             detail=f"limits [{robot.lower[c]:.4g}, {robot.upper[c]:.4g}]"))
+    return out
+
+
+def velocity_issues(robot, times: np.ndarray, positions: np.ndarray, columns: np.ndarray) -> list[Issue]:
+    """Spans between consecutive samples where a joint moves faster than its velocity
+    limit (by more than :data:`VELOCITY_TOLERANCE`); ``positions`` has one column per
+    entry of ``columns`` (q indices). Joints without a limit are not checked."""
+    out = []
+    if len(times) < 2:
+        return out
+    dt = np.diff(times)
+    for k, c in enumerate(columns):
+        name = robot.joint_names[c]
+        limit = float(robot.velocity_limits[robot.model.joints[robot.model.getJointId(name)].idx_v])
+        if not np.isfinite(limit) or limit <= 0:
+            continue
+        dq = np.abs(np.diff(positions[:, k]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            speed = np.where(dt > 0, dq / np.where(dt > 0, dt, 1.0), np.where(dq > 0, np.inf, 0.0))
+        for a, b in runs(speed > limit * (1 + VELOCITY_TOLERANCE)):
+            out.append(Issue("velocity limit", name, float(times[a]), float(times[b + 1]),
+                             float(speed[a:b + 1].max() - limit), "rad/s", detail=f"limit {limit:.4g} rad/s"))
+    return out
+
+
+def collision_issues(scene, grid: np.ndarray, configs: np.ndarray) -> list[Issue]:
+    """Spans where a pair (robot link, scene object, held object) is in collision."""
+    world = scene.collision_world()
+    hits: dict[tuple[str, str], np.ndarray] = {}
+    for i, q in enumerate(configs):
+        if world.in_collision(q):
+            for pair in world.collisions(q):
+                key = tuple(sorted(pair))
+                hits.setdefault(key, np.zeros(len(grid), dtype=bool))[i] = True
+    out = []
+    for pair, mask in hits.items():
+        for a, b in runs(mask):
+            out.append(Issue("collision", f"{pair[0]} – {pair[1]}", float(grid[a]), float(grid[b])))
+    out.sort(key=lambda issue: issue.start)
+    return out

@@ -1,0 +1,195 @@
+"""Signed distances of every domain constraint of a TDCSP at every sample of a grid.
+
+Two sources of values:
+
+* a robot moving along joint configurations (a trajectory, or a recorded run with
+  joint states): kinematics, held objects and region frames come from
+  :class:`~stratgraph_cli.planning.space.PlanningSpace` and the constraint evaluators of
+  :mod:`stratgraph_cli.planning.evaluation` (the planner's own definitions, evaluated
+  here at configurations the planner never saw). Velocities ``X.v`` are differentiated
+  from the kinematics along the grid; forces ``F1.f`` come from recorded wrenches when
+  there are any and are otherwise not checkable;
+* recorded subject poses, joint values and wrenches without a robot (a human
+  demonstration): values from the learning part's
+  :class:`~stratgraph_cli.learning.signals.Observer`, the same evaluation learning fits
+  regions with.
+
+Distances are < 0 inside a region (m for positions, rad for orientations and joint
+values, m/s for velocities, N for forces); a constraint holds at a sample when its
+distance is at most its tolerance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from stratgraph_cli.errors import InputError, PlanningFailed
+from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionKind
+from stratgraph_cli.model.tdcsp import TDCSP
+from stratgraph_cli.planning.evaluation import ANGLE_TOLERANCE, POSITION_TOLERANCE, region_attachment
+from stratgraph_cli.regions import region_from_spec
+
+#: Tolerances (distance up to which a constraint holds) per quantity.
+TOLERANCES = {
+    Quantity.POSITION: POSITION_TOLERANCE,       # m
+    Quantity.ORIENTATION: ANGLE_TOLERANCE,       # rad
+    Quantity.JOINTS: ANGLE_TOLERANCE,            # rad (m for prismatic joints)
+    Quantity.VELOCITY: 1e-3,                     # m/s
+    Quantity.FORCE: 1e-3,                        # N
+}
+UNITS = {Quantity.POSITION: "m", Quantity.ORIENTATION: "rad", Quantity.JOINTS: "rad",
+         Quantity.VELOCITY: "m/s", Quantity.FORCE: "N"}
+
+
+@dataclass
+class ConstraintTrace:
+    """One domain constraint of arc ``arc`` (TemporalArc.index) along the grid.
+
+    ``distance`` is None when the constraint cannot be checked from the data (``note``
+    says why); such a constraint does not restrict the node times.
+    """
+
+    arc: int
+    constraint: DomainConstraint
+    distance: np.ndarray | None
+    note: str = ""
+
+    @property
+    def tolerance(self) -> float:
+        return TOLERANCES[self.constraint.obj.quantity]
+
+    @property
+    def unit(self) -> str:
+        return UNITS[self.constraint.obj.quantity]
+
+    def holds(self, n: int) -> np.ndarray:
+        """Per sample: does the constraint hold (True everywhere if not checkable)?"""
+        if self.distance is None:
+            return np.ones(n, dtype=bool)
+        return self.distance <= self.tolerance
+
+
+def arc_masks(tdcsp: TDCSP, traces: list[ConstraintTrace], n: int) -> dict[int, np.ndarray]:
+    """Per arc index: the samples at which all of its checkable constraints hold."""
+    out = {a.index: np.ones(n, dtype=bool) for a in tdcsp.arcs}
+    for trace in traces:
+        out[trace.arc] &= trace.holds(n)
+    return out
+
+
+def _region(c: DomainConstraint, dim: int | None = None):
+    try:
+        return region_from_spec(c.region, c.obj.quantity, dim=dim)
+    except ValueError as exc:
+        raise InputError(f"{c.span or c}: {exc}") from None
+
+
+# ---- robot: kinematics along joint configurations ------------------------------------
+def robot_traces(tdcsp: TDCSP, space, grid: np.ndarray, configs: np.ndarray,
+                 forces: dict[str, np.ndarray] | None = None) -> list[ConstraintTrace]:
+    """Traces of every domain constraint of ``tdcsp`` for full robot configurations
+    ``configs`` (one row per grid time) in the planning ``space`` (robot + scene).
+
+    ``forces`` maps a sensor (``F1``) to recorded forces (len(grid), 3) in its frame.
+    """
+    kin = space.kin
+    pending: list[tuple[int, DomainConstraint, object]] = []
+    traces: list[ConstraintTrace] = []
+    velocity_points: dict[tuple, object] = {}
+    for arc in tdcsp.arcs:
+        for c in arc.constraints:
+            q = c.obj.quantity
+            if q is Quantity.FORCE:
+                traces.append(_force_trace(arc.index, c, space, grid, configs, forces or {}))
+                continue
+            try:
+                if q is Quantity.VELOCITY:
+                    attachment = space.attachment(c.obj.subject, c.obj.frame, str(c))
+                    velocity_points[(arc.index, len(pending))] = attachment
+                    pending.append((arc.index, c, None))
+                else:
+                    pending.append((arc.index, c, space.compile(c)))
+            except PlanningFailed as exc:
+                raise InputError(f"{c.span or c}: {exc}") from None
+    n = len(grid)
+    distances = np.zeros((len(pending), n))
+    points = {key: np.zeros((n, 3)) for key in velocity_points}
+    frames = {k: region_attachment(space, c.region.frame, str(c)) for k, (_, c, e) in enumerate(pending) if e is None}
+    rotations = {k: np.zeros((n, 3, 3)) for k in frames}
+    for i, row in enumerate(configs):
+        kin.q_full[:] = row
+        kin.update(row[kin.active_q])
+        for k, (_, _, evaluator) in enumerate(pending):
+            if evaluator is not None:
+                distances[k, i] = evaluator.distance(kin)
+        for key, attachment in velocity_points.items():
+            points[key][i] = kin.placement(attachment).translation
+        for k, attachment in frames.items():
+            rotations[k][i] = kin.placement(attachment).rotation
+    for k, (arc, c, evaluator) in enumerate(pending):
+        if evaluator is None:
+            velocity = np.gradient(points[(arc, k)], grid, axis=0) if n > 1 else np.zeros((n, 3))
+            local = np.einsum("ni,nij->nj", velocity, rotations[k])
+            traces.append(ConstraintTrace(arc, c, np.asarray(_region(c).distance(local), dtype=float)))
+        elif not evaluator.plannable:
+            traces.append(ConstraintTrace(arc, c, None, "not a configuration constraint"))
+        else:
+            traces.append(ConstraintTrace(arc, c, distances[k].copy()))
+    return traces
+
+
+def _force_trace(arc: int, c: DomainConstraint, space, grid, configs, forces) -> ConstraintTrace:
+    if c.obj.subject not in forces:
+        return ConstraintTrace(arc, c, None, "forces are not part of a trajectory (verify a recorded run "
+                                             "with wrenches)")
+    raw = forces[c.obj.subject]
+    if c.region.frame.is_world:
+        local = raw
+    else:
+        frame = region_attachment(space, c.region.frame, str(c))
+        rot = np.zeros((len(grid), 3, 3))
+        for i, row in enumerate(configs):
+            space.kin.q_full[:] = row
+            space.kin.update(row[space.kin.active_q])
+            rot[i] = space.kin.placement(frame).rotation
+        local = np.einsum("ni,nij->nj", raw, rot)
+    return ConstraintTrace(arc, c, np.asarray(_region(c).distance(local), dtype=float))
+
+
+# ---- recorded subjects without a robot ------------------------------------------------
+def _bound(c: DomainConstraint, bindings: dict[str, str]) -> tuple:
+    obj = replace(c.obj, subject=bindings.get(c.obj.subject, c.obj.subject))
+    frame = c.region.frame
+    if frame.subject is not None:
+        frame = replace(frame, subject=bindings.get(frame.subject, frame.subject))
+    return obj, frame
+
+
+def recording_traces(tdcsp: TDCSP, observer, bindings: dict[str, str]) -> list[ConstraintTrace]:
+    """Traces of every domain constraint of ``tdcsp`` from a recording's ``observer``
+    (learning.signals.Observer), strategy parameters bound to subjects by ``bindings``.
+
+    A constraint whose subject's data is not in the recording (no wrench of ``F1``, no
+    joint states of ``G1``) is not checkable.
+    """
+    traces = []
+    for arc in tdcsp.arcs:
+        for c in arc.constraints:
+            obj, frame = _bound(c, bindings)
+            try:
+                if obj.quantity is Quantity.ORIENTATION and c.region.kind is RegionKind.CUBE:
+                    world_obj = observer.frame_matrices(FrameRef(obj.subject, obj.frame))[:, :3, :3]
+                    world_region = observer.frame_matrices(frame)[:, :3, :3]
+                    relative = np.einsum("nji,njk->nik", world_region, world_obj)
+                    values = Rotation.from_matrix(relative).as_rotvec()
+                else:
+                    values = observer.values(obj, frame)
+            except InputError as exc:
+                traces.append(ConstraintTrace(arc.index, c, None, str(exc).split(": ", 1)[-1]))
+                continue
+            region = _region(c, dim=values.shape[1] if obj.quantity is Quantity.JOINTS else None)
+            traces.append(ConstraintTrace(arc.index, c, np.asarray(region.distance(values), dtype=float)))
+    return traces

@@ -1,0 +1,289 @@
+"""Verification of a trajectory or a recording against a strategy (§VII eq. 3, §IX).
+
+:func:`verify_trajectory` resamples a planned trajectory on a fine grid, recomputes
+kinematics and collisions at every sample, evaluates every domain constraint of the
+TDCSP, checks joint position and velocity limits and searches a consistent node-time
+assignment (:mod:`stratgraph_cli.verify.assignment`); the node times the trajectory
+claims are tried first but not trusted. :func:`verify_recording` does the same for a
+recorded run (joint states of the robot's joints) or, without robot joints, for a
+demonstration of recorded subject poses (and wrenches, joint values), which monitors
+an execution against a strategy.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from stratgraph_cli.errors import InputError, PlanningFailed
+from stratgraph_cli.lang.emit import constraint_text
+from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
+from stratgraph_cli.temporal.problem import TemporalProblem
+from stratgraph_cli.verify.assignment import AssignmentSearch, SearchResult
+from stratgraph_cli.verify.report import Issue, Report, amount_text, times_text
+from stratgraph_cli.verify.robot_checks import collision_issues, joint_limit_issues, velocity_issues
+from stratgraph_cli.verify.sampling import (DEFAULT_RESOLUTION, fine_grid, full_configurations, interpolate,
+                                            robot_columns, runs)
+from stratgraph_cli.verify.values import ConstraintTrace, arc_masks, recording_traces, robot_traces
+
+#: Default subject of the joint states of a recorded run (topic ``/joint_states``).
+JOINT_STATES_TOPIC = "/joint_states"
+JOINT_STATES_SUBJECT = "robot"
+
+
+def node_name(var: str) -> str:
+    """The strategy node of a TDCSP variable (a split node's exit variable → the node)."""
+    return var[: -len(SPLIT_SUFFIX)] if var.endswith(SPLIT_SUFFIX) else var
+
+
+def _space(tdcsp: TDCSP, robot, scene):
+    from stratgraph_cli.planning.space import PlanningSpace
+
+    try:
+        return PlanningSpace(tdcsp, robot, scene)
+    except PlanningFailed as exc:
+        raise InputError(f"{scene.path}: {exc}") from None
+
+
+def verify_trajectory(trajectory, tdcsp: TDCSP, robot, scene, resolution: float = DEFAULT_RESOLUTION,
+                      source: str = "<trajectory>") -> Report:
+    """Verify a :class:`~stratgraph_cli.io.trajectory.Trajectory` of ``robot`` in ``scene``
+    against ``tdcsp`` at grid step ``resolution`` (s)."""
+    times = np.asarray(trajectory.times, dtype=float)
+    claimed = dict(trajectory.node_times)
+    grid = fine_grid(times, resolution, list(claimed.values()))
+    columns = robot_columns(robot, trajectory.joint_names, source)
+    configs = full_configurations(robot, scene.start, trajectory.joint_names, times, trajectory.positions, grid, source)
+    space = _space(tdcsp, robot, scene)
+    traces = robot_traces(tdcsp, space, grid, configs)
+    report = Report(source, tdcsp.strategy, "trajectory", robot.name, str(scene.path), resolution, len(grid),
+                    float(grid[0]), float(grid[-1]))
+    report.issues += joint_limit_issues(robot, grid, configs, columns)
+    report.issues += velocity_issues(robot, times, trajectory.positions, columns)
+    report.issues += collision_issues(scene, grid, configs)
+    _judge(report, tdcsp, grid, traces, claimed or None)
+    return report
+
+
+def recording_metadata(path: str | Path) -> dict[str, str]:
+    """The ``stratgraph`` metadata record of an MCAP written by ``stratgraph export`` (robot,
+    scene, strategy), or an empty dict."""
+    from mcap.reader import make_reader
+
+    try:
+        with open(path, "rb") as stream:
+            for record in make_reader(stream).iter_metadata():
+                if record.name == "stratgraph":
+                    return dict(record.metadata)
+    except Exception:  # an unreadable file is reported by read_recording, naming the cause
+        return {}
+    return {}
+
+
+def robot_joint_tracks(recording, robot) -> list:
+    """Joint series of the recording whose joints are all joints of ``robot``."""
+    known = set(robot.joint_names)
+    return [t.joints for t in recording.tracks.values()
+            if t.joints is not None and t.joints.names and set(t.joints.names) <= known]
+
+
+def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolution: float = DEFAULT_RESOLUTION,
+                     source: str | None = None, bindings: dict[str, str] | None = None) -> Report:
+    """Verify a :class:`~stratgraph_cli.io.mcap_reader.Recording` against ``tdcsp``.
+
+    With a ``robot`` whose joints the recording has (a recorded run): configurations
+    from the joint states (other joints at the scene's start), the checks of
+    :func:`verify_trajectory`, forces from recorded wrenches. Otherwise (a
+    demonstration): the strategy's parameters are recorded subjects of the same name
+    (or as ``bindings`` says: parameter → subject) and constraints are evaluated on
+    their poses, wrenches and joint values.
+    """
+    source = source or str(recording.path)
+    tracks = robot_joint_tracks(recording, robot) if robot is not None else []
+    if tracks:
+        return _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source)
+    return _verify_subject_recording(recording, tdcsp, kb, dict(bindings or {}), resolution, source)
+
+
+def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source) -> Report:
+    lo = max(float(t.times[0]) for t in tracks)
+    hi = min(float(t.times[-1]) for t in tracks)
+    if hi < lo:
+        raise InputError(f"{source}: the joint-state topics do not overlap in time")
+    stamps = np.unique(np.concatenate([t.times for t in tracks]))
+    stamps = stamps[(stamps >= lo) & (stamps <= hi)]
+    grid = fine_grid(stamps, resolution)
+    configs = np.tile(np.asarray(scene.start, dtype=float), (len(grid), 1))
+    names: list[str] = []
+    for track in tracks:
+        columns = robot_columns(robot, track.names, source)
+        configs[:, columns] = interpolate(track.times, track.positions, grid)
+        names += track.names
+    columns = robot_columns(robot, names, source)
+    samples = np.column_stack([np.interp(stamps, t.times, t.positions[:, k]) for t in tracks
+                               for k in range(len(t.names))])
+    forces = {subject: interpolate(t.wrench.times, t.wrench.forces, grid)
+              for subject, t in recording.tracks.items() if t.wrench is not None}
+    space = _space(tdcsp, robot, scene)
+    traces = robot_traces(tdcsp, space, grid, configs, forces)
+    report = Report(source, tdcsp.strategy, "robot recording", robot.name, str(scene.path), resolution,
+                    len(grid), float(grid[0]), float(grid[-1]))
+    report.issues += joint_limit_issues(robot, grid, configs, columns)
+    report.issues += velocity_issues(robot, stamps, samples, columns)
+    report.issues += collision_issues(scene, grid, configs)
+    _judge(report, tdcsp, grid, traces, None)
+    return report
+
+
+def _verify_subject_recording(recording, tdcsp, kb, bindings, resolution, source) -> Report:
+    from stratgraph_cli.learning.accept import observer_for
+
+    types = {bindings.get(p, p): t for p, t in tdcsp.parameters.items()}
+    for subject in types:
+        if subject not in recording.tracks:
+            raise InputError(f"{source}: strategy parameter {subject} is not recorded "
+                             f"(recorded: {', '.join(recording.tracks) or 'nothing'}; map a topic with --map TOPIC={subject})")
+    observer = observer_for(recording, kb, types, rate=1.0 / resolution)
+    grid = observer.signals.times
+    traces = recording_traces(tdcsp, observer, bindings)
+    report = Report(source, tdcsp.strategy, "subject recording", None, None, resolution, len(grid),
+                    float(grid[0]), float(grid[-1]))
+    _judge(report, tdcsp, grid, traces, None)
+    return report
+
+
+# ---- the verdict ----------------------------------------------------------------------
+def _arc_label(arc) -> str:
+    return arc.label or f"{arc.source} -> {arc.target}"
+
+
+def _source_line(c) -> str | None:
+    return f"{c.span.path}:{c.span.line}" if c.span is not None else None
+
+
+def _failing_spans(trace: ConstraintTrace, grid: np.ndarray, a: int, b: int, label: str,
+                   first_only: bool = False) -> list[Issue]:
+    """Issues for the samples of [a, b] where ``trace`` fails."""
+    d = trace.distance[a:b + 1]
+    out = []
+    for lo, hi in runs(d > trace.tolerance):
+        out.append(Issue("constraint", constraint_text(trace.constraint), float(grid[a + lo]), float(grid[a + hi]),
+                         float(d[lo:hi + 1].max()), trace.unit, _source_line(trace.constraint), label))
+        if first_only:
+            break
+    return out
+
+
+def _indices(grid: np.ndarray, times: dict[str, float]) -> dict[str, int]:
+    return {v: int(np.argmin(np.abs(grid - t))) for v, t in times.items()}
+
+
+def _judge(report: Report, tdcsp: TDCSP, grid: np.ndarray, traces: list[ConstraintTrace],
+           claimed: dict[str, float] | None) -> None:
+    """Search node times and fill ``report``: verdict, node times, constraint issues."""
+    checked = [t for t in traces if t.distance is not None]
+    report.checked_constraints = len(checked)
+    report.unchecked = [f"{constraint_text(t.constraint)} ({_source_line(t.constraint) or 'no source'}): {t.note}"
+                        for t in traces if t.distance is None]
+    claimed_vars = None
+    if claimed is not None:
+        report.claimed = dict(claimed)
+        if all(node_name(v) in claimed for v in tdcsp.variables):
+            claimed_vars = {v: claimed[node_name(v)] for v in tdcsp.variables}
+    search = AssignmentSearch(tdcsp, grid, arc_masks(tdcsp, traces, len(grid)), claimed_vars)
+    result = search.solve()
+    if claimed_vars is not None:
+        claimed_issues = _claimed_issues(tdcsp, grid, checked, claimed_vars)
+        report.claimed_consistent = not claimed_issues
+    if result.assignment is not None:
+        report.node_times = {node_name(v): t for v, t in result.assignment.items() if not v.endswith(SPLIT_SUFFIX)}
+        report.consistent = not report.issues
+        return
+    unplaced, found = _explain(result.unplaced, grid, checked)
+    report.issues.append(unplaced)
+    report.issues += claimed_issues if claimed_vars is not None else found
+    report.consistent = False
+
+
+def _first_failure(trace: ConstraintTrace, grid: np.ndarray, start: int) -> Issue | None:
+    """The first run of samples from ``start`` on where ``trace`` fails, as an issue."""
+    bad = np.flatnonzero(trace.distance[start:] > trace.tolerance)
+    if not bad.size:
+        return None
+    a = start + int(bad[0])
+    issues = _failing_spans(trace, grid, a, len(grid) - 1, "", first_only=True)
+    return issues[0] if issues else None
+
+
+def _explain(unplaced, grid: np.ndarray, checked: list[ConstraintTrace]) -> tuple[Issue, list[Issue]]:
+    """The issue naming the node that could not be placed, and the constraint failures
+    responsible (the first failure of the blamed arc's constraints after its source can
+    be reached; for a node's own constraints, also what cut the node's times short)."""
+    arc = unplaced.arc
+    reason, found = unplaced.reason, []
+    if arc is not None and unplaced.source_times is not None and unplaced.source_times:
+        reach = unplaced.source_times
+        label = _arc_label(arc)
+        own = [t for t in checked if t.arc == arc.index]
+        if arc.node is not None:
+            mask = np.zeros(len(grid), dtype=bool)
+            for lo, hi in reach:
+                mask |= (grid >= lo - 1e-9) & (grid <= hi + 1e-9)
+            never = [t for t in own if not (t.holds(len(grid)) & mask).any()]
+            names = ", ".join(constraint_text(t.constraint) for t in never) or "its constraints"
+            reason = f"node {arc.node}: {names} holds at none of the times {arc.node} can be reached ({times_text(reach)})"
+            after = int(np.searchsorted(grid, reach.hi + 1e-9))
+            if after < len(grid):
+                cuts = [(i, t) for t in checked if t.arc in {f.index for f in unplaced.feeding}
+                        for i in [_first_failure(t, grid, after)] if i is not None and i.start <= grid[after] + 1e-9]
+                for issue, trace in cuts:
+                    issue.arc = _arc_label(next(f for f in unplaced.feeding if f.index == trace.arc))
+                    found.append(issue)
+                if cuts:
+                    issue = cuts[0][0]
+                    reason += (f"; no later time because on arc {issue.arc} {issue.what} fails from "
+                               f"{issue.start:.3f} s (by up to {amount_text(issue)})")
+            for trace in never:
+                issue = _first_failure(trace, grid, int(np.searchsorted(grid, reach.lo - 1e-9)))
+                if issue is not None:
+                    issue.arc = label
+                    found.append(issue)
+        else:
+            start = int(np.searchsorted(grid, reach.lo - 1e-9))
+            failures = [i for i in (_first_failure(t, grid, start) for t in own) if i is not None]
+            failures.sort(key=lambda i: i.start)
+            for issue in failures:
+                issue.arc = label
+            found += failures[:1]
+            if failures:
+                first = failures[0]
+                reason = (f"arc {label}: {first.what} fails at {first.start:.3f} s (by up to {amount_text(first)}), "
+                          f"before {node_name(unplaced.node)} can be reached ({arc.source} is reached from "
+                          f"{reach.lo:.3f} s)")
+    issue = Issue("unplaced", node_name(unplaced.node), arc=_arc_label(arc) if arc is not None else None, detail=reason)
+    return issue, found
+
+
+def _claimed_issues(tdcsp: TDCSP, grid: np.ndarray, checked: list[ConstraintTrace],
+                    claimed: dict[str, float]) -> list[Issue]:
+    """What breaks at the node times the input claims: temporal constraints, constraints."""
+    out = []
+    origin = float(grid[0])
+    problem = TemporalProblem.from_tdcsp(tdcsp)
+    shifted = {v: t - origin for v, t in claimed.items()}
+    for k in problem.violated(shifted, tolerance=1e-6):
+        c = problem.constraints[k]
+        out.append(Issue("temporal", c.label, detail="not met by the claimed node times"))
+    for var, at in ((tdcsp.start, grid[0]), (tdcsp.target, grid[-1])):
+        if abs(claimed[var] - at) > 1e-6:
+            out.append(Issue("temporal", f"{node_name(var)} at {claimed[var]:.3f} s",
+                             detail=f"the path is at {node_name(var)} at {at:.3f} s"))
+    index = _indices(grid, claimed)
+    by_arc = {a.index: a for a in tdcsp.arcs}
+    for trace in checked:
+        arc = by_arc[trace.arc]
+        a, b = index[arc.source], index[arc.target]
+        if b >= a:
+            out += _failing_spans(trace, grid, a, b, _arc_label(arc))
+    return out
