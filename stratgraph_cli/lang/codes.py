@@ -49,6 +49,7 @@ TEMPORAL_UNDECIDED = "W310"
 UNKNOWN_UNIT = "E401"
 WRONG_DIMENSION = "E402"
 MISSING_UNIT = "E403"
+NUMBER_TOO_LARGE = "E404"
 # -- regions
 UNKNOWN_REGION_TYPE = "E501"
 MISSING_REGION_PARAMETER = "E502"
@@ -106,6 +107,7 @@ TITLES: dict[str, str] = {
     UNKNOWN_UNIT: "a unit the language does not know",
     WRONG_DIMENSION: "a unit of the wrong kind (a length where an angle belongs)",
     MISSING_UNIT: "a dimensioned number without a unit",
+    NUMBER_TOO_LARGE: "a number too large to represent (use inf for no bound)",
     UNKNOWN_REGION_TYPE: "a region type other than Sphere, Cube, Cone, Cylinder",
     MISSING_REGION_PARAMETER: "a region parameter is missing",
     UNKNOWN_REGION_PARAMETER: "an unknown or repeated region or pose parameter",

@@ -210,6 +210,10 @@ class Compiler:
         try:
             if where == KB_SOURCE:
                 return self.kb
+            if not where or Path(where).is_absolute():
+                diagnostics.append(error(codes.BAD_USE_SOURCE, f"'{where}' is not a path relative to this file",
+                                         use.source.span, f'the knowledge base is "{KB_SOURCE}"'))
+                return None
             target = Path(path).parent / where
             if not target.exists():
                 diagnostics.append(error(codes.BAD_USE_SOURCE, f"no object file or folder '{where}'",

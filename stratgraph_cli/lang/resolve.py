@@ -132,7 +132,10 @@ class StrategyResolver:
                              f"first declared at {first}")
                     continue
                 declared[name] = item.name.span
-                (starts if kind is NodeKind.START else targets if kind is NodeKind.TARGET else []).append(item)
+                if kind is NodeKind.START:
+                    starts.append(item)
+                elif kind is NodeKind.TARGET:
+                    targets.append(item)
                 window = self.intervals(item.window, f"the window of node '{name}'") if item.window else None
                 constraints = self.block(item.block) if item.block else ()
                 graph.nodes[name] = Node(name, kind, window, constraints, span=item.name.span)
@@ -210,12 +213,12 @@ class StrategyResolver:
         target = self.node(graph, stmt.target)
         priority = 0
         if stmt.priority is not None:
-            value = stmt.priority.value
-            if value != int(value) or value < 0 or not stmt.priority.number.lstrip("+").isdigit():
-                self.err(codes.BAD_PRIORITY, f"priority must be a non-negative whole number, not {stmt.priority.number}",
-                         stmt.priority.span)
+            digits = stmt.priority.number.lstrip("+")
+            if not digits.isdigit() or len(digits) > 9:
+                self.err(codes.BAD_PRIORITY, "priority must be a non-negative whole number below 10^9, "
+                         f"not {stmt.priority.number}", stmt.priority.span)
             else:
-                priority = int(value)
+                priority = int(digits)
         condition = self.block(stmt.block)
         if source is None or target is None:
             self.dropped_arcs = True
@@ -316,6 +319,9 @@ class StrategyResolver:
     def quantity(self, q: syntax.Quantity, dims: tuple[Dimension, ...], what: str) -> float | None:
         """SI value of ``q`` if its unit has one of ``dims``; reports and returns None otherwise."""
         number = q.value
+        if not math.isfinite(number):
+            self.err(codes.NUMBER_TOO_LARGE, f"{q.number} is too large a number", q.span, "write inf for no bound")
+            return None
         if q.unit is None:
             if Dimension.NONE in dims:
                 return number
@@ -415,8 +421,9 @@ class StrategyResolver:
             numbers = [index.lo] + ([index.hi] if index.hi is not None else [])
             values = []
             for n in numbers:
-                if not n.number.isdigit():
-                    self.err(codes.BAD_SELECTION, f"an index is a whole number ≥ 0, not {n.number}", n.span)
+                if not n.number.isdigit() or len(n.number) > 3:
+                    self.err(codes.BAD_SELECTION, f"an index is a whole number from 0 to 999, not {n.number}",
+                             n.span)
                     return None
                 values.append(int(n.number))
             lo, hi = values[0], values[-1]
