@@ -91,3 +91,73 @@ def test_names_the_language_cannot_write_are_refused():
     graph.nodes["Grasp/approach"] = Node("Grasp/approach")
     with pytest.raises(ValueError, match="cannot be written"):
         emit_source([graph], [])
+
+
+# -- random model graphs round trip through the text ------------------------------------------------
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_length = st.floats(0.0, 5.0, allow_nan=False)
+_angle = st.floats(0.0, 2 * math.pi, allow_nan=False)
+_time = st.floats(0.0, 100.0, allow_nan=False)
+
+
+@st.composite
+def regions(draw, quantity: Quantity):
+    kind = draw(st.sampled_from(list(RegionKind)))
+    if kind is RegionKind.CUBE:
+        params = (("r", tuple(draw(st.lists(_length, min_size=3, max_size=3)))),)
+    elif kind is RegionKind.CONE:
+        a0, a1 = sorted(draw(st.lists(_angle, min_size=2, max_size=2, unique=True)))
+        h = 1.0 if quantity is Quantity.ORIENTATION else draw(_length)
+        params = (("a0", a0), ("a1", a1), ("h", h))
+    else:
+        r0, r1 = sorted(draw(st.lists(_length, min_size=2, max_size=2, unique=True)))
+        params = (("r0", r0), ("r1", r1)) + ((("h", draw(_length)),) if kind is RegionKind.CYLINDER else ())
+    frame = draw(st.sampled_from([FrameRef(), FrameRef("cup"), FrameRef("cup", "opening"), FrameRef("H1")]))
+    if draw(st.booleans()):
+        xyz = tuple(draw(st.lists(st.floats(-2.0, 2.0), min_size=3, max_size=3)))
+        rpy = tuple(draw(st.lists(st.floats(-3.0, 3.0), min_size=3, max_size=3)))
+        frame = FrameRef(frame.subject, frame.frame, Pose(xyz, rpy))
+    return RegionSpec(kind, params, frame)
+
+
+@st.composite
+def constraints(draw):
+    subject, quantity, frame = draw(st.sampled_from([
+        ("bottle", Quantity.POSITION, None), ("bottle", Quantity.POSITION, "opening"),
+        ("bottle", Quantity.ORIENTATION, None), ("H1", Quantity.VELOCITY, None), ("F1", Quantity.FORCE, None)]))
+    return DomainConstraint(ConstrainedObject(subject, quantity, frame), draw(regions(quantity)))
+
+
+@st.composite
+def interval_unions(draw):
+    bounds = sorted(draw(st.lists(_time, min_size=2, max_size=6, unique=True)))
+    pairs = [(bounds[i], bounds[i + 1]) for i in range(0, len(bounds) - 1, 2)]
+    if draw(st.booleans()):
+        pairs[-1] = (pairs[-1][0], math.inf)
+    return tuple(pairs)
+
+
+@st.composite
+def chain_graphs(draw):
+    count = draw(st.integers(2, 5))
+    names = ["s"] + [f"n{i}" for i in range(1, count - 1)] + ["t"]
+    nodes = {}
+    for i, name in enumerate(names):
+        kind = NodeKind.START if i == 0 else NodeKind.TARGET if i == count - 1 else NodeKind.INNER
+        window = draw(st.none() | interval_unions())
+        nodes[name] = Node(name, kind, window, tuple(draw(st.lists(constraints(), max_size=2))))
+    arcs = [Arc(a, b, draw(interval_unions()), tuple(draw(st.lists(constraints(), max_size=3))))
+            for a, b in zip(names, names[1:])]
+    return StrategyGraph("Random", (Parameter("bottle", "Bottle"), Parameter("cup", "Cup")), nodes, arcs)
+
+
+@settings(max_examples=60, deadline=None)
+@given(chain_graphs())
+def test_random_graphs_emit_to_text_that_compiles_back_to_them(graph):
+    text = emit_source([graph], [])
+    result = compile_text(text, "random.sg")
+    assert [d for d in result.diagnostics if d.code != "E310"] == []
+    assert result.strategies["Random"] == graph
