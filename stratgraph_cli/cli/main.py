@@ -18,6 +18,7 @@ COMMAND_MODULES: list[str] = [
     "learn",
     "verify",
     "tcsp",
+    "bench",
 ]
 
 

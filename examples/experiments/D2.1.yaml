@@ -1,0 +1,13 @@
+# Table II row D2.1 (§VIII-D, Fig. 10): on a table to a target bypassing a point, orientation fixed; planned whole.
+name: D2.1
+title: bypass a point, orientation fixed
+kind: table
+strategy: {file: d2_bypass.sg, name: D2_1}
+robot: kuka-schunk
+scene: d2_table.yaml
+timeout: 20   # s per run (the paper's runs were unbounded; its D baselines were stopped at 20 s)
+runs: 20
+planners: [tdcsp-rrt, rrt]
+paper:   # Table II (Core 2 Duo, 2.4 GHz): median planning time (s) and success rate (%)
+  tdcsp-rrt: {median: 1.12, success: 99}
+  rrt: {median: ">= 20", success: 0}

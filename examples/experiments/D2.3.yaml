@@ -1,0 +1,13 @@
+# Table II row D2.3 (§VIII-D, Fig. 10): on a table to a target bypassing a point, orientation free; planned whole.
+name: D2.3
+title: bypass a point, orientation free
+kind: table
+strategy: {file: d2_bypass.sg, name: D2_3}
+robot: kuka-schunk
+scene: d2_table.yaml
+timeout: 20   # s per run (the paper's runs were unbounded; its D baselines were stopped at 20 s)
+runs: 20
+planners: [tdcsp-rrt, rrt]
+paper:   # Table II (Core 2 Duo, 2.4 GHz): median planning time (s) and success rate (%)
+  tdcsp-rrt: {median: 9.8, success: 33}
+  rrt: {median: ">= 20", success: 0}

@@ -1,0 +1,24 @@
+"""The runs of a benchmark: one job per experiment, planner and seed."""
+
+from __future__ import annotations
+
+from stratgraph_cli.bench.experiment import Experiment
+from stratgraph_cli.bench.runs import Job
+
+
+def make_jobs(experiments: list[Experiment], runs: int | None = None, timeout: float | None = None,
+              seed: int = 0, peers: tuple[str, ...] = ()) -> list[Job]:
+    """Jobs for every experiment × planner (its own, then ``peers``) × run.
+
+    Run k uses seed ``seed + k`` with every planner (paired runs, distinct seeds).
+    ``runs`` and ``timeout`` (s) override the experiment's own when given.
+    """
+    jobs = []
+    for e in experiments:
+        n = runs if runs is not None else e.runs
+        limit = timeout if timeout is not None else e.timeout
+        for planner in (*e.planners, *peers):
+            for k in range(n):
+                jobs.append(Job(e.name, planner, seed + k, limit, str(e.strategy_file), e.strategy_name,
+                                e.robot, str(e.scene)))
+    return jobs

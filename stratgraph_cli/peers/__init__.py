@@ -1,0 +1,1 @@
+"""Peer planners that stratgraph measures itself against (``stratgraph bench --peer``)."""

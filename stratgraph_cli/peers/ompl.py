@@ -1,0 +1,197 @@
+"""OMPL as a peer planner: ProjectedStateSpace + RRTConnect on single-arc problems.
+
+A *single-arc problem* is a planning piece (:func:`stratgraph_cli.planning.planning_pieces`)
+whose motion is under one constraint set: its start's node constraints (held at the
+start already), one arc with domain constraints C from the start to the target, and the
+target's node constraints G. OMPL plans it in the planner's own active joint space with
+
+* the constraint function of :func:`dead_zone_constraint`: one row per constraint of C,
+  the signed distance of :mod:`stratgraph_cli.planning.evaluation` clipped at zero
+  (zero inside the region, the distance outside: a region as an equality constraint
+  with a dead zone), and its Jacobian from the same pinocchio kinematics;
+* the same collision checker (:meth:`PlanningSpace.in_collision`);
+* OMPL's default tolerance, projection iterations, delta and lambda, RRTConnect's
+  default range;
+* a goal configuration in C ∧ G, drawn by projecting uniform random configurations
+  with the planner's :class:`~stratgraph_cli.planning.projection.Projector` (seeded),
+  collision free. Its time counts in OMPL's time, as goal sampling counts in TDCSP-RRT's.
+
+Pieces are planned one after the other, each from the end of the previous one.
+Temporal constraints are not OMPL's business and are not checked; OMPL's paths are
+not time-parameterised, so they are not verified (``verified`` is None).
+
+Needs the optional extra ``peers`` (``pip install ompl``; OMPL ≥ 2.0's nanobind
+bindings on PyPI).
+"""
+
+from __future__ import annotations
+
+import time as wallclock
+
+import numpy as np
+
+from stratgraph_cli.bench.runs import Job, Problem, RunResult
+from stratgraph_cli.errors import InputError, PlanningFailed
+from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
+from stratgraph_cli.planning.evaluation import ConstraintEvaluator
+from stratgraph_cli.planning.projection import Projector
+from stratgraph_cli.planning.space import PlanningSpace
+
+#: Bound used for joints without finite limits (rad).
+UNBOUNDED_JOINT = 2 * np.pi
+
+
+def require_ompl():
+    """The ``ompl`` modules (base, geometric, util), or an InputError saying why not."""
+    try:
+        from ompl import base, geometric, util
+    except ImportError as exc:
+        raise InputError(f"--peer ompl: the OMPL Python bindings cannot be imported ({exc}); "
+                         "install them with pip install 'stratgraph[peers]' (PyPI package ompl >= 2.0)") from None
+    if not hasattr(base, "ProjectedStateSpace") or not hasattr(geometric, "RRTConnect"):
+        raise InputError("--peer ompl: the installed ompl lacks ProjectedStateSpace or RRTConnect "
+                         "(needs ompl >= 2.0 from PyPI)")
+    return base, geometric, util
+
+
+def single_arc(piece: TDCSP) -> tuple[list, list] | None:
+    """(path constraints C, goal constraints G) of a single-arc piece, else None."""
+    arcs = list(piece.arcs)
+    if arcs and arcs[0].source == piece.start and arcs[0].target == piece.start + SPLIT_SUFFIX:
+        start_out = arcs.pop(0).target
+    else:
+        start_out = piece.start
+    goal: list = []
+    if arcs and piece.target.endswith(SPLIT_SUFFIX) and arcs[-1].target == piece.target:
+        goal = list(arcs.pop().constraints)
+        end = piece.target[: -len(SPLIT_SUFFIX)]
+    else:
+        end = piece.target
+    if len(arcs) != 1 or arcs[0].source != start_out or arcs[0].target != end:
+        return None
+    return list(arcs[0].constraints), goal
+
+
+class _Peer:
+    """OMPL on the pieces of one problem (see the module documentation)."""
+
+    def __init__(self, problem: Problem, seed: int, ob, og) -> None:
+        self.ob, self.og = ob, og
+        self.space = PlanningSpace(problem.tdcsp, problem.robot, problem.scene)
+        self.rng = np.random.default_rng(seed)
+        self.projector = Projector(self.space.kin, self.space.lower, self.space.upper)
+        self.states = 0  #: tree vertices of every OMPL search (reported as iterations)
+
+    def _plannable(self, constraints) -> tuple[ConstraintEvaluator, ...]:
+        return tuple(e for e in (self.space.compile(c) for c in constraints) if e.plannable)
+
+    def goal(self, evaluators, deadline: float) -> np.ndarray:
+        """A collision-free configuration meeting every evaluator (projected random samples)."""
+        space = self.space
+        while wallclock.monotonic() < deadline:
+            q = self.projector.project(space.random_configuration(self.rng), evaluators)
+            if q is not None and not space.in_collision(q):
+                return q
+        raise PlanningFailed("no goal configuration found in time", reason="no collision-free goal configuration")
+
+    def plan_piece(self, start: np.ndarray, path_evaluators, goal: np.ndarray, deadline: float) -> np.ndarray:
+        """OMPL's path (configurations, rows) from ``start`` to ``goal`` under ``path_evaluators``."""
+        ob, og = self.ob, self.og
+        space = self.space
+        dof = len(start)
+        ambient = ob.RealVectorStateSpace(dof)
+        bounds = ob.RealVectorBounds(dof)
+        for k in range(dof):
+            lo, hi = space.lower[k], space.upper[k]
+            bounds.setLow(k, float(lo) if np.isfinite(lo) else -UNBOUNDED_JOINT)
+            bounds.setHigh(k, float(hi) if np.isfinite(hi) else UNBOUNDED_JOINT)
+        ambient.setBounds(bounds)
+        if path_evaluators:
+            constraint = dead_zone_constraint(ob, space, path_evaluators)
+            state_space = ob.ProjectedStateSpace(ambient, constraint)
+            info = ob.ConstrainedSpaceInformation(state_space)
+        else:
+            constraint = None
+            state_space = ambient
+            info = ob.SpaceInformation(ambient)
+        setup = og.SimpleSetup(info)
+        setup.setStateValidityChecker(lambda s: not space.in_collision(np.fromiter((s[i] for i in range(dof)), float, dof)))
+        a, b = state_space.allocState(), state_space.allocState()
+        _assign(a, start)
+        _assign(b, goal)
+        setup.setStartAndGoalStates(a, b)
+        planner = og.RRTConnect(info)
+        setup.setPlanner(planner)
+        setup.setup()
+        remaining = deadline - wallclock.monotonic()
+        if remaining <= 0:
+            raise PlanningFailed("timeout before OMPL started", reason="timeout")
+        status = setup.solve(remaining)
+        name = str(status)
+        data = ob.PlannerData(info)
+        planner.getPlannerData(data)
+        self.states += data.numVertices()
+        if not setup.haveExactSolutionPath():
+            raise PlanningFailed(f"OMPL: {name}", reason=f"OMPL: {name}")
+        path = setup.getSolutionPath()
+        rows = [[path.getState(i)[k] for k in range(dof)] for i in range(path.getStateCount())]
+        del constraint
+        return np.array(rows)
+
+
+def _assign(state, values: np.ndarray) -> None:
+    if hasattr(state, "copy") and not hasattr(state, "__setitem__"):
+        state.copy([float(v) for v in values])
+    else:
+        for k, v in enumerate(values):
+            state[k] = float(v)
+
+
+def dead_zone_constraint(ob, space: PlanningSpace, evaluators: tuple[ConstraintEvaluator, ...]):
+    """An ``ompl.base.Constraint`` of the evaluators: f_k = max(d_k, 0), J_k = ∇d_k (0 inside)."""
+
+    class _DeadZone(ob.Constraint):
+        def __init__(self) -> None:
+            super().__init__(space.kin.dof, len(evaluators))
+
+        def function(self, x, out) -> None:
+            space.kin.update(np.asarray(x, dtype=float))
+            for k, e in enumerate(evaluators):
+                out[k] = max(e.distance(space.kin), 0.0)
+
+        def jacobian(self, x, out) -> None:
+            space.kin.update(np.asarray(x, dtype=float), jacobians=True)
+            for k, e in enumerate(evaluators):
+                d, row = e.distance_and_row(space.kin)
+                out[k, :] = row if d > 0 else 0.0
+
+    return _DeadZone()
+
+
+def run_peer(job: Job, problem: Problem) -> RunResult:
+    """One OMPL run on a problem whose pieces are all single-arc problems.
+
+    A problem with another piece is reported with status ``skipped`` (not counted).
+    """
+    ob, og, ou = require_ompl()
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    parts = [single_arc(p) for p in problem.pieces]
+    if any(p is None for p in parts):
+        k = next(i for i, p in enumerate(parts) if p is None)
+        why = (f"not a single-arc problem: piece {k + 1} ({problem.pieces[k].start} -> {problem.pieces[k].target}) "
+               "has several constrained arcs")
+        return RunResult(job.experiment, job.planner, job.seed, 0.0, 0, False, None, why, "skipped")
+    started = wallclock.monotonic()
+    deadline = started + job.timeout
+    peer = _Peer(problem, job.seed, ob, og)
+    q = peer.space.start.copy()
+    try:
+        for path, goal in parts:
+            path_evaluators = peer._plannable(path)
+            target = peer.goal(peer._plannable(path + goal), deadline)
+            q = peer.plan_piece(q, path_evaluators, target, deadline)[-1]
+    except PlanningFailed as exc:
+        return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states,
+                         False, None, exc.reason or str(exc), "failed")
+    return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states, True,
+                     None, "", "ok")
