@@ -266,6 +266,19 @@ def _assemble(results: list[PieceResult]) -> tuple[np.ndarray, np.ndarray, dict[
     return np.concatenate(times), np.concatenate(configs), node_times
 
 
+def _bridge(source: str, piece: TDCSP) -> TDCSP:
+    """The motion of a branch from the state at ``source`` to the conditional arc's target:
+    an unconstrained arc into the target, whose node constraints (§IV-D: evaluated when
+    the arc is taken) must hold when the branch goes on."""
+    from stratgraph_cli.model.graph import Arc, Node, UNBOUNDED
+    from stratgraph_cli.model.lower import lower
+
+    target = piece.start
+    constraints = tuple(c for a in piece.arcs if a.source == target and a.node is not None for c in a.constraints)
+    nodes = {source: Node(source, NodeKind.START), target: Node(target, NodeKind.TARGET, constraints=constraints)}
+    return lower(StrategyGraph(f"{piece.strategy}.bridge", nodes=nodes, arcs=[Arc(source, target, UNBOUNDED)]))
+
+
 def _plan_branch(cond, pieces: list[TDCSP], scenes: list, node_times: dict[str, float], times: np.ndarray,
                  configs: np.ndarray, space: PlanningSpace, rng, deadline: float, options: Options, baseline: bool):
     """The branch of a conditional arc, or a warning text when it cannot be planned."""
@@ -278,7 +291,8 @@ def _plan_branch(cond, pieces: list[TDCSP], scenes: list, node_times: dict[str, 
     q = configs[int(np.argmin(np.abs(times - t)))].copy()
     space.use_scene(scenes[start])
     try:
-        results, pick_ups, _ = _plan_pieces(pieces[start:], space, q, t, rng, deadline, options, baseline, None)
+        results, pick_ups, _ = _plan_pieces([_bridge(source, pieces[start]), *pieces[start:]], space, q, t, rng,
+                                            deadline, options, baseline, None)
     except PlanningFailed as exc:
         return f"{label}: branch not planned: {exc}"
     b_times, b_configs, b_nodes = _assemble(results)

@@ -49,22 +49,24 @@ class Timeline:
         self.inverted = inverted
         self.problem = forward.inverted() if inverted else forward
         self.arcs = list(arcs)
+        self.all_arcs = [a.index for a in tdcsp.arcs]  # Fig. 6 orders every arc, constrained or not
         by_index = {a.index: a for a in tdcsp.arcs}
-        self.constraint = {k: forward.constraint_of_arc(k) for k in self.arcs}
+        self.constraint = {k: forward.constraint_of_arc(k) for k in self.all_arcs}
         reach = reachability(tdcsp)
-        ends = {k: (by_index[k].source, by_index[k].target) for k in self.arcs}
+        ends = {k: (by_index[k].source, by_index[k].target) for k in self.all_arcs}
         # ordered[k]: the arcs entirely before or after arc k (IsConnected), k itself included
         self.ordered: dict[int, frozenset[int]] = {
-            k: frozenset(m for m in self.arcs
+            k: frozenset(m for m in self.all_arcs
                          if m == k or ends[m][0] in reach[ends[k][1]] or ends[k][0] in reach[ends[m][1]])
-            for k in self.arcs}
+            for k in self.all_arcs}
         # a split node's [0, 0] arc n -> n.out holds at one instant x_n = x_n.out, at which
         # (closed intervals, eq. 3) the arcs into n and out of n.out hold too
         self.instant: dict[int, tuple[int, ...]] = {
-            k: tuple(m for m in self.arcs if m != k and (ends[m][1] == ends[k][0] or ends[m][0] == ends[k][1]))
-            for k in self.arcs if by_index[k].intervals == ((0.0, 0.0),)}
+            k: tuple(m for m in self.all_arcs if m != k and (ends[m][1] == ends[k][0] or ends[m][0] == ends[k][1]))
+            for k in self.all_arcs if by_index[k].intervals == ((0.0, 0.0),)}
         self.index = self.problem.index
-        self.ends = {k: (self.index[ends[k][0]], self.index[ends[k][1]]) for k in self.arcs}
+        self.constraint_set = frozenset(self.arcs)
+        self.ends = {k: (self.index[ends[k][0]], self.index[ends[k][1]]) for k in self.all_arcs}
 
     def initial(self, pin: dict[str, float]) -> Restrictions | None:
         """Arc-consistent restrictions with variables pinned to times (s), or None."""
@@ -76,17 +78,18 @@ class Timeline:
         return [k for k in self.arcs if may_be_active(problem, restrictions, constraint[k], time)]
 
     def constraints(self, restrictions: Restrictions, time: float, rng: np.random.Generator) -> list[int]:
-        """Fig. 6: a random admissible set of parallel arcs that may be active at ``time``."""
+        """Fig. 6: a random admissible set of parallel arcs that may be active at ``time``;
+        every arc takes part in the choice, the constrained ones of it are returned."""
         chosen: list[int] = []
         blocked: set[int] = set()
         problem, constraint = self.problem, self.constraint
-        for k in self.arcs:  # an arc that must cover the time is in every admissible set
+        for k in self.all_arcs:  # an arc that must cover the time is in every admissible set
             source, target = restrictions[self.ends[k][0]], restrictions[self.ends[k][1]]
             if source.hi <= time <= target.lo and k not in blocked:
                 chosen.append(k)
                 blocked |= self.ordered[k]
-        for position in rng.permutation(len(self.arcs)):
-            k = self.arcs[int(position)]
+        for position in rng.permutation(len(self.all_arcs)):
+            k = self.all_arcs[int(position)]
             if k in blocked:
                 continue
             if may_be_active(problem, restrictions, constraint[k], time):
@@ -96,8 +99,7 @@ class Timeline:
             for m in self.instant.get(k, ()):
                 if m not in chosen and may_be_active(problem, restrictions, constraint[m], time):
                     chosen.append(m)
-        chosen.sort()
-        return chosen
+        return sorted(k for k in chosen if k in self.constraint_set)
 
     def restrict(self, restrictions: Restrictions, time: float, invalid: list[int],
                  before: float | None = None) -> Restrictions | None:
