@@ -17,8 +17,8 @@ COMMAND_MODULES: list[str] = [
     "plan",
     "learn",
     "verify",
+    "export",
     "tcsp",
-    "bench",
 ]
 
 

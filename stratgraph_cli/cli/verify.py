@@ -15,7 +15,8 @@ from stratgraph_cli.cli.app import app
 from stratgraph_cli.errors import InputError
 
 
-def _robot_and_scene(robot_name: str | None, scene_path: Path | str | None, source: Path):
+def robot_and_scene(robot_name: str, scene_path: Path | str | None, source: Path):
+    """The robot and the scene (default: the robot's default scene) an input refers to."""
     from stratgraph_cli.io.scene import default_scene, load_scene
     from stratgraph_cli.robot import load_robot
 
@@ -25,13 +26,28 @@ def _robot_and_scene(robot_name: str | None, scene_path: Path | str | None, sour
     return robot, load_scene(scene_path if scene_path is not None else default_scene(robot), robot)
 
 
-def _pick_name(strategy_file: Path, name: str | None, recorded: str | None) -> str | None:
+def strategy_name(strategy_file: Path, name: str | None, recorded: str | None) -> str | None:
     """``--name``, else the input's own strategy name if the file defines it, else None (the last)."""
     if name is not None or recorded is None:
         return name
     from stratgraph_cli.lang.compiler import compile_file
 
     return recorded if recorded in compile_file(strategy_file).strategies else None
+
+
+def pick_ups_from(metadata: dict[str, str], source: Path) -> list:
+    """The pick-ups recorded in an exported MCAP's ``stratgraph`` metadata."""
+    from stratgraph_cli.io.trajectory import trajectory_from_dict
+
+    if not metadata.get("pick_ups"):
+        return []
+    try:
+        pick_ups = json.loads(metadata["pick_ups"])
+    except json.JSONDecodeError:
+        raise InputError(f"{source}: metadata pick_ups: not JSON") from None
+    stub = {"format": "stratgraph.trajectory/1", "robot": "-", "strategy": "-", "joint_names": ["-"],
+            "times": [0.0], "positions": [[0.0]], "planner": {"name": "-"}, "pick_ups": pick_ups}
+    return trajectory_from_dict(stub, f"{source} (metadata)").pick_ups
 
 
 @app.command()
@@ -62,9 +78,9 @@ def verify(
         from stratgraph_cli.io.trajectory import load_trajectory
 
         trajectory = load_trajectory(source)
-        tdcsp = load_tdcsp(strategy, _pick_name(strategy, name, trajectory.strategy))
+        tdcsp = load_tdcsp(strategy, strategy_name(strategy, name, trajectory.strategy))
         scene_path = scene if scene is not None else trajectory.scene
-        loaded_robot, loaded_scene = _robot_and_scene(robot or trajectory.robot, scene_path, source)
+        loaded_robot, loaded_scene = robot_and_scene(robot or trajectory.robot, scene_path, source)
         report = verify_trajectory(trajectory, tdcsp, loaded_robot, loaded_scene, resolution, str(source))
     elif suffix == ".mcap":
         from stratgraph_cli.io.mcap_reader import parse_mapping, read_recording
@@ -75,17 +91,17 @@ def verify(
         mapping = parse_mapping(maps, map_file)
         mapping.setdefault(JOINT_STATES_TOPIC, JOINT_STATES_SUBJECT)
         recording = read_recording(source, mapping)
-        tdcsp = load_tdcsp(strategy, _pick_name(strategy, name, metadata.get("strategy")))
+        tdcsp = load_tdcsp(strategy, strategy_name(strategy, name, metadata.get("strategy")))
         robot_name = robot or metadata.get("robot")
         loaded_robot = loaded_scene = bindings = None
         if robot_name is not None:
-            loaded_robot, loaded_scene = _robot_and_scene(robot_name, scene or metadata.get("scene"), source)
+            loaded_robot, loaded_scene = robot_and_scene(robot_name, scene or metadata.get("scene"), source)
         if scene is not None:  # a scene given for a demonstration binds parameters to recorded subjects
             from stratgraph_cli.io.scene import load_scene
 
             bindings = (loaded_scene or load_scene(scene)).bindings
         report = verify_recording(recording, tdcsp, load_knowledge_base(), loaded_robot, loaded_scene,
-                                  resolution, str(source), bindings)
+                                  resolution, str(source), bindings, pick_ups_from(metadata, source))
     else:
         raise InputError(f"{source}: expected a trajectory (.json) or a recording (.mcap)")
     if as_json:

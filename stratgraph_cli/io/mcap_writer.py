@@ -86,6 +86,12 @@ class McapWriter:
          "json": lambda: self._raw.finish()}[self.encoding]()
         write_atomic(self.path, self._buffer.getvalue())
 
+    def write_metadata(self, name: str, data: dict[str, str]) -> None:
+        """An MCAP metadata record ``name`` with string key/value pairs (e.g. the robot)."""
+        raw = {"ros2": lambda: self._ros2._writer, "protobuf": lambda: self._proto._writer,
+               "json": lambda: self._raw}[self.encoding]()
+        raw.add_metadata(name, {str(k): str(v) for k, v in data.items()})
+
     # -- one message ---------------------------------------------------------------
     def _emit(self, topic: str, schema_name: str, t: float, ros: dict, fox: dict) -> None:
         ns, sec, nsec = _split_ns(t)

@@ -21,6 +21,7 @@ from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.temporal.problem import TemporalProblem
 from stratgraph_cli.verify.assignment import AssignmentSearch, SearchResult
+from stratgraph_cli.verify.phases import phase_slices, scene_phases
 from stratgraph_cli.verify.report import Issue, Report, amount_text, times_text
 from stratgraph_cli.verify.robot_checks import collision_issues, joint_limit_issues, velocity_issues
 from stratgraph_cli.verify.sampling import (DEFAULT_RESOLUTION, fine_grid, full_configurations, interpolate,
@@ -55,15 +56,30 @@ def verify_trajectory(trajectory, tdcsp: TDCSP, robot, scene, resolution: float 
     grid = fine_grid(times, resolution, list(claimed.values()))
     columns = robot_columns(robot, trajectory.joint_names, source)
     configs = full_configurations(robot, scene.start, trajectory.joint_names, times, trajectory.positions, grid, source)
-    space = _space(tdcsp, robot, scene)
-    traces = robot_traces(tdcsp, space, grid, configs)
     report = Report(source, tdcsp.strategy, "trajectory", robot.name, str(scene.path), resolution, len(grid),
                     float(grid[0]), float(grid[-1]))
+    traces = _phased_traces(report, tdcsp, scene_phases(scene, trajectory.pick_ups), grid, configs)
     report.issues += joint_limit_issues(robot, grid, configs, columns)
     report.issues += velocity_issues(robot, times, trajectory.positions, columns)
-    report.issues += collision_issues(scene, grid, configs)
     _judge(report, tdcsp, grid, traces, claimed or None)
     return report
+
+
+def _phased_traces(report: Report, tdcsp: TDCSP, phases, grid: np.ndarray, configs: np.ndarray,
+                   forces: dict[str, np.ndarray] | None = None) -> list[ConstraintTrace]:
+    """Constraint traces and collision issues, each grid slice in the scene of its phase."""
+    merged: list[ConstraintTrace] | None = None
+    for part, scene in phase_slices(grid, phases):
+        sliced = {k: v[part] for k, v in (forces or {}).items()}
+        traces = robot_traces(tdcsp, _space(tdcsp, scene.robot, scene), grid[part], configs[part], sliced)
+        report.issues += collision_issues(scene, grid[part], configs[part])
+        if merged is None:
+            merged = traces
+            continue
+        for into, more in zip(merged, traces):
+            if into.distance is not None and more.distance is not None:
+                into.distance = np.concatenate([into.distance, more.distance])
+    return merged or []
 
 
 def recording_metadata(path: str | Path) -> dict[str, str]:
@@ -89,12 +105,13 @@ def robot_joint_tracks(recording, robot) -> list:
 
 
 def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolution: float = DEFAULT_RESOLUTION,
-                     source: str | None = None, bindings: dict[str, str] | None = None) -> Report:
+                     source: str | None = None, bindings: dict[str, str] | None = None, pick_ups=()) -> Report:
     """Verify a :class:`~stratgraph_cli.io.mcap_reader.Recording` against ``tdcsp``.
 
     With a ``robot`` whose joints the recording has (a recorded run): configurations
     from the joint states (other joints at the scene's start), the checks of
-    :func:`verify_trajectory`, forces from recorded wrenches. Otherwise (a
+    :func:`verify_trajectory`, forces from recorded wrenches, objects picked up as
+    ``pick_ups`` (:class:`~stratgraph_cli.io.trajectory.PickUp`) says. Otherwise (a
     demonstration): the strategy's parameters are recorded subjects of the same name
     (or as ``bindings`` says: parameter → subject) and constraints are evaluated on
     their poses, wrenches and joint values.
@@ -102,11 +119,11 @@ def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolu
     source = source or str(recording.path)
     tracks = robot_joint_tracks(recording, robot) if robot is not None else []
     if tracks:
-        return _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source)
+        return _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source, pick_ups)
     return _verify_subject_recording(recording, tdcsp, kb, dict(bindings or {}), resolution, source)
 
 
-def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source) -> Report:
+def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source, pick_ups) -> Report:
     lo = max(float(t.times[0]) for t in tracks)
     hi = min(float(t.times[-1]) for t in tracks)
     if hi < lo:
@@ -125,13 +142,11 @@ def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, 
                                for k in range(len(t.names))])
     forces = {subject: interpolate(t.wrench.times, t.wrench.forces, grid)
               for subject, t in recording.tracks.items() if t.wrench is not None}
-    space = _space(tdcsp, robot, scene)
-    traces = robot_traces(tdcsp, space, grid, configs, forces)
     report = Report(source, tdcsp.strategy, "robot recording", robot.name, str(scene.path), resolution,
                     len(grid), float(grid[0]), float(grid[-1]))
+    traces = _phased_traces(report, tdcsp, scene_phases(scene, pick_ups), grid, configs, forces)
     report.issues += joint_limit_issues(robot, grid, configs, columns)
     report.issues += velocity_issues(robot, stamps, samples, columns)
-    report.issues += collision_issues(scene, grid, configs)
     _judge(report, tdcsp, grid, traces, None)
     return report
 
