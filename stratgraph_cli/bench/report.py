@@ -144,43 +144,53 @@ def _cell(value: float | None, digits: int = 2) -> str:
     return "-" if value is None else f"{value:.{digits}f}"
 
 
-def results_table(experiments: list[Experiment], results: list[RunResult], title: str = "stratgraph bench") -> Table:
-    """Table II as measured: median time (s) and success (%) per planner, with the
-    paper's numbers in parentheses, the OMPL peer and ratio when it ran, and the goals."""
+def _header(with_peer: bool) -> list[str]:
+    head = ["#", "TDCSP-RRT, s", "RRT, s", "TDCSP-RRT, %", "RRT, %"]
+    if with_peer:
+        head += ["OMPL, s", "OMPL, %", "ratio"]
+    return head + ["runs", "goals"]
+
+
+def _rows(experiments: list[Experiment], results: list[RunResult]) -> tuple[list[str], list[list[str]]]:
+    """Header and cells of Table II as measured: median time (s) and success (%) per
+    planner with the paper's numbers in parentheses, the OMPL peer and ratio when it
+    ran, the number of runs and the row's goals."""
     summaries = summarise(results)
     by = {(s.experiment, s.planner): s for s in summaries}
     with_peer = any(s.planner == "ompl" for s in summaries)
-    table = Table(title=title)
-    table.add_column("#")
-    table.add_column("TDCSP-RRT, s", justify="right")
-    table.add_column("RRT, s", justify="right")
-    table.add_column("TDCSP-RRT, %", justify="right")
-    table.add_column("RRT, %", justify="right")
-    if with_peer:
-        table.add_column("OMPL, s", justify="right")
-        table.add_column("OMPL, %", justify="right")
-        table.add_column("ratio", justify="right")
-    table.add_column("runs", justify="right")
-    table.add_column("goals")
+    rows = []
     for e in experiments:
         cells = [e.name]
-        for field_ in ("median", "success"):
-            for planner in ("tdcsp-rrt", "rrt"):
-                s = by.get((e.name, planner))
-                paper = e.paper.get(planner)
-                if field_ == "median":
-                    mine = "n/a" if s is None else _cell(s.median)
-                    theirs = paper.median_text() if paper else "-"
-                else:
-                    mine = "n/a" if s is None else f"{s.success_rate:.0f}"
-                    theirs = paper.success_text() if paper else "-"
-                cells.append(f"{mine} ({theirs})")
+        for planner in ("tdcsp-rrt", "rrt"):
+            s, paper = by.get((e.name, planner)), e.paper.get(planner)
+            cells.append(f"{'n/a' if s is None else _cell(s.median)} ({paper.median_text() if paper else '-'})")
+        for planner in ("tdcsp-rrt", "rrt"):
+            s, paper = by.get((e.name, planner)), e.paper.get(planner)
+            cells.append(f"{'n/a' if s is None else f'{s.success_rate:.0f}'} ({paper.success_text() if paper else '-'})")
         if with_peer:
             s = by.get((e.name, "ompl"))
             cells += ["n/a" if s is None else _cell(s.median), "n/a" if s is None else f"{s.success_rate:.0f}",
                       _cell(ratio(summaries, e.name))]
-        runs = max((s.runs for s in summaries if s.experiment == e.name), default=0)
-        cells.append(str(runs))
+        cells.append(str(max((s.runs for s in summaries if s.experiment == e.name), default=0)))
         cells.append(", ".join(("✓ " if met else "✗ ") + g for g, met in goals(e, summaries)) or "-")
+        rows.append(cells)
+    return _header(with_peer), rows
+
+
+def results_table(experiments: list[Experiment], results: list[RunResult], title: str = "stratgraph bench") -> Table:
+    """Table II as measured (see :func:`_rows`) for the terminal."""
+    head, rows = _rows(experiments, results)
+    table = Table(title=title)
+    for k, name in enumerate(head):
+        table.add_column(name, justify="left" if k in (0, len(head) - 1) else "right")
+    for cells in rows:
         table.add_row(*cells)
     return table
+
+
+def markdown_table(experiments: list[Experiment], results: list[RunResult]) -> str:
+    """Table II as measured (see :func:`_rows`) as a Markdown table."""
+    head, rows = _rows(experiments, results)
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(cells) + " |" for cells in rows]
+    return "\n".join(lines) + "\n"

@@ -26,6 +26,7 @@ def bench(
     seed: int = typer.Option(0, "--seed", help="Seed of the first run; run k uses seed + k."),
     json_out: Path | None = typer.Option(None, "--json", help="Write every run, the summary and the machine as JSON."),
     plot: Path | None = typer.Option(None, "--plot", help="Write a PNG of the time distributions (needs matplotlib)."),
+    markdown: Path | None = typer.Option(None, "--markdown", help="Write the table as Markdown."),
     peer: list[str] = typer.Option([], "--peer", help="Also run a peer planner on single-arc problems: ompl."),
 ) -> None:
     """Run TDCSP-RRT and the plain RRT baseline on each experiment; print Table II.
@@ -92,6 +93,11 @@ def bench(
         doc = document(chosen, results, settings, complete=not interrupted)
         write_atomic(json_out, json.dumps(doc, indent=1) + "\n")
         console.print(f"written {json_out}")
+    if markdown is not None:
+        from stratgraph_cli.bench.report import markdown_table
+
+        write_atomic(markdown, markdown_table(chosen, results))
+        console.print(f"written {markdown}")
     if plot is not None and results:
         from stratgraph_cli.bench.plot import plot_times
 
