@@ -13,10 +13,11 @@
 
    - ``X.q`` of every object (the axis direction, in the world: gravity matters) — a Cone;
    - positions ``X.r`` and ``X.<frame>.r`` (frames that carry a knowledge-base region,
-     e.g. ``bottle.opening``) relative to another object Y that X is near (within
-     ``proximity`` on all samples): a named region of Y (``cup.opening``) when it
-     encloses every sample (symbolic binding, §VI end), else a learned region
-     ``at Y.frame * Pose(...)``. World-frame positions only with ``world_positions``;
+     e.g. ``bottle.opening``) relative to another object Y: a named region of Y
+     (``cup.opening``) when it encloses every sample (symbolic binding, §VI end), else a
+     learned region ``at Y.frame * Pose(...)`` in the frame of Y nearest to the point,
+     if the point stays within ``proximity`` of it. World-frame positions only with
+     ``world_positions``;
    - ``X.v`` (with ``velocities``), forces ``F.f``, joint values ``G.theta``.
 
    A manipulator rigidly holding an object (relative pose constant over the whole
@@ -338,16 +339,17 @@ class _Learner:
             for other in self.types:
                 if other == subject or frozenset((subject, other)) in self.rigid | done:
                     continue
-                for frame in self._region_frames(other):
-                    dist = np.linalg.norm(piece.values(obj, FrameRef(other, frame)), axis=1)
-                    if float(dist.max()) > self.options.proximity:
-                        continue
-                    for region in self.types[other].regions.values():
-                        if region.frame == frame:
-                            spec = region.bind(other)
-                            geometry = region_from_spec(spec, Quantity.POSITION)
-                            if bool(np.all(geometry.contains(piece.values(obj, spec.frame)))):
-                                named.append((geometry.volume(), spec, obj))
+                for region in self.types[other].regions.values():
+                    spec = region.bind(other)
+                    geometry = region_from_spec(spec, Quantity.POSITION)
+                    if bool(np.all(geometry.contains(piece.values(obj, spec.frame)))):
+                        named.append((geometry.volume(), spec, obj))
+                # a learned region is expressed in the frame of the other object nearest to the
+                # point (any of its frames gives the same region in the world; the nearest
+                # carries over best to objects of other sizes), if the point stays near it
+                reach, frame = min(((float(np.linalg.norm(piece.values(obj, FrameRef(other, f)), axis=1).max()), f)
+                                    for f in [None, *self.types[other].frames]), key=lambda rf: rf[0])
+                if reach <= self.options.proximity:
                     learned.append((obj, FrameRef(other, frame)))
             if self.options.world_positions:
                 learned.append((obj, WORLD))

@@ -160,3 +160,20 @@ def test_velocity_regions_are_learned_when_asked_and_hold_on_the_demonstration(r
     start = [c for c in velocity if c.where == "s" and c.kept]
     assert start and all(c.volume < 0.008 for c in start)
     assert check_demonstration(result.graph, recording, kb).accepted
+
+
+def test_without_a_named_region_the_learned_region_is_bound_to_the_other_object(recordings, kb) -> None:
+    from dataclasses import replace
+
+    from stratgraph_cli.kb import KnowledgeBase
+
+    # a knowledge base whose cups store no regions: the relation must be learned in the cup's frame
+    bare = KnowledgeBase({**kb.types, "Cup": replace(kb.get("Cup"), regions={})})
+    result = learn([recordings[n] for n in LEARNING], bare)
+    for arc in result.graph.arcs[2:4]:  # the tilt and the erection
+        relative = [c for c in arc.constraints if c.obj.quantity is Quantity.POSITION]
+        assert len(relative) == 1
+        c = relative[0]
+        assert c.obj.subject == "bottle" and c.region.frame.subject == "cup" and c.region.named is None
+    assert check_demonstration(result.graph, recordings[HELD_OUT], bare).accepted
+    assert not check_demonstration(result.graph, recordings[OTHER_TASK], bare).accepted
