@@ -9,20 +9,35 @@ import numpy as np
 import pytest
 from learning_data import DEMOS
 
+from stratgraph_cli.io.mcap_reader import read_recording
 from stratgraph_cli.robot.shapes import coal_shape
+
+
+def _content(path: Path) -> list[np.ndarray]:
+    rec = read_recording(path)
+    out = []
+    for subject in sorted(rec.tracks):
+        track = rec.tracks[subject]
+        for series, fields in ((track.pose, ("times", "positions", "quaternions")),
+                               (track.joints, ("times", "positions")), (track.wrench, ("times", "forces"))):
+            if series is not None:
+                out += [getattr(series, f) for f in fields]
+    return out
 
 
 def test_make_demos_reproduces_the_shipped_demonstrations(tmp_path: Path, make_demos) -> None:
     make_demos.main(["--out", str(tmp_path)])
     shipped = sorted(p.name for p in DEMOS.glob("*.mcap"))
     assert shipped == sorted(p.name for p in tmp_path.glob("*.mcap"))
-    for name in shipped:
-        assert (tmp_path / name).read_bytes() == (DEMOS / name).read_bytes(), name
+    for name in shipped:  # the same messages (the compressed bytes may differ between zstd versions)
+        made, ours = _content(tmp_path / name), _content(DEMOS / name)
+        assert len(made) == len(ours) and all(np.array_equal(a, b) for a, b in zip(made, ours)), name
 
 
 def test_a_different_seed_gives_different_demonstrations(tmp_path: Path, make_demos) -> None:
     make_demos.main(["--out", str(tmp_path), "--seed", "8"])
-    assert (tmp_path / "pour_in_1.mcap").read_bytes() != (DEMOS / "pour_in_1.mcap").read_bytes()
+    made, ours = _content(tmp_path / "pour_in_1.mcap"), _content(DEMOS / "pour_in_1.mcap")
+    assert not all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(made, ours))
 
 
 def _placements(pose, geometry):
