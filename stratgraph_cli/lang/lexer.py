@@ -33,6 +33,51 @@ _SCANNER = re.compile(r"""
 _new_token = Token._future_new
 
 
+def scan(text: str, pos: int = 0, line: int = 1, line_start: int = 0, allowed=frozenset):
+    """Tokens of ``text`` from offset ``pos`` (on ``line``, which starts at ``line_start``).
+
+    Raises lark's UnexpectedCharacters at a character no token starts with, naming the
+    terminals ``allowed()`` returns then; scanning can resume after it with the
+    position the error carries.
+    """
+    match = _SCANNER.match
+    end = len(text)
+    after_number = False
+    while pos < end:
+        m = match(text, pos)
+        if m is None:
+            raise UnexpectedCharacters(text, pos, line, pos - line_start + 1, allowed=set(allowed()))
+        kind = m.lastgroup
+        value = m.group()
+        stop = m.end()
+        if kind == "skip":
+            newlines = value.count("\n")
+            if newlines:
+                line += newlines
+                line_start = pos + value.rindex("\n") + 1
+            pos = stop
+            continue
+        if kind == "word":
+            slash = value.find("/")
+            if after_number and value not in KEYWORD_TERMINALS:
+                type_ = "UNIT"
+            elif slash >= 0:  # 'a/b' is a unit only after a number: give the word alone
+                value, stop = value[:slash], pos + slash
+                type_ = KEYWORD_TERMINALS.get(value, "NAME")
+            else:
+                type_ = KEYWORD_TERMINALS.get(value, "NAME")
+        elif kind == "number":
+            type_ = "NUMBER"
+        elif kind == "string":
+            type_ = "STRING"
+        else:
+            type_ = PUNCTUATION_TERMINALS[value]
+        column = pos - line_start + 1
+        yield _new_token(type_, value, pos, line, column, line, column + (stop - pos), stop)
+        after_number = kind == "number"
+        pos = stop
+
+
 class StrategyLexer(Lexer):
     """Tokens of ``.sg`` text for lark (``lexer=StrategyLexer``)."""
 
@@ -43,41 +88,7 @@ class StrategyLexer(Lexer):
 
     def lex(self, lexer_state, parser_state):
         text = getattr(lexer_state.text, "text", lexer_state.text)
-        match = _SCANNER.match
-        pos, line, line_start = 0, 1, 0
-        end = len(text)
-        after_number = False
-        while pos < end:
-            m = match(text, pos)
-            if m is None:
-                allowed = set(parser_state.parse_conf.states[parser_state.position]) if parser_state else set()
-                raise UnexpectedCharacters(text, pos, line, pos - line_start + 1, allowed=allowed)
-            kind = m.lastgroup
-            value = m.group()
-            stop = m.end()
-            if kind == "skip":
-                newlines = value.count("\n")
-                if newlines:
-                    line += newlines
-                    line_start = pos + value.rindex("\n") + 1
-                pos = stop
-                continue
-            if kind == "word":
-                slash = value.find("/")
-                if after_number and value not in KEYWORD_TERMINALS:
-                    type_ = "UNIT"
-                elif slash >= 0:  # 'a/b' is a unit only after a number: give the word alone
-                    value, stop = value[:slash], pos + slash
-                    type_ = KEYWORD_TERMINALS.get(value, "NAME")
-                else:
-                    type_ = KEYWORD_TERMINALS.get(value, "NAME")
-            elif kind == "number":
-                type_ = "NUMBER"
-            elif kind == "string":
-                type_ = "STRING"
-            else:
-                type_ = PUNCTUATION_TERMINALS[value]
-            column = pos - line_start + 1
-            yield _new_token(type_, value, pos, line, column, line, column + (stop - pos), stop)
-            after_number = kind == "number"
-            pos = stop
+        def allowed():
+            return parser_state.parse_conf.states[parser_state.position] if parser_state else ()
+
+        return scan(text, allowed=allowed)

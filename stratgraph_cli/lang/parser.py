@@ -15,11 +15,11 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 from lark import Lark
-from lark.exceptions import UnexpectedInput
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 from stratgraph_cli.diagnostics import Diagnostic
 from stratgraph_cli.lang import syntax
-from stratgraph_cli.lang.lexer import StrategyLexer
+from stratgraph_cli.lang.lexer import StrategyLexer, scan
 from stratgraph_cli.lang.syntax_errors import syntax_diagnostic
 from stratgraph_cli.resources import grammar_path
 
@@ -108,7 +108,10 @@ def _top_level_chunks(text: str) -> list[tuple[int, int]]:
             depth = max(depth - 1, 0)
         elif c in "us" and _TOP_LEVEL.match(text, i):
             at_line_start = i == 0 or text[i - 1] == "\n"
-            before = text[:i].rstrip()[-1:]
+            j = i - 1
+            while j >= 0 and text[j].isspace():
+                j -= 1
+            before = text[j] if j >= 0 else ""
             if at_line_start or (depth == 0 and before in ("", "}", '"')):
                 starts.append(i)
                 depth = 0
@@ -132,11 +135,12 @@ def _parse_by_blocks(text: str, path: str) -> ParseResult:
         chunk = text[begin:end]
         if not chunk.strip():
             continue
+        padded = _padding(text, begin) + chunk
         try:
-            items = _parse(_padding(text, begin) + chunk, path)
-        except UnexpectedInput as exc:
+            items = _parse(padded, path)
+        except UnexpectedInput:
             last = number == len(chunks) - 1
-            result.diagnostics.append(syntax_diagnostic(exc, path, text[:end], at_file_end=last))
+            result.diagnostics.extend(_block_errors(padded, path, text[:end], last))
             match = _STRATEGY_NAME.match(chunk)
             if match:
                 result.broken_strategies.add(match.group(1))
@@ -148,3 +152,87 @@ def _parse_by_blocks(text: str, path: str) -> ParseResult:
         except UnexpectedInput as exc:
             result.diagnostics.append(syntax_diagnostic(exc, path, text))
     return result
+
+
+#: Syntax errors reported per top-level block at most (binary input has no end of them).
+MAX_ERRORS_PER_BLOCK = 20
+#: Tokens that begin a statement in a strategy body; and the tokens after which a
+#: name in the body begins one (it ends the statement before).
+_STATEMENT_KEYWORDS = frozenset({"_START", "_TARGET", "_NODE", "_COND"})
+_STATEMENT_ENDS = frozenset({"_LBRACE", "_RBRACE", "_RBRACKET", "_RPAR", "NAME"})
+
+
+def _accepts(interactive) -> set[str]:
+    """The terminals the parser would take now."""
+    return set(interactive.accepts())
+
+
+def _block_errors(source: str, path: str, text_to_end: str, at_file_end: bool) -> list[Diagnostic]:
+    """Every syntax error of one top-level block that does not parse.
+
+    Panic-mode recovery: after an error, tokens are skipped up to the next statement
+    of the strategy body (or its closing brace) and parsing resumes from the state
+    before the broken statement. A stray character is reported and skipped.
+    """
+    interactive = lark_parser().parse_interactive(source)
+
+    def allowed():
+        state = interactive.parser_state
+        return state.parse_conf.states[state.position]
+
+    diagnostics: list[Diagnostic] = []
+    checkpoint = None  # the parser between two statements, before the last good one
+    skipping = False
+    depth = 0
+    previous = None
+    tokens = scan(source, allowed=allowed)
+    with gc_paused():
+        while len(diagnostics) < MAX_ERRORS_PER_BLOCK:
+            try:
+                token = next(tokens)
+            except StopIteration:
+                break
+            except UnexpectedCharacters as exc:
+                diagnostics.append(syntax_diagnostic(exc, path, text_to_end, expected=_accepts(interactive)))
+                if checkpoint is None:  # not inside a strategy body: nothing to resume
+                    return diagnostics
+                after = exc.pos_in_stream + 1
+                tokens = scan(source, after, exc.line, exc.pos_in_stream - exc.column + 1, allowed=allowed)
+                continue
+            kind = token.type
+            boundary = depth == 1 and (kind in _STATEMENT_KEYWORDS or kind == "_RBRACE"
+                                       or (kind == "NAME" and previous in _STATEMENT_ENDS))
+            depth += (kind == "_LBRACE") - (kind == "_RBRACE")
+            previous = kind
+            if skipping:
+                if not boundary:
+                    continue
+                interactive = checkpoint.copy(deepcopy_values=False)
+                skipping = False
+            candidate = interactive.copy(deepcopy_values=False) if boundary and kind != "_RBRACE" else None
+            try:
+                interactive.feed_token(token)
+            except UnexpectedToken as exc:
+                diagnostics.append(syntax_diagnostic(exc, path, text_to_end, expected=_accepts(interactive)))
+                if checkpoint is None:  # before the first statement: nothing to resume from
+                    return diagnostics
+                skipping = True
+                if not boundary:
+                    continue
+                # the statement before was cut short: this token may still begin the next one
+                interactive = checkpoint.copy(deepcopy_values=False)
+                candidate = interactive.copy(deepcopy_values=False) if kind != "_RBRACE" else None
+                try:
+                    interactive.feed_token(token)
+                except UnexpectedToken:
+                    continue
+                skipping = False
+            if candidate is not None:
+                checkpoint = candidate
+        if not skipping and len(diagnostics) < MAX_ERRORS_PER_BLOCK:
+            try:
+                interactive.feed_eof()
+            except UnexpectedInput as exc:
+                diagnostics.append(syntax_diagnostic(exc, path, text_to_end, at_file_end,
+                                                     expected=_accepts(interactive)))
+    return diagnostics

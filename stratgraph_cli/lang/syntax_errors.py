@@ -114,24 +114,29 @@ def _expected(exc: UnexpectedInput) -> set[str]:
     return set(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or ())
 
 
-def syntax_diagnostic(exc: UnexpectedInput, path: str, text: str, at_file_end: bool = True) -> Diagnostic:
+def syntax_diagnostic(exc: UnexpectedInput, path: str, text: str, at_file_end: bool = True,
+                      expected: set[str] | None = None) -> Diagnostic:
     """One diagnostic for a lark parse error, positioned at the offending text.
 
-    ``text`` is the source up to the end of the block that was parsed.
+    ``text`` is the source up to the end of the block that was parsed; ``expected``
+    the terminals that could have followed, when the caller knows them exactly.
     """
+    if expected is not None:
+        words = expected_words(expected)
+    else:
+        words = expected_words(_expected(exc))
     if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
         tok = exc.token
         span = Span(path, tok.line, tok.column, tok.end_line, tok.end_column)
-        return error(SYNTAX_TOKEN, f"unexpected {_token_words(tok)}; expected {expected_words(_expected(exc))}",
+        return error(SYNTAX_TOKEN, f"unexpected {_token_words(tok)}; expected {words}",
                      span)
     if isinstance(exc, UnexpectedCharacters):
         char = exc.char or "?"
         shown = repr(char)[1:-1] if not char.isprintable() or char == "'" else char
         span = Span(path, exc.line, exc.column, exc.line, exc.column + 1)
-        return error(SYNTAX_CHARACTER, f"unexpected character '{shown}'; expected {expected_words(_expected(exc))}",
-                     span)
+        return error(SYNTAX_CHARACTER, f"unexpected character '{shown}'; expected {words}", span)
     # end of input (of the file, or of a block cut short before the next top-level block)
     line, col = _end_position(text)
     where = "end of file" if at_file_end else "end of block (before the next 'use' or 'strategy')"
-    return error(SYNTAX_EOF, f"unexpected {where}; expected {expected_words(_expected(exc))}",
+    return error(SYNTAX_EOF, f"unexpected {where}; expected {words}",
                  Span(path, line, col, line, col + 1))
