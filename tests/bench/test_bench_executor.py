@@ -1,0 +1,46 @@
+"""The executor interface: jobs run in worker processes, results come back in job order."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import pytest
+
+from stratgraph_cli.bench.executor import LocalExecutor
+from stratgraph_cli.bench.jobs import make_jobs
+from stratgraph_cli.bench.experiment import resolve_experiments
+
+
+def pid_after(delay: float) -> tuple[float, int]:
+    """A job: sleep ``delay`` s, then name the process that ran it."""
+    time.sleep(delay)
+    return delay, os.getpid()
+
+
+def test_jobs_run_in_other_processes_and_come_back_in_job_order():
+    delays = [0.4, 0.0, 0.2, 0.05]  # later jobs finish first
+    finished = []
+    results = LocalExecutor(2).run(pid_after, delays, lambda index, result: finished.append(index))
+    assert [d for d, _ in results] == delays
+    pids = {pid for _, pid in results}
+    assert os.getpid() not in pids and len(pids) == 2
+    assert sorted(finished) == [0, 1, 2, 3] and finished != [0, 1, 2, 3]
+
+
+def test_no_jobs_no_processes():
+    assert LocalExecutor(3).run(pid_after, []) == []
+
+
+def test_workers_must_be_positive():
+    with pytest.raises(ValueError):
+        LocalExecutor(0)
+
+
+def test_jobs_pair_planners_on_distinct_seeds_in_seed_order():
+    experiment = resolve_experiments(["D2.1"])[0]
+    jobs = make_jobs([experiment], runs=3, timeout=2.0, seed=10, peers=("ompl",))
+    assert [(j.planner, j.seed) for j in jobs] == [(p, s) for p in ("tdcsp-rrt", "rrt", "ompl") for s in (10, 11, 12)]
+    assert {j.timeout for j in jobs} == {2.0}
+    default = make_jobs([experiment])
+    assert len(default) == 2 * experiment.runs and default[0].timeout == experiment.timeout

@@ -1,0 +1,87 @@
+"""A tiny benchmark run end to end, and strategies that cannot carry over to a robot."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from stratgraph_cli.bench.experiment import experiments_dir, resolve_experiments
+from stratgraph_cli.bench.runs import Job, run_job
+
+from conftest import GOOD, run
+
+RUN_FIELDS = {"experiment", "planner", "seed", "time", "iterations", "solved", "verified", "reason", "status"}
+
+
+def test_a_tiny_bench_run_writes_json_with_every_field_and_a_png(write_experiment, tmp_path):
+    pytest.importorskip("matplotlib")
+    path = write_experiment(GOOD)
+    out, png, md = tmp_path / "bench.json", tmp_path / "bench.png", tmp_path / "bench.md"
+    result = run("bench", path, "--runs", "1", "--timeout", "10", "--json", out, "--plot", png, "--markdown", md)
+    assert result.exit_code == 0, result.output
+    doc = json.loads(out.read_text())
+    assert doc["format"] == "stratgraph.bench/1" and doc["complete"] is True
+    assert set(doc["machine"]) >= {"cpu", "cores", "python", "packages"}
+    assert doc["machine"]["packages"]["numpy"] and doc["machine"]["cores"] >= 1
+    (only,) = doc["runs"]
+    assert set(only) == RUN_FIELDS
+    assert (only["experiment"], only["planner"], only["seed"]) == ("tiny", "tdcsp-rrt", 0)
+    assert only["solved"] is True and only["verified"] is True and 0 < only["time"] < 10
+    assert only["iterations"] >= 1
+    (summary,) = doc["summary"]
+    assert summary["success_rate"] == 100.0 and summary["median_time"] == only["time"]
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "| tiny |" in md.read_text()
+    assert "tiny" in result.output  # the table on stdout
+
+
+def test_plot_without_matplotlib_is_a_clear_input_error(write_experiment, tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    result = run("bench", write_experiment(GOOD), "--plot", tmp_path / "p.png")
+    assert result.exit_code == 2 and "--plot needs matplotlib" in result.output
+
+
+def _job(name: str, planner: str = "tdcsp-rrt", timeout: float = 5.0) -> Job:
+    (e,) = resolve_experiments([name])
+    return Job(e.name, planner, 0, timeout, str(e.strategy_file), e.strategy_name, e.robot, str(e.scene))
+
+
+def test_force_grasp_on_panda_fails_with_the_missing_finger_joints_not_a_crash():
+    result = run_job(_job("G-panda-force-grasp"))
+    assert result.status == "failed" and not result.solved
+    assert "G1 has 1 joint(s)" in result.reason
+
+
+def _reach(tmp_path, manipulator: str, x_mm: int, timeout: float) -> object:
+    """Run a strategy taking ``manipulator`` to (x_mm, 0, 400 mm) on the Panda."""
+    source = tmp_path / "reach.sg"
+    source.write_text(f"""\
+strategy Reach() {{
+    start s
+    target t {{
+        {manipulator}.r in Sphere(r0 = 0 mm, r1 = 20 mm) at world * Pose(xyz = [{x_mm} mm, 0 mm, 400 mm], rpy = [0 deg, 0 deg, 0 deg])
+    }}
+    s -> t [0 s, 5 s]
+}}
+""")
+    scene = experiments_dir().parent / "scenes" / "panda_constrained.yaml"
+    return run_job(Job("reach", "tdcsp-rrt", 0, timeout, str(source), None, "panda", str(scene)))
+
+
+def test_a_strategy_naming_a_missing_manipulator_fails_with_that_reason(tmp_path):
+    result = _reach(tmp_path, "H2", 400, 5.0)
+    assert result.status == "failed" and "missing manipulator H2" in result.reason
+
+
+def test_an_unreachable_region_fails_with_a_reason(tmp_path):
+    result = _reach(tmp_path, "H1", 3000, 1.0)
+    assert result.status == "failed" and not result.solved
+    assert "no collision-free configuration satisfying the constraints at `t" in result.reason
+
+
+def test_bad_robot_is_an_input_error_through_the_cli(write_experiment):
+    result = run("bench", write_experiment(GOOD.replace("robot: panda", "robot: no-such-robot")), "--timeout", "1")
+    assert result.exit_code == 2 and "no-such-robot" in result.output and "Traceback" not in result.output
