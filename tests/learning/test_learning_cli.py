@@ -56,3 +56,21 @@ def test_bad_input_exits_2_with_one_line(tmp_path: Path) -> None:
     bad_map = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--map", "nothing"])
     assert bad_map.exit_code == 2 and "TOPIC=OBJECT" in bad_map.stderr
     assert not list(tmp_path.glob("*.sg"))
+
+
+def test_a_strategy_learned_from_demonstrations_plans_on_a_robot(tmp_path: Path) -> None:
+    """End to end: learn from the three pour-ins, then plan the result for the panda (§VIII-A)."""
+    import json
+
+    learned = tmp_path / "pour.sg"
+    demos = [str(DEMOS / f"pour_in_{i}.mcap") for i in (1, 2, 3)]
+    # the panda has no wrist force sensor (F1) and no hand joints G1: learn neither
+    result = runner.invoke(app, ["learn", *demos, "-o", str(learned), "--no-forces", "--no-joints"])
+    assert result.exit_code == 0, result.output
+    trajectory = tmp_path / "pour.traj.json"
+    planned = runner.invoke(app, ["plan", str(learned), "--robot", "panda", "--seed", "0", "--timeout", "60",
+                                  "-o", str(trajectory)])
+    assert planned.exit_code == 0, planned.output
+    data = json.loads(trajectory.read_text())
+    times = data["node_times"]
+    assert list(sorted(times, key=times.get)) == ["s", "n1", "n2", "n3", "n4", "t"]
