@@ -25,6 +25,8 @@ from stratgraph_cli.robot.model import Robot
 
 #: Velocity limit (rad/s or m/s) assumed for joints whose URDF gives none.
 DEFAULT_VELOCITY = 1.0
+#: A picked-up object is held this far (m) above where it lay, clear of its support.
+PICK_UP_CLEARANCE = 0.002
 
 
 def _se3(pose: Pose) -> pin.SE3:
@@ -156,14 +158,17 @@ class PlanningSpace:
 
     def pick_up(self, subject: str, holder: str, q: np.ndarray) -> tuple[Scene, Pose]:
         """A copy of the scene with ``subject`` held by ``holder`` at its current relative
-        pose (active joints ``q``), and that grasp pose (object in the holder's tip frame)."""
+        pose (active joints ``q``) raised by :data:`PICK_UP_CLEARANCE`, and that grasp pose
+        (object in the holder's tip frame)."""
         from stratgraph_cli.io.scene import SceneObject
 
         name = self.bindings.get(subject, subject)
         obj = self.scene.object(name)
         full = self.kin.full(q)
         tip = self.robot.frame_pose(self.robot.manipulators[holder].tip_id, full)
-        grasp = Pose.from_matrix(np.linalg.solve(tip, obj.pose.matrix()))
+        lifted = obj.pose.matrix()
+        lifted[2, 3] += PICK_UP_CLEARANCE  # off the surface it rests on, which it touched
+        grasp = Pose.from_matrix(np.linalg.solve(tip, lifted))
         objects = dict(self.scene.objects)
         objects[name] = SceneObject(name, obj.type, None, holder, grasp, obj.allow_contact)
         old = self.scene

@@ -14,10 +14,16 @@ from typer.testing import CliRunner
 from stratgraph_cli.cli.main import app
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.io.trajectory import load_trajectory, save_trajectory
-from stratgraph_cli.model.constraints import Quantity
+from stratgraph_cli.model.constraints import Quantity, is_manipulator
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
 from stratgraph_cli.planning import plan, planning_pieces
+from stratgraph_cli.io.scene import Scene, SceneObject, default_scene, load_scene
+from stratgraph_cli.lang.compiler import compile_file
+from stratgraph_cli.model.expand import expand
+from stratgraph_cli.model.lower import lower
 from stratgraph_cli.regions import region_from_spec
+from stratgraph_cli.regions.frames import orientation_to_rotvec
+from stratgraph_cli.robot import load_robot
 
 from conftest import POUR_IN
 
@@ -27,33 +33,54 @@ def _value_distance(scene, constraint, q: np.ndarray) -> float:
     obj, spec = constraint.obj, constraint.region
     frame = np.eye(4) if spec.frame.is_world else scene.frame_pose(spec.frame.subject, spec.frame.frame, q)
     frame = frame @ spec.frame.offset.matrix()
+    if obj.quantity is Quantity.JOINTS:
+        joints = scene.robot.manipulators[obj.subject].q_indices
+        values = q[joints if obj.indices is None else joints[list(obj.indices)]]
+        return float(region_from_spec(spec, Quantity.JOINTS, dim=len(values)).distance(values))
     pose = scene.frame_pose(obj.subject, obj.frame, q)
     if obj.quantity is Quantity.POSITION:
         local = np.linalg.solve(frame, np.append(pose[:3, 3], 1.0))[:3]
         return float(region_from_spec(spec).distance(local))
-    assert obj.quantity is Quantity.ORIENTATION and spec.kind.value == "Cone"
-    axis = pose[:3, :3] @ np.array(scene.object(obj.subject).type.axis)
-    return float(region_from_spec(spec, Quantity.ORIENTATION).distance(frame[:3, :3].T @ axis))
+    if spec.kind.value == "Cone":
+        own = (0.0, 0.0, 1.0) if is_manipulator(obj.subject) else scene.object(obj.subject).type.axis
+        axis = pose[:3, :3] @ np.array(own)
+        return float(region_from_spec(spec, Quantity.ORIENTATION).distance(frame[:3, :3].T @ axis))
+    rotation = frame[:3, :3].T @ pose[:3, :3]
+    return float(region_from_spec(spec, Quantity.ORIENTATION).distance(orientation_to_rotvec(rotation)))
+
+
+def _scene_with(scene, pick_up):
+    """The scene with a picked-up object held as the trajectory says (built independently)."""
+    obj = scene.objects[pick_up.object]
+    objects = dict(scene.objects)
+    objects[obj.name] = SceneObject(obj.name, obj.type, None, pick_up.by, pick_up.grasp, obj.allow_contact)
+    return Scene(scene.path, scene.robot, scene.kb, objects, scene.obstacles, scene.start, scene.start_name,
+                 scene.bindings)
 
 
 def check_trajectory(trajectory, tdcsp, robot, scene, tolerance=2e-3):
-    """Every sample satisfies the constraints active at its time (eq. 3), is collision-free,
-    within joint limits; consecutive samples respect the velocity limits; node times are
-    consistent with the arcs' intervals."""
+    """Every sample satisfies the constraints active at its time (eq. 3; position,
+    orientation and joint constraints), is collision-free and within joint limits;
+    consecutive samples respect the velocity limits; node times meet the arcs' intervals.
+    Objects picked up are held from their pick-up time on."""
     nodes = trajectory.node_times
     time_of = {v: nodes[v[: -len(SPLIT_SUFFIX)] if v.endswith(SPLIT_SUFFIX) else v] for v in tdcsp.variables}
     for arc in tdcsp.arcs:
         gap = time_of[arc.target] - time_of[arc.source]
         assert any(lo - 1e-6 <= gap <= hi + 1e-6 for lo, hi in arc.intervals), arc.label
+    scenes = [(0.0, scene)]
+    for p in sorted(trajectory.pick_ups, key=lambda p: p.time):
+        scenes.append((p.time, _scene_with(scenes[-1][1], p)))
     worst = 0.0
     for t, q in zip(trajectory.times, trajectory.positions):
+        here = [sc for start, sc in scenes if start <= t + 1e-9][-1]
         assert robot.within_limits(q, 1e-6)
-        assert not scene.in_collision(q), f"collision at t = {t:.3f} s: {scene.collisions(q)}"
+        assert not here.in_collision(q), f"collision at t = {t:.3f} s: {here.collisions(q)}"
         for arc in tdcsp.arcs:
             if time_of[arc.source] - 1e-9 <= t <= time_of[arc.target] + 1e-9:
                 for c in arc.constraints:
-                    if c.obj.quantity in (Quantity.POSITION, Quantity.ORIENTATION):
-                        worst = max(worst, _value_distance(scene, c, q))
+                    if c.obj.quantity in (Quantity.POSITION, Quantity.ORIENTATION, Quantity.JOINTS):
+                        worst = max(worst, _value_distance(here, c, q))
     assert worst <= tolerance, f"a constraint is violated by {worst:.4f}"
     dt = np.diff(trajectory.times)
     speed = np.abs(np.diff(trajectory.positions, axis=0)) / np.maximum(dt, 1e-12)[:, None]
@@ -109,9 +136,6 @@ def test_cli_plans_writes_json_and_reports_exit_codes(tmp_path):
 def test_pour_in_on_kuka_schunk_the_readme_main_job(pour_graph, pour_tdcsp):
     """`stratgraph plan library/strategies/pour_in.sg --robot kuka-schunk`: both arms move
     (bottle in H1, cup in H2, the cup opening region moving with H2)."""
-    from stratgraph_cli.io.scene import default_scene, load_scene
-    from stratgraph_cli.robot import load_robot
-
     robot = load_robot("kuka-schunk")
     scene = load_scene(default_scene(robot), robot)
     trajectory = plan(pour_tdcsp, robot, scene, seed=0, timeout=40, pieces=planning_pieces(pour_graph))
@@ -119,3 +143,48 @@ def test_pour_in_on_kuka_schunk_the_readme_main_job(pour_graph, pour_tdcsp):
     moved = np.ptp(trajectory.positions, axis=0) > 1e-3
     names = np.array(trajectory.joint_names)
     assert any(n.startswith("H1_") for n in names[moved]) and any(n.startswith("H2_") for n in names[moved])
+
+
+FIG1_SCENE = """robot: panda
+objects:
+  table: {type: Table, pose: {xyz: [0.75, 0.0, -0.75]}}
+  box: {type: Box, pose: {xyz: [0.45, 0.15, 0.0]}, allow_contact: [H1, G1]}
+start: home
+bind: {box: box, table: table}
+"""
+
+LIBRARY = [  # (file, strategy, robot, scene file or None for the robot's default, seed)
+    ("powerful_pouring.sg", "PowerfulPouring", "kuka-schunk", None, 0),
+    ("force_grasp.sg", "ForceGrasp", "ur5-barrett", None, 0),
+    ("d1_two_objects.sg", "D1", "kuka-schunk", "d1_two_objects.yaml", 0),
+    ("d2_bypass.sg", "D2_1", "kuka-schunk", "d2_table.yaml", 0),
+    ("d2_bypass.sg", "D2_2", "kuka-schunk", "d2_table.yaml", 0),
+    ("d2_bypass.sg", "D2_3", "kuka-schunk", "d2_table.yaml", 0),
+    ("d3_parallel.sg", "D3", "kuka-schunk", "d3_table.yaml", 0),
+    ("fig1_example.sg", "PickAndPlace", "panda", FIG1_SCENE, 0),
+]
+
+
+@pytest.mark.parametrize("source, strategy, robot_name, scene_file, seed", LIBRARY,
+                         ids=[f"{row[1]}-{row[2]}" for row in LIBRARY])
+def test_library_strategy_plans_on_its_robot(source, strategy, robot_name, scene_file, seed, tmp_path):
+    from stratgraph_cli import resources
+
+    result = compile_file(resources.strategies_dir() / source)
+    graph = expand(result.strategies[strategy], result.available)
+    tdcsp = lower(graph)
+    robot = load_robot(robot_name)
+    if scene_file is None:
+        scene_path = default_scene(robot)
+    elif "\n" in scene_file:
+        scene_path = tmp_path / "scene.yaml"
+        scene_path.write_text(scene_file)
+    else:
+        scene_path = resources.scenes_dir() / scene_file
+    scene = load_scene(scene_path, robot)
+    trajectory = plan(tdcsp, robot, scene, seed=seed, timeout=40, pieces=planning_pieces(graph))
+    check_trajectory(trajectory, tdcsp, robot, scene)
+    assert len(trajectory.branches) == len(tdcsp.conditions)
+    for branch in trajectory.branches:  # a branch starts where the nominal path is at the arc's source
+        k = int(np.argmin(np.abs(trajectory.times - trajectory.node_times[branch.source])))
+        np.testing.assert_allclose(branch.path.positions[0], trajectory.positions[k], atol=1e-9)
