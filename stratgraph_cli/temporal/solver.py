@@ -101,6 +101,9 @@ class _Compiled:
         self.starts = np.array(starts, dtype=np.int64)
         self.idx_ts = self.target * nn + self.source  # D[t, s]
         self.idx_st = self.source * nn + self.target  # D[s, t]
+        # a disjunct is consistent with D iff D[t, s] ≥ −hi and D[s, t] ≥ lo
+        self.idx_both = np.concatenate([self.idx_ts, self.idx_st])
+        self.threshold = np.concatenate([-self.hi, self.lo])
         self.edges: list[list] = []  # per literal
         for s_, t_, a_, b_ in zip(source, target, lo, hi):
             self.edges.append(interval_edges(s_, t_, a_, b_))
@@ -126,6 +129,13 @@ class _Timeout(Exception):
 
 #: Conflicts before the first restart; later restarts follow the Luby sequence.
 RESTART_BASE = 64
+
+#: Conflicts between forgetting the worse half of the learned nogoods.
+REDUCE_FIRST = 2000
+REDUCE_GROWTH = 300
+
+#: Growth of the activity bump per conflict (VSIDS-style decay of older conflicts).
+ACTIVITY_GROWTH = 1.2
 
 
 def _luby(i: int) -> int:
@@ -178,6 +188,11 @@ class _Search:
         self.nogoods: list[tuple[list[int], int]] = []
         self.watches: list[list[int]] = [[] for _ in range(n_l)]
         self.pending: list[int] = []  # constraints to test for unit / dead end
+        self.implied: list[tuple[int, frozenset, int]] = []  # literals implied by nogoods
+        self.deleted: set[int] = set()  # forgotten nogoods
+        self.learned: list[tuple[int, int]] = []  # (LBD, nogood id) of deletable nogoods
+        self.next_reduce = REDUCE_FIRST
+        self.reductions = 0
         self.conflicts = 0
         self.decisions = 0
 
@@ -278,13 +293,13 @@ class _Search:
         if not watchers:
             return None
         keep = []
-        conflict = None
         is_true = self.is_true
-        for i, ng in enumerate(watchers):
-            if conflict is not None:
-                keep.extend(watchers[i:])
-                break
-            lits, mask = self.nogoods[ng]
+        nogoods = self.nogoods
+        deleted = self.deleted
+        for ng in watchers:
+            if ng in deleted:
+                continue
+            lits, mask = nogoods[ng]
             if lits[0] == lit:
                 lits[0], lits[1] = lits[1], lits[0]
             other = lits[0]
@@ -298,10 +313,9 @@ class _Search:
                     break
             else:
                 keep.append(ng)
-                reason = frozenset(lits[1:])
-                conflict = self.assign(other ^ 1, reason, mask)
+                self.implied.append((other ^ 1, frozenset(lits[1:]), mask))
         self.watches[lit] = keep
-        return conflict
+        return None
 
     def _is_false(self, lit: int) -> bool:
         state = self.st[lit >> 1]
@@ -312,9 +326,9 @@ class _Search:
     def forward_check(self) -> None:
         """Refute every unknown disjunct that would close a negative cycle."""
         c = self.c
-        d = self.stp.matrix.ravel()
-        ok = (c.hi + d[c.idx_ts] >= 0) & (d[c.idx_st] - c.lo >= 0)
-        dead = np.flatnonzero(self.unknown & ~ok)
+        bad = np.take(self.stp.matrix, c.idx_both) < c.threshold
+        g = len(bad) // 2
+        dead = np.flatnonzero((bad[:g] | bad[g:]) & self.unknown)
         if dead.size:
             state = self.stp.state
             self.unknown[dead] = False
@@ -331,6 +345,11 @@ class _Search:
         """Unit propagation and forward checking to a fixpoint; a conflict or None."""
         c = self.c
         while True:
+            while self.implied:
+                lit, reason, mask = self.implied.pop()
+                conflict = self.assign(lit, reason, mask)
+                if conflict is not None:
+                    return conflict
             if not self.pending:
                 self.forward_check()
                 if not self.pending:
@@ -352,6 +371,11 @@ class _Search:
                     conflict = self.assign(2 * target, k, 1 << k)
                     if conflict is not None:
                         return conflict
+                    while self.implied:
+                        lit, reason, mask = self.implied.pop()
+                        conflict = self.assign(lit, reason, mask)
+                        if conflict is not None:
+                            return conflict
 
     # --- conflict analysis ------------------------------------------------------
     def analyse(self, lits: set, mask: int) -> tuple[list[int], int, int] | int:
@@ -360,40 +384,58 @@ class _Search:
 
         Root-level literals are dropped from the nogood (their derivations' constraints
         join the mask); literals implied by others of the nogood are removed."""
-        level_of, pos_of, kmask, reason_of = self.level_of, self.pos_of, self.kmask, self.reason_of
-        work = set()
+        level_of, kmask, reason_of, root = self.level_of, self.kmask, self.reason_of, self.mask_at_root
+        top = max((level_of[x] for x in lits), default=0)
+        if top == 0:
+            for x in lits:
+                mask |= root(x)
+            return mask
+        seen: set[int] = set()
+        rest: list[int] = []
+        count = 0
         for x in lits:
-            if level_of[x] == 0:
-                mask |= self.mask_at_root(x)
+            seen.add(x)
+            level = level_of[x]
+            if level == top:
+                count += 1
+            elif level:
+                rest.append(x)
             else:
-                work.add(x)
+                mask |= root(x)
+        trail = self.trail
+        i = len(trail) - 1
         while True:
-            if not work:
-                return mask
-            top = max(level_of[x] for x in work)
-            at_top = [x for x in work if level_of[x] == top]
-            if len(at_top) == 1:
+            x = trail[i]
+            i -= 1
+            if x not in seen or level_of[x] != top:
+                continue
+            count -= 1
+            if count == 0:
+                uip = x
                 break
-            x = max(at_top, key=pos_of.__getitem__)
-            work.remove(x)
             mask |= kmask[x]
             for y in reason_of(x):
-                if level_of[y] == 0:
-                    mask |= self.mask_at_root(y)
+                if y in seen:
+                    continue
+                seen.add(y)
+                level = level_of[y]
+                if level == top:
+                    count += 1
+                elif level:
+                    rest.append(y)
                 else:
-                    work.add(y)
-        uip = at_top[0]
-        for x in list(work):
-            if x == uip:
-                continue
+                    mask |= root(y)
+        keep = set(rest)
+        keep.add(uip)
+        for x in rest:
             r = reason_of(x)
-            if r and all(y in work or level_of[y] == 0 for y in r):
-                work.remove(x)
+            if r and all(y in keep or level_of[y] == 0 for y in r):
+                keep.discard(x)
                 mask |= kmask[x]
                 for y in r:
                     if level_of[y] == 0:
-                        mask |= self.mask_at_root(y)
-        rest = sorted((x for x in work if x != uip), key=level_of.__getitem__, reverse=True)
+                        mask |= root(y)
+        rest = sorted((x for x in keep if x != uip), key=level_of.__getitem__, reverse=True)
         back = level_of[rest[0]] if rest else 0
         return [uip] + rest, back, mask
 
@@ -423,15 +465,21 @@ class _Search:
         del self.trail[trail_len:]
         self.stp.undo(stp_state)
         self.pending = []
+        self.implied = []
 
     def learn(self, nogood: list[int], mask: int) -> tuple[set, int] | None:
         """Record a nogood (UIP first) and assert the negation of its UIP."""
         ng = len(self.nogoods)
         self.nogoods.append((nogood, mask))
+        lbd = len({self.level_of[x] for x in nogood[1:]}) + 1
+        if lbd > 2:
+            self.learned.append((lbd, ng))
+        if self.conflicts >= self.next_reduce:
+            self.reduce()
         owner = self.c.owner_list
         for x in nogood:
             self.activity[owner[x >> 1]] += self.bump
-        self.bump *= 1.05
+        self.bump *= ACTIVITY_GROWTH
         if self.bump > 1e100:
             self.activity /= 1e100
             self.bump /= 1e100
@@ -440,6 +488,15 @@ class _Search:
         self.watches[nogood[0]].append(ng)
         self.watches[nogood[1]].append(ng)
         return self.assign(nogood[0] ^ 1, frozenset(nogood[1:]), mask)
+
+    def reduce(self) -> None:
+        """Forget the worse half of the deletable nogoods (high LBD, old first)."""
+        self.learned.sort(key=lambda e: (e[0], -e[1]))
+        half = len(self.learned) // 2
+        self.deleted.update(ng for _, ng in self.learned[half:])
+        del self.learned[half:]
+        self.reductions += 1
+        self.next_reduce = self.conflicts + REDUCE_FIRST + REDUCE_GROWTH * self.reductions
 
     # --- decisions --------------------------------------------------------------
     def decide(self) -> int | None:

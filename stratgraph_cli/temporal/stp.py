@@ -146,6 +146,8 @@ class IncrementalSTP:
         self._d[0] = d
         self._via = np.zeros((capacity, n, n), dtype=np.int32) if track else None
         self._edges: list[tuple[int, int, int]] = [(-1, -1, -1)]  # per state: inserted (u, v, tag)
+        self._cand = np.empty((n, n))
+        self._better = np.empty((n, n), dtype=bool)
         self.state = 0
 
     @property
@@ -180,12 +182,18 @@ class IncrementalSTP:
             self._grow()
             d = self._d[s]
         out = self._d[s + 1]
-        cand = np.add.outer(d[:, u] + w, d[v, :])
-        np.minimum(d, cand, out=out)
+        cand = self._cand
+        np.add(d[:, u, None] + w, d[v], out=cand)
         if self._via is not None:
+            better = self._better
+            np.less(cand, d, out=better)
+            np.copyto(out, d)
+            np.copyto(out, cand, where=better)
             via = self._via[s + 1]
             np.copyto(via, self._via[s])
-            via[cand < d] = s + 1
+            np.copyto(via, s + 1, where=better)
+        else:
+            np.minimum(d, cand, out=out)
         del self._edges[s + 1:]
         self._edges.append((u, v, tag))
         self.state = s + 1
