@@ -321,15 +321,21 @@ def pick_strategy(result: CompileResult, name: str | None) -> StrategyGraph:
 
 
 def load_strategy(path: str | os.PathLike, name: str | None = None, kb: KnowledgeBase | None = None) -> StrategyGraph:
-    """The strategy ``name`` (default: the last) of a file, not expanded; LanguageError on errors."""
-    result = compile_file(path, kb)
+    """The strategy ``name`` (default: the last) of a file, not expanded; LanguageError on errors.
+
+    Temporal consistency is not checked here (``check`` and the planner do that).
+    """
+    result = Compiler(kb, check_time=False).compile_file(path)
     _raise_errors(result)
     return pick_strategy(result, name)
 
 
 def load_tdcsp(path: str | os.PathLike, name: str | None = None, kb: KnowledgeBase | None = None) -> TDCSP:
-    """The TDCSP of strategy ``name`` (default: the last): sub-strategies expanded, lowered (§VII)."""
-    result = compile_file(path, kb)
+    """The TDCSP of strategy ``name`` (default: the last): sub-strategies expanded, lowered (§VII).
+
+    LanguageError when the file has errors; temporal consistency is not checked here.
+    """
+    result = Compiler(kb, check_time=False).compile_file(path)
     _raise_errors(result)
     graph = pick_strategy(result, name)
     return lower(expand(graph, result.available))

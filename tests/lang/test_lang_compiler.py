@@ -215,8 +215,8 @@ def test_temporally_inconsistent_strategies_point_at_the_conflict(write):
     (d,) = compile_file(path).diagnostics
     assert d.code == codes.TEMPORALLY_INCONSISTENT and (d.span.line, d.span.col) == (3, 12)
     assert any(":6:5: arc a -> t" in note for note in d.notes)
-    with pytest.raises(LanguageError):
-        load_tdcsp(path)
+    # loading does not solve: the planner and `tcsp` report the inconsistency themselves
+    assert load_tdcsp(path).windows[0].intervals == ((0.0, 2.0),)
 
 
 def test_temporal_conflicts_inside_sub_strategies_are_found(write):
