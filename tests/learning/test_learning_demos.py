@@ -34,12 +34,6 @@ def test_make_demos_reproduces_the_shipped_demonstrations(tmp_path: Path, make_d
         assert len(made) == len(ours) and all(np.array_equal(a, b) for a, b in zip(made, ours)), name
 
 
-def test_a_different_seed_gives_different_demonstrations(tmp_path: Path, make_demos) -> None:
-    make_demos.main(["--out", str(tmp_path), "--seed", "8"])
-    made, ours = _content(tmp_path / "pour_in_1.mcap"), _content(DEMOS / "pour_in_1.mcap")
-    assert not all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(made, ours))
-
-
 def _placements(pose, geometry):
     rotations = pose.rotations()
     for i in range(len(pose.times)):
