@@ -8,6 +8,7 @@ covers and, where it has one, by how much the limit is exceeded.
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from stratgraph_cli.verify.report import Issue
 from stratgraph_cli.verify.sampling import runs
@@ -53,13 +54,24 @@ def velocity_issues(robot, times: np.ndarray, positions: np.ndarray, columns: np
     return out
 
 
+def colliding_pairs(world, q: np.ndarray) -> list[tuple[str, str]]:
+    """Every colliding pair of a CollisionWorld at ``q`` through its broad phase (the same
+    pairs as ``world.collisions(q)``, which tests every pair in the narrow phase)."""
+    for result in world.geometry_data.collisionResults:
+        result.clear()
+    pin.computeCollisions(world.model, world.data, world.manager, q, False)
+    pairs = world.geometry.collisionPairs
+    return sorted({(world.names[pairs[k].first], world.names[pairs[k].second])
+                   for k, result in enumerate(world.geometry_data.collisionResults) if result.isCollision()})
+
+
 def collision_issues(scene, grid: np.ndarray, configs: np.ndarray) -> list[Issue]:
     """Spans where a pair (robot link, scene object, held object) is in collision."""
     world = scene.collision_world()
     hits: dict[tuple[str, str], np.ndarray] = {}
     for i, q in enumerate(configs):
         if world.in_collision(q):
-            for pair in world.collisions(q):
+            for pair in colliding_pairs(world, q):
                 key = tuple(sorted(pair))
                 hits.setdefault(key, np.zeros(len(grid), dtype=bool))[i] = True
     out = []

@@ -1,0 +1,56 @@
+"""Shared fixtures of the verify tests: the kuka-schunk in its kitchen, the pour-in TDCSP and
+one pour-in trajectory planned once per test session (fixed seed, short timeout)."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from stratgraph_cli import resources
+from stratgraph_cli.io.scene import default_scene, load_scene
+from stratgraph_cli.lang.compiler import compile_file
+from stratgraph_cli.model.expand import expand
+from stratgraph_cli.model.lower import lower
+from stratgraph_cli.robot import load_robot
+
+POUR_IN = resources.strategies_dir() / "pour_in.sg"
+DEMOS = resources.scenes_dir().parent / "demos"
+
+
+@pytest.fixture(scope="session")
+def robot():
+    return load_robot("kuka-schunk")
+
+
+@pytest.fixture(scope="session")
+def scene(robot):
+    return load_scene(default_scene(robot), robot)
+
+
+@pytest.fixture(scope="session")
+def pour_graph():
+    result = compile_file(POUR_IN)
+    return expand(result.strategies["PourIn"], result.available)
+
+
+@pytest.fixture(scope="session")
+def tdcsp(pour_graph):
+    return lower(pour_graph)
+
+
+@pytest.fixture(scope="session")
+def planned(robot, scene, pour_graph, tdcsp):
+    """`stratgraph plan pour_in.sg --robot kuka-schunk --seed 0`, once per session."""
+    from stratgraph_cli.planning import plan, planning_pieces
+
+    return plan(tdcsp, robot, scene, seed=0, timeout=60, pieces=planning_pieces(pour_graph))
+
+
+@pytest.fixture
+def trajectory(planned):
+    """A fresh copy of the planned trajectory, for a test to break."""
+    out = copy.deepcopy(planned)
+    out.positions = np.array(planned.positions, dtype=float)
+    return out

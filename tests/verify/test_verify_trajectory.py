@@ -1,0 +1,162 @@
+"""verify on planned and deliberately broken pour-in trajectories of the kuka-schunk: the
+plan is accepted; a tilt out of the bottle's cone, a collision, a joint-limit and a
+velocity violation and swapped segments are rejected with what, where and by how much.
+Ground truth for every break comes from the scene's own kinematics (Scene.frame_pose,
+Scene.collisions), not from the verifier's evaluators."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from stratgraph_cli.verify import verify_trajectory
+
+from conftest import POUR_IN
+
+
+def _bump(trajectory, joint: str, amplitude: float, start: float, end: float) -> np.ndarray:
+    """Add a smooth bump (rad) to one joint over [start, end] s; the mask of samples changed."""
+    t = trajectory.times
+    mask = (t > start) & (t < end)
+    k = trajectory.joint_names.index(joint)
+    trajectory.positions[mask, k] += amplitude * np.sin(np.pi * (t[mask] - start) / (end - start)) ** 2
+    return mask
+
+
+def _tilt_deg(scene, q: np.ndarray) -> float:
+    """Angle (deg) between the bottle's axis and the world's +z, from the scene's own FK."""
+    pose = scene.frame_pose("bottle", None, q)
+    axis = pose[:3, :3] @ np.array(scene.object("bottle").type.axis)
+    return math.degrees(math.acos(np.clip(axis[2] / np.linalg.norm(axis), -1, 1)))
+
+
+def _line_of(text: str, after: str, containing: str) -> int:
+    lines = text.splitlines()
+    start = next(i for i, line in enumerate(lines) if after in line)
+    return next(i for i in range(start, len(lines)) if containing in lines[i]) + 1
+
+
+def test_the_planned_pour_in_is_consistent(planned, tdcsp, robot, scene):
+    report = verify_trajectory(planned, tdcsp, robot, scene)
+    assert report.consistent and report.exit_code == 0, report.to_dict()["issues"]
+    assert report.issues == [] and report.unchecked == []
+    assert report.claimed_consistent is True
+    assert report.checked_constraints == sum(len(a.constraints) for a in tdcsp.arcs)
+    assert set(report.node_times) == set(planned.node_times)
+    times = [report.node_times[n] for n in ("s", "above", "tilted", "t")]
+    assert times == sorted(times) and times[0] == planned.times[0] and times[-1] == pytest.approx(planned.times[-1])
+    assert report.node_times["tilted"] - report.node_times["above"] >= 0.5 - 1e-6
+    assert report.samples > 3 * len(planned.times)  # 5 ms grid, finer than the plan's output
+
+
+def test_claimed_node_times_are_tried_but_not_trusted(trajectory, tdcsp, robot, scene):
+    trajectory.node_times["tilted"] = 0.5 * trajectory.node_times["above"]  # before `above`: impossible
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)
+    assert report.consistent
+    assert report.claimed_consistent is False
+    assert report.node_times["tilted"] > report.node_times["above"]
+
+
+def test_a_tilt_out_of_the_bottles_cone_is_named_with_its_line_and_time(trajectory, tdcsp, robot, scene):
+    above = trajectory.node_times["above"]
+    start, end = 0.2 * above, 0.8 * above  # inside the arc cup_ready -> above (bottle upright within 30°)
+    untouched = trajectory.positions.copy()
+    for joint, amplitude in (("H1_a5", 1.2), ("H1_a6", -1.2), ("H1_a5", -1.2), ("H1_a6", 1.2)):
+        trajectory.positions = untouched.copy()
+        mask = _bump(trajectory, joint, amplitude, start, end)
+        tilts = [_tilt_deg(scene, _full(robot, scene, trajectory, i)) for i in np.flatnonzero(mask)]
+        if max(tilts) > 36.0:
+            break
+    else:
+        pytest.fail("no bump tilted the bottle beyond its cone")
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)
+    assert not report.consistent and report.exit_code == 1
+    broken = [i for i in report.issues if i.kind == "constraint" and i.what.startswith("bottle.q in Cone(a0 = 0 deg, a1 = 30 deg")]
+    assert broken, report.to_dict()["issues"]
+    issue = broken[0]
+    assert start <= issue.start <= issue.end <= end
+    assert issue.arc == "BringOver/cup_ready -> above"
+    line = _line_of(POUR_IN.read_text(), "cup_ready -> above", "bottle.q in Cone")
+    assert issue.source.endswith(f"pour_in.sg:{line}")
+    # by how much: the largest angle outside the 30° cone, as the scene's FK measures it
+    assert math.degrees(issue.amount) == pytest.approx(max(tilts) - 30.0, abs=1.0)
+    unplaced = report.first("unplaced")
+    assert unplaced is not None and "bottle.q in Cone" in unplaced.detail
+
+
+def _full(robot, scene, trajectory, i: int) -> np.ndarray:
+    q = np.array(scene.start, dtype=float)
+    for name, value in zip(trajectory.joint_names, trajectory.positions[i]):
+        q[robot.q_index(name)] = value
+    return q
+
+
+def test_an_arm_driven_into_the_scene_is_a_collision_with_the_pair_and_time(trajectory, tdcsp, robot, scene):
+    t_end = trajectory.times[-1]
+    start, end = 0.3 * t_end, 0.6 * t_end
+    untouched = trajectory.positions.copy()
+    for joint, amplitude in (("H1_a2", 1.4), ("H1_a2", -1.4), ("H2_a2", 1.4), ("H1_a1", -1.6), ("H1_a1", 1.6)):
+        trajectory.positions = untouched.copy()
+        mask = _bump(trajectory, joint, amplitude, start, end)
+        configs = [_full(robot, scene, trajectory, i) for i in np.flatnonzero(mask)]
+        truth = {tuple(sorted(p)) for q in configs if scene.in_collision(q) for p in scene.collisions(q)}
+        if truth:
+            break
+    else:
+        pytest.fail("no bump produced a collision")
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)
+    assert not report.consistent
+    found = [i for i in report.issues if i.kind == "collision"]
+    assert found
+    reported = {tuple(sorted(i.what.split(" – "))) for i in found}
+    assert truth <= reported  # every pair colliding at a sample, and the grid in between
+    for issue in found:
+        assert start <= issue.start <= issue.end <= end
+        q = np.array(scene.start, dtype=float)  # the configuration at the issue's start, interpolated
+        for k, name in enumerate(trajectory.joint_names):
+            q[robot.q_index(name)] = np.interp(issue.start, trajectory.times, trajectory.positions[:, k])
+        assert tuple(sorted(issue.what.split(" – "))) in {tuple(sorted(p)) for p in scene.collisions(q)}
+
+
+def test_a_joint_beyond_its_limit_is_reported_with_the_excess(trajectory, tdcsp, robot, scene):
+    k = trajectory.joint_names.index("H2_a4")
+    upper = robot.upper[robot.q_index("H2_a4")]
+    t = trajectory.times
+    mask = (t >= 1.0) & (t <= 1.5)
+    trajectory.positions[mask, k] = upper + 0.2
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)
+    assert not report.consistent
+    (issue,) = [i for i in report.issues if i.kind == "joint limit"]
+    assert issue.what == "H2_a4" and issue.amount == pytest.approx(0.2, abs=1e-6)
+    assert t[mask][0] <= issue.start and issue.end <= t[mask][-1]
+
+
+def test_a_jump_faster_than_the_velocity_limit_is_reported(trajectory, tdcsp, robot, scene):
+    k = trajectory.joint_names.index("H2_a1")
+    i = len(trajectory.times) // 3
+    trajectory.positions[i, k] += 0.3  # one sample off by 0.3 rad: > 10 rad/s at the plan's step
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)
+    assert not report.consistent
+    issues = [x for x in report.issues if x.kind == "velocity limit"]
+    assert {x.what for x in issues} == {"H2_a1"}
+    limit = robot.velocity_limits[robot.q_index("H2_a1")]
+    t, p = trajectory.times, trajectory.positions[:, k]
+    speeds = [abs(p[j + 1] - p[j]) / (t[j + 1] - t[j]) for j in (i - 1, i)]
+    (issue,) = issues
+    assert issue.start == pytest.approx(t[i - 1]) and issue.end == pytest.approx(t[i + 1])
+    assert issue.amount == pytest.approx(max(speeds) - limit, rel=1e-6)
+
+
+def test_swapped_segments_break_the_order_and_no_node_times_fit(trajectory, tdcsp, robot, scene):
+    nodes, t = trajectory.node_times, trajectory.times
+    a, b, c = (int(np.argmin(np.abs(t - nodes[n]))) for n in ("above", "tilted", "t"))
+    p = trajectory.positions
+    # the tilt (above -> tilted) and the way back (tilted -> t) in the other order
+    trajectory.positions = np.concatenate([p[:a], p[b:c], p[a:b], p[c:]])
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)
+    assert not report.consistent and report.node_times is None
+    assert report.claimed_consistent is False
+    unplaced = report.first("unplaced")
+    assert unplaced is not None and unplaced.detail
