@@ -377,12 +377,7 @@ class _Learner:
         done: set[frozenset] = set()
         for subject in self.subjects:
             if subject in sig.positions and not self._holds_object(subject):
-                obj = ConstrainedObject(subject, Quantity.ORIENTATION)
-                fitted = self._fit(piece, obj, WORLD)
-                if fitted is not None:
-                    spec = self._spec(piece, obj, WORLD, fitted)
-                    out.append(Learned(piece.where, DomainConstraint(obj, spec), fitted.volume, FULL_SPHERE,
-                                       fitted.volume <= self.options.keep_ratio * FULL_SPHERE, "direction of the axis"))
+                out += self._simple(piece, ConstrainedObject(subject, Quantity.ORIENTATION), "direction of the axis")
                 positions = self._position_candidates(piece, subject, done)
                 for c in positions:
                     if c.kept and c.constraint.region.frame.subject:
@@ -396,14 +391,15 @@ class _Learner:
                 out += self._simple(piece, ConstrainedObject(subject, Quantity.FORCE))
         return out
 
-    def _simple(self, piece: _Piece, obj: ConstrainedObject) -> list[Learned]:
+    def _simple(self, piece: _Piece, obj: ConstrainedObject, note: str = "smallest region over frames") -> list[Learned]:
+        """The smallest region of a value in the world frame, kept if informative."""
         fitted = self._fit(piece, obj, WORLD)
         if fitted is None:
             return []
         ref = self._reference_volume(obj, WORLD)
         spec = self._spec(piece, obj, WORLD, fitted)
         return [Learned(piece.where, DomainConstraint(obj, spec), fitted.volume, ref,
-                        fitted.volume <= self.options.keep_ratio * ref, "smallest region over frames")]
+                        fitted.volume <= self.options.keep_ratio * ref, note)]
 
 
 def _strategy_name(recordings: list[Recording]) -> str:
