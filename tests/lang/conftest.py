@@ -8,10 +8,6 @@ import pytest
 from typer.testing import CliRunner
 
 import stratgraph_cli.cli.main  # noqa: F401  (registers every command on the app)
-from stratgraph_cli.resources import strategies_dir
-
-LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))
-
 
 @pytest.fixture
 def runner() -> CliRunner:

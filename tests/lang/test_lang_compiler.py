@@ -15,7 +15,10 @@ from stratgraph_cli.model.graph import UNBOUNDED, NodeKind
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
 from stratgraph_cli.pose import Pose
 
-from conftest import LIBRARY_FILES
+from stratgraph_cli.resources import strategies_dir
+
+LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))
+
 
 
 def compile_ok(text: str):

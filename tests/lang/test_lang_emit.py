@@ -14,8 +14,10 @@ from stratgraph_cli.model.constraints import (
     ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec)
 from stratgraph_cli.model.graph import Arc, ConditionalArc, Node, NodeKind, Parameter, StrategyGraph
 from stratgraph_cli.pose import Pose
+from stratgraph_cli.resources import strategies_dir
 
-from conftest import LIBRARY_FILES
+LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))
+
 
 
 @pytest.mark.parametrize("value, dimension, text", [
@@ -97,6 +99,7 @@ def test_names_the_language_cannot_write_are_refused():
 
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
+
 
 _length = st.floats(0.0, 5.0, allow_nan=False)
 _angle = st.floats(0.0, 2 * math.pi, allow_nan=False)

@@ -8,7 +8,10 @@ from stratgraph_cli.errors import LanguageError
 from stratgraph_cli.lang.compiler import compile_text
 from stratgraph_cli.lang.formatter import format_source, scan_comments
 
-from conftest import LIBRARY_FILES
+from stratgraph_cli.resources import strategies_dir
+
+LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))
+
 
 MESSY = '''# header comment
 use Cup,Bottle from "objects"   # kb

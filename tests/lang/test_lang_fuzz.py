@@ -9,7 +9,10 @@ from stratgraph_cli.errors import LanguageError
 from stratgraph_cli.lang.compiler import Compiler, decode_source
 from stratgraph_cli.lang.formatter import format_source
 
-from conftest import LIBRARY_FILES
+from stratgraph_cli.resources import strategies_dir
+
+LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))
+
 
 CORPUS = [p.read_text(encoding="utf-8") for p in LIBRARY_FILES]
 TOKENS = ["{", "}", "(", ")", "[", "]", ",", "->", ":", "=", "|", "*", ".", "..", "in", "at", "world", "inf",

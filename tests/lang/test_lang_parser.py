@@ -152,13 +152,12 @@ def test_the_fast_lexer_yields_the_tokens_of_the_grammar():
     from lark import Lark
 
     from stratgraph_cli.lang.lexer import StrategyLexer
-    from stratgraph_cli.resources import grammar_path
+    from stratgraph_cli.resources import grammar_path, strategies_dir
 
-    from conftest import LIBRARY_FILES
 
     reference = Lark(grammar_path().read_text(encoding="utf-8"), parser="lalr", lexer="contextual")
     fast = StrategyLexer(lark_parser().lexer_conf)
-    for path in LIBRARY_FILES:
+    for path in sorted(strategies_dir().glob("*.sg")):
         text = path.read_text(encoding="utf-8")
         expected = [(t.type, str(t), t.line, t.column, t.end_column)
                     for t in reference.parse_interactive(text).iter_parse() if t.type != "$END"]
