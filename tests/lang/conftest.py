@@ -1,4 +1,4 @@
-"""Shared fixtures of the language tests: the shipped library and a CLI runner."""
+"""Shared fixtures of the language tests: a CLI runner and a file writer."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 import stratgraph_cli.cli.main  # noqa: F401  (registers every command on the app)
+
 
 @pytest.fixture
 def runner() -> CliRunner:
