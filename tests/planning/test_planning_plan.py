@@ -24,6 +24,7 @@ from stratgraph_cli.model.lower import lower
 from stratgraph_cli.regions import region_from_spec
 from stratgraph_cli.regions.frames import orientation_to_rotvec
 from stratgraph_cli.robot import load_robot
+from stratgraph_cli.verify import verify_trajectory
 
 from conftest import POUR_IN
 
@@ -140,6 +141,7 @@ def test_pour_in_on_kuka_schunk_the_readme_main_job(pour_graph, pour_tdcsp):
     scene = load_scene(default_scene(robot), robot)
     trajectory = plan(pour_tdcsp, robot, scene, seed=0, timeout=40, pieces=planning_pieces(pour_graph))
     check_trajectory(trajectory, pour_tdcsp, robot, scene)
+    assert verify_trajectory(trajectory, pour_tdcsp, robot, scene).exit_code == 0
     moved = np.ptp(trajectory.positions, axis=0) > 1e-3
     names = np.array(trajectory.joint_names)
     assert any(n.startswith("H1_") for n in names[moved]) and any(n.startswith("H2_") for n in names[moved])
@@ -184,6 +186,8 @@ def test_library_strategy_plans_on_its_robot(source, strategy, robot_name, scene
     scene = load_scene(scene_path, robot)
     trajectory = plan(tdcsp, robot, scene, seed=seed, timeout=40, pieces=planning_pieces(graph))
     check_trajectory(trajectory, tdcsp, robot, scene)
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)  # the independent verifier accepts it
+    assert report.exit_code == 0, report.to_dict()
     assert len(trajectory.branches) == len(tdcsp.conditions)
     for branch in trajectory.branches:  # a branch starts where the nominal path is at the arc's source
         k = int(np.argmin(np.abs(trajectory.times - trajectory.node_times[branch.source])))
