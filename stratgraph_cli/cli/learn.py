@@ -21,7 +21,7 @@ from stratgraph_cli.errors import InputError
 from stratgraph_cli.io.files import write_atomic
 from stratgraph_cli.io.mcap_reader import parse_mapping, read_recording
 from stratgraph_cli.kb import load_knowledge_base
-from stratgraph_cli.lang.emit import emit_source
+from stratgraph_cli.lang.emit import RESERVED, emit_source
 from stratgraph_cli.lang.units import Dimension, to_si, unit_dimension
 from stratgraph_cli.learning.fitting import FitOptions
 from stratgraph_cli.learning.learner import LearnOptions, learn as learn_strategy
@@ -72,6 +72,8 @@ def learn(
     optimizer: str = typer.Option("rosenbrock", "--optimizer", help=f"Frame search of eq. 2: {' or '.join(METHODS)}."),
 ) -> None:
     """Learn a strategy from demonstrations: segment into nodes, fit regions (eq. 2), write .sg."""
+    if name is not None and (not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name) or name in RESERVED):
+        raise InputError(f"--name {name!r}: a strategy name is letters, digits and '_', not a keyword")
     if optimizer not in METHODS:
         raise InputError(f"--optimizer {optimizer!r}: use one of {', '.join(METHODS)}")
     for value, option in ((time_margin, "--time-margin"), (keep_ratio, "--keep-ratio")):
