@@ -21,12 +21,13 @@ from stratgraph_cli.errors import InputError
 from stratgraph_cli.io.files import write_atomic
 from stratgraph_cli.io.mcap_reader import parse_mapping, read_recording
 from stratgraph_cli.kb import load_knowledge_base
-from stratgraph_cli.lang.emit import RESERVED, emit_source
+from stratgraph_cli.lang.emit import emit_source
 from stratgraph_cli.lang.units import Dimension, to_si, unit_dimension
 from stratgraph_cli.learning.fitting import FitOptions
 from stratgraph_cli.learning.learner import LearnOptions, learn as learn_strategy
 from stratgraph_cli.learning.optimize import METHODS
 from stratgraph_cli.learning.segment import SegmentationParams
+from stratgraph_cli.model.graph import StrategyGraph
 
 _QUANTITY = re.compile(r"^\s*([+-]?[0-9]+(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)\s*([A-Za-z]+(?:/[A-Za-z]+)?)?\s*$")
 
@@ -72,8 +73,11 @@ def learn(
     optimizer: str = typer.Option("rosenbrock", "--optimizer", help=f"Frame search of eq. 2: {' or '.join(METHODS)}."),
 ) -> None:
     """Learn a strategy from demonstrations: segment into nodes, fit regions (eq. 2), write .sg."""
-    if name is not None and (not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name) or name in RESERVED):
-        raise InputError(f"--name {name!r}: a strategy name is letters, digits and '_', not a keyword")
+    if name is not None:
+        try:  # the emitter knows which names the language can write
+            emit_source([StrategyGraph(name)], [])
+        except ValueError as exc:
+            raise InputError(f"--name: {exc}") from None
     if optimizer not in METHODS:
         raise InputError(f"--optimizer {optimizer!r}: use one of {', '.join(METHODS)}")
     for value, option in ((time_margin, "--time-margin"), (keep_ratio, "--keep-ratio")):

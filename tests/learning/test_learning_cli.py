@@ -53,6 +53,8 @@ def test_bad_input_exits_2_with_one_line(tmp_path: Path) -> None:
     assert "Traceback" not in truncated.output
     bad = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--margin", "5deg"])
     assert bad.exit_code == 2 and "--margin '5deg'" in bad.stderr
+    bad_name = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--name", "two words"])
+    assert bad_name.exit_code == 2 and "--name" in bad_name.stderr
     bad_map = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--map", "nothing"])
     assert bad_map.exit_code == 2 and "TOPIC=OBJECT" in bad_map.stderr
     assert not list(tmp_path.glob("*.sg"))
