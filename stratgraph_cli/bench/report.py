@@ -33,6 +33,7 @@ class Summary:
     successes: int
     verified: int
     median: float | None  #: s, over successful runs
+    median_cpu: float | None  #: s of CPU, over successful runs
     failures: tuple[str, ...]  #: distinct reasons of failed runs, most frequent first
 
     @property
@@ -42,7 +43,7 @@ class Summary:
     def to_dict(self) -> dict:
         return {"experiment": self.experiment, "planner": self.planner, "runs": self.runs,
                 "successes": self.successes, "success_rate": self.success_rate, "verified": self.verified,
-                "median_time": self.median, "failure_reasons": list(self.failures)}
+                "median_time": self.median, "median_cpu_time": self.median_cpu, "failure_reasons": list(self.failures)}
 
 
 def summarise(results: list[RunResult]) -> list[Summary]:
@@ -55,13 +56,15 @@ def summarise(results: list[RunResult]) -> list[Summary]:
     out = []
     for (experiment, planner), runs in groups.items():
         times = [r.time for r in runs if r.success]
+        cpu = [r.cpu_time for r in runs if r.success and r.cpu_time is not None]
         reasons: dict[str, int] = {}
         for r in runs:
             if not r.success:
                 reasons[r.reason] = reasons.get(r.reason, 0) + 1
         ordered = tuple(sorted(reasons, key=lambda k: -reasons[k]))
         out.append(Summary(experiment, planner, len(runs), len(times), sum(1 for r in runs if r.verified),
-                           statistics.median(times) if times else None, ordered))
+                           statistics.median(times) if times else None, statistics.median(cpu) if cpu else None,
+                           ordered))
     return out
 
 
@@ -77,15 +80,18 @@ def _cpu_model() -> str:
 
 
 def machine_info() -> dict:
-    """The machine the benchmark ran on: CPU model, cores, OS, Python, package versions."""
+    """The machine the benchmark ran on: CPU model, cores, OS, Python, package versions,
+    and the load average (1, 5, 15 min) when asked: other work slows wall times."""
     versions = {}
     for name in _PACKAGES:
         try:
             versions[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
             versions[name] = None
+    load = os.getloadavg() if hasattr(os, "getloadavg") else None
     return {"cpu": _cpu_model(), "cores": os.cpu_count(), "system": platform.platform(),
-            "python": platform.python_version(), "packages": versions}
+            "python": platform.python_version(), "packages": versions,
+            "load_average": None if load is None else [round(x, 2) for x in load]}
 
 
 def ratio(summaries: list[Summary], experiment: str, planner: str = "tdcsp-rrt", peer: str = "ompl") -> float | None:
@@ -145,7 +151,7 @@ def _cell(value: float | None, digits: int = 2) -> str:
 
 
 def _header(with_peer: bool) -> list[str]:
-    head = ["#", "TDCSP-RRT, s", "RRT, s", "TDCSP-RRT, %", "RRT, %"]
+    head = ["#", "TDCSP-RRT, s", "RRT, s", "TDCSP-RRT, %", "RRT, %", "TDCSP-RRT CPU, s"]
     if with_peer:
         head += ["OMPL, s", "OMPL, %", "ratio"]
     return head + ["runs", "goals"]
@@ -153,8 +159,8 @@ def _header(with_peer: bool) -> list[str]:
 
 def _rows(experiments: list[Experiment], results: list[RunResult]) -> tuple[list[str], list[list[str]]]:
     """Header and cells of Table II as measured: median time (s) and success (%) per
-    planner with the paper's numbers in parentheses, the OMPL peer and ratio when it
-    ran, the number of runs and the row's goals."""
+    planner with the paper's numbers in parentheses, TDCSP-RRT's median CPU time, the
+    OMPL peer and ratio (of wall times) when it ran, the number of runs and the row's goals."""
     summaries = summarise(results)
     by = {(s.experiment, s.planner): s for s in summaries}
     with_peer = any(s.planner == "ompl" for s in summaries)
@@ -167,6 +173,8 @@ def _rows(experiments: list[Experiment], results: list[RunResult]) -> tuple[list
         for planner in ("tdcsp-rrt", "rrt"):
             s, paper = by.get((e.name, planner)), e.paper.get(planner)
             cells.append(f"{'n/a' if s is None else f'{s.success_rate:.0f}'} ({paper.success_text() if paper else '-'})")
+        ours = by.get((e.name, "tdcsp-rrt"))
+        cells.append("n/a" if ours is None else _cell(ours.median_cpu))
         if with_peer:
             s = by.get((e.name, "ompl"))
             cells += ["n/a" if s is None else _cell(s.median), "n/a" if s is None else f"{s.success_rate:.0f}",

@@ -38,7 +38,7 @@ class Job:
 @dataclass
 class RunResult:
     """What one run gave. ``time`` is the planner's wall time (s), up to the failure when
-    not solved; ``verified`` is None when the run was not verified (not solved, or a
+    not solved; ``cpu_time`` the CPU time (s) the run used (robust to a loaded machine); ``verified`` is None when the run was not verified (not solved, or a
     peer's untimed path); ``status`` is ``ok``, ``failed`` (the planner's reason), ``input`` (bad input) or
     ``crash`` (an unexpected exception: a bug)."""
 
@@ -51,6 +51,7 @@ class RunResult:
     verified: bool | None
     reason: str
     status: str = "ok"
+    cpu_time: float | None = None  #: s of CPU used by the worker process for the run
 
     @property
     def success(self) -> bool:
@@ -133,17 +134,18 @@ def _run_ours(job: Job, problem: Problem) -> RunResult:
     from stratgraph_cli.planning import plan
 
     counter = _IterationCounter()
-    started = wallclock.monotonic()
+    started, cpu = wallclock.monotonic(), wallclock.process_time()
     try:
         trajectory = plan(problem.tdcsp, problem.robot, problem.scene, seed=job.seed, timeout=job.timeout,
                           planner=job.planner, pieces=problem.pieces, progress=counter)
     except PlanningFailed as exc:
         return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, counter.total,
-                         False, None, exc.reason or str(exc), "failed")
+                         False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu)
+    cpu = wallclock.process_time() - cpu
     info = trajectory.planner
     verified, why = verify_trajectory(trajectory, problem)
     return RunResult(job.experiment, job.planner, job.seed, float(info.wall_time), int(info.iterations),
-                     True, verified, why, "ok" if verified is not False else "failed")
+                     True, verified, why, "ok" if verified is not False else "failed", cpu)
 
 
 def run_job(job: Job) -> RunResult:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -58,7 +59,7 @@ def bench(
     work = make_jobs(chosen, runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)))
     console = Console(stderr=True)
     out = Console() if sys.stdout.isatty() else Console(width=200)
-    settings = {"runs": runs, "jobs": jobs, "timeout": timeout, "seed": seed, "peers": list(peer),
+    settings = {"load_average_at_start": list(os.getloadavg()) if hasattr(os, "getloadavg") else None, "runs": runs, "jobs": jobs, "timeout": timeout, "seed": seed, "peers": list(peer),
                 "experiments": [e.name for e in chosen], "command": " ".join(sys.argv[1:])}
     progress = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                         TextColumn("{task.fields[last]}", style="dim"), console=console, transient=True)

@@ -181,7 +181,7 @@ def run_peer(job: Job, problem: Problem) -> RunResult:
         why = (f"not a single-arc problem: piece {k + 1} ({problem.pieces[k].start} -> {problem.pieces[k].target}) "
                "has several constrained arcs")
         return RunResult(job.experiment, job.planner, job.seed, 0.0, 0, False, None, why, "skipped")
-    started = wallclock.monotonic()
+    started, cpu = wallclock.monotonic(), wallclock.process_time()
     deadline = started + job.timeout
     peer = _Peer(problem, job.seed, ob, og)
     q = peer.space.start.copy()
@@ -192,6 +192,6 @@ def run_peer(job: Job, problem: Problem) -> RunResult:
             q = peer.plan_piece(q, path_evaluators, target, deadline)[-1]
     except PlanningFailed as exc:
         return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states,
-                         False, None, exc.reason or str(exc), "failed")
+                         False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu)
     return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states, True,
-                     None, "", "ok")
+                     None, "", "ok", wallclock.process_time() - cpu)

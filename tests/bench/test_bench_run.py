@@ -11,7 +11,8 @@ from stratgraph_cli.bench.runs import Job, run_job
 
 from conftest import GOOD, run
 
-RUN_FIELDS = {"experiment", "planner", "seed", "time", "iterations", "solved", "verified", "reason", "status"}
+RUN_FIELDS = {"experiment", "planner", "seed", "time", "iterations", "solved", "verified", "reason", "status",
+              "cpu_time"}
 
 
 def test_a_tiny_bench_run_writes_json_with_every_field_and_a_png(write_experiment, tmp_path):
@@ -28,7 +29,8 @@ def test_a_tiny_bench_run_writes_json_with_every_field_and_a_png(write_experimen
     assert set(only) == RUN_FIELDS
     assert (only["experiment"], only["planner"], only["seed"]) == ("tiny", "tdcsp-rrt", 0)
     assert only["solved"] is True and only["verified"] is True and 0 < only["time"] < 10
-    assert only["iterations"] >= 1
+    assert only["iterations"] >= 1 and 0 < only["cpu_time"] < 10
+    assert doc["settings"]["runs"] == 1 and len(doc["settings"]["load_average_at_start"]) == 3
     (summary,) = doc["summary"]
     assert summary["success_rate"] == 100.0 and summary["median_time"] == only["time"]
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
