@@ -67,11 +67,15 @@ def bench(
     interrupted = False
     with progress:
         task = progress.add_task("bench", total=len(work), last="")
+        done = [0]
 
         def on_result(index, result) -> None:
+            done[0] += 1
             mark = "ok" if result.success else result.status
-            progress.update(task, advance=1,
-                            last=f"{result.experiment} {result.planner} seed {result.seed}: {mark} {result.time:.2f} s")
+            line = f"{result.experiment} {result.planner} seed {result.seed}: {mark} {result.time:.2f} s"
+            progress.update(task, advance=1, last=line)
+            if not console.is_terminal:  # a log instead of a bar
+                console.print(f"[{done[0]}/{len(work)}] {line}", markup=False, highlight=False)
 
         try:
             results = LocalExecutor(jobs).run(run_job, work, on_result)
