@@ -101,6 +101,7 @@ def main() -> None:
     scene = load_scene(default_scene(robot), robot)
     _instrument()
     solved, times = 0, []
+    cpu = time.process_time()
     for seed in range(args.runs):
         start = time.perf_counter()
         try:
@@ -110,10 +111,12 @@ def main() -> None:
             pass
         times.append(time.perf_counter() - start)
     total = sum(times)
+    cpu = time.process_time() - cpu
     extensions = CALLS["extensions"]
     TOTALS["setup (compiling constraints, pieces)"] = total - sum(TOTALS.values())
-    print(f"{args.robot}: pour-in, {solved}/{args.runs} solved, {total:.2f} s in plan(), "
-          f"median {sorted(times)[len(times) // 2]:.2f} s, {extensions} extensions")
+    print(f"{args.robot}: pour-in, {solved}/{args.runs} solved, {total:.2f} s in plan() ({cpu:.2f} s CPU; "
+          f"a busy machine shows as wall > CPU), median {sorted(times)[len(times) // 2]:.2f} s, "
+          f"{extensions} extensions")
     print(f"{'part':40s} {'total s':>8s} {'share':>7s} {'µs/extension':>13s} {'calls':>9s}")
     for label, value in sorted(TOTALS.items(), key=lambda item: -item[1]):
         print(f"{label:40s} {value:8.3f} {100 * value / total:6.1f}% {1e6 * value / max(extensions, 1):13.1f} "

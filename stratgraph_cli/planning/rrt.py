@@ -153,12 +153,13 @@ class TDCSPRRT:
     def _evaluators(self, arcs: list[int]):
         return tuple(e for k in arcs for e in self.sets[k].evaluators)
 
-    def _seen_bits(self, candidates: list[int]) -> tuple[list[int], int]:
-        """(invalid arcs among candidates, bitmask of valid ones) at the current kinematics."""
+    def _seen_bits(self, candidates: list[int], projected: list[int] = ()) -> tuple[list[int], int]:
+        """(invalid arcs among candidates, bitmask of valid ones) at the current kinematics;
+        the arcs ``projected`` onto are valid by construction."""
         kin = self.space.kin
         invalid, bits = [], 0
         for k in candidates:
-            if self.sets[k].satisfied(kin):
+            if k in projected or self.sets[k].satisfied(kin):
                 bits |= self.bit[k]
             else:
                 invalid.append(k)
@@ -281,12 +282,11 @@ class TDCSPRRT:
         if space.in_collision(q_new) or self._motion_collides(node.q, q_new):
             stats.collisions += 1
             return TRAPPED, index
-        space.kin.update(q_new)
         if self.baseline:
             restrictions = None
             _, bits = self._seen_bits(self.arcs)
         else:
-            invalid, bits = self._seen_bits(timeline.candidates(node.restrictions, t_new))
+            invalid, bits = self._seen_bits(timeline.candidates(node.restrictions, t_new), arcs)
             restrictions = timeline.restrict(node.restrictions, t_new, invalid, before=node.time)
             if restrictions is None:
                 for k in invalid:
