@@ -9,19 +9,15 @@ from rich.console import Console
 from rich.table import Table
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.errors import InputError, PlanningFailed
+from stratgraph_cli.errors import InputError, LanguageError
 
 
-def _progress_printer(console: Console):
-    state = {"last": -1}
-
+def _progress(status):
+    """A progress callback showing the current piece, iterations and tree sizes."""
     def report(search) -> None:
         forward, backward = search.trees
-        line = (f"{search.tdcsp.strategy}: {search.stats.iterations} iterations, "
-                f"trees {len(forward)}/{len(backward)}")
-        if search.stats.iterations // 250 != state["last"]:
-            state["last"] = search.stats.iterations // 250
-            console.print(line, style="dim")
+        status.update(f"planning {search.tdcsp.strategy} ({search.tdcsp.start} -> {search.tdcsp.target}): "
+                      f"{search.stats.iterations} iterations, trees {len(forward)} / {len(backward)}")
 
     return report
 
@@ -57,8 +53,6 @@ def plan(
     console = Console(stderr=True)
     result = compile_file(file)
     if result.errors:
-        from stratgraph_cli.errors import LanguageError
-
         first = result.errors[0]
         raise LanguageError(result.errors, f"{first.span}: {first.message} [{first.code}]")
     graph = expand(pick_strategy(result, strategy), result.available)
@@ -69,13 +63,10 @@ def plan(
     loaded_scene = load_scene(scene_path, loaded_robot)
     console.print(f"planning {tdcsp.strategy} on {loaded_robot.name} in {Path(scene_path).name} "
                   f"({len(pieces)} piece{'s' if len(pieces) != 1 else ''}, {planner}, seed {seed})")
-    try:
+    with console.status(f"planning {tdcsp.strategy}") as status:  # PlanningFailed → exit 1 with the reason
         trajectory = run_plan(tdcsp, loaded_robot, loaded_scene, seed=seed, timeout=timeout, planner=planner,
-                              pieces=pieces, progress=_progress_printer(console),
+                              pieces=pieces, progress=_progress(status),
                               warn=lambda m: console.print(f"warning: {m}", style="yellow"))
-    except PlanningFailed as exc:
-        console.print(f"not solved: {exc.reason}", style="red")
-        raise
     out = output if output is not None else Path.cwd() / f"{tdcsp.strategy}.traj.json"
     save_trajectory(trajectory, out)
     table = Table(title=f"{tdcsp.strategy}: solved", show_header=False)
