@@ -3,10 +3,8 @@
 :func:`check_demonstration` searches node times t_s = 0 ≤ t_1 ≤ … ≤ t_t = end of the
 recording such that every node's constraints hold at its time, every arc's
 constraints hold at every sample in [t_i, t_j] and every arc's duration lies in one of
-its intervals. The search is exact on the recording's time grid: a dynamic programme
-over (node, sample) that is linear in the number of samples per arc (prefix sums
-over the feasible times of the previous node, and runs of samples where the arc's
-constraints hold).
+its intervals: the check of ``stratgraph verify`` on a recording of subjects
+(:func:`stratgraph_cli.verify.verify_recording`), exact on the recording's time grid.
 
 Strategy parameters are bound to recorded subjects of the same name, or through
 ``bindings`` (parameter → subject). Only linear strategies (a chain of arcs from start
@@ -15,7 +13,6 @@ to target, as learning produces; expand sub-strategies first) are checked.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -23,7 +20,6 @@ import numpy as np
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.io.mcap_reader import Recording
 from stratgraph_cli.kb import KnowledgeBase
-from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.learning.signals import Observer, resample
 from stratgraph_cli.model.constraints import ConstrainedObject, DomainConstraint, FrameRef
 from stratgraph_cli.model.graph import StrategyGraph
@@ -96,106 +92,17 @@ def observer_for(recording: Recording, kb: KnowledgeBase, types: dict[str, str],
 
 def check_demonstration(graph: StrategyGraph, recording: Recording, kb: KnowledgeBase,
                         bindings: dict[str, str] | None = None, rate: float | None = None) -> Acceptance:
-    """Accept or reject ``recording`` against the linear ``graph`` (module docstring)."""
-    bindings = dict(bindings or {})
-    arcs = [graph.arcs[i] for i in chain(graph)]
-    order = [graph.start] + [a.target for a in arcs]
-    types = {bindings.get(p.name, p.name): p.type_name for p in graph.parameters}
-    for subject in types:
-        if subject not in recording.tracks:
-            raise InputError(f"{recording.path}: strategy parameter {subject} is not recorded "
-                             f"(recorded: {', '.join(recording.tracks) or 'nothing'})")
-    observer = observer_for(recording, kb, types, rate)
-    times = observer.signals.times
-    n = len(times)
-    dt = (times[-1] - times[0]) / (n - 1) if n > 1 else 1.0
+    """Accept or reject ``recording`` against the linear ``graph`` (module docstring):
+    :func:`stratgraph_cli.verify.verify_recording` on the recorded subjects, at ``rate``
+    Hz (default: the recording's own)."""
+    from stratgraph_cli.model.lower import lower
+    from stratgraph_cli.verify import verify_recording
 
-    def all_hold(constraints) -> np.ndarray:
-        ok = np.ones(n, dtype=bool)
-        for c in constraints:
-            ok &= holds(observer, c, bindings)
-        return ok
-
-    feasible = np.zeros(n, dtype=bool)
-    feasible[0] = all_hold(graph.nodes[order[0]].constraints)[0]
-    if not feasible[0]:
-        return Acceptance(False, f"start node {order[0]}: " + _first_failure(observer, graph.nodes[order[0]].constraints,
-                                                                         bindings, np.array([0]), times))
-    history = [feasible]
-    index = np.arange(n)
-    for arc, name in zip(arcs, order[1:]):
-        ok_arc = all_hold(arc.constraints)
-        ok_node = all_hold(graph.nodes[name].constraints)
-        # start of the run of ok_arc samples that contains each sample
-        breaks = np.where(ok_arc, -1, index)
-        run_start = np.maximum.accumulate(np.concatenate([[-1], breaks]))[1:] + 1
-        prefix = np.concatenate([[0], np.cumsum(history[-1])])
-        reach = np.zeros(n, dtype=bool)
-        for lo, hi in arc.intervals:
-            lo_i = int(math.ceil(lo / dt - 1e-6))
-            hi_i = n if math.isinf(hi) else int(math.floor(hi / dt + 1e-6))
-            a = np.maximum(index - hi_i, run_start)
-            b = index - lo_i
-            valid = (b >= a) & (b >= 0) & ok_arc
-            a_c, b_c = np.clip(a, 0, n - 1), np.clip(b, 0, n - 1)
-            reach |= valid & (prefix[b_c + 1] - prefix[a_c] > 0)
-        current = reach & ok_node
-        if name == order[-1]:
-            current[:-1] = False
-        if not current.any():
-            return Acceptance(False, _explain(observer, arc, graph.nodes[name], history[-1], reach, bindings, times))
-        history.append(current)
-    node_times = _backtrack(order, arcs, history, times, dt)
-    return Acceptance(True, "every constraint holds at the node times found", node_times)
-
-
-def _backtrack(order, arcs, history, times, dt) -> dict[str, float]:
-    n = len(times)
-    t = n - 1
-    out = {order[-1]: float(times[t])}
-    for k in range(len(arcs), 0, -1):
-        prev = history[k - 1]
-        arc = arcs[k - 1]
-        candidates = []
-        for lo, hi in arc.intervals:
-            lo_i = int(math.ceil(lo / dt - 1e-6))
-            hi_i = n if math.isinf(hi) else int(math.floor(hi / dt + 1e-6))
-            js = np.flatnonzero(prev[max(0, t - hi_i): max(0, t - lo_i + 1)]) + max(0, t - hi_i)
-            candidates.extend(js.tolist())
-        # the latest previous node time whose arc constraints hold all the way to t
-        t = max(candidates)
-        out[order[k - 1]] = float(times[t])
-    return dict(reversed(list(out.items())))
-
-
-def _first_failure(observer, constraints, bindings, idx, times) -> str:
-    for c in constraints:
-        ok = holds(observer, c, bindings)[idx]
-        if not ok.all():
-            return f"{constraint_text(c)} fails at {times[idx[np.argmin(ok)]]:.2f} s"
-    return "constraints hold"
-
-
-def _explain(observer, arc, node, previous, reach, bindings, times) -> str:
-    """Why no time for ``node`` is reachable: the first failing arc or node constraint."""
-    starts = np.flatnonzero(previous)
-    if not starts.size:
-        return f"arc {arc.label}: its source is never reached"
-    first = int(starts[0])
-    after = np.arange(first, len(times))
-    worst = None
-    for c in arc.constraints:
-        ok = holds(observer, c, bindings)[after]
-        if not ok.all():
-            at = int(np.argmin(ok))
-            if worst is None or at < worst[0]:
-                worst = (at, c)
-    if reach.any():
-        idx = np.flatnonzero(reach)
-        for c in node.constraints:
-            if not holds(observer, c, bindings)[idx].any():
-                return f"node {node.name}: {constraint_text(c)} holds at no time the arc {arc.label} can end"
-    if worst is not None:
-        return (f"arc {arc.label}: {constraint_text(worst[1])} fails at {times[first + worst[0]]:.2f} s, "
-                f"before a time for {node.name} that satisfies its constraints and the interval")
-    return f"arc {arc.label}: no duration in {list(arc.intervals)} s reaches a time where {node.name} holds"
+    chain(graph)
+    report = verify_recording(recording, lower(graph), kb, resolution=None if rate is None else 1.0 / rate,
+                              bindings=dict(bindings or {}))
+    if report.consistent:
+        return Acceptance(True, "every constraint holds at the node times found",
+                          {name: report.node_times[name] for name in graph.nodes})
+    unplaced = report.first("unplaced")
+    return Acceptance(False, unplaced.detail if unplaced is not None else "no consistent node times")

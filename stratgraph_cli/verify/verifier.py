@@ -104,7 +104,7 @@ def robot_joint_tracks(recording, robot) -> list:
             if t.joints is not None and t.joints.names and set(t.joints.names) <= known]
 
 
-def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolution: float = DEFAULT_RESOLUTION,
+def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolution: float | None = DEFAULT_RESOLUTION,
                      source: str | None = None, bindings: dict[str, str] | None = None, pick_ups=()) -> Report:
     """Verify a :class:`~stratgraph_cli.io.mcap_reader.Recording` against ``tdcsp``.
 
@@ -114,7 +114,7 @@ def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolu
     ``pick_ups`` (:class:`~stratgraph_cli.io.trajectory.PickUp`) says. Otherwise (a
     demonstration): the strategy's parameters are recorded subjects of the same name
     (or as ``bindings`` says: parameter → subject) and constraints are evaluated on
-    their poses, wrenches and joint values.
+    their poses, wrenches and joint values; ``resolution`` None keeps the recording's rate.
     """
     source = source or str(recording.path)
     tracks = robot_joint_tracks(recording, robot) if robot is not None else []
@@ -130,6 +130,7 @@ def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, 
         raise InputError(f"{source}: the joint-state topics do not overlap in time")
     stamps = np.unique(np.concatenate([t.times for t in tracks]))
     stamps = stamps[(stamps >= lo) & (stamps <= hi)]
+    resolution = resolution if resolution is not None else DEFAULT_RESOLUTION
     grid = fine_grid(stamps, resolution)
     configs = np.tile(np.asarray(scene.start, dtype=float), (len(grid), 1))
     names: list[str] = []
@@ -159,8 +160,9 @@ def _verify_subject_recording(recording, tdcsp, kb, bindings, resolution, source
         if subject not in recording.tracks:
             raise InputError(f"{source}: strategy parameter {subject} is not recorded "
                              f"(recorded: {', '.join(recording.tracks) or 'nothing'}; map a topic with --map TOPIC={subject})")
-    observer = observer_for(recording, kb, types, rate=1.0 / resolution)
+    observer = observer_for(recording, kb, types, rate=None if resolution is None else 1.0 / resolution)
     grid = observer.signals.times
+    resolution = resolution if resolution is not None else 1.0 / observer.signals.rate
     traces = recording_traces(tdcsp, observer, bindings)
     report = Report(source, tdcsp.strategy, "subject recording", None, None, resolution, len(grid),
                     float(grid[0]), float(grid[-1]))

@@ -8,15 +8,13 @@ import copy
 import numpy as np
 import pytest
 
-from stratgraph_cli import resources
 from stratgraph_cli.io.scene import default_scene, load_scene
 from stratgraph_cli.lang.compiler import compile_file
 from stratgraph_cli.model.expand import expand
 from stratgraph_cli.model.lower import lower
 from stratgraph_cli.robot import load_robot
 
-POUR_IN = resources.strategies_dir() / "pour_in.sg"
-DEMOS = resources.scenes_dir().parent / "demos"
+from verify_data import POUR_IN
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 from stratgraph_cli.cli.main import app
 from stratgraph_cli.io.trajectory import save_trajectory
 
-from conftest import DEMOS, POUR_IN
+from verify_data import DEMOS, POUR_IN
 
 runner = CliRunner()
 

@@ -14,7 +14,7 @@ from stratgraph_cli.model.lower import lower
 from stratgraph_cli.verify import verify_recording, verify_trajectory
 from stratgraph_cli.verify.verifier import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata
 
-from conftest import DEMOS
+from verify_data import DEMOS
 
 
 @pytest.fixture(scope="module")

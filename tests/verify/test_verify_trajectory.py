@@ -13,7 +13,7 @@ import pytest
 
 from stratgraph_cli.verify import verify_trajectory
 
-from conftest import POUR_IN
+from verify_data import POUR_IN
 
 
 def _bump(trajectory, joint: str, amplitude: float, start: float, end: float) -> np.ndarray:
@@ -130,7 +130,9 @@ def test_a_joint_beyond_its_limit_is_reported_with_the_excess(trajectory, tdcsp,
     assert not report.consistent
     (issue,) = [i for i in report.issues if i.kind == "joint limit"]
     assert issue.what == "H2_a4" and issue.amount == pytest.approx(0.2, abs=1e-6)
-    assert t[mask][0] <= issue.start and issue.end <= t[mask][-1]
+    first, last = np.flatnonzero(mask)[[0, -1]]
+    # on the grid, the limit is crossed between the last untouched sample and the first moved one
+    assert t[first - 1] < issue.start <= t[first] and t[last] <= issue.end < t[last + 1]
 
 
 def test_a_jump_faster_than_the_velocity_limit_is_reported(trajectory, tdcsp, robot, scene):
