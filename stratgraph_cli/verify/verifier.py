@@ -39,10 +39,17 @@ def node_name(var: str) -> str:
 
 
 def _space(tdcsp: TDCSP, robot, scene):
+    """The planning space of the robot and scene for the TDCSP's configuration constraints
+    (forces are measured by sensors, not placed by the robot's joints)."""
+    from dataclasses import replace
+
+    from stratgraph_cli.model.constraints import Quantity
     from stratgraph_cli.planning.space import PlanningSpace
 
+    arcs = tuple(replace(a, constraints=tuple(c for c in a.constraints if c.obj.quantity is not Quantity.FORCE))
+                 for a in tdcsp.arcs)
     try:
-        return PlanningSpace(tdcsp, robot, scene)
+        return PlanningSpace(replace(tdcsp, arcs=arcs), robot, scene)
     except PlanningFailed as exc:
         raise InputError(f"{scene.path}: {exc}") from None
 

@@ -162,3 +162,31 @@ def test_swapped_segments_break_the_order_and_no_node_times_fit(trajectory, tdcs
     assert report.claimed_consistent is False
     unplaced = report.first("unplaced")
     assert unplaced is not None and unplaced.detail
+
+
+def test_velocity_constraints_use_the_motion_and_forces_are_reported_unchecked(planned, robot, scene, tmp_path):
+    from stratgraph_cli.lang.compiler import load_tdcsp
+
+    points = np.array([scene.frame_pose("bottle", None, _full(robot, scene, planned, i))[:3, 3]
+                       for i in range(len(planned.times))])
+    dt = np.diff(planned.times)
+    fastest = float(np.max(np.linalg.norm(np.diff(points, axis=0), axis=1)[dt > 0] / dt[dt > 0]))  # m/s
+
+    def strategy(limit: float):
+        source = tmp_path / f"speed_{limit:.4f}.sg"
+        source.write_text('use Bottle from "objects"\n'
+                          "strategy Speed(bottle: Bottle) {\n    start s\n    target t\n"
+                          "    s -> t [0 s, 100 s] {\n"
+                          f"        bottle.v in Sphere(r0 = 0 mm/s, r1 = {limit * 1000:.1f} mm/s) at world\n"
+                          "        F1.f in Sphere(r0 = 0 N, r1 = 10 N) at world\n    }\n}\n")
+        return load_tdcsp(source)
+
+    slow_enough = verify_trajectory(planned, strategy(1.5 * fastest), robot, scene)
+    assert slow_enough.consistent, slow_enough.to_dict()["issues"]
+    assert len(slow_enough.unchecked) == 1 and "F1.f" in slow_enough.unchecked[0]
+    assert "forces are not part of a trajectory" in slow_enough.unchecked[0]
+    too_fast = verify_trajectory(planned, strategy(0.5 * fastest), robot, scene)
+    assert not too_fast.consistent
+    issue = next(i for i in too_fast.issues if i.kind == "constraint")
+    assert issue.what.startswith("bottle.v in Sphere") and issue.unit == "m/s"
+    assert 0.0 < issue.amount <= 0.5 * fastest + 1e-6
