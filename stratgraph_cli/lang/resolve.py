@@ -25,6 +25,7 @@ from stratgraph_cli.model.constraints import (
 from stratgraph_cli.model.graph import (
     UNBOUNDED, Arc, ConditionalArc, Interval, Node, NodeKind, Parameter, StrategyCall, StrategyGraph)
 from stratgraph_cli.pose import IDENTITY, Pose
+from stratgraph_cli.regions.spec import validate_params
 
 #: Parameters of each region kind, in canonical order (Table I).
 REGION_PARAMETERS: dict[RegionKind, tuple[str, ...]] = {
@@ -519,7 +520,7 @@ class StrategyResolver:
                 values[pname] = v
         if not ok:
             return None
-        if not self.in_range(kind, values, call, given):
+        if not self.in_range(kind, values, call, given, obj):
             return None
         frame = self.placement(region.placement, obj) if region.placement is not None else WORLD
         if frame is None:
@@ -527,7 +528,7 @@ class StrategyResolver:
         params = tuple((p, values[p]) for p in wanted)
         return RegionSpec(kind, params, frame)
 
-    def in_range(self, kind: RegionKind, v: dict, call: syntax.Call, given: dict) -> bool:
+    def in_range(self, kind: RegionKind, v: dict, call: syntax.Call, given: dict, obj: ConstrainedObject) -> bool:
         ok = True
 
         def bad(pname: str, message: str) -> None:
@@ -549,6 +550,12 @@ class StrategyResolver:
                 bad("h", "Cone h must be ≥ 0")
             if ok and not v["a1"] > v["a0"]:
                 bad("a1", "Cone needs a1 > a0")
+        if ok:
+            # the geometry's own rules for this reading of the region (an empty or
+            # unbounded cone, an orientation outside 3-D): what the planner would reject
+            for problem in validate_params(kind, v, quantity=obj.quantity):
+                self.err(codes.PARAMETER_OUT_OF_RANGE, problem, call.span)
+                ok = False
         return ok
 
     def placement(self, fe: syntax.FrameExpr, obj: ConstrainedObject) -> FrameRef | None:

@@ -14,6 +14,7 @@ from stratgraph_cli.model.constraints import (
     ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec)
 from stratgraph_cli.model.graph import Arc, ConditionalArc, Node, NodeKind, Parameter, StrategyGraph
 from stratgraph_cli.pose import Pose
+from stratgraph_cli.regions.spec import validate_params
 from stratgraph_cli.resources import strategies_dir
 
 LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))
@@ -97,7 +98,7 @@ def test_names_the_language_cannot_write_are_refused():
 
 # -- random model graphs round trip through the text ------------------------------------------------
 
-from hypothesis import given, settings  # noqa: E402
+from hypothesis import assume, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 
@@ -118,6 +119,7 @@ def regions(draw, quantity: Quantity):
     else:
         r0, r1 = sorted(draw(st.lists(_length, min_size=2, max_size=2, unique=True)))
         params = (("r0", r0), ("r1", r1)) + ((("h", draw(_length)),) if kind is RegionKind.CYLINDER else ())
+    assume(not validate_params(kind, params, quantity=quantity))  # a model graph holds only valid regions
     frame = draw(st.sampled_from([FrameRef(), FrameRef("cup"), FrameRef("cup", "opening"), FrameRef("H1")]))
     if draw(st.booleans()):
         xyz = tuple(draw(st.lists(st.floats(-2.0, 2.0), min_size=3, max_size=3)))
