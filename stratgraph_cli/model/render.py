@@ -262,12 +262,9 @@ def tightened(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | None =
     temporal engine fell back to a sound superset. Raises TemporallyInconsistent
     (JobFailed) when no times satisfy the strategy.
     """
-    from stratgraph_cli import temporal
     from stratgraph_cli.model.lower import lower
+    from stratgraph_cli.temporal.network import minimal_network
 
-    minimal_network = getattr(temporal, "minimal_network", None)
-    if minimal_network is None:
-        raise JobFailed("--tightened needs the temporal solver's minimal network, which this build does not have yet")
     expanded = expand_graph(g, strategies or {})
     tdcsp = lower(expanded)
     network = minimal_network(tdcsp, timeout=timeout)

@@ -116,3 +116,26 @@ def test_linearise_json_expands_calls_by_default(pour_file):
     flat = json.loads(run("linearise", pour_file, "--json", "--no-expand").output)
     assert flat["cut_nodes"] == ["poured"]
     assert flat["pieces"][0]["arcs"][0]["call"] == {"strategy": "PourIn", "arguments": {"bottle": "bottle", "cup": "cup"}}
+
+
+def test_render_tightened_labels_arcs_with_the_minimal_network(tmp_path):
+    path = tmp_path / "tri.sg"
+    path.write_text('''\
+strategy Tri() {
+    start s at [0 s, 0 s]
+    target t
+    node a
+    s -> a [0 s, 5 s] { }
+    a -> t [2 s, 5 s] { }
+    s -> t [0 s, 3 s] { }
+}
+''')
+    out = tmp_path / "tri.dot"
+    result = run("render", path, "-o", out, "--tightened")
+    assert result.exit_code == 0, result.output
+    text = out.read_text()
+    assert 'label="[0 s, 1 s]"' in text and 'label="[2 s, 3 s]"' in text and "[0 s, 5 s]" not in text
+    inconsistent = tmp_path / "bad.sg"
+    inconsistent.write_text(path.read_text().replace("[0 s, 3 s]", "[0 s, 1 s]"))
+    failed = run("render", inconsistent, "-o", out, "--tightened")
+    assert failed.exit_code == 1 and "temporally inconsistent" in failed.output

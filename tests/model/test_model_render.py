@@ -8,7 +8,6 @@ import xml.etree.ElementTree as ET
 import pytest
 from model_graphs import build, position_in
 
-from stratgraph_cli import temporal
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.model.constraints import REGION_ICONS, ConstrainedObject, DomainConstraint, Quantity, RegionKind, RegionSpec
 from stratgraph_cli.model.graph import Arc, ConditionalArc, Parameter, StrategyCall
@@ -203,11 +202,6 @@ def test_frame_offsets_are_shown_in_units():
     assert "at box.top * Pose(xyz = [0 mm, 0 mm, 150 mm], rpy = [0°, 0°, 90°])" in render_graph(g)
 
 
-needs_minimal_network = pytest.mark.skipif(not hasattr(temporal, "minimal_network"),
-                                           reason="stratgraph_cli.temporal does not export minimal_network yet")
-
-
-@needs_minimal_network
 def test_tightened_labels_come_from_the_minimal_network():
     from stratgraph_cli.model.render import tightened
 
@@ -224,7 +218,6 @@ def test_tightened_labels_come_from_the_minimal_network():
     assert "[0 s, 1 s]" in source and "at [2 s, 3 s]" in source and "[0 s, 5 s]" not in source
 
 
-@needs_minimal_network
 def test_tightened_on_an_inconsistent_strategy_is_a_job_failure():
     from stratgraph_cli.errors import JobFailed
     from stratgraph_cli.model.render import tightened
