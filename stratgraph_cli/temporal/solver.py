@@ -135,7 +135,7 @@ REDUCE_FIRST = 2000
 REDUCE_GROWTH = 300
 
 #: Growth of the activity bump per conflict (VSIDS-style decay of older conflicts).
-ACTIVITY_GROWTH = 1.2
+ACTIVITY_GROWTH = 1.1
 
 
 def _luby(i: int) -> int:
@@ -193,6 +193,7 @@ class _Search:
         self.learned: list[tuple[int, int]] = []  # (LBD, nogood id) of deletable nogoods
         self.next_reduce = REDUCE_FIRST
         self.reductions = 0
+        self.last_seen: set[int] = set()
         self.conflicts = 0
         self.decisions = 0
 
@@ -425,6 +426,7 @@ class _Search:
                     rest.append(y)
                 else:
                     mask |= root(y)
+        self.last_seen = seen
         keep = set(rest)
         keep.add(uip)
         for x in rest:
@@ -477,7 +479,7 @@ class _Search:
         if self.conflicts >= self.next_reduce:
             self.reduce()
         owner = self.c.owner_list
-        for x in nogood:
+        for x in self.last_seen:  # every literal the analysis touched, as MiniSat does
             self.activity[owner[x >> 1]] += self.bump
         self.bump *= ACTIVITY_GROWTH
         if self.bump > 1e100:
