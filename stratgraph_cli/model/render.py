@@ -108,7 +108,7 @@ def format_region(region: RegionSpec, quantity: Quantity) -> str:
 
 
 def format_constraint(c: DomainConstraint) -> str:
-    """``▽ bottle.q ∈ Cone(a0 = 0°, a1 = 30°, h = 1 m) at world``."""
+    """``▽ bottle.q ∈ Cone(a0 = 0°, a1 = 30°, h = 1) at world``."""
     return f"{c.region.icon} {c.obj} ∈ {format_region(c.region, c.obj.quantity)}"
 
 
@@ -222,7 +222,7 @@ def render_graph(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | Non
     drawing = _Drawing(g.name, strategies, arc_intervals, node_windows, LAYOUTS[layout])
     if expand:
         g = expand_graph(g, strategies)
-        clusters = _origin_clusters(drawing, g)
+        clusters = _origin_clusters(g)
         for name, node in g.nodes.items():
             style = START_STYLE if node.kind is NodeKind.START else TARGET_STYLE if node.kind is NodeKind.TARGET else {}
             where = clusters[node.origin_call] if node.origin_call else drawing.dot
@@ -239,7 +239,7 @@ def render_graph(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | Non
     return drawing.dot.source
 
 
-def _origin_clusters(drawing: _Drawing, g: StrategyGraph) -> dict[str, graphviz.Digraph]:
+def _origin_clusters(g: StrategyGraph) -> dict[str, graphviz.Digraph]:
     """One cluster per call id of the expanded graph (and its enclosing calls)."""
     ids = set()
     for node in g.nodes.values():
