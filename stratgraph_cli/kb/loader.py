@@ -366,13 +366,19 @@ def parse_object_text(text: str, path: str | os.PathLike = "<string>") -> tuple[
     return obj, checker.diagnostics
 
 
-def validate_object_file(path: str | os.PathLike) -> list[Diagnostic]:
-    """Every diagnostic of one object file (K001..K016 except K015), with YAML spans."""
+def _check_file(path: Path) -> tuple[str | None, ObjectType | None, list[Diagnostic]]:
+    """(text or None if unreadable, the type or None, diagnostics) of one object file."""
     try:
         text = read_text(path)
     except InputError as exc:
-        return [error("K001", str(exc).removeprefix(f"{path}: "), Span(str(path), 1, 1))]
-    return parse_object_text(text, path)[1]
+        return None, None, [error("K001", str(exc).removeprefix(f"{path}: "), Span(str(path), 1, 1))]
+    obj, diagnostics = parse_object_text(text, path)
+    return text, obj, diagnostics
+
+
+def validate_object_file(path: str | os.PathLike) -> list[Diagnostic]:
+    """Every diagnostic of one object file (K001..K016 except K015), with YAML spans."""
+    return _check_file(Path(path))[2]
 
 
 def find_object_files(paths: Iterable[str | os.PathLike]) -> list[Path]:
@@ -391,19 +397,15 @@ def validate_object_files(paths: Iterable[str | os.PathLike]) -> list[Diagnostic
     diagnostics: list[Diagnostic] = []
     seen: dict[str, Path] = {}
     for path in find_object_files(paths):
-        try:
-            text = read_text(path)
-        except InputError as exc:
-            diagnostics.append(error("K001", str(exc).removeprefix(f"{path}: "), Span(str(path), 1, 1)))
-            continue
-        obj, diags = parse_object_text(text, path)
+        text, obj, diags = _check_file(path)
         diagnostics.extend(diags)
-        if obj is not None:
-            if obj.name in seen:
-                diagnostics.append(error("K015", f"object type {obj.name!r} is already defined in {seen[obj.name]}",
-                                         _name_span(text, path)))
-            else:
-                seen[obj.name] = path
+        if obj is None:
+            continue
+        if obj.name in seen:
+            diagnostics.append(error("K015", f"object type {obj.name!r} is already defined in {seen[obj.name]}",
+                                     _name_span(text, path)))
+        else:
+            seen[obj.name] = path
     return diagnostics
 
 
@@ -417,11 +419,7 @@ def _name_span(text: str, path: Path) -> Span:
 
 def load_object_file(path: str | os.PathLike) -> ObjectType:
     """Load one object file; KnowledgeBaseError (``path:line:col: cause``) if it does not validate."""
-    try:
-        text = read_text(path)
-    except InputError as exc:
-        raise KnowledgeBaseError(str(exc)) from None
-    obj, diagnostics = parse_object_text(text, path)
+    _text, obj, diagnostics = _check_file(Path(path))
     if obj is None:
         raise KnowledgeBaseError(_one_line(diagnostics))
     return obj
