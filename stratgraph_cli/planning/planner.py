@@ -94,7 +94,6 @@ class PieceResult:
     assignment: dict[str, float]
     iterations: int
     tree_sizes: tuple[int, int]
-    unrepaired: int = 0
 
 
 def _reason(search: TDCSPRRT) -> str:
@@ -131,21 +130,30 @@ def _per_arc(by_set: Counter) -> Counter:
 def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng: np.random.Generator,
                 deadline: float, options: Options, baseline: bool, progress) -> PieceResult:
     """Search one piece from (q, t), then shortcut, re-time and sample it (in the space's
-    current scene, so objects picked up later do not change it)."""
-    search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
-    found = search.solve(q, t, deadline, progress=progress)
-    if found is None:
-        why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
-        raise PlanningFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
-                             f"within the timeout: {why}", reason=why)
-    times, configs, assignment = found
-    ends = {a.index: (a.source, a.target) for a in piece.arcs}
-    tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector)
-    times, configs = tools.shortcut(times, configs, assignment, rng)
-    times = tools.retime(times, configs, assignment)
-    stamps, samples, unrepaired = tools.sample(times, configs, assignment)
-    return PieceResult(piece, stamps, samples, assignment, search.stats.iterations,
-                       (len(search.trees[0]), len(search.trees[1])), unrepaired)
+    current scene, so objects picked up later do not change it). A result whose samples
+    are faulty (a collision between checked points, a sample off its constraints) is
+    dropped and the search runs again until the deadline."""
+    iterations, rejected = 0, 0
+    while True:
+        search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
+        found = search.solve(q, t, deadline, progress=progress)
+        iterations += search.stats.iterations
+        if found is None:
+            why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
+            if rejected:
+                why = f"{rejected} trajectories found had faulty samples after post-processing; {why}"
+            raise PlanningFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
+                                 f"within the timeout: {why}", reason=why)
+        times, configs, assignment = found
+        ends = {a.index: (a.source, a.target) for a in piece.arcs}
+        tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector)
+        times, configs = tools.shortcut(times, configs, assignment, rng)
+        times = tools.retime(times, configs, assignment)
+        stamps, samples, faulty = tools.sample(times, configs, assignment)
+        if not faulty:
+            return PieceResult(piece, stamps, samples, assignment, iterations,
+                               (len(search.trees[0]), len(search.trees[1])))
+        rejected += 1
 
 
 def _leaving(piece: TDCSP) -> set:
@@ -235,9 +243,6 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
         else:
             branches.append(branch)
     space.use_scene(scene_at_start)
-    unrepaired = sum(r.unrepaired for r in results)
-    if unrepaired and warn is not None:
-        warn(f"{unrepaired} output samples could not be projected back onto their constraints")
     info = PlannerInfo(planner, seed, wallclock.monotonic() - started, sum(r.iterations for r in results),
                        (sum(r.tree_sizes[0] for r in results), sum(r.tree_sizes[1] for r in results)))
     return Trajectory(robot.name, tdcsp.strategy, robot.joint_names, times, _full(space, configs),
@@ -269,12 +274,14 @@ def _assemble(results: list[PieceResult]) -> tuple[np.ndarray, np.ndarray, dict[
 def _bridge(source: str, piece: TDCSP) -> TDCSP:
     """The motion of a branch from the state at ``source`` to the conditional arc's target:
     an unconstrained arc into the target, whose node constraints (§IV-D: evaluated when
-    the arc is taken) must hold when the branch goes on."""
+    the arc is taken) and the constraints of the arcs leaving it must hold when the branch
+    goes on."""
     from stratgraph_cli.model.graph import Arc, Node, UNBOUNDED
     from stratgraph_cli.model.lower import lower
 
     target = piece.start
     constraints = tuple(c for a in piece.arcs if a.source == target and a.node is not None for c in a.constraints)
+    constraints += tuple(c for c in _leaving(piece) if c not in constraints)
     nodes = {source: Node(source, NodeKind.START), target: Node(target, NodeKind.TARGET, constraints=constraints)}
     return lower(StrategyGraph(f"{piece.strategy}.bridge", nodes=nodes, arcs=[Arc(source, target, UNBOUNDED)]))
 

@@ -125,12 +125,17 @@ class PathTools:
 
     def sample(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
                step: float = SAMPLE_STEP) -> tuple[np.ndarray, np.ndarray, int]:
-        """(sample times, configurations, number of samples that could not be repaired)."""
+        """(sample times, configurations, number of faulty samples).
+
+        Samples are every waypoint, every ``step`` seconds and every node time. A sample is
+        faulty when it leaves C(t) and cannot be projected back, or when it or the motion
+        from the previous sample collides (checked every 0.02 rad).
+        """
         t0, t1 = float(times[0]), float(times[-1])
         grid = np.arange(t0, t1, step) if t1 > t0 else np.array([t0])
-        stamps = np.unique(np.concatenate((grid, [t1], [v for v in assignment.values() if t0 <= v <= t1])))
+        stamps = np.unique(np.concatenate((grid, times, [v for v in assignment.values() if t0 <= v <= t1])))
         out = np.empty((len(stamps), configs.shape[1]))
-        unrepaired = 0
+        faulty = 0
         for n, t in enumerate(stamps):
             k = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)) if len(times) > 1 else 0
             if len(times) == 1:
@@ -140,11 +145,15 @@ class PathTools:
                 w = 0.0 if span <= 0 else min(1.0, max(0.0, (t - times[k]) / span))
                 q = configs[k] + (configs[k + 1] - configs[k]) * w
             evaluators = self._evaluators(self.active(assignment, float(t)))
+            ok = True
             if evaluators and not self._valid(q, evaluators):
                 fixed = self.projector.project(q, evaluators)
-                if fixed is not None and not self.space.in_collision(fixed):
+                if fixed is not None:
                     q = fixed
                 else:
-                    unrepaired += 1
+                    ok = False
+            if self.space.in_collision(q) or (n > 0 and self._edge_collides(out[n - 1], q, 0.02)):
+                ok = False
+            faulty += 0 if ok else 1
             out[n] = q
-        return stamps, out, unrepaired
+        return stamps, out, faulty

@@ -58,6 +58,8 @@ class Options:
     goal_roots: int = 8  #: most roots of the backward tree (goal configurations)
     new_root: float = 0.1  #: probability per iteration of sampling another goal root
     goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
+    goal_retries: int = 4  #: re-projections of a goal sample in collision, each from a jittered copy
+    goal_jitter: float = 0.15  #: standard deviation (rad) of that jitter
     edge_resolution: float = 0.04  #: joint step (rad) between collision checks along a motion
     projection: str = "newton"  #: "newton" (Jacobian pseudo-inverse) or "rgd" (Stilman)
     goal_test_every: int = 1  #: forward single-tree goal test at most every this many candidates
@@ -372,11 +374,15 @@ class TDCSPRRT:
         if forward.nodes and self.rng.random() < self.options.goal_near_tree:
             base = forward.nodes[int(self.rng.integers(len(forward)))].q
         q = self.constrained_sample(evaluators, base) if evaluators else self.space.random_configuration(self.rng)
-        if evaluators and self.projector.project(q, evaluators) is None:
-            return
-        if self.space.in_collision(q):
-            return
-        self._root(tree, q, 0.0, pin)
+        for _ in range(self.options.goal_retries + 1):
+            projected = self.projector.project(q, evaluators)
+            if projected is None:
+                return
+            if not self.space.in_collision(projected):
+                self._root(tree, projected, 0.0, pin)
+                return
+            # in collision: try again near it (the constrained set is often a thin shell)
+            q = projected + self.rng.normal(0.0, self.options.goal_jitter, projected.shape)
 
     def solve(self, q_start: np.ndarray, t_start: float, deadline: float, goal_q: np.ndarray | None = None,
               progress=None):
