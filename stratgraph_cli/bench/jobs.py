@@ -7,11 +7,12 @@ from stratgraph_cli.bench.runs import Job
 
 
 def make_jobs(experiments: list[Experiment], runs: int | None = None, timeout: float | None = None,
-              seed: int = 0, peers: tuple[str, ...] = ()) -> list[Job]:
+              seed: int = 0, peers: tuple[str, ...] = (), ompl_range: float | None = None) -> list[Job]:
     """Jobs for every experiment × planner (its own, then ``peers``) × run.
 
     Run k uses seed ``seed + k`` with every planner (paired runs, distinct seeds).
-    ``runs`` and ``timeout`` (s) override the experiment's own when given.
+    ``runs`` and ``timeout`` (s) override the experiment's own when given;
+    ``ompl_range`` (rad) is the OMPL peer's RRTConnect range (None: OMPL's automatic one).
     """
     jobs = []
     for e in experiments:
@@ -20,5 +21,5 @@ def make_jobs(experiments: list[Experiment], runs: int | None = None, timeout: f
         for planner in (*e.planners, *peers):
             for k in range(n):
                 jobs.append(Job(e.name, planner, seed + k, limit, str(e.strategy_file), e.strategy_name,
-                                e.robot, str(e.scene)))
+                                e.robot, str(e.scene), ompl_range if planner == "ompl" else None))
     return jobs

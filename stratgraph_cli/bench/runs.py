@@ -33,6 +33,7 @@ class Job:
     strategy_name: str | None
     robot: str
     scene: str
+    ompl_range: float | None = None  #: RRTConnect range (rad) of the OMPL peer; None: OMPL's
 
 
 @dataclass

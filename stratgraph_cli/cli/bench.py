@@ -29,6 +29,8 @@ def bench(
     plot: Path | None = typer.Option(None, "--plot", help="Write a PNG of the time distributions (needs matplotlib)."),
     markdown: Path | None = typer.Option(None, "--markdown", help="Write the table as Markdown."),
     peer: list[str] = typer.Option([], "--peer", help="Also run a peer planner on single-arc problems: ompl."),
+    ompl_range: float | None = typer.Option(None, "--ompl-range", help="RRTConnect range (rad) of the OMPL peer "
+                                                                       "(default: OMPL's automatic range)."),
 ) -> None:
     """Run TDCSP-RRT and the plain RRT baseline on each experiment; print Table II.
 
@@ -46,6 +48,8 @@ def bench(
         raise InputError(f"--jobs: expected at least 1 worker, got {jobs}")
     if timeout is not None and not timeout > 0:
         raise InputError(f"--timeout: expected a positive number of seconds, got {timeout}")
+    if ompl_range is not None and not ompl_range > 0:
+        raise InputError(f"--ompl-range: expected a positive range in rad, got {ompl_range}")
     for name in peer:
         if name not in PEERS:
             raise InputError(f"--peer: expected one of {', '.join(PEERS)}, got {name!r}")
@@ -56,10 +60,12 @@ def bench(
     if plot is not None:
         _require_matplotlib(plot)
     chosen = resolve_experiments(list(experiments or []))
-    work = make_jobs(chosen, runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)))
+    work = make_jobs(chosen, runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)),
+                     ompl_range=ompl_range)
     console = Console(stderr=True)
     out = Console() if sys.stdout.isatty() else Console(width=200)
-    settings = {"load_average_at_start": list(os.getloadavg()) if hasattr(os, "getloadavg") else None, "runs": runs, "jobs": jobs, "timeout": timeout, "seed": seed, "peers": list(peer),
+    settings = {"load_average_at_start": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
+                "runs": runs, "jobs": jobs, "timeout": timeout, "seed": seed, "peers": list(peer), "ompl_range": ompl_range,
                 "experiments": [e.name for e in chosen], "command": " ".join(sys.argv[1:])}
     progress = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                         TextColumn("{task.fields[last]}", style="dim"), console=console, transient=True)

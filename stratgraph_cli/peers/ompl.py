@@ -6,15 +6,18 @@ start already), one arc with domain constraints C from the start to the target, 
 target's node constraints G. OMPL plans it in the planner's own active joint space with
 
 * the constraint function of :func:`dead_zone_constraint`: one row per constraint of C,
-  the signed distance of :mod:`stratgraph_cli.planning.evaluation` clipped at zero
-  (zero inside the region, the distance outside: a region as an equality constraint
-  with a dead zone), and its Jacobian from the same pinocchio kinematics;
+  the signed distance of :mod:`stratgraph_cli.planning.evaluation` less the evaluator's
+  tolerance, clipped at zero (zero inside the region, the distance outside: a region as
+  an equality constraint with a dead zone), and its Jacobian from the same pinocchio
+  kinematics;
 * the same collision checker (:meth:`PlanningSpace.in_collision`);
-* OMPL's default tolerance, projection iterations, delta and lambda, RRTConnect's
-  default range;
-* a goal configuration in C ∧ G, drawn by projecting uniform random configurations
-  with the planner's :class:`~stratgraph_cli.planning.projection.Projector` (seeded),
-  collision free. Its time counts in OMPL's time, as goal sampling counts in TDCSP-RRT's.
+* OMPL's default tolerance, projection iterations, delta and lambda; RRTConnect with
+  OMPL's automatic range (20 % of the joint space's extent) unless the job sets one
+  (``Job.ompl_range``, ``--ompl-range``): long geodesic extensions fail on narrow
+  constraint manifolds, short ones are slow on wide ones;
+* a goal configuration in C ∧ G, drawn by projecting random configurations (half near
+  the start, half uniform, as TDCSP-RRT draws its goal roots) with the planner's
+  :class:`~stratgraph_cli.planning.projection.Projector` (seeded), collision free. Its time counts in OMPL's time, as goal sampling counts in TDCSP-RRT's.
 
 Pieces are planned one after the other, each from the end of the previous one.
 Temporal constraints are not OMPL's business and are not checked; OMPL's paths are
@@ -39,6 +42,9 @@ from stratgraph_cli.planning.space import PlanningSpace
 
 #: Bound used for joints without finite limits (rad).
 UNBOUNDED_JOINT = 2 * np.pi
+#: Probability that a goal sample starts near the piece's start, and the spreads (rad).
+GOAL_NEAR_START = 0.5
+GOAL_SPREADS = (0.1, 0.3, 1.0)
 
 
 def require_ompl():
@@ -75,8 +81,9 @@ def single_arc(piece: TDCSP) -> tuple[list, list] | None:
 class _Peer:
     """OMPL on the pieces of one problem (see the module documentation)."""
 
-    def __init__(self, problem: Problem, seed: int, ob, og) -> None:
+    def __init__(self, problem: Problem, seed: int, ob, og, rrt_range: float | None = None) -> None:
         self.ob, self.og = ob, og
+        self.range = rrt_range
         self.space = PlanningSpace(problem.tdcsp, problem.robot, problem.scene)
         self.rng = np.random.default_rng(seed)
         self.projector = Projector(self.space.kin, self.space.lower, self.space.upper)
@@ -85,11 +92,18 @@ class _Peer:
     def _plannable(self, constraints) -> tuple[ConstraintEvaluator, ...]:
         return tuple(e for e in (self.space.compile(c) for c in constraints) if e.plannable)
 
-    def goal(self, evaluators, deadline: float) -> np.ndarray:
-        """A collision-free configuration meeting every evaluator (projected random samples)."""
+    def goal(self, start: np.ndarray, evaluators, deadline: float) -> np.ndarray:
+        """A collision-free configuration meeting every evaluator: projected samples, drawn
+        like TDCSP-RRT's goal roots — half near ``start`` (normal, σ = 0.1, 0.3 or 1 rad),
+        half uniform in the joint limits."""
         space = self.space
         while wallclock.monotonic() < deadline:
-            q = self.projector.project(space.random_configuration(self.rng), evaluators)
+            if self.rng.random() < GOAL_NEAR_START:
+                sigma = float(self.rng.choice(GOAL_SPREADS))
+                seed = np.clip(start + self.rng.normal(0.0, sigma, len(start)), space.lower, space.upper)
+            else:
+                seed = space.random_configuration(self.rng)
+            q = self.projector.project(seed, evaluators)
             if q is not None and not space.in_collision(q):
                 return q
         raise PlanningFailed("no goal configuration found in time", reason="no collision-free goal configuration")
@@ -121,6 +135,8 @@ class _Peer:
         _assign(b, goal)
         setup.setStartAndGoalStates(a, b)
         planner = og.RRTConnect(info)
+        if self.range is not None:
+            planner.setRange(self.range)
         setup.setPlanner(planner)
         setup.setup()
         remaining = deadline - wallclock.monotonic()
@@ -148,7 +164,9 @@ def _assign(state, values: np.ndarray) -> None:
 
 
 def dead_zone_constraint(ob, space: PlanningSpace, evaluators: tuple[ConstraintEvaluator, ...]):
-    """An ``ompl.base.Constraint`` of the evaluators: f_k = max(d_k, 0), J_k = ∇d_k (0 inside)."""
+    """An ``ompl.base.Constraint`` of the evaluators: f_k = max(d_k − tol_k, 0), J_k = ∇d_k
+    (0 inside). ``tol_k`` is the evaluator's own tolerance (0.1 mm, 1 mrad), the slack within
+    which TDCSP-RRT and the verifier count a constraint as met."""
 
     class _DeadZone(ob.Constraint):
         def __init__(self) -> None:
@@ -157,13 +175,13 @@ def dead_zone_constraint(ob, space: PlanningSpace, evaluators: tuple[ConstraintE
         def function(self, x, out) -> None:
             space.kin.update(np.asarray(x, dtype=float))
             for k, e in enumerate(evaluators):
-                out[k] = max(e.distance(space.kin), 0.0)
+                out[k] = max(e.distance(space.kin) - e.tolerance, 0.0)
 
         def jacobian(self, x, out) -> None:
             space.kin.update(np.asarray(x, dtype=float), jacobians=True)
             for k, e in enumerate(evaluators):
                 d, row = e.distance_and_row(space.kin)
-                out[k, :] = row if d > 0 else 0.0
+                out[k, :] = row if d > e.tolerance else 0.0
 
     return _DeadZone()
 
@@ -183,12 +201,12 @@ def run_peer(job: Job, problem: Problem) -> RunResult:
         return RunResult(job.experiment, job.planner, job.seed, 0.0, 0, False, None, why, "skipped")
     started, cpu = wallclock.monotonic(), wallclock.process_time()
     deadline = started + job.timeout
-    peer = _Peer(problem, job.seed, ob, og)
+    peer = _Peer(problem, job.seed, ob, og, job.ompl_range)
     q = peer.space.start.copy()
     try:
         for path, goal in parts:
             path_evaluators = peer._plannable(path)
-            target = peer.goal(peer._plannable(path + goal), deadline)
+            target = peer.goal(q, peer._plannable(path + goal), deadline)
             q = peer.plan_piece(q, path_evaluators, target, deadline)[-1]
     except PlanningFailed as exc:
         return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states,

@@ -42,7 +42,7 @@ def test_ompl_plans_the_panda_box_problem_and_its_path_meets_the_constraint():
     import time
 
     deadline = time.monotonic() + 10
-    target = peer.goal(peer._plannable(path + goal), deadline)
+    target = peer.goal(peer.space.start, peer._plannable(path + goal), deadline)
     states = peer.plan_piece(peer.space.start, evaluators, target, deadline)
     assert np.allclose(states[0], peer.space.start) and np.allclose(states[-1], target)
     for q in states:
