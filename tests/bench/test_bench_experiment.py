@@ -82,7 +82,7 @@ def test_unknown_experiment_name_lists_the_known_ones():
 
 @pytest.mark.parametrize("args, message", [
     (["--runs", "0"], "--runs"), (["--jobs", "0"], "--jobs"), (["--timeout", "-1"], "--timeout"),
-    (["--peer", "moveit"], "--peer"),
+    (["--peer", "moveit"], "--peer"), (["--ompl-range", "0"], "--ompl-range"),
 ])
 def test_bad_options_exit_2(args, message):
     result = run("bench", "D2.1", *args)
