@@ -96,9 +96,3 @@ def assign_node_times(tdcsp: TDCSP, problem: TemporalProblem, times: np.ndarray,
 
     return attempt({})
 
-
-def active_arcs_at(tdcsp: TDCSP, assignment: dict[str, float], t: float, arcs) -> list[int]:
-    """C(t) of eq. 3 for an assignment: the arcs (among ``arcs``) with x_from ≤ t ≤ x_to."""
-    by_index = {a.index: a for a in tdcsp.arcs}
-    return [k for k in arcs if assignment[by_index[k].source] - 1e-9 <= t <= assignment[by_index[k].target] + 1e-9]
-

@@ -226,7 +226,6 @@ class JointEvaluator(ConstraintEvaluator):
         self.region = region
         self.margin = max(0.0, min(ANGLE_MARGIN, 0.5 * _thickness(constraint.region)))
         self.tolerance = ANGLE_TOLERANCE
-        self._active_q: np.ndarray | None = None
 
     def _values(self, kin: Kinematics) -> tuple[float, ...]:
         q = kin.q_full

@@ -44,7 +44,6 @@ class Kinematics:
         self.active_v = np.asarray(active_v, dtype=int)
         self.q_full = np.array(base_q, dtype=float)
         self._jac_cache: dict[int, np.ndarray] = {}
-        self._with_jacobians = False
 
     @property
     def dof(self) -> int:
@@ -65,7 +64,6 @@ class Kinematics:
             pin.forwardKinematics(self.model, self.data, self.q_full)
         pin.updateFramePlacements(self.model, self.data)
         self._jac_cache.clear()
-        self._with_jacobians = jacobians
 
     def placement(self, att: Attachment) -> pin.SE3:
         """World placement of an attachment at the last :meth:`update`."""

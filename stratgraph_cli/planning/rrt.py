@@ -146,10 +146,8 @@ class TDCSPRRT:
         self.projector = Projector(space.kin, space.lower, space.upper, self.options.projection, rng)
         self.weights = 1.0 / space.velocity
         self.stats = Statistics()
-        self.into_target = [k for k in self.arcs if self._arc(k).target == tdcsp.target]
-
-    def _arc(self, k: int):
-        return self.tdcsp.arcs[k] if self.tdcsp.arcs[k].index == k else next(a for a in self.tdcsp.arcs if a.index == k)
+        by_index = {a.index: a for a in tdcsp.arcs}
+        self.into_target = [k for k in self.arcs if by_index[k].target == tdcsp.target]
 
     # ---- the temporal side of a node ---------------------------------------------------
     def _evaluators(self, arcs: list[int]):

@@ -5,7 +5,6 @@ limits); the same seed reproduces the same trajectory; the CLI's exit codes."""
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 import pytest
