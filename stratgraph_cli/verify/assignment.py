@@ -117,10 +117,12 @@ class Unplaced:
     node: str
     arc: TemporalArc | None
     reason: str
-    #: when the arc's domain constraints are to blame: the times its source can have (s)
+    #: when an arc is to blame: the times its source can have (s)
     source_times: IntervalUnion | None = None
     #: the arcs into the source, whose constraints may have cut those times short
     feeding: tuple[TemporalArc, ...] = ()
+    #: True when the arc's interval (not its domain constraints) cannot be met
+    temporal: bool = False
 
 
 @dataclass
@@ -274,13 +276,14 @@ class AssignmentSearch:
         label = arc.label or f"{arc.source} -> {arc.target}"
         source = domains[arc.source]
         temporal = table.forward(self.rel, source, ok=np.ones(self.n, dtype=bool))
-        if not (temporal & own).any():
-            where = "the end of the trajectory" if var == self.tdcsp.target else f"a time in the window of {var}"
-            return Unplaced(var, arc, f"arc {label}: no duration in {_intervals(arc.intervals)} from "
-                                      f"{arc.source} at {times_text(time_union(self.times, source))} reaches {where}")
         feeding = tuple(t.arc for t in self.tables if t.arc.target == arc.source)
-        return Unplaced(var, arc, f"arc {label}: its constraints fail before {var} can be reached",
-                        time_union(self.times, source), feeding)
+        reach = time_union(self.times, source)
+        if not (temporal & own).any():
+            where = (f"the end of the trajectory ({self.times[-1]:.3f} s)" if var == self.tdcsp.target
+                     else f"a time in the window of {var}")
+            return Unplaced(var, arc, f"arc {label}: no duration in {_intervals(arc.intervals)} from "
+                                      f"{arc.source} at {times_text(reach)} reaches {where}", reach, feeding, True)
+        return Unplaced(var, arc, f"arc {label}: its constraints fail before {var} can be reached", reach, feeding)
 
 
 def _intervals(intervals) -> str:

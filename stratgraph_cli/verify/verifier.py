@@ -230,63 +230,70 @@ def _judge(report: Report, tdcsp: TDCSP, grid: np.ndarray, traces: list[Constrai
     report.consistent = False
 
 
-def _first_failure(trace: ConstraintTrace, grid: np.ndarray, start: int) -> Issue | None:
+def _first_failure(trace: ConstraintTrace, grid: np.ndarray, start: int, label: str) -> Issue | None:
     """The first run of samples from ``start`` on where ``trace`` fails, as an issue."""
-    bad = np.flatnonzero(trace.distance[start:] > trace.tolerance)
-    if not bad.size:
-        return None
-    a = start + int(bad[0])
-    issues = _failing_spans(trace, grid, a, len(grid) - 1, "", first_only=True)
+    issues = _failing_spans(trace, grid, start, len(grid) - 1, label, first_only=True)
     return issues[0] if issues else None
 
 
 def _explain(unplaced, grid: np.ndarray, checked: list[ConstraintTrace]) -> tuple[Issue, list[Issue]]:
     """The issue naming the node that could not be placed, and the constraint failures
-    responsible (the first failure of the blamed arc's constraints after its source can
-    be reached; for a node's own constraints, also what cut the node's times short)."""
-    arc = unplaced.arc
-    reason, found = unplaced.reason, []
-    if arc is not None and unplaced.source_times is not None and unplaced.source_times:
-        reach = unplaced.source_times
-        label = _arc_label(arc)
-        own = [t for t in checked if t.arc == arc.index]
-        if arc.node is not None:
-            mask = np.zeros(len(grid), dtype=bool)
-            for lo, hi in reach:
-                mask |= (grid >= lo - 1e-9) & (grid <= hi + 1e-9)
-            never = [t for t in own if not (t.holds(len(grid)) & mask).any()]
-            names = ", ".join(constraint_text(t.constraint) for t in never) or "its constraints"
-            reason = f"node {arc.node}: {names} holds at none of the times {arc.node} can be reached ({times_text(reach)})"
-            after = int(np.searchsorted(grid, reach.hi + 1e-9))
-            if after < len(grid):
-                cuts = [(i, t) for t in checked if t.arc in {f.index for f in unplaced.feeding}
-                        for i in [_first_failure(t, grid, after)] if i is not None and i.start <= grid[after] + 1e-9]
-                for issue, trace in cuts:
-                    issue.arc = _arc_label(next(f for f in unplaced.feeding if f.index == trace.arc))
-                    found.append(issue)
-                if cuts:
-                    issue = cuts[0][0]
-                    reason += (f"; no later time because on arc {issue.arc} {issue.what} fails from "
-                               f"{issue.start:.3f} s (by up to {amount_text(issue)})")
-            for trace in never:
-                issue = _first_failure(trace, grid, int(np.searchsorted(grid, reach.lo - 1e-9)))
-                if issue is not None:
-                    issue.arc = label
-                    found.append(issue)
-        else:
-            start = int(np.searchsorted(grid, reach.lo - 1e-9))
-            failures = [i for i in (_first_failure(t, grid, start) for t in own) if i is not None]
-            failures.sort(key=lambda i: i.start)
-            for issue in failures:
-                issue.arc = label
-            found += failures[:1]
-            if failures:
-                first = failures[0]
-                reason = (f"arc {label}: {first.what} fails at {first.start:.3f} s (by up to {amount_text(first)}), "
-                          f"before {node_name(unplaced.node)} can be reached ({arc.source} is reached from "
-                          f"{reach.lo:.3f} s)")
-    issue = Issue("unplaced", node_name(unplaced.node), arc=_arc_label(arc) if arc is not None else None, detail=reason)
-    return issue, found
+    responsible: the first failure of the blamed arc's constraints after its source can
+    be reached, and, for a node's own constraints or an interval that cannot be met, the
+    failure on an arc into the source that cut the source's times short."""
+    arc, reach = unplaced.arc, unplaced.source_times
+    found: list[Issue] = []
+    if arc is None or not reach:
+        return Issue("unplaced", node_name(unplaced.node), detail=unplaced.reason), found
+    label = _arc_label(arc)
+    own = [t for t in checked if t.arc == arc.index]
+    start = int(np.searchsorted(grid, reach.lo - 1e-9))
+    reason = unplaced.reason
+    if not unplaced.temporal and arc.node is not None:
+        inside = np.zeros(len(grid), dtype=bool)
+        for lo, hi in reach:
+            inside |= (grid >= lo - 1e-9) & (grid <= hi + 1e-9)
+        never = [t for t in own if not (t.holds(len(grid)) & inside).any()]
+        names = ", ".join(constraint_text(t.constraint) for t in never) or "its constraints"
+        reason = f"node {arc.node}: {names} holds at none of the times {arc.node} can be reached ({times_text(reach)})"
+        for trace in never:
+            issue = _first_failure(trace, grid, start, label)
+            if issue is not None:
+                k = int(np.argmin(np.where(inside, trace.distance, np.inf)))
+                closest = Issue(issue.kind, issue.what, amount=float(trace.distance[k]), unit=trace.unit)
+                issue.detail = f"closest {amount_text(closest)} outside at {grid[k]:.3f} s"
+                found.append(issue)
+    elif not unplaced.temporal:
+        failures = sorted((i for i in (_first_failure(t, grid, start, label) for t in own) if i is not None),
+                          key=lambda i: i.start)
+        if failures:
+            first = failures[0]
+            found.append(first)
+            reason = (f"arc {label}: {first.what} fails at {first.start:.3f} s (by up to {amount_text(first)}), "
+                      f"before {node_name(unplaced.node)} can be reached ({arc.source} is reached from "
+                      f"{reach.lo:.3f} s)")
+    if unplaced.temporal or arc.node is not None:
+        cut = _cut_short(unplaced, grid, checked)
+        if cut is not None:
+            found.append(cut)
+            reason += (f"; {arc.source} is reached no later because on arc {cut.arc} {cut.what} fails from "
+                       f"{cut.start:.3f} s (by up to {amount_text(cut)})")
+    return Issue("unplaced", node_name(unplaced.node), arc=label, detail=reason), found
+
+
+def _cut_short(unplaced, grid: np.ndarray, checked: list[ConstraintTrace]) -> Issue | None:
+    """The constraint of an arc into the blamed arc's source that fails right after the
+    last time the source can be reached (what ends its times), if one does."""
+    after = int(np.searchsorted(grid, unplaced.source_times.hi + 1e-9))
+    if after >= len(grid):
+        return None
+    feeding = {f.index: f for f in unplaced.feeding}
+    for trace in checked:
+        if trace.arc in feeding:
+            issue = _first_failure(trace, grid, after, _arc_label(feeding[trace.arc]))
+            if issue is not None and issue.start <= grid[after] + 1e-9:
+                return issue
+    return None
 
 
 def _claimed_issues(tdcsp: TDCSP, grid: np.ndarray, checked: list[ConstraintTrace],

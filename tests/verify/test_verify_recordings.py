@@ -26,7 +26,7 @@ def _run(path):
     return read_recording(path, {JOINT_STATES_TOPIC: JOINT_STATES_SUBJECT})
 
 
-def test_an_exported_run_verifies_like_its_json(planned, tdcsp, robot, scene, kb, tmp_path):
+def test_an_exported_run_verifies_like_its_json(planned, trajectory, tdcsp, robot, scene, kb, tmp_path):
     path = tmp_path / "run.mcap"
     export_mcap(planned, robot, scene, path)
     assert recording_metadata(path)["robot"] == "kuka-schunk"
@@ -34,8 +34,10 @@ def test_an_exported_run_verifies_like_its_json(planned, tdcsp, robot, scene, kb
     from_mcap = verify_recording(_run(path), tdcsp, kb, robot, scene)
     assert from_mcap.mode == "robot recording"
     assert from_json.consistent and from_mcap.consistent
-    for node, t in from_json.node_times.items():
-        assert from_mcap.node_times[node] == pytest.approx(t, abs=0.05)
+    # the node times found on the recording (no times claimed there) hold for the JSON too
+    assert set(from_mcap.node_times) == set(from_json.node_times)
+    trajectory.node_times = dict(from_mcap.node_times)
+    assert verify_trajectory(trajectory, tdcsp, robot, scene).claimed_consistent is True
 
 
 def test_a_broken_run_is_rejected_from_mcap_as_from_json(trajectory, tdcsp, robot, scene, kb, tmp_path):
