@@ -191,3 +191,25 @@ def test_library_strategy_plans_on_its_robot(source, strategy, robot_name, scene
     for branch in trajectory.branches:  # a branch starts where the nominal path is at the arc's source
         k = int(np.argmin(np.abs(trajectory.times - trajectory.node_times[branch.source])))
         np.testing.assert_allclose(branch.path.positions[0], trajectory.positions[k], atol=1e-9)
+
+
+def test_the_plain_rrt_baseline_plans_free_motions_but_not_constrained_ones(tmp_path):
+    """Table II's gap: the baseline finds a motion to a goal region, but not one whose
+    whole path must stay in corridors (D2.1)."""
+    from stratgraph_cli import resources
+    from stratgraph_cli.lang.compiler import load_tdcsp
+
+    robot = load_robot("kuka-schunk")
+    scene = load_scene(resources.scenes_dir() / "d2_table.yaml", robot)
+    source = tmp_path / "reach.sg"
+    source.write_text('use Box from "objects"\n'
+                      "strategy Reach(object: Box) {\n    start s\n    target t {\n"
+                      "        object.r in Sphere(r0 = 0 m, r1 = 60 mm) at world * Pose(xyz = [700 mm, -100 mm, 1 m], rpy = [0 deg, 0 deg, 0 deg])\n    }\n"
+                      "    s -> t [0 s, 10 s] { }\n}\n")
+    reach = load_tdcsp(source)
+    trajectory = plan(reach, robot, scene, seed=0, timeout=20, planner="rrt")
+    check_trajectory(trajectory, reach, robot, scene)
+    assert trajectory.planner.name == "rrt"
+    corridors = load_tdcsp(resources.strategies_dir() / "d2_bypass.sg", "D2_1")
+    with pytest.raises(PlanningFailed):
+        plan(corridors, robot, scene, seed=0, timeout=2, planner="rrt")

@@ -1,0 +1,60 @@
+"""Projection onto region constraints: Newton–Raphson (pseudo-inverse) and Stilman's RGD."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from stratgraph_cli.model.constraints import ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec
+from stratgraph_cli.planning.projection import Projector
+from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.pose import Pose
+
+
+@pytest.fixture(scope="module")
+def space(pour_tdcsp, panda, panda_scene):
+    return PlanningSpace(pour_tdcsp, panda, panda_scene)
+
+
+def _constraints(space):
+    above = DomainConstraint(ConstrainedObject("bottle", Quantity.POSITION, "opening"),
+                             RegionSpec(RegionKind.CUBE, (("r", (0.05, 0.05, 0.05)),), FrameRef(None, None, Pose((0.5, 0.1, 0.4)))))
+    upright = DomainConstraint(ConstrainedObject("bottle", Quantity.ORIENTATION),
+                               RegionSpec(RegionKind.CONE, (("a0", 0.0), ("a1", math.radians(20)), ("h", 1.0))))
+    return (space.compile(above), space.compile(upright))
+
+
+@pytest.mark.parametrize("method", ["newton", "rgd"])
+def test_projection_lands_inside_every_region(space, method):
+    evaluators = _constraints(space)
+    projector = Projector(space.kin, space.lower, space.upper, method, np.random.default_rng(0))
+    rng = np.random.default_rng(1)
+    landed = 0
+    for _ in range(10):
+        q = projector.project(space.random_configuration(rng), evaluators)
+        if q is None:
+            continue
+        landed += 1
+        assert np.all(q >= space.lower) and np.all(q <= space.upper)
+        space.kin.update(q)
+        assert all(e.distance(space.kin) <= e.tolerance for e in evaluators)
+    assert landed >= (6 if method == "newton" else 3)
+
+
+def test_newton_goes_strictly_inside_not_onto_the_boundary(space):
+    evaluators = _constraints(space)
+    projector = Projector(space.kin, space.lower, space.upper)
+    q = projector.project(space.start, evaluators)
+    assert q is not None
+    space.kin.update(q)
+    assert evaluators[0].margin > 0
+    assert evaluators[0].distance(space.kin) < 0 and evaluators[1].distance(space.kin) < 0
+
+
+def test_an_unreachable_region_is_reported_as_none(space):
+    far = DomainConstraint(ConstrainedObject("H1", Quantity.POSITION),
+                           RegionSpec(RegionKind.SPHERE, (("r0", 0.0), ("r1", 0.05)), FrameRef(None, None, Pose((3.0, 0.0, 0.0)))))
+    projector = Projector(space.kin, space.lower, space.upper)
+    assert projector.project(space.start, (space.compile(far),)) is None
