@@ -151,6 +151,8 @@ class AssignmentSearch:
         self.budget = budget
         self.preferred = {v: int(np.argmin(np.abs(self.times - t))) for v, t in (preferred or {}).items()
                           if v in tdcsp.variables}
+        self._spent = 0  # arc-consistency passes of the depth-first search
+        self._deepest: str | None = None  # the deepest variable a choice failed at
         self._touching: dict[str, list[int]] = {v: [] for v in self.variables}
         for k, table in enumerate(self.tables):
             self._touching[table.arc.source].append(k)
@@ -196,7 +198,7 @@ class AssignmentSearch:
         if any(not d.any() for d in domains.values()) or self.propagate(domains) is not None:
             return SearchResult(None, self.explain())
         root = {v: time_union(self.times, d) for v, d in domains.items()}
-        self._spent = 0
+        self._spent, self._deepest = 0, None
         found = self._assign(domains, 0)
         if found is None:
             exhausted = self._spent >= self.budget
@@ -206,8 +208,6 @@ class AssignmentSearch:
         assignment = {v: float(self.times[i]) for v, i in found.items()}
         self._check_temporal(assignment)
         return SearchResult(assignment, None, False, root)
-
-    _deepest: str | None = None
 
     def _candidates(self, var: str, domain: np.ndarray) -> np.ndarray:
         idx = np.flatnonzero(domain)

@@ -70,6 +70,8 @@ class Report:
     issues: list[Issue] = field(default_factory=list)
     unchecked: list[str] = field(default_factory=list)
     checked_constraints: int = 0
+    #: conditional arcs: from, to, priority, condition texts, and "holds" (spans, s) or "unchecked"
+    conditions: list[dict] = field(default_factory=list)
 
     @property
     def exit_code(self) -> int:
@@ -96,6 +98,7 @@ class Report:
             "checked_constraints": self.checked_constraints,
             "unchecked": list(self.unchecked),
             "issues": [i.to_dict() for i in sorted(self.issues, key=_order)],
+            "conditions": self.conditions,
         }
 
 
@@ -169,5 +172,12 @@ def render(report: Report, console) -> None:
             source = Path(issue.source.rsplit(":", 1)[0]).name + ":" + issue.source.rsplit(":", 1)[1] if issue.source else ""
             table.add_row(issue.kind, issue.what, _span(issue), amount_text(issue), place, source)
         console.print(table)
+    for cond in report.conditions:
+        head = f"condition {cond['from']} -> {cond['to']} (priority {cond['priority']})"
+        if "unchecked" in cond:
+            console.print(f"{head}: not checked ({cond['unchecked']})", style="yellow")
+        else:
+            spans = times_text((a, b) for a, b in cond["holds"])
+            console.print(f"{head}: holds at {spans}" if cond["holds"] else f"{head}: never holds")
     for note in report.unchecked:
         console.print(f"not checked: {note}", style="yellow")

@@ -46,7 +46,8 @@ UNITS = {Quantity.POSITION: "m", Quantity.ORIENTATION: "rad", Quantity.JOINTS: "
 
 @dataclass
 class ConstraintTrace:
-    """One domain constraint of arc ``arc`` (TemporalArc.index) along the grid.
+    """One domain constraint along the grid; ``arc`` is its key (see :func:`keyed_constraints`:
+    the TemporalArc.index, or −1 − k for conditional arc k).
 
     ``distance`` is None when the constraint cannot be checked from the data (``note``
     says why); such a constraint does not restrict the node times.
@@ -72,11 +73,20 @@ class ConstraintTrace:
         return self.distance <= self.tolerance
 
 
+def keyed_constraints(tdcsp: TDCSP) -> list[tuple[int, DomainConstraint]]:
+    """Every domain constraint of the TDCSP with its key: the arc index (≥ 0) for an arc's
+    constraints, −1 − k for the condition of conditional arc k."""
+    out = [(arc.index, c) for arc in tdcsp.arcs for c in arc.constraints]
+    out += [(-1 - k, c) for k, cond in enumerate(tdcsp.conditions) for c in cond.condition]
+    return out
+
+
 def arc_masks(tdcsp: TDCSP, traces: list[ConstraintTrace], n: int) -> dict[int, np.ndarray]:
     """Per arc index: the samples at which all of its checkable constraints hold."""
     out = {a.index: np.ones(n, dtype=bool) for a in tdcsp.arcs}
     for trace in traces:
-        out[trace.arc] &= trace.holds(n)
+        if trace.arc in out:
+            out[trace.arc] &= trace.holds(n)
     return out
 
 
@@ -90,7 +100,7 @@ def _region(c: DomainConstraint, dim: int | None = None):
 # ---- robot: kinematics along joint configurations ------------------------------------
 def robot_traces(tdcsp: TDCSP, space, grid: np.ndarray, configs: np.ndarray,
                  forces: dict[str, np.ndarray] | None = None) -> list[ConstraintTrace]:
-    """Traces of every domain constraint of ``tdcsp`` for full robot configurations
+    """Traces of every domain constraint of ``tdcsp`` (arcs and conditions) for full robot configurations
     ``configs`` (one row per grid time) in the planning ``space`` (robot + scene).
 
     ``forces`` maps a sensor (``F1``) to recorded forces (len(grid), 3) in its frame.
@@ -99,21 +109,20 @@ def robot_traces(tdcsp: TDCSP, space, grid: np.ndarray, configs: np.ndarray,
     pending: list[tuple[int, DomainConstraint, object]] = []
     traces: list[ConstraintTrace] = []
     velocity_points: dict[tuple, object] = {}
-    for arc in tdcsp.arcs:
-        for c in arc.constraints:
-            q = c.obj.quantity
-            if q is Quantity.FORCE:
-                traces.append(_force_trace(arc.index, c, space, grid, configs, forces or {}))
-                continue
-            try:
-                if q is Quantity.VELOCITY:
-                    attachment = space.attachment(c.obj.subject, c.obj.frame, str(c))
-                    velocity_points[(arc.index, len(pending))] = attachment
-                    pending.append((arc.index, c, None))
-                else:
-                    pending.append((arc.index, c, space.compile(c)))
-            except PlanningFailed as exc:
-                raise InputError(f"{c.span or c}: {exc}") from None
+    for key, c in keyed_constraints(tdcsp):
+        q = c.obj.quantity
+        if q is Quantity.FORCE:
+            traces.append(_force_trace(key, c, space, grid, configs, forces or {}))
+            continue
+        try:
+            if q is Quantity.VELOCITY:
+                attachment = space.attachment(c.obj.subject, c.obj.frame, str(c))
+                velocity_points[(key, len(pending))] = attachment
+                pending.append((key, c, None))
+            else:
+                pending.append((key, c, space.compile(c)))
+        except PlanningFailed as exc:
+            raise InputError(f"{c.span or c}: {exc}") from None
     n = len(grid)
     distances = np.zeros((len(pending), n))
     points = {key: np.zeros((n, 3)) for key in velocity_points}
@@ -169,27 +178,26 @@ def _bound(c: DomainConstraint, bindings: dict[str, str]) -> tuple:
 
 
 def recording_traces(tdcsp: TDCSP, observer, bindings: dict[str, str]) -> list[ConstraintTrace]:
-    """Traces of every domain constraint of ``tdcsp`` from a recording's ``observer``
+    """Traces of every domain constraint of ``tdcsp`` (arcs and conditions) from a recording's ``observer``
     (learning.signals.Observer), strategy parameters bound to subjects by ``bindings``.
 
     A constraint whose subject's data is not in the recording (no wrench of ``F1``, no
     joint states of ``G1``) is not checkable.
     """
     traces = []
-    for arc in tdcsp.arcs:
-        for c in arc.constraints:
-            obj, frame = _bound(c, bindings)
-            try:
-                if obj.quantity is Quantity.ORIENTATION and c.region.kind is RegionKind.CUBE:
-                    world_obj = observer.frame_matrices(FrameRef(obj.subject, obj.frame))[:, :3, :3]
-                    world_region = observer.frame_matrices(frame)[:, :3, :3]
-                    relative = np.einsum("nji,njk->nik", world_region, world_obj)
-                    values = Rotation.from_matrix(relative).as_rotvec()
-                else:
-                    values = observer.values(obj, frame)
-            except InputError as exc:
-                traces.append(ConstraintTrace(arc.index, c, None, str(exc).split(": ", 1)[-1]))
-                continue
-            region = _region(c, dim=values.shape[1] if obj.quantity is Quantity.JOINTS else None)
-            traces.append(ConstraintTrace(arc.index, c, np.asarray(region.distance(values), dtype=float)))
+    for key, c in keyed_constraints(tdcsp):
+        obj, frame = _bound(c, bindings)
+        try:
+            if obj.quantity is Quantity.ORIENTATION and c.region.kind is RegionKind.CUBE:
+                world_obj = observer.frame_matrices(FrameRef(obj.subject, obj.frame))[:, :3, :3]
+                world_region = observer.frame_matrices(frame)[:, :3, :3]
+                relative = np.einsum("nji,njk->nik", world_region, world_obj)
+                values = Rotation.from_matrix(relative).as_rotvec()
+            else:
+                values = observer.values(obj, frame)
+        except InputError as exc:
+            traces.append(ConstraintTrace(key, c, None, str(exc).split(": ", 1)[-1]))
+            continue
+        region = _region(c, dim=values.shape[1] if obj.quantity is Quantity.JOINTS else None)
+        traces.append(ConstraintTrace(key, c, np.asarray(region.distance(values), dtype=float)))
     return traces

@@ -46,10 +46,13 @@ def _space(tdcsp: TDCSP, robot, scene):
     from stratgraph_cli.model.constraints import Quantity
     from stratgraph_cli.planning.space import PlanningSpace
 
-    arcs = tuple(replace(a, constraints=tuple(c for c in a.constraints if c.obj.quantity is not Quantity.FORCE))
-                 for a in tdcsp.arcs)
+    def placed(constraints) -> tuple:
+        return tuple(c for c in constraints if c.obj.quantity is not Quantity.FORCE)
+
+    arcs = tuple(replace(a, constraints=placed(a.constraints)) for a in tdcsp.arcs)
+    extra = [c for cond in tdcsp.conditions for c in placed(cond.condition)]
     try:
-        return PlanningSpace(replace(tdcsp, arcs=arcs), robot, scene)
+        return PlanningSpace(replace(tdcsp, arcs=arcs), robot, scene, extra=extra)
     except PlanningFailed as exc:
         raise InputError(f"{scene.path}: {exc}") from None
 
@@ -206,6 +209,8 @@ def _indices(grid: np.ndarray, times: dict[str, float]) -> dict[str, int]:
 def _judge(report: Report, tdcsp: TDCSP, grid: np.ndarray, traces: list[ConstraintTrace],
            claimed: dict[str, float] | None) -> None:
     """Search node times and fill ``report``: verdict, node times, constraint issues."""
+    report.conditions = _conditions(tdcsp, grid, [t for t in traces if t.arc < 0])
+    traces = [t for t in traces if t.arc >= 0]
     checked = [t for t in traces if t.distance is not None]
     report.checked_constraints = len(checked)
     report.unchecked = [f"{constraint_text(t.constraint)} ({_source_line(t.constraint) or 'no source'}): {t.note}"
@@ -294,6 +299,26 @@ def _cut_short(unplaced, grid: np.ndarray, checked: list[ConstraintTrace]) -> Is
             if issue is not None and issue.start <= grid[after] + 1e-9:
                 return issue
     return None
+
+
+def _conditions(tdcsp: TDCSP, grid: np.ndarray, traces: list[ConstraintTrace]) -> list[dict]:
+    """When each conditional arc's condition holds (§IX: monitoring an execution), or
+    why it cannot be checked; informational, not part of the verdict."""
+    out = []
+    for k, cond in enumerate(tdcsp.conditions):
+        own = [t for t in traces if t.arc == -1 - k]
+        entry = {"from": node_name(cond.source), "to": cond.target, "priority": cond.priority,
+                 "condition": [constraint_text(c) for c in cond.condition]}
+        missing = [t for t in own if t.distance is None]
+        if missing:
+            entry["unchecked"] = missing[0].note
+        else:
+            mask = np.ones(len(grid), dtype=bool)
+            for t in own:
+                mask &= t.holds(len(grid))
+            entry["holds"] = [[float(grid[a]), float(grid[b])] for a, b in runs(mask)]
+        out.append(entry)
+    return out
 
 
 def _claimed_issues(tdcsp: TDCSP, grid: np.ndarray, checked: list[ConstraintTrace],

@@ -101,3 +101,31 @@ def test_forces_are_checked_on_recorded_wrenches(kb, tmp_path):
     report = verify_recording(demo, load_tdcsp(tight), kb)
     assert not report.consistent
     assert any(i.what.startswith("F1.f in Sphere") for i in report.issues if i.kind == "constraint")
+
+
+def test_conditions_of_conditional_arcs_are_monitored_on_a_recording(kb, tmp_path):
+    """§IX: when the condition of a conditional arc holds along a recorded execution."""
+    from stratgraph_cli.lang.compiler import load_tdcsp
+
+    demo = read_recording(DEMOS / "pour_in_1.mcap")
+    wrench = demo.tracks["F1"].wrench
+    norm = np.linalg.norm(wrench.forces, axis=1)
+    threshold = float(np.percentile(norm, 80))
+    source = tmp_path / "monitor.sg"
+    source.write_text('use Bottle from "objects"\n'
+                      "strategy Monitor(bottle: Bottle) {\n    start s\n    target t\n    node a, b\n"
+                      "    s -> a [0 s, 60 s] { }\n    a -> b [0 s, 60 s] { }\n    b -> t [0 s, 60 s] { }\n"
+                      f"    cond a -> b priority 3 when {{ F1.f in Sphere(r0 = {threshold:.4f} N, r1 = 1000 N) at world }}\n}}\n")
+    report = verify_recording(demo, load_tdcsp(source), kb)
+    assert report.consistent
+    (cond,) = report.conditions
+    assert (cond["from"], cond["to"], cond["priority"]) == ("a", "b", 3)
+    assert cond["holds"]
+    for lo, hi in cond["holds"]:
+        middle = 0.5 * (lo + hi)
+        force = np.linalg.norm([np.interp(middle, wrench.times, wrench.forces[:, k]) for k in range(3)])
+        assert force >= threshold - 1e-3
+    outside = [t for t in np.linspace(0, demo.duration, 50)
+               if not any(lo - 0.01 <= t <= hi + 0.01 for lo, hi in cond["holds"])]
+    assert all(np.linalg.norm([np.interp(t, wrench.times, wrench.forces[:, k]) for k in range(3)]) < threshold + 1e-3
+               for t in outside)
