@@ -70,14 +70,14 @@ def _thickness(spec: RegionSpec) -> float:
     return min((p["a1"] - p["a0"]) / 2, p["h"] / 2)
 
 
-def _point_row(kin: Kinematics, frame: int | None, origin: np.ndarray, x: np.ndarray, g: np.ndarray) -> np.ndarray | None:
-    """gᵀ·J of the material point at ``x`` fixed to ``frame`` (origin at ``origin``), or None."""
-    if frame is None:
-        return None
-    jac = kin.jacobian(frame)
-    r = x - origin
-    rxg = (r[1] * g[2] - r[2] * g[1], r[2] * g[0] - r[0] * g[2], r[0] * g[1] - r[1] * g[0])
-    return g @ jac[:3] + np.asarray(rxg) @ jac[3:]
+def _point_row(kin: Kinematics, frame: int, x, g) -> np.ndarray:
+    """gᵀ·J of the material point at ``x`` fixed to pinocchio frame ``frame`` (one product
+    [g, r × g]ᵀ·J with r = x − the frame's origin; x and g are 3-sequences)."""
+    o = kin.data.oMf[frame].translation
+    r0, r1, r2 = x[0] - o[0], x[1] - o[1], x[2] - o[2]
+    g0, g1, g2 = g
+    w = np.array((g0, g1, g2, r1 * g2 - r2 * g1, r2 * g0 - r0 * g2, r0 * g1 - r1 * g0))
+    return w @ kin.jacobian(frame)
 
 
 class ConstraintEvaluator:
@@ -117,28 +117,28 @@ class PositionEvaluator(ConstraintEvaluator):
         self.margin = max(0.0, min(POSITION_MARGIN, 0.5 * _thickness(constraint.region)))
         self.tolerance = POSITION_TOLERANCE
         self._moves = obj.moves or region_frame.moves
+        self._offset = obj.local.translation.copy()  # the point in its frame
 
     def _local(self, kin: Kinematics):
-        x = kin.placement(self.obj).translation
+        x = kin.data.oMf[self.obj.frame].act(self._offset) if self.obj.frame is not None else self._offset
         frame = kin.placement(self.region_frame)
-        return x, frame, frame.actInv(x)
+        return x, frame, frame.actInv(x).tolist()
 
     def distance(self, kin: Kinematics) -> float:
-        _, _, local = self._local(kin)
-        return self.region.distance_one((local[0], local[1], local[2]))
+        return self.region.distance_one(self._local(kin)[2])
 
     def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
         x, frame, local = self._local(kin)
-        d, g_local = self.region.distance_and_gradient_one((local[0], local[1], local[2]))
+        d, g_local = self.region.distance_and_gradient_one(local)
         row = np.zeros(kin.dof)
         if not self._moves:
             return d, row
-        g = frame.rotation @ np.asarray(g_local)
-        own = _point_row(kin, self.obj.frame, kin.data.oMf[self.obj.frame].translation, x, g) if self.obj.moves else None
-        if own is not None:
-            row += own
+        g = (frame.rotation @ np.asarray(g_local)).tolist()
+        x = x.tolist()
+        if self.obj.moves:
+            row += _point_row(kin, self.obj.frame, x, g)
         if self.region_frame.moves:
-            row -= _point_row(kin, self.region_frame.frame, kin.data.oMf[self.region_frame.frame].translation, x, g)
+            row -= _point_row(kin, self.region_frame.frame, x, g)
         return d, row
 
 
@@ -155,12 +155,16 @@ class DirectionConeEvaluator(ConstraintEvaluator):
         p = constraint.region.param_dict
         self.margin = max(0.0, min(ANGLE_MARGIN, 0.5 * (min(p["a1"], math.pi) - p["a0"])))
         self.tolerance = ANGLE_TOLERANCE
+        self._axis = obj.local.rotation @ self.axis  # the axis in the object's moving frame
+        self._frame = region_frame.local.rotation.copy()  # the region's rotation in its frame
 
     def _direction(self, kin: Kinematics):
-        a = kin.placement(self.obj).rotation @ self.axis
-        frame = kin.placement(self.region_frame).rotation
-        local = frame.T @ a
-        return a, frame, (local[0], local[1], local[2])
+        a = kin.data.oMf[self.obj.frame].rotation @ self._axis if self.obj.frame is not None else self._axis
+        if self.region_frame.frame is None:
+            frame = self._frame
+        else:
+            frame = kin.data.oMf[self.region_frame.frame].rotation @ self._frame
+        return a, frame, (frame.T @ a).tolist()
 
     def distance(self, kin: Kinematics) -> float:
         return self.region.distance_one(self._direction(kin)[2])
