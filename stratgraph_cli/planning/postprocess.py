@@ -128,12 +128,14 @@ class PathTools:
         """(sample times, configurations, number of faulty samples).
 
         Samples are every waypoint, every ``step`` seconds and every node time. A sample is
-        faulty when it leaves C(t) and cannot be projected back, or when it or the motion
-        from the previous sample collides (checked every 0.02 rad).
+        faulty when it leaves C(t) and cannot be projected back, when it or the motion
+        from the previous sample collides (checked every 0.02 rad), or when that motion
+        exceeds the velocity limits.
         """
         t0, t1 = float(times[0]), float(times[-1])
         grid = np.arange(t0, t1, step) if t1 > t0 else np.array([t0])
         stamps = np.unique(np.concatenate((grid, times, [v for v in assignment.values() if t0 <= v <= t1])))
+        stamps = stamps[np.concatenate(([True], np.diff(stamps) > 1e-9))]  # times equal up to rounding once
         out = np.empty((len(stamps), configs.shape[1]))
         faulty = 0
         for n, t in enumerate(stamps):
@@ -154,6 +156,8 @@ class PathTools:
                     ok = False
             if self.space.in_collision(q) or (n > 0 and self._edge_collides(out[n - 1], q, 0.02)):
                 ok = False
+            if n > 0 and self.space.motion_time(out[n - 1], q) > (t - stamps[n - 1]) * (1.0 + 1e-6) + 1e-9:
+                ok = False  # a projected sample jumped faster than the velocity limits allow
             faulty += 0 if ok else 1
             out[n] = q
         return stamps, out, faulty
