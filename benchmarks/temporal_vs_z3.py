@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
             agree += result.consistent == reference and reference is not None
             sat += reference is True
             print(f"\r  R={ratio:g} {i + 1}/{args.instances}", end="", file=sys.stderr, flush=True)
-        print("\r", end="", file=sys.stderr)
+        print("\r" + " " * 40 + "\r", end="", file=sys.stderr, flush=True)
         om, zm = statistics.median(ours), statistics.median(theirs)
         pct = 100.0 * agree / args.instances
         all_agree &= agree == args.instances

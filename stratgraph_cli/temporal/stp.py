@@ -184,16 +184,13 @@ class IncrementalSTP:
         out = self._d[s + 1]
         cand = self._cand
         np.add(d[:, u, None] + w, d[v], out=cand)
+        np.minimum(d, cand, out=out)
         if self._via is not None:
             better = self._better
             np.less(cand, d, out=better)
-            np.copyto(out, d)
-            np.copyto(out, cand, where=better)
             via = self._via[s + 1]
             np.copyto(via, self._via[s])
-            np.copyto(via, s + 1, where=better)
-        else:
-            np.minimum(d, cand, out=out)
+            np.putmask(via, better, s + 1)
         del self._edges[s + 1:]
         self._edges.append((u, v, tag))
         self.state = s + 1
