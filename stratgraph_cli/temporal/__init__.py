@@ -19,11 +19,13 @@ from stratgraph_cli.temporal.ac3 import (
     revise_target,
 )
 from stratgraph_cli.temporal.intervals import EMPTY, EVERYTHING, NONNEGATIVE, IntervalUnion
+from stratgraph_cli.temporal.network import MinimalNetwork, minimal_network
 from stratgraph_cli.temporal.problem import INVERTED_ORIGIN, Constraint, Disjunct, TemporalProblem
+from stratgraph_cli.temporal.solver import Solution, check_tdcsp, solve
 
 __all__ = [
     "DEFAULT_EPSILON", "EMPTY", "EVERYTHING", "INVERTED_ORIGIN", "NONNEGATIVE",
-    "Constraint", "Disjunct", "IntervalUnion", "Restrictions", "TemporalProblem",
-    "ac3", "by_name", "initial_restrictions", "may_be_active", "remove_inconsistent_values",
-    "restrict_at", "revise", "revise_target",
+    "Constraint", "Disjunct", "IntervalUnion", "MinimalNetwork", "Restrictions", "Solution", "TemporalProblem",
+    "ac3", "by_name", "check_tdcsp", "initial_restrictions", "minimal_network", "may_be_active", "remove_inconsistent_values",
+    "restrict_at", "revise", "revise_target", "solve",
 ]

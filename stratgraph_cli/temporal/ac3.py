@@ -183,14 +183,15 @@ def remove_inconsistent_values(problem: TemporalProblem, restrictions: Restricti
     constraints hold at the node's configuration. When not valid, the restrictions of
     both endpoints are split around ``time`` (Fig. 8) so that the arc cannot cover it.
     Returns the new restrictions, or ``None`` when a variable's restriction empties
-    (drop the node).
+    (drop the node). With ``valid`` the (arc-consistent) restrictions are returned as they are.
     """
-    return restrict_at(problem, restrictions, time, () if valid else (constraint,), epsilon=epsilon,
-                       revise_constraints=(constraint,))
+    if valid:
+        return restrictions
+    return restrict_at(problem, restrictions, time, (constraint,), epsilon=epsilon)
 
 
 def restrict_at(problem: TemporalProblem, restrictions: Restrictions, time: float, invalid: Iterable[int],
-                *, epsilon: float = DEFAULT_EPSILON, revise_constraints: Iterable[int] = ()) -> Restrictions | None:
+                *, epsilon: float = DEFAULT_EPSILON) -> Restrictions | None:
     """Batch form of :func:`remove_inconsistent_values`: split around ``time`` for every
     arc constraint in ``invalid``, then one AC-3 propagation. ``None`` if a variable empties."""
     table = arc_table(problem)
@@ -210,11 +211,6 @@ def restrict_at(problem: TemporalProblem, restrictions: Restrictions, time: floa
         if new_j != dom[j]:
             dom[j] = new_j
             changed.add(j)
-    for k in revise_constraints:
-        a = table.arc_of_constraint.get(k)
-        if a is not None:
-            _, i, j, _ = table.arcs[a]
-            changed.update((i, j))
     if not changed:
         return restrictions
     return ac3(problem, tuple(dom), changed)
