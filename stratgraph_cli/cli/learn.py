@@ -122,10 +122,7 @@ def learn(
     except ValueError as exc:
         raise InputError(f"{demos[0]}: the learned strategy cannot be written: {exc}") from None
     target = output if output is not None else demos[0].with_suffix(".sg")
-    try:
-        write_atomic(target, text)
-    except OSError as exc:
-        raise InputError(f"{target}: cannot write: {exc.strerror or exc}") from None
+    write_atomic(target, text)
     if explain:
         for line in result.explanation():
             typer.echo(line, err=True)

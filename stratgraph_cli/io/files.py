@@ -9,14 +9,28 @@ from pathlib import Path
 from stratgraph_cli.errors import InputError
 
 
+class CannotWrite(InputError, OSError):
+    """An output path that cannot be written: an input error (exit 2) and an OSError."""
+
+
 def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
     """Write ``data`` to ``path`` via a temporary file in the same folder and a rename.
 
     Either the old content or the complete new content is on disk, never a part.
+    Missing parent folders are created. A path that cannot be written raises
+    :class:`CannotWrite` ("PATH: cannot write: cause").
     """
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
     payload = data.encode("utf-8") if isinstance(data, str) else data
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        _write_via_temporary(target, payload)
+    except OSError as exc:
+        raise CannotWrite(f"{target}: cannot write: {exc.strerror or exc}") from None
+
+
+def _write_via_temporary(target: Path, payload: bytes) -> None:
+    """Write ``payload`` to a temporary file beside ``target`` and rename it over ``target``."""
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:
         os.fchmod(fd, _mode_for(target))

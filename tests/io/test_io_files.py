@@ -50,3 +50,19 @@ def test_reading_a_missing_or_binary_file_is_an_input_error(tmp_path):
     (tmp_path / "bin.sg").write_bytes(b"\xff\xfe")
     with pytest.raises(InputError, match="not UTF-8"):
         read_text(tmp_path / "bin.sg")
+
+
+@pytest.mark.parametrize("where", ["/proc/out.svg", "folder"])
+def test_an_unwritable_path_is_a_one_line_input_error(tmp_path, where):
+    target = tmp_path / where if where == "folder" else where
+    if where == "folder":
+        target.mkdir()
+    with pytest.raises(InputError, match=r"cannot write: ") as caught:
+        write_atomic(target, "data")
+    assert str(target) in str(caught.value) and "\n" not in str(caught.value)
+
+
+def test_missing_parent_folders_are_created(tmp_path):
+    target = tmp_path / "a" / "b" / "out.txt"
+    write_atomic(target, "data")
+    assert target.read_text() == "data"
