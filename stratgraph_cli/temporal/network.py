@@ -94,7 +94,10 @@ def component_networks(problem: TemporalProblem, limit: int = COMPONENT_LIMIT,
             if not complete:
                 return
 
-    visit()
+    try:
+        visit()
+    except RecursionError:  # very deep branching: give up on exactness
+        complete = False
     return leaves, complete
 
 

@@ -236,13 +236,26 @@ class _Search:
 
     def mask_at_root(self, lit: int) -> int:
         """Constraint mask of the whole derivation of a root-level literal."""
-        m = self.root_mask.get(lit)
-        if m is None:
-            m = self.kmask[lit]
-            for x in self.reason_of(lit):
-                m |= self.mask_at_root(x)
-            self.root_mask[lit] = m
-        return m
+        root_mask = self.root_mask
+        if lit in root_mask:
+            return root_mask[lit]
+        stack = [lit]
+        while stack:  # post-order over the (acyclic) reasons, without recursion
+            x = stack[-1]
+            if x in root_mask:
+                stack.pop()
+                continue
+            reasons = self.reason_of(x)
+            missing = [y for y in reasons if y not in root_mask]
+            if missing:
+                stack.extend(missing)
+                continue
+            m = self.kmask[x]
+            for y in reasons:
+                m |= root_mask[y]
+            root_mask[x] = m
+            stack.pop()
+        return root_mask[lit]
 
     # --- assignment -------------------------------------------------------------
     def assign(self, lit: int, reason, mask: int) -> tuple[set, int] | None:
