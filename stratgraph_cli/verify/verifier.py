@@ -20,7 +20,7 @@ from stratgraph_cli.errors import InputError, PlanningFailed
 from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.temporal.problem import TemporalProblem
-from stratgraph_cli.verify.assignment import AssignmentSearch, SearchResult
+from stratgraph_cli.verify.assignment import AssignmentSearch
 from stratgraph_cli.verify.phases import phase_slices, scene_phases
 from stratgraph_cli.verify.report import Issue, Report, amount_text, times_text
 from stratgraph_cli.verify.robot_checks import collision_issues, joint_limit_issues, velocity_issues
@@ -38,7 +38,7 @@ def node_name(var: str) -> str:
     return var[: -len(SPLIT_SUFFIX)] if var.endswith(SPLIT_SUFFIX) else var
 
 
-def _space(tdcsp: TDCSP, robot, scene):
+def planning_space(tdcsp: TDCSP, robot, scene):
     """The planning space of the robot and scene for the TDCSP's configuration constraints
     (forces are measured by sensors, not placed by the robot's joints)."""
     from dataclasses import replace
@@ -81,7 +81,7 @@ def _phased_traces(report: Report, tdcsp: TDCSP, phases, grid: np.ndarray, confi
     merged: list[ConstraintTrace] | None = None
     for part, scene in phase_slices(grid, phases):
         sliced = {k: v[part] for k, v in (forces or {}).items()}
-        traces = robot_traces(tdcsp, _space(tdcsp, scene.robot, scene), grid[part], configs[part], sliced)
+        traces = robot_traces(tdcsp, planning_space(tdcsp, scene.robot, scene), grid[part], configs[part], sliced)
         report.issues += collision_issues(scene, grid[part], configs[part])
         if merged is None:
             merged = traces
