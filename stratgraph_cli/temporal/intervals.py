@@ -23,15 +23,20 @@ Interval = tuple[float, float]
 
 
 def _canonical(intervals: Iterable[Interval]) -> tuple[Interval, ...]:
-    """Sort, drop empty pieces and merge overlapping or touching closed intervals."""
+    """Validate (floats, no NaN), sort, drop empty pieces and merge overlapping or touching ones."""
     pieces = []
     for lo, hi in intervals:
         lo = float(lo)
         hi = float(hi)
         if lo != lo or hi != hi:
             raise ValueError("interval bound is NaN")
-        if lo <= hi and lo != INF and hi != -INF:
-            pieces.append((lo, hi))
+        pieces.append((lo, hi))
+    return _merged(pieces)
+
+
+def _merged(pieces: list[Interval]) -> tuple[Interval, ...]:
+    """Sorted, merged tuple of float pieces (empty pieces dropped)."""
+    pieces = [p for p in pieces if p[0] <= p[1] and p[0] != INF and p[1] != -INF]
     if len(pieces) < 2:
         return tuple(pieces)
     pieces.sort()
@@ -44,6 +49,11 @@ def _canonical(intervals: Iterable[Interval]) -> tuple[Interval, ...]:
         else:
             merged.append((lo, hi))
     return tuple(merged)
+
+
+def _merge(pieces: list[Interval]) -> IntervalUnion:
+    """Canonical union of float pieces computed internally (no validation)."""
+    return IntervalUnion._from_canonical(_merged(pieces))
 
 
 class IntervalUnion:
@@ -205,7 +215,7 @@ class IntervalUnion:
             return self
         if not self.intervals:
             return other
-        return IntervalUnion(self.intervals + other.intervals)
+        return _merge(list(self.intervals + other.intervals))
 
     __or__ = union
 
@@ -250,7 +260,7 @@ class IntervalUnion:
         if len(a) == 1:
             alo, ahi = a[0]
             return IntervalUnion._from_canonical(((alo + lo, ahi + hi),))
-        return IntervalUnion((alo + lo, ahi + hi) for alo, ahi in a)
+        return _merge([(alo + lo, ahi + hi) for alo, ahi in a])
 
     def minkowski_difference(self, lo: float, hi: float) -> IntervalUnion:
         """``self ⊖ [lo, hi] = {x − d : x ∈ self, lo ≤ d ≤ hi}`` = ``self ⊕ [−hi, −lo]``.
@@ -272,13 +282,13 @@ class IntervalUnion:
         """``{x + y : x ∈ self, y ∈ other}``."""
         if len(other.intervals) == 1:
             return self.minkowski_sum(*other.intervals[0])
-        return IntervalUnion((alo + blo, ahi + bhi) for alo, ahi in self.intervals for blo, bhi in other.intervals)
+        return _merge([(alo + blo, ahi + bhi) for alo, ahi in self.intervals for blo, bhi in other.intervals])
 
     def difference_union(self, other: IntervalUnion) -> IntervalUnion:
         """``{x − y : x ∈ self, y ∈ other}``."""
         if len(other.intervals) == 1:
             return self.minkowski_difference(*other.intervals[0])
-        return IntervalUnion((alo - bhi, ahi - blo) for alo, ahi in self.intervals for blo, bhi in other.intervals)
+        return _merge([(alo - bhi, ahi - blo) for alo, ahi in self.intervals for blo, bhi in other.intervals])
 
 
 EMPTY = IntervalUnion._from_canonical(())
