@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
+from stratgraph_cli.errors import InputError
 from stratgraph_cli.io.files import write_atomic
 from stratgraph_cli.io.scene import load_scene
 from stratgraph_cli.robot import load_robot
@@ -15,15 +16,18 @@ from stratgraph_cli.robot.viewer import render_html
 
 @app.command()
 def view(
-    robot: str = typer.Option(..., "--robot", "-r", help="Robot name or robot.yaml path."),
+    robot: str | None = typer.Option(None, "--robot", "-r",
+                                     help="Robot name or robot.yaml path (default: the scene's robot)."),
     scene_file: Path | None = typer.Option(None, "--scene", "-s", help="Scene YAML (default: none)."),
     config: str | None = typer.Option(None, "--config", "-q",
                                       help="Named configuration (default: the scene's start, else home, else zeros)."),
     output: Path = typer.Option(..., "--output", "-o", help="HTML file to write."),
 ) -> None:
     """Draw the robot's and the scene's collision primitives in 3-D (drag to orbit)."""
-    loaded = load_robot(robot)
-    scene = load_scene(scene_file, loaded) if scene_file is not None else None
+    if robot is None and scene_file is None:
+        raise InputError("view: give --robot NAME, or --scene FILE of a scene that names its robot")
+    scene = load_scene(scene_file, robot) if scene_file is not None else None
+    loaded = scene.robot if scene is not None else load_robot(robot)
     if config is not None:
         q = loaded.configuration(config)
     elif scene is not None:

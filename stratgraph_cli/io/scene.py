@@ -30,7 +30,7 @@ from typing import Iterable, Mapping
 import numpy as np
 
 from stratgraph_cli import resources
-from stratgraph_cli.errors import KnowledgeBaseError, RobotError, SceneError
+from stratgraph_cli.errors import InputError, KnowledgeBaseError, RobotError, SceneError
 from stratgraph_cli.kb import KnowledgeBase, ObjectType, Primitive, load_knowledge_base
 from stratgraph_cli.pose import Pose
 from stratgraph_cli.robot.collision import CollisionWorld, WorldObject
@@ -330,8 +330,11 @@ def load_scene(path: str | Path, robot: Robot | str | Path | None = None, kb: Kn
     if robot is None:
         if not isinstance(raw.get("robot"), str):
             raise SceneError(f"{scene_path}: no robot given and the scene names none (add `robot: NAME`)")
-        robot = raw["robot"]
-    if not isinstance(robot, Robot):
+        try:
+            robot = load_robot(raw["robot"])
+        except InputError as exc:
+            raise SceneError(f"{scene_path}: robot: {exc}") from None
+    elif not isinstance(robot, Robot):
         robot = load_robot(robot)
     if kb is None:
         try:

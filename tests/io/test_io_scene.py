@@ -148,6 +148,7 @@ def test_start_collision_is_reported(tmp_path):
     (("robot: panda", "robot: panda\nlights: on"), "unknown key 'lights'"),
     (("  box: {", "  post: {"), "the name 'post' is used twice"),
     (("objects:", "objects: ["), "bad.yaml:"),
+    (("robot: panda", "robot: pandaa"), "robot: pandaa: no such robot"),
 ])
 def test_bad_scenes_give_one_line_scene_errors(tmp_path, edit, message):
     path = _write(tmp_path, SCENE.replace(*edit))

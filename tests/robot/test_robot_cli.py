@@ -84,3 +84,17 @@ def test_robot_check_reports_shared_and_idle_joints(tmp_path):
     assert result.exit_code == 1
     assert "joint right_s0 belongs to both H1 and H2" in result.stderr
     assert "H2: joint right_s0 does not move the tip left_gripper" in result.stderr
+
+
+def test_view_takes_the_robot_from_the_scene(tmp_path):
+    out = tmp_path / "scene.html"
+    result = runner.invoke(app, ["view", "--scene", str(resources.scenes_dir() / "panda_pour.yaml"), "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "panda_link3" in out.read_text()
+    result = runner.invoke(app, ["view", "-o", str(out)])
+    assert result.exit_code == 2 and "give --robot NAME" in result.stderr
+
+
+def test_view_to_an_unwritable_path_exits_2():
+    result = runner.invoke(app, ["view", "--robot", "panda", "-o", "/proc/view.html"])
+    assert result.exit_code == 2 and "/proc/view.html: cannot write" in result.stderr
