@@ -19,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from stratgraph_cli.io.files import write_atomic
+from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.model.constraints import Quantity, RegionKind
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
 from stratgraph_cli.robot.viewer import render_html, triangulate
@@ -137,13 +138,13 @@ def animation_data(trajectory, robot, scene, tdcsp=None) -> dict:
                 else:
                     frame = phase.frame_pose(c.region.frame.subject, c.region.frame.frame, configs[k]) @ offset
                 poses.append(_placement(frame))
-            regions.append({"label": str(c), "arc": arc.label or f"{arc.source} -> {arc.target}",
+            regions.append({"label": constraint_text(c), "arc": arc.label or f"{arc.source} -> {arc.target}",
                             "from": start, "to": end,
                             "lines": [[[round(v, 4) for v in p] for p in line]
                                       for line in region_lines(c.region.kind, c.region.param_dict, q)],
                             "poses": poses})
     return {
-        "times": [round(float(times[k]), 4) for k in frames],
+        "times": [round(float(times[k]), 6) for k in frames],
         "local": [[round(float(v), 5) for v in np.asarray(shapes[i][0]).ravel()] for i in used],
         "placements": placements,
         "regions": regions,
@@ -203,7 +204,7 @@ function applyFrame(f) {
   const now = ANIM.times[f];
   clock.textContent = now.toFixed(2) + " s";
   slider.value = f;
-  const active = ANIM.regions.filter(r => r.from - 1e-9 <= now && now <= r.to + 1e-9);
+  const active = ANIM.regions.filter(r => r.from - 1e-4 <= now && now <= r.to + 1e-4);
   activeBox.textContent = active.length ? "active: " + active.map(r => r.label).join(" · ") : "";
   draw();
 }
@@ -214,7 +215,7 @@ draw = function () {
   const now = ANIM.times[frame], B = basis();
   cx.lineWidth = 1.5;
   ANIM.regions.forEach(r => {
-    if (now < r.from - 1e-9 || now > r.to + 1e-9) return;
+    if (now < r.from - 1e-4 || now > r.to + 1e-4) return;
     const P = r.poses[frame];
     cx.strokeStyle = "rgba(120,40,160,0.85)";
     r.lines.forEach(line => {
