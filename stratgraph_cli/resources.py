@@ -1,8 +1,8 @@
-"""Locating the data that ships with stratgraph: grammar, library, robots, scenes.
+"""Locating the data that ships with stratgraph: grammar, library, robots, scenes, experiments.
 
 In an installed wheel these live in ``stratgraph_cli/_data/``; in a checkout (or an
 editable install) they are the top-level folders ``grammar/``, ``library/``,
-``robots/`` and ``examples/scenes/``.
+``robots/``, ``examples/scenes/`` and ``examples/experiments/``.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ _CHECKOUT_LAYOUT = {
     "library": _CHECKOUT_DIR / "library",
     "robots": _CHECKOUT_DIR / "robots",
     "scenes": _CHECKOUT_DIR / "examples" / "scenes",
+    "experiments": _CHECKOUT_DIR / "examples" / "experiments",
 }
 
 
@@ -52,3 +53,8 @@ def robots_dir() -> Path:
 def scenes_dir() -> Path:
     """Folder of the shipped example scenes (``examples/scenes``)."""
     return data_dir("scenes")
+
+
+def experiments_dir() -> Path:
+    """Folder of the shipped Table II experiments (``examples/experiments``)."""
+    return data_dir("experiments")

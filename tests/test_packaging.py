@@ -27,13 +27,13 @@ def test_wheel_contains_the_grammar(wheel):
     assert "stratgraph_cli/_data/grammar/stratgraph.lark" in wheel.namelist()
 
 
-@pytest.mark.parametrize("folder", ["library/strategies", "library/objects", "robots", "examples/scenes"])
+@pytest.mark.parametrize("folder", ["library/strategies", "library/objects", "robots", "examples/scenes", "examples/experiments"])
 def test_wheel_contains_every_shipped_file(wheel, folder):
     names = set(wheel.namelist())
     shipped = [p for p in (ROOT / folder).rglob("*") if p.is_file() and "__pycache__" not in p.parts]
     assert shipped, f"nothing shipped under {folder}"
     for path in shipped:
-        relative = path.relative_to(ROOT).as_posix().replace("examples/scenes", "scenes")
+        relative = path.relative_to(ROOT).as_posix().removeprefix("examples/")
         assert f"stratgraph_cli/_data/{relative}" in names
 
 
