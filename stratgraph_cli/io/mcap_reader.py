@@ -130,8 +130,14 @@ class Recording:
 # --- decoding ---------------------------------------------------------------------
 
 def _get(msg, name: str, default=None):
+    """Field ``name`` of a decoded message (a JSON dict or a CDR/protobuf object); ``default`` if absent.
+
+    A JSON value that is not an object where one is needed raises ValueError.
+    """
     if isinstance(msg, dict):
         return msg.get(name, default)
+    if isinstance(msg, (str, bytes, int, float, list)):
+        raise ValueError(f"field {name!r} wanted from a {type(msg).__name__} ({msg!r:.40})")
     return getattr(msg, name, default)
 
 
@@ -275,7 +281,10 @@ def read_recording(path: str | os.PathLike, mapping: dict[str, str] | None = Non
             except Exception as exc:  # any decoder failure on a payload is this message's fault
                 raise InputError(f"{p}: topic {topic}: cannot decode a {schema_name} message "
                                  f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
-            _collect(p, topic, schema_name, msg, message.log_time, mapping, poses, joints, wrenches)
+            try:
+                _collect(p, topic, schema_name, msg, message.log_time, mapping, poses, joints, wrenches)
+            except (TypeError, ValueError) as exc:
+                raise InputError(f"{p}: topic {topic}: malformed {schema_name} message ({exc})") from None
     except InputError:
         raise
     except (McapError, EOFError, ValueError, KeyError, IndexError, struct.error, UnicodeDecodeError) as exc:
@@ -305,12 +314,21 @@ def read_recording(path: str | os.PathLike, mapping: dict[str, str] | None = Non
     for subject, (source, names, st, rows) in joints.items():
         t, order = _times(st, start_ns)
         recording.tracks.setdefault(subject, Track(subject)).joints = JointSeries(
-            t, tuple(names), np.asarray(rows, dtype=float)[order], source)
+            t, tuple(names), _finite_rows(p, source, "joint position", rows)[order], source)
     for subject, (source, frame, st, forces, torques) in wrenches.items():
         t, order = _times(st, start_ns)
         recording.tracks.setdefault(subject, Track(subject)).wrench = WrenchSeries(
-            t, np.asarray(forces, dtype=float)[order], np.asarray(torques, dtype=float)[order], frame, source)
+            t, _finite_rows(p, source, "force", forces)[order], _finite_rows(p, source, "torque", torques)[order],
+            frame, source)
     return recording
+
+
+def _finite_rows(p: Path, source: str, what: str, rows: list) -> np.ndarray:
+    """``rows`` as a float array; InputError naming the file and topic if a value is NaN or infinite."""
+    values = np.asarray(rows, dtype=float)
+    if not np.all(np.isfinite(values)):
+        raise InputError(f"{p}: {source}: a {what} that is not a finite number")
+    return values
 
 
 def _check_channel(p: Path, topic: str, schema_name: str, mapping: dict[str, str]) -> bool:
@@ -429,8 +447,8 @@ def _resolve_poses(p: Path, poses: dict[str, _RawPoses], mapping: dict[str, str]
         norms = np.linalg.norm(quats, axis=1)
         if np.any(norms < 1e-9) or not np.all(np.isfinite(quats)):
             raise InputError(f"{p}: {raw.source}: zero or invalid quaternion")
-        local[subject] = PoseSeries(t, np.asarray(raw.positions, dtype=float)[order],
-                                    quats / norms[:, None], raw.source)
+        positions = _finite_rows(p, raw.source, "position", raw.positions)[order]
+        local[subject] = PoseSeries(t, positions, quats / norms[:, None], raw.source)
     parents = {}
     for subject, raw in poses.items():
         parent = _frame_subject(raw.parent, mapping) if raw.parent else None

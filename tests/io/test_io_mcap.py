@@ -255,3 +255,29 @@ def test_a_message_that_does_not_decode_names_its_topic(tmp_path: Path) -> None:
         w.finish()
     with pytest.raises(InputError, match=r"bad_payload\.mcap: topic /bottle/pose: cannot decode a foxglove\.PoseInFrame message"):
         read_recording(path)
+
+
+def _json_pose_file(path: Path, position: object) -> Path:
+    import json
+    with open(path, "wb") as f:
+        w = RawWriter(f)
+        w.start()
+        sid = w.register_schema("foxglove.PoseInFrame", "jsonschema", b"{}")
+        cid = w.register_channel("/bottle/pose", "json", sid)
+        for i in range(3):
+            message = {"timestamp": {"sec": i, "nsec": 0}, "frame_id": "world",
+                       "pose": {"position": position, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}}}
+            w.add_message(cid, log_time=i, publish_time=i, data=json.dumps(message).encode())
+        w.finish()
+    return path
+
+
+@pytest.mark.parametrize("position, message", [
+    ("x", r"topic /bottle/pose: malformed foxglove\.PoseInFrame message"),
+    ({"x": float("nan"), "y": 0, "z": 0}, r"/bottle/pose: a position that is not a finite number"),
+    ({"x": "far", "y": 0, "z": 0}, r"topic /bottle/pose: malformed foxglove\.PoseInFrame message"),
+])
+def test_a_json_message_with_wrong_or_non_finite_values_is_an_input_error(tmp_path: Path, position, message) -> None:
+    path = _json_pose_file(tmp_path / "odd.mcap", position)
+    with pytest.raises(InputError, match=r"odd\.mcap: " + message):
+        read_recording(path)
