@@ -193,10 +193,10 @@ class TDCSPRRT:
             return self.space.random_configuration(self.rng)
         return self.constrained_sample(evaluators)
 
-    def constrained_sample(self, evaluators, base: np.ndarray | None = None) -> np.ndarray:
+    def constrained_sample(self, evaluators, base: np.ndarray | None = None, project: bool = True) -> np.ndarray:
         """A configuration from the regions of ``evaluators``: joint regions sampled directly,
-        a position (and orientation) of one manipulator by IK, then projected onto all.
-        The joints not set by a region start uniform at random, or at ``base``."""
+        a position (and orientation) of one manipulator by IK, then (``project``) projected
+        onto all. The joints not set by a region start uniform at random, or at ``base``."""
         space, rng = self.space, self.rng
         q = space.random_configuration(rng) if base is None else base.copy()
         joints = [e for e in evaluators if isinstance(e, JointEvaluator)]
@@ -209,6 +209,8 @@ class TDCSPRRT:
                  and e.obj.moves]
         if posed and rng.random() < self.options.ik_sample:
             q = self._ik_sample(q, posed)
+        if not project:
+            return q
         projected = self.projector.project(q, evaluators)
         return projected if projected is not None else q
 
@@ -371,7 +373,7 @@ class TDCSPRRT:
         base = None
         if forward.nodes and self.rng.random() < self.options.goal_near_tree:
             base = forward.nodes[int(self.rng.integers(len(forward)))].q
-        q = self.constrained_sample(evaluators, base) if evaluators else self.space.random_configuration(self.rng)
+        q = self.constrained_sample(evaluators, base, project=False) if evaluators else self.space.random_configuration(self.rng)
         for _ in range(self.options.goal_retries + 1):
             projected = self.projector.project(q, evaluators)
             if projected is None:
