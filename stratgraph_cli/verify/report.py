@@ -72,6 +72,8 @@ class Report:
     checked_constraints: int = 0
     #: conditional arcs: from, to, priority, condition texts, and "holds" (spans, s) or "unchecked"
     conditions: list[dict] = field(default_factory=list)
+    #: remarks on the input that do not change the verdict (e.g. ignored recorded joints)
+    notes: list[str] = field(default_factory=list)
 
     @property
     def exit_code(self) -> int:
@@ -99,6 +101,7 @@ class Report:
             "unchecked": list(self.unchecked),
             "issues": [i.to_dict() for i in sorted(self.issues, key=_order)],
             "conditions": self.conditions,
+            "notes": list(self.notes),
         }
 
 
@@ -181,3 +184,5 @@ def render(report: Report, console) -> None:
             console.print(f"{head}: holds at {spans}" if cond["holds"] else f"{head}: never holds")
     for note in report.unchecked:
         console.print(f"not checked: {note}", style="yellow")
+    for note in report.notes:
+        console.print(f"note: {note}", style="dim")

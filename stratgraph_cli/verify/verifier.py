@@ -107,11 +107,21 @@ def recording_metadata(path: str | Path) -> dict[str, str]:
     return {}
 
 
-def robot_joint_tracks(recording, robot) -> list:
-    """Joint series of the recording whose joints are all joints of ``robot``."""
+def robot_joint_tracks(recording, robot) -> tuple[list, list[str]]:
+    """The recording's joint series of ``robot``'s joints (each cut down to those joints),
+    and the names of the recorded joints the robot does not have."""
+    from dataclasses import replace
+
     known = set(robot.joint_names)
-    return [t.joints for t in recording.tracks.values()
-            if t.joints is not None and t.joints.names and set(t.joints.names) <= known]
+    tracks, unknown = [], []
+    for track in recording.tracks.values():
+        series = track.joints
+        if series is None or not known.intersection(series.names):
+            continue
+        keep = [k for k, name in enumerate(series.names) if name in known]
+        unknown += [name for name in series.names if name not in known]
+        tracks.append(replace(series, names=tuple(series.names[k] for k in keep), positions=series.positions[:, keep]))
+    return tracks, unknown
 
 
 def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolution: float | None = DEFAULT_RESOLUTION,
@@ -127,9 +137,12 @@ def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolu
     their poses, wrenches and joint values; ``resolution`` None keeps the recording's rate.
     """
     source = source or str(recording.path)
-    tracks = robot_joint_tracks(recording, robot) if robot is not None else []
+    tracks, unknown = robot_joint_tracks(recording, robot) if robot is not None else ([], [])
     if tracks:
-        return _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source, pick_ups)
+        report = _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source, pick_ups)
+        if unknown:
+            report.notes.append(f"recorded joints that {robot.name} does not have were ignored: {', '.join(unknown)}")
+        return report
     return _verify_subject_recording(recording, tdcsp, kb, dict(bindings or {}), resolution, source)
 
 

@@ -129,3 +129,16 @@ def test_conditions_of_conditional_arcs_are_monitored_on_a_recording(kb, tmp_pat
                if not any(lo - 0.01 <= t <= hi + 0.01 for lo, hi in cond["holds"])]
     assert all(np.linalg.norm([np.interp(t, wrench.times, wrench.forces[:, k]) for k in range(3)]) < threshold + 1e-3
                for t in outside)
+
+
+def test_recorded_joints_the_robot_lacks_are_ignored_with_a_note(planned, tdcsp, robot, scene, kb, tmp_path):
+    from stratgraph_cli.io.mcap_writer import McapWriter
+
+    path = tmp_path / "run.mcap"
+    names = [*planned.joint_names, "conveyor"]
+    with McapWriter(path, "ros2") as writer:
+        for t, row in zip(planned.times, planned.positions):
+            writer.write_joint_state("/joint_states", 50.0 + float(t), names, [*row, 0.3 * float(t)])
+    report = verify_recording(_run(path), tdcsp, kb, robot, scene)
+    assert report.mode == "robot recording" and report.consistent, report.to_dict()["issues"]
+    assert report.notes and "conveyor" in report.notes[0]
