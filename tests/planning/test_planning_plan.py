@@ -11,6 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from stratgraph_cli.cli.main import app
+from stratgraph_cli import resources
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.io.trajectory import load_trajectory, save_trajectory
 from stratgraph_cli.model.constraints import Quantity, is_manipulator
@@ -25,7 +26,6 @@ from stratgraph_cli.regions.frames import orientation_to_rotvec
 from stratgraph_cli.robot import load_robot
 from stratgraph_cli.verify import verify_trajectory
 
-from conftest import POUR_IN
 
 
 def _value_distance(scene, constraint, q: np.ndarray) -> float:
@@ -120,14 +120,15 @@ def test_an_unreachable_region_fails_with_the_arc_named(panda, panda_scene, tmp_
 
 
 def test_cli_plans_writes_json_and_reports_exit_codes(tmp_path):
+    pour_in = resources.strategies_dir() / "pour_in.sg"
     runner = CliRunner()
     out = tmp_path / "pour.traj.json"
-    ok = runner.invoke(app, ["plan", str(POUR_IN), "--robot", "panda", "--seed", "2", "--timeout", "30", "-o", str(out)])
+    ok = runner.invoke(app, ["plan", str(pour_in), "--robot", "panda", "--seed", "2", "--timeout", "30", "-o", str(out)])
     assert ok.exit_code == 0, ok.output
     data = json.loads(out.read_text())
     assert data["format"] == "stratgraph.trajectory/1" and data["strategy"] == "PourIn"
     assert data["planner"]["name"] == "tdcsp-rrt" and data["planner"]["seed"] == 2
-    bad = runner.invoke(app, ["plan", str(POUR_IN), "--robot", "panda", "--planner", "prm"])
+    bad = runner.invoke(app, ["plan", str(pour_in), "--robot", "panda", "--planner", "prm"])
     assert bad.exit_code == 2 and "--planner" in bad.output
     missing = runner.invoke(app, ["plan", str(tmp_path / "nope.sg"), "--robot", "panda"])
     assert missing.exit_code == 2 and "no such file" in missing.output
@@ -169,8 +170,6 @@ LIBRARY = [  # (file, strategy, robot, scene file or None for the robot's defaul
 @pytest.mark.parametrize("source, strategy, robot_name, scene_file, seed", LIBRARY,
                          ids=[f"{row[1]}-{row[2]}" for row in LIBRARY])
 def test_library_strategy_plans_on_its_robot(source, strategy, robot_name, scene_file, seed, tmp_path):
-    from stratgraph_cli import resources
-
     result = compile_file(resources.strategies_dir() / source)
     graph = expand(result.strategies[strategy], result.available)
     tdcsp = lower(graph)
@@ -196,7 +195,6 @@ def test_library_strategy_plans_on_its_robot(source, strategy, robot_name, scene
 def test_the_plain_rrt_baseline_plans_free_motions_but_not_constrained_ones(tmp_path):
     """Table II's gap: the baseline finds a motion to a goal region, but not one whose
     whole path must stay in corridors (D2.1)."""
-    from stratgraph_cli import resources
     from stratgraph_cli.lang.compiler import load_tdcsp
 
     robot = load_robot("kuka-schunk")
