@@ -37,31 +37,38 @@ def plot_times(experiments: list[Experiment], results: list[RunResult], out: Pat
     fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(names) + 2), 4.5), dpi=110)
     width = 0.8 / max(1, len(planners))
     rng = np.random.default_rng(0)  # horizontal jitter of the dots only
+    labelled: set[str] = set()
+
+    def label(text: str) -> str | None:
+        if text in labelled:
+            return None
+        labelled.add(text)
+        return text
+
     for j, planner in enumerate(planners):
         colour = _COLOURS[planner]
         for i, e in enumerate(experiments):
             x0 = i - 0.4 + width * (j + 0.5)
-            runs = [r for r in results if r.experiment == e.name and r.planner == planner]
+            runs = [r for r in results if r.experiment == e.name and r.planner == planner and r.status != "skipped"]
             ok = np.array([max(r.time, 1e-3) for r in runs if r.success])
             bad = np.array([max(r.time, 1e-3) for r in runs if not r.success])
-            label = planner if i == 0 else None
             if ok.size:
-                ax.scatter(x0 + rng.uniform(-0.3, 0.3, ok.size) * width, ok, s=12, color=colour, alpha=0.7, label=label)
+                ax.scatter(x0 + rng.uniform(-0.3, 0.3, ok.size) * width, ok, s=12, color=colour, alpha=0.7,
+                           label=label(planner))
                 ax.hlines(np.median(ok), x0 - 0.45 * width, x0 + 0.45 * width, color=colour, linewidth=2.5)
-                label = None
             if bad.size:
                 ax.scatter(x0 + rng.uniform(-0.3, 0.3, bad.size) * width, bad, s=18, marker="x", color=colour,
-                           alpha=0.7, label=label and f"{planner} (failed)")
+                           alpha=0.7, label=label(f"{planner} (failed)"))
             paper = e.paper.get(planner)
             if paper is not None and paper.median is not None:
                 ax.scatter([x0], [paper.median], marker="D", s=30, facecolors="none", edgecolors="black",
-                           label="paper median" if (i == 0 and j == 0) else None)
+                           label=label("paper median"))
     ax.set_yscale("log")
-    ax.set_xticks(range(len(names)), names, rotation=30 if len(names) > 8 else 0)
+    ax.set_xticks(range(len(names)), names, rotation=30 if len(names) > 5 else 0)
     ax.set_ylabel("planning time, s (x: failed at)")
     ax.set_title("stratgraph bench: planning time per run")
     ax.grid(axis="y", which="both", alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png")
