@@ -75,6 +75,19 @@ class PoseSeries:
         """Rotation matrices (N, 3, 3), object frame → world."""
         return Rotation.from_quat(self.quaternions).as_matrix()
 
+    def at(self, times: np.ndarray) -> tuple[np.ndarray, Rotation]:
+        """Positions (M, 3) m and rotations (object → world) at ``times`` (M,) s.
+
+        Positions are interpolated linearly and rotations by slerp; times outside the
+        series take its first or last pose, and a single sample is held constant.
+        """
+        t = np.clip(np.asarray(times, dtype=float), self.times[0], self.times[-1])
+        if len(self.times) == 1:
+            return (np.repeat(self.positions, len(t), axis=0),
+                    Rotation.from_quat(np.repeat(self.quaternions, len(t), axis=0)))
+        positions = np.column_stack([np.interp(t, self.times, self.positions[:, k]) for k in range(3)])
+        return positions, Slerp(self.times, Rotation.from_quat(self.quaternions))(t)
+
 
 @dataclass(frozen=True)
 class JointSeries:
@@ -478,13 +491,7 @@ def _compose(p: Path, base: PoseSeries, child: PoseSeries) -> PoseSeries:
     slack = 0.05  # s: a parent stream may start or end a sample later or earlier
     if len(base.times) > 1 and (child.times[0] < base.times[0] - slack or child.times[-1] > base.times[-1] + slack):
         raise InputError(f"{p}: {child.source}: parent frame {base.source} does not cover its times")
-    t = np.clip(child.times, base.times[0], base.times[-1])
-    if len(base.times) == 1:
-        rot = Rotation.from_quat(np.repeat(base.quaternions, len(t), axis=0))
-        pos = np.repeat(base.positions, len(t), axis=0)
-    else:
-        rot = Slerp(base.times, Rotation.from_quat(base.quaternions))(t)
-        pos = np.column_stack([np.interp(t, base.times, base.positions[:, k]) for k in range(3)])
+    pos, rot = base.at(child.times)
     world_rot = rot * Rotation.from_quat(child.quaternions)
     return PoseSeries(child.times, pos + rot.apply(child.positions), world_rot.as_quat(),
                       child.source)

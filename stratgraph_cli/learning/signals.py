@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
-from scipy.spatial.transform import Rotation, Slerp
 
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.io.mcap_reader import Recording
@@ -72,13 +71,9 @@ def resample(recording: Recording, rate: float | None = None) -> Signals:
     out = Signals(str(recording.path), times)
     for subject, track in recording.tracks.items():
         if track.pose is not None:
-            p = track.pose
-            out.positions[subject] = _interp(times, p.times, p.positions)
-            if len(p.times) == 1:
-                out.rotations[subject] = np.repeat(Rotation.from_quat(p.quaternions).as_matrix(), count, axis=0)
-            else:
-                inside = np.clip(times, p.times[0], p.times[-1])
-                out.rotations[subject] = Slerp(p.times, Rotation.from_quat(p.quaternions))(inside).as_matrix()
+            positions, rotations = track.pose.at(times)
+            out.positions[subject] = positions
+            out.rotations[subject] = rotations.as_matrix()
         if track.joints is not None:
             out.joints[subject] = (track.joints.names, _interp(times, track.joints.times, track.joints.positions))
         if track.wrench is not None:

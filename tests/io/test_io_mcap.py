@@ -281,3 +281,17 @@ def test_a_json_message_with_wrong_or_non_finite_values_is_an_input_error(tmp_pa
     path = _json_pose_file(tmp_path / "odd.mcap", position)
     with pytest.raises(InputError, match=r"odd\.mcap: " + message):
         read_recording(path)
+
+
+def test_pose_series_at_interpolates_holds_ends_and_single_samples() -> None:
+    from scipy.spatial.transform import Rotation
+
+    from stratgraph_cli.io.mcap_reader import PoseSeries
+    quats = Rotation.from_euler("z", [0.0, 90.0], degrees=True).as_quat()
+    series = PoseSeries(np.array([0.0, 1.0]), np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 0.0]]), quats, "/x")
+    positions, rotations = series.at(np.array([-1.0, 0.5, 2.0]))
+    assert np.allclose(positions, [[0, 0, 0], [0.5, 1.0, 0], [1, 2, 0]])
+    assert np.allclose(rotations.as_euler("xyz", degrees=True)[:, 2], [0.0, 45.0, 90.0])
+    single = PoseSeries(np.array([0.3]), np.array([[1.0, 2.0, 3.0]]), quats[1:], "/y")
+    positions, rotations = single.at(np.array([0.0, 5.0]))
+    assert np.allclose(positions, [[1, 2, 3]] * 2) and np.allclose(rotations.as_quat(), [quats[1]] * 2)
