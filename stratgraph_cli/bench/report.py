@@ -124,7 +124,8 @@ def goals(experiment: Experiment, summaries: list[Summary]) -> list[tuple[str, b
     if ours is not None and peer is not None:
         r = ratio(summaries, experiment.name)
         out.append(("success ≥ OMPL", ours.success_rate >= peer.success_rate))
-        out.append(("ratio ≤ 1", r is not None and r <= 1.0))
+        beaten = ours.median is not None and peer.median is None  # OMPL solved none, TDCSP-RRT some
+        out.append(("ratio ≤ 1", beaten or (r is not None and r <= 1.0)))
     return out
 
 
@@ -153,7 +154,7 @@ def _cell(value: float | None, digits: int = 2) -> str:
 def _header(with_peer: bool) -> list[str]:
     head = ["#", "TDCSP-RRT, s", "RRT, s", "TDCSP-RRT, %", "RRT, %", "TDCSP-RRT CPU, s"]
     if with_peer:
-        head += ["OMPL, s", "OMPL, %", "ratio"]
+        head += ["OMPL, s", "OMPL, %", "OMPL CPU, s", "ratio"]
     return head + ["runs", "goals"]
 
 
@@ -178,7 +179,7 @@ def _rows(experiments: list[Experiment], results: list[RunResult]) -> tuple[list
         if with_peer:
             s = by.get((e.name, "ompl"))
             cells += ["n/a" if s is None else _cell(s.median), "n/a" if s is None else f"{s.success_rate:.0f}",
-                      _cell(ratio(summaries, e.name))]
+                      "n/a" if s is None else _cell(s.median_cpu), _cell(ratio(summaries, e.name))]
         cells.append(str(max((s.runs for s in summaries if s.experiment == e.name), default=0)))
         cells.append(", ".join(("✓ " if met else "✗ ") + g for g, met in goals(e, summaries)) or "-")
         rows.append(cells)
