@@ -243,6 +243,11 @@ def _judge(report: Report, tdcsp: TDCSP, grid: np.ndarray, traces: list[Constrai
         report.consistent = not report.issues
         return
     unplaced, found = _explain(result.unplaced, grid, checked)
+    core = _temporal_core(tdcsp, float(grid[-1] - grid[0]))
+    if core:
+        unplaced.detail = (f"node {unplaced.what}: no node times of a {grid[-1] - grid[0]:.3f} s path meet the "
+                           f"strategy's temporal constraints alone ({'; '.join(core)}), whatever the motion")
+        found = []
     report.issues.append(unplaced)
     report.issues += claimed_issues if claimed_vars is not None else found
     report.consistent = False
@@ -312,6 +317,24 @@ def _cut_short(unplaced, grid: np.ndarray, checked: list[ConstraintTrace]) -> Is
             if issue is not None and issue.start <= grid[after] + 1e-9:
                 return issue
     return None
+
+
+def _temporal_core(tdcsp: TDCSP, duration: float) -> list[str]:
+    """Labels of temporal constraints that no path of ``duration`` s can meet (the start
+    at 0, the target at ``duration``), by the temporal part's complete solver; empty when
+    some node times exist."""
+    from stratgraph_cli.temporal.problem import Constraint, Disjunct
+    from stratgraph_cli.temporal.solver import solve
+
+    problem = TemporalProblem.from_tdcsp(tdcsp)
+    pins = tuple(Constraint((Disjunct(None, problem.index[v], t, t),), label=label, kind="window")
+                 for v, t, label in ((tdcsp.start, 0.0, "the path's start"),
+                                     (tdcsp.target, duration, f"the path's end at {duration:.3f} s")))
+    pinned = TemporalProblem(problem.variables, problem.constraints + pins, problem.start, problem.target)
+    solution = solve(pinned, timeout=2.0, domains=False)
+    if solution.status != "inconsistent":
+        return []
+    return [pinned.constraints[k].label for k in solution.core]
 
 
 def _conditions(tdcsp: TDCSP, grid: np.ndarray, traces: list[ConstraintTrace]) -> list[dict]:

@@ -190,3 +190,16 @@ def test_velocity_constraints_use_the_motion_and_forces_are_reported_unchecked(p
     issue = next(i for i in too_fast.issues if i.kind == "constraint")
     assert issue.what.startswith("bottle.v in Sphere") and issue.unit == "m/s"
     assert 0.0 < issue.amount <= 0.5 * fastest + 1e-6
+
+
+def test_a_path_too_short_for_the_strategys_intervals_is_explained_by_them(planned, robot, scene, tmp_path):
+    from stratgraph_cli.lang.compiler import load_tdcsp
+
+    source = tmp_path / "slow.sg"
+    source.write_text('use Bottle from "objects"\n'
+                      "strategy Slow(bottle: Bottle) {\n    start s\n    target t\n    node m\n"
+                      "    s -> m [0 s, 1 s] { }\n    m -> t [100 s, 200 s] { }\n}\n")
+    report = verify_trajectory(planned, load_tdcsp(source), robot, scene)
+    assert not report.consistent
+    detail = report.first("unplaced").detail
+    assert "temporal constraints alone" in detail and "m -> t" in detail and "the path's end" in detail
