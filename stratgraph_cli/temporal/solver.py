@@ -187,6 +187,7 @@ class _Search:
         self.expl_cache: dict[int, frozenset] = {}
         self.nogoods: list[tuple[list[int], int]] = []
         self.watches: list[list[int]] = [[] for _ in range(n_l)]
+        self.true_code = [NEGATED if lit & 1 else TRUE for lit in range(n_l)]  # state making a literal true
         self.pending: list[int] = []  # constraints to test for unit / dead end
         self.implied: list[tuple[int, frozenset, int]] = []  # literals implied by nogoods
         self.deleted: set[int] = set()  # forgotten nogoods
@@ -202,9 +203,6 @@ class _Search:
         return len(self.level_starts)
 
     # --- literal values ---------------------------------------------------------
-    def is_true(self, lit: int) -> bool:
-        return self.st[lit >> 1] == (NEGATED if lit & 1 else TRUE)
-
     def falsity(self, g: int) -> frozenset:
         """Literals on the trail that make disjunct g false."""
         if self.st[g] == NEGATED:
@@ -307,35 +305,35 @@ class _Search:
         if not watchers:
             return None
         keep = []
-        is_true = self.is_true
+        st = self.st
+        true_code = self.true_code
         nogoods = self.nogoods
         deleted = self.deleted
+        watches = self.watches
         for ng in watchers:
             if ng in deleted:
                 continue
             lits, mask = nogoods[ng]
-            if lits[0] == lit:
-                lits[0], lits[1] = lits[1], lits[0]
             other = lits[0]
-            if self._is_false(other):
+            if other == lit:
+                other = lits[0] = lits[1]
+                lits[1] = lit
+            state = st[other >> 1]
+            if (state == TRUE) if other & 1 else (state >= NEGATED):  # other is false: satisfied
                 keep.append(ng)
                 continue
             for j in range(2, len(lits)):
-                if not is_true(lits[j]):
-                    lits[1], lits[j] = lits[j], lits[1]
-                    self.watches[lits[1]].append(ng)
+                x = lits[j]
+                if st[x >> 1] != true_code[x]:
+                    lits[1] = x
+                    lits[j] = lit
+                    watches[x].append(ng)
                     break
             else:
                 keep.append(ng)
                 self.implied.append((other ^ 1, frozenset(lits[1:]), mask))
         self.watches[lit] = keep
         return None
-
-    def _is_false(self, lit: int) -> bool:
-        state = self.st[lit >> 1]
-        if lit & 1:
-            return state == TRUE
-        return state == NEGATED or state == REFUTED
 
     def forward_check(self) -> None:
         """Refute every unknown disjunct that would close a negative cycle."""
