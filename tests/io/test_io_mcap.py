@@ -287,7 +287,7 @@ def test_pose_series_at_interpolates_holds_ends_and_single_samples() -> None:
     from scipy.spatial.transform import Rotation
 
     from stratgraph_cli.io.mcap_reader import PoseSeries
-    quats = Rotation.from_euler("z", [0.0, 90.0], degrees=True).as_quat()
+    quats = Rotation.from_euler("z", [[0.0], [90.0]], degrees=True).as_quat()
     series = PoseSeries(np.array([0.0, 1.0]), np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 0.0]]), quats, "/x")
     positions, rotations = series.at(np.array([-1.0, 0.5, 2.0]))
     assert np.allclose(positions, [[0, 0, 0], [0.5, 1.0, 0], [1, 2, 0]])
