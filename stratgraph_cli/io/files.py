@@ -57,17 +57,23 @@ def _mode_for(target: Path) -> int:
         return 0o666 & ~umask
 
 
-def read_text(path: str | os.PathLike) -> str:
-    """Read a UTF-8 text file; raise :class:`InputError` with a one-line cause otherwise."""
+def read_bytes(path: str | os.PathLike) -> bytes:
+    """Read a file's bytes; raise :class:`InputError` with a one-line cause otherwise."""
     p = Path(path)
     try:
-        raw = p.read_bytes()
+        return p.read_bytes()
     except FileNotFoundError:
         raise InputError(f"{p}: no such file") from None
     except IsADirectoryError:
         raise InputError(f"{p}: is a directory, expected a file") from None
     except OSError as exc:
         raise InputError(f"{p}: cannot read: {exc.strerror or exc}") from None
+
+
+def read_text(path: str | os.PathLike) -> str:
+    """Read a UTF-8 text file; raise :class:`InputError` with a one-line cause otherwise."""
+    p = Path(path)
+    raw = read_bytes(p)
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:

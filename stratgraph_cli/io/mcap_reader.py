@@ -43,6 +43,7 @@ from mcap_ros2.decoder import DecoderFactory as Ros2DecoderFactory
 from scipy.spatial.transform import Rotation, Slerp
 
 from stratgraph_cli.errors import InputError
+from stratgraph_cli.io.files import read_bytes
 
 IGNORE = "-"
 
@@ -253,14 +254,7 @@ def read_recording(path: str | os.PathLike, mapping: dict[str, str] | None = Non
     """
     p = Path(path)
     mapping = dict(mapping or {})
-    try:
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"{p}: is a directory, expected an MCAP file") from None
-    except OSError as exc:
-        raise InputError(f"{p}: cannot read: {exc.strerror or exc}") from None
+    data = read_bytes(p)
     if not data.startswith(b"\x89MCAP0\r\n"):
         raise InputError(f"{p}: not an MCAP file (bad magic bytes)")
 

@@ -66,3 +66,13 @@ def test_missing_parent_folders_are_created(tmp_path):
     target = tmp_path / "a" / "b" / "out.txt"
     write_atomic(target, "data")
     assert target.read_text() == "data"
+
+
+def test_reading_bytes_of_a_folder_or_missing_file_is_an_input_error(tmp_path):
+    from stratgraph_cli.io.files import read_bytes
+    with pytest.raises(InputError, match="is a directory"):
+        read_bytes(tmp_path)
+    with pytest.raises(InputError, match="no such file"):
+        read_bytes(tmp_path / "missing.mcap")
+    (tmp_path / "x.bin").write_bytes(b"\xff")
+    assert read_bytes(tmp_path / "x.bin") == b"\xff"
