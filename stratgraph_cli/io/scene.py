@@ -34,7 +34,7 @@ from stratgraph_cli.errors import InputError, KnowledgeBaseError, RobotError, Sc
 from stratgraph_cli.kb import KnowledgeBase, ObjectType, Primitive, load_knowledge_base
 from stratgraph_cli.pose import Pose
 from stratgraph_cli.robot.collision import CollisionWorld, WorldObject
-from stratgraph_cli.robot.model import Robot, load_robot
+from stratgraph_cli.robot.model import Robot, jacobian_at_point, load_robot
 from stratgraph_cli.robot.shapes import coal_shape, se3
 from stratgraph_cli.robot.yaml_input import read_yaml_mapping
 
@@ -176,9 +176,7 @@ class Scene:
         tip_pose, jacobian = self.robot.pose_and_jacobian(self.robot.manipulators[obj.held_by].tip_id, q)
         point = (tip_pose @ self._grasp[obj.name] @ self._frame_offset(name, frame))[:3, 3]
         lever = point - tip_pose[:3, 3]
-        jacobian = jacobian.copy()
-        jacobian[:3] -= np.cross(lever, jacobian[3:].T).T
-        return jacobian
+        return jacobian_at_point(jacobian, lever)
 
     # ---- collision ------------------------------------------------------------------
     def collision_world(self) -> CollisionWorld:

@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from stratgraph_cli.pose import Pose
-from stratgraph_cli.robot.model import WORLD_ALIGNED
+from stratgraph_cli.robot.model import WORLD_ALIGNED, jacobian_at_point
 
 if TYPE_CHECKING:
     from stratgraph_cli.io.scene import Scene
@@ -93,8 +93,7 @@ def solve_ik(
             if offset_se3 is not None:
                 lever = placement.rotation @ offset_se3.translation
                 placement = placement * offset_se3
-                jacobian = jacobian.copy()
-                jacobian[:3] -= np.cross(lever, jacobian[3:].T).T
+                jacobian = jacobian_at_point(jacobian, lever)
             error_p = p_target - placement.translation
             if position_only:
                 error = error_p

@@ -85,6 +85,17 @@ def _build_model(desc: RobotDescription) -> pin.Model:
     return model
 
 
+
+def jacobian_at_point(jacobian: np.ndarray, lever: np.ndarray) -> np.ndarray:
+    """The 6×nv world-aligned Jacobian of a point rigidly attached to a frame.
+
+    ``jacobian`` is the frame's world-aligned Jacobian (rows: linear m/s; angular rad/s),
+    ``lever`` (m, world axes) the point minus the frame origin: v_point = v − lever × ω.
+    """
+    shifted = jacobian.copy()
+    shifted[:3] -= np.cross(lever, jacobian[3:].T).T
+    return shifted
+
 class Robot:
     """A robot loaded from a robot.yaml (see :func:`load_robot`)."""
 

@@ -61,3 +61,21 @@ def test_random_configurations_respect_limits_and_locks(panda):
     qs = np.array([panda.random_configuration(rng) for _ in range(200)])
     assert np.all(qs >= panda.lower) and np.all(qs <= panda.upper)
     assert qs.std(axis=0).min() > 0
+
+
+def test_jacobian_at_a_point_matches_finite_differences_of_that_point(panda):
+    from stratgraph_cli.robot.model import jacobian_at_point
+    rng = np.random.default_rng(5)
+    offset = np.array([0.05, -0.02, 0.12])  # m, in the tip frame
+    q = panda.random_configuration(rng)
+    pose, jacobian = panda.pose_and_jacobian("panda_hand_tcp", q)
+    shifted = jacobian_at_point(jacobian, pose[:3, :3] @ offset)
+    eps = 1e-6
+    for i in range(panda.nq):
+        dq = np.zeros(panda.nq)
+        dq[i] = eps
+        plus = panda.frame_pose("panda_hand_tcp", q + dq).copy()
+        minus = panda.frame_pose("panda_hand_tcp", q - dq).copy()
+        numeric = (plus[:3, :3] @ offset + plus[:3, 3] - minus[:3, :3] @ offset - minus[:3, 3]) / (2 * eps)
+        np.testing.assert_allclose(shifted[:3, i], numeric, atol=1e-6)
+    np.testing.assert_array_equal(shifted[3:], jacobian[3:])
