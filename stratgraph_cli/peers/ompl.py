@@ -186,6 +186,17 @@ def dead_zone_constraint(ob, space: PlanningSpace, evaluators: tuple[ConstraintE
     return _DeadZone()
 
 
+_SEEDED: list[int] = []
+
+
+def _seed_once(ou, seed: int) -> None:
+    """Seed OMPL's own generators; OMPL takes a seed only before its first sample, so once
+    per process: a run's OMPL sampling is reproducible when it is its worker's first."""
+    if not _SEEDED:
+        ou.RNG.setSeed(seed + 1)  # OMPL wants seeds > 0
+        _SEEDED.append(seed)
+
+
 def run_peer(job: Job, problem: Problem) -> RunResult:
     """One OMPL run on a problem whose pieces are all single-arc problems.
 
@@ -193,6 +204,7 @@ def run_peer(job: Job, problem: Problem) -> RunResult:
     """
     ob, og, ou = require_ompl()
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    _seed_once(ou, job.seed)
     parts = [single_arc(p) for p in problem.pieces]
     if any(p is None for p in parts):
         k = next(i for i, p in enumerate(parts) if p is None)
