@@ -44,3 +44,16 @@ def test_jobs_pair_planners_on_distinct_seeds_in_seed_order():
     assert {j.timeout for j in jobs} == {2.0}
     default = make_jobs([experiment])
     assert len(default) == 2 * experiment.runs and default[0].timeout == experiment.timeout
+
+
+def test_ctrl_c_stops_the_workers_and_hands_back_the_results_so_far():
+    from stratgraph_cli.bench.executor import Interrupted
+
+    def interrupt(index, result) -> None:  # Ctrl-C arrives while the first result is handled
+        raise KeyboardInterrupt
+
+    started = time.monotonic()
+    with pytest.raises(Interrupted) as info:
+        LocalExecutor(2).run(pid_after, [0.0, 5.0, 5.0, 5.0], interrupt)
+    assert list(info.value.results) == [0] and info.value.results[0][0] == 0.0
+    assert time.monotonic() - started < 4.0  # the 5 s jobs were not waited for
