@@ -211,3 +211,20 @@ def test_the_plain_rrt_baseline_plans_free_motions_but_not_constrained_ones(tmp_
     corridors = load_tdcsp(resources.strategies_dir() / "d2_bypass.sg", "D2_1")
     with pytest.raises(PlanningFailed):
         plan(corridors, robot, scene, seed=0, timeout=2, planner="rrt")
+
+
+def test_the_same_seed_gives_the_same_file_in_other_processes(tmp_path):
+    """No dependence on string hashing (set or dict order) between runs of the command."""
+    import os
+    import subprocess
+    import sys
+
+    outputs = []
+    for hash_seed in ("1", "2"):
+        out = tmp_path / f"run{hash_seed}.json"
+        env = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        subprocess.run([sys.executable, "-m", "stratgraph_cli", "plan", str(resources.strategies_dir() / "pour_in.sg"),
+                        "--robot", "panda", "--seed", "7", "-o", str(out)], check=True, env=env, capture_output=True)
+        data = json.loads(out.read_text())
+        outputs.append((data["positions"], data["node_times"], data["times"]))
+    assert outputs[0] == outputs[1]
