@@ -31,13 +31,23 @@ from stratgraph_cli.model.graph import StrategyGraph
 
 _QUANTITY = re.compile(r"^\s*([+-]?[0-9]+(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)\s*([A-Za-z]+(?:/[A-Za-z]+)?)?\s*$")
 
+#: The unit shown in the hint when an option's number has none.
+_EXAMPLE_UNIT = {Dimension.LENGTH: "mm", Dimension.ANGLE: "deg", Dimension.TIME: "ms", Dimension.FORCE: "N",
+                 Dimension.VELOCITY: "mm/s", Dimension.ANGULAR_VELOCITY: "deg/s", Dimension.NONE: ""}
+
 
 def quantity(text: str, dimension: Dimension, option: str) -> float:
-    """``5mm``, ``3 deg``, ``0.5N``, ``30mm/s`` or a bare SI number → SI float."""
+    """``5mm``, ``3 deg``, ``0.5N``, ``30mm/s`` (or a bare ``0``) → SI float (m, rad, N, m/s, s).
+
+    As in the strategy language, a number other than 0 needs its unit: ``--margin 5``
+    would otherwise silently mean 5 m.
+    """
     m = _QUANTITY.match(text)
     if not m:
         raise InputError(f"{option} {text!r}: expected a number with a unit")
     number, unit = float(m.group(1)), m.group(2)
+    if unit is None and number != 0.0:
+        raise InputError(f"{option} {text!r}: give the {dimension.value}'s unit (e.g. {option} {text}{_EXAMPLE_UNIT[dimension]})")
     if unit is not None and unit_dimension(unit) is not dimension:
         raise InputError(f"{option} {text!r}: expected a {dimension.value} (unit {unit!r} does not fit)")
     value = to_si(number, unit)

@@ -76,3 +76,16 @@ def test_a_strategy_learned_from_demonstrations_plans_on_a_robot(tmp_path: Path)
     data = json.loads(trajectory.read_text())
     times = data["node_times"]
     assert list(sorted(times, key=times.get)) == ["s", "n1", "n2", "n3", "n4", "t"]
+
+
+def test_a_dimensioned_option_needs_its_unit_except_zero(tmp_path: Path) -> None:
+    out = tmp_path / "o.sg"
+    bare = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--margin", "5", "-o", str(out)])
+    assert bare.exit_code == 2 and "--margin '5': give the length's unit" in bare.stderr and not out.exists()
+    zero = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "--margin", "0", "-o", str(out)])
+    assert zero.exit_code == 0, zero.output
+
+
+def test_an_unwritable_output_exits_2(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "-o", str(tmp_path)])
+    assert result.exit_code == 2 and "cannot write" in result.stderr
