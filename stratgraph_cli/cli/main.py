@@ -19,6 +19,7 @@ COMMAND_MODULES: list[str] = [
     "verify",
     "export",
     "tcsp",
+    "bench",
 ]
 
 
