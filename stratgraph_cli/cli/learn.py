@@ -115,7 +115,8 @@ def learn(
         world_positions=world_positions, velocities=velocities, forces=forces, joints=joints,
     )
     console = Console(stderr=True)
-    with Progress(TextColumn("{task.description}"), BarColumn(), console=console, transient=True) as bar:
+    with Progress(TextColumn("{task.description}"), BarColumn(), console=console, transient=True,
+                  disable=not console.is_terminal) as bar:
         task = bar.add_task("reading", total=len(demos))
         recordings = []
         for p in demos:
