@@ -89,3 +89,9 @@ def test_a_dimensioned_option_needs_its_unit_except_zero(tmp_path: Path) -> None
 def test_an_unwritable_output_exits_2(tmp_path: Path) -> None:
     result = runner.invoke(app, ["learn", str(DEMOS / "place_1.mcap"), "-o", str(tmp_path)])
     assert result.exit_code == 2 and "cannot write" in result.stderr
+
+
+def test_errors_off_a_terminal_are_exactly_one_line(tmp_path: Path) -> None:
+    (tmp_path / "empty.mcap").write_bytes(b"")
+    result = runner.invoke(app, ["learn", str(tmp_path / "empty.mcap")])
+    assert result.exit_code == 2 and result.stderr.count("\n") == 1 and "not an MCAP file" in result.stderr
