@@ -1,3 +1,3 @@
-from stratgraph_cli.cli.main import main
+from stratgraph_cli.cli.commands import run
 
-main()
+run()

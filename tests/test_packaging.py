@@ -39,7 +39,7 @@ def test_wheel_contains_every_shipped_file(wheel, folder):
 
 def test_wheel_declares_the_console_command(wheel):
     entry_points = next(n for n in wheel.namelist() if n.endswith("entry_points.txt"))
-    assert "stratgraph = stratgraph_cli.cli.main:main" in wheel.read(entry_points).decode()
+    assert "stratgraph = stratgraph_cli.cli.commands:run" in wheel.read(entry_points).decode()
 
 
 @pytest.fixture(scope="module")

@@ -1,42 +1,24 @@
-"""Entry point of the ``stratgraph`` command: imports every command module, runs the app."""
+"""The application with every command registered (for tests and Python callers).
+
+``from stratgraph_cli.cli.main import app`` gives the full ``stratgraph`` command
+group; the console command itself starts through :func:`stratgraph_cli.cli.commands.run`,
+which imports only the command it runs.
+"""
 
 from __future__ import annotations
 
 from stratgraph_cli.cli.app import app
+from stratgraph_cli.cli.commands import load_commands, run
 
-# Command modules register themselves on ``app`` when imported (one module per command).
-# Keep this list in the order commands should appear in ``stratgraph --help``.
-COMMAND_MODULES: list[str] = [
-    "version",
-    "check", "fmt", "lower",
-    "robot",
-    "scene",
-    "view",
-    "render",
-    "linearise",
-    "plan",
-    "learn",
-    "verify",
-    "export",
-    "tcsp",
-    "bench",
-]
+load_commands()
 
-
-def _load_commands() -> None:
-    import importlib
-
-    for name in COMMAND_MODULES:
-        importlib.import_module(f"stratgraph_cli.cli.{name}")
-
-
-_load_commands()
+__all__ = ["app", "main"]
 
 
 def main() -> None:
-    """Run the stratgraph command line."""
+    """Run the stratgraph command line with every command loaded."""
     app()
 
 
 if __name__ == "__main__":
-    main()
+    run()

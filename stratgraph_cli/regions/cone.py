@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.special import betainc, betaincinv
 
 from stratgraph_cli.model.constraints import RegionKind
 from stratgraph_cli.regions.axisymmetric import AxisymmetricRegion, Edge
@@ -143,6 +142,8 @@ class DirectionCone(Region):
 
     def _angle_cdf(self, theta):
         """Fraction of the unit sphere within angle θ of +z."""
+        from scipy.special import betainc  # scipy is imported only when sampling or measuring
+
         return betainc(self._beta, self._beta, (1.0 - np.cos(theta)) / 2.0)
 
     def volume(self) -> float:
@@ -197,6 +198,8 @@ class DirectionCone(Region):
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
         """Unit directions uniform on the spherical zone: F(θ) = I_{(1−cos θ)/2}((n−1)/2,
         (n−1)/2) is the sphere's angle CDF (cos θ uniform in 3-D); θ = F⁻¹(U(F(a0), F(a1)))."""
+        from scipy.special import betaincinv
+
         count = check_count(n)
         lo, hi = self._angle_cdf(self.a0), self._angle_cdf(self._hi)
         y = betaincinv(self._beta, self._beta, lo + rng.random(count) * (hi - lo))

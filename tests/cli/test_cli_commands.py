@@ -1,0 +1,40 @@
+"""The launcher: one module per command, named like it; only the invoked one is imported."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import typer.main
+
+from stratgraph_cli.cli.commands import COMMAND_MODULES, invoked_command
+from stratgraph_cli.cli.main import app
+
+
+def test_every_command_module_registers_the_command_it_is_named_after():
+    group = typer.main.get_command(app)
+    assert sorted(group.commands) == sorted(COMMAND_MODULES)
+
+
+def test_the_invoked_command_is_the_first_word_that_names_one():
+    assert invoked_command(["check", "library/"]) == "check"
+    assert invoked_command(["--help"]) is None
+    assert invoked_command(["chek"]) is None
+    assert invoked_command(["robot", "info", "panda"]) == "robot"
+
+
+def test_checking_imports_neither_the_robot_nor_the_learning_parts(tmp_path):
+    probe = (
+        "import sys; sys.argv = ['stratgraph', 'check', '--help']\n"
+        "from stratgraph_cli.cli import commands\n"
+        "try:\n    commands.run()\nexcept SystemExit:\n    pass\n"
+        "print(sorted(m for m in sys.modules if m in ('pinocchio', 'coal', 'scipy', 'mcap')))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_the_module_entry_point_runs_like_the_console_command():
+    result = subprocess.run([sys.executable, "-m", "stratgraph_cli", "version"], capture_output=True, text=True)
+    assert result.returncode == 0
+    assert result.stdout.strip()
