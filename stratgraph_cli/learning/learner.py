@@ -103,6 +103,9 @@ class Learned:
 
 @dataclass
 class LearnResult:
+    """A learned strategy graph with its ``use`` lines, the segmentations per recording,
+    the matched node spans, every fitted candidate and notes for ``--explain``."""
+
     graph: StrategyGraph
     uses: list[str]
     segmentations: list[Segmentation]

@@ -22,6 +22,8 @@ METHODS = ("nelder-mead", "rosenbrock")
 
 @dataclass(frozen=True)
 class Minimum:
+    """The best point ``x`` an optimiser found, its ``value`` and the number of ``evaluations``."""
+
     x: np.ndarray
     value: float
     evaluations: int

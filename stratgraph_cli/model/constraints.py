@@ -107,6 +107,7 @@ class RegionSpec:
     named: str | None = None
 
     def param(self, name: str):
+        """The value (SI number or tuple) of parameter ``name``; KeyError if the region has none."""
         for key, value in self.params:
             if key == name:
                 return value

@@ -82,9 +82,11 @@ class TDCSP:
     parameters: dict[str, str] = field(default_factory=dict)
 
     def arcs_from(self, var: str) -> list[TemporalArc]:
+        """The arcs leaving variable ``var`` (in index order)."""
         return [a for a in self.arcs if a.source == var]
 
     def arcs_to(self, var: str) -> list[TemporalArc]:
+        """The arcs entering variable ``var`` (in index order)."""
         return [a for a in self.arcs if a.target == var]
 
     def to_dict(self) -> dict:

@@ -55,6 +55,7 @@ def as_points(x, dim: int) -> np.ndarray:
 
 
 def check_count(n: int) -> int:
+    """``n`` as an int if it is a non-negative whole number of samples; ValueError otherwise."""
     if int(n) != n or n < 0:
         raise ValueError(f"sample count must be a non-negative integer, got {n!r}")
     return int(n)
