@@ -6,6 +6,7 @@ import json
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from stratgraph_cli.cli.app import app
@@ -37,29 +38,31 @@ def info(robot: str = ROBOT_ARGUMENT,
         typer.echo(json.dumps(data, indent=2))
         return
     console = Console()
-    console.print(f"[bold]{data['name']}[/bold]  {data['path']}")
-    console.print(f"URDF {data['urdf']}\nSRDF {data['srdf'] or '-'}")
+    if not console.is_terminal:  # a pipe or file: wide enough that names and paths stay on one line
+        console = Console(width=160)
+    console.print(f"[bold]{escape(data['name'])}[/bold]  {escape(str(data['path']))}", soft_wrap=True)
+    console.print(f"URDF {escape(str(data['urdf']))}\nSRDF {escape(str(data['srdf'] or '-'))}", soft_wrap=True)
     console.print(f"{data['nq']} joints in q, {len(data['mimic_joints'])} mimic joints, "
                   f"{data['collision_geometries']} collision geometries, "
                   f"{data['active_collision_pairs']} active self-collision pairs, "
-                  f"default scene {data['default_scene'] or '-'}")
+                  f"default scene {data['default_scene'] or '-'}", markup=False)
     joints = Table(title="Joints (rad or m; velocity rad/s or m/s)")
     for column in ("#", "joint", "limits", "velocity", "manipulator", "locked"):
-        joints.add_column(column)
+        joints.add_column(column, overflow="fold")  # names are never cut short
     for j in data["joints"]:
-        joints.add_row(str(j["index"]), j["name"], _limits(j), f"{j['velocity']:.4g}", j["manipulator"] or "",
+        joints.add_row(str(j["index"]), escape(j["name"]), _limits(j), f"{j['velocity']:.4g}", j["manipulator"] or "",
                        "" if j["locked"] is None else f"{j['locked']:.4g}")
     console.print(joints)
     manipulators = Table(title="Manipulators")
     for column in ("name", "tip", "joints", "fingertips"):
-        manipulators.add_column(column)
+        manipulators.add_column(column, overflow="fold")
     for name, m in data["manipulators"].items():
         manipulators.add_row(name, m["tip"] or "", _joint_list(m["joints"]), ", ".join(m["fingertips"]))
     console.print(manipulators)
     if data["sensors"]:
         sensors = Table(title="Sensors")
         for column in ("name", "type", "frame"):
-            sensors.add_column(column)
+            sensors.add_column(column, overflow="fold")
         for name, s in data["sensors"].items():
             sensors.add_row(name, s["type"], s["frame"])
         console.print(sensors)

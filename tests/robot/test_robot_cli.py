@@ -98,3 +98,10 @@ def test_view_takes_the_robot_from_the_scene(tmp_path):
 def test_view_to_an_unwritable_path_exits_2():
     result = runner.invoke(app, ["view", "--robot", "panda", "-o", "/proc/view.html"])
     assert result.exit_code == 2 and "/proc/view.html: cannot write" in result.stderr
+
+
+def test_robot_info_prints_whole_names_and_paths():
+    result = runner.invoke(app, ["robot", "info", "panda"])
+    assert result.exit_code == 0
+    assert "panda_finger_joint1" in result.stdout and "panda_finger_join…" not in result.stdout
+    assert any(line.startswith("URDF /") and line.endswith("panda_collision.urdf") for line in result.stdout.splitlines())
