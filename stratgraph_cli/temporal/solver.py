@@ -4,20 +4,24 @@ Meta-CSP in the spirit of Epilitis (Tsamardinos & Pollack 2003): the meta-variab
 are the constraints, their values the disjuncts; a partial choice is a simple temporal
 problem kept as an incremental shortest-path matrix (:class:`IncrementalSTP`).
 
-- Forward checking: after every choice all disjuncts of open constraints are tested
-  against the matrix at once (numpy); a disjunct that would close a negative cycle is
-  pruned, with the cycle's edges as its explanation.
+- Forward checking: after every propagation wave all open disjuncts are tested against
+  the matrix at once (numpy); a disjunct that would close a negative cycle is refuted,
+  the cycle's choices (entry provenance of the matrix) being its explanation.
 - Unit propagation: a constraint with one live disjunct takes it; a constraint entailed
   by the matrix needs no choice at all.
+- Semantic branching: a one-sided disjunct ruled out by a nogood adds the closure of
+  its negation to the network.
 - Nogood recording with conflict-directed backjumping: a dead end is analysed back to
   its first unique implication point (as in CDCL SAT solvers); the learned nogood
-  (a set of choices that cannot hold together) prunes later branches.
+  (choices that cannot hold together) is watched by two literals, forgotten by LBD when
+  the database grows; Luby restarts.
 - Unsatisfiable cores: every derivation carries the set of constraints whose
   disjunction it used, so "inconsistent" comes with the constraints that explain it;
   small cores are then minimised by deletion filtering.
 
-Decision heuristic: fewest live disjuncts first (ties: most active in recent
-conflicts); value: the disjunct with the most slack in the current network.
+Decisions: the unsatisfied constraint most active in recent conflicts (every
+constraint met by a conflict analysis is bumped); value: its last choice (phase
+saving), else the disjunct with the most slack in the current network.
 """
 
 from __future__ import annotations
@@ -48,9 +52,8 @@ class Solution:
     ``assignment``: variable → time (s), when consistent (every x ≥ 0, every
     constraint satisfied; checked before returning). ``domains``: variable → the values
     it takes in some solution (exact when ``domains_exact``, else an arc-consistent
-    superset), when consistent and requested. ``core``: constraint indices of an
-    unsatisfiable subset, when inconsistent (empty: x ≥ 0 alone is contradicted, which
-    cannot happen, or a constraint contradicts itself).
+    superset), when consistent and requested. ``core``: sorted constraint indices of an
+    unsatisfiable subset (with x ≥ 0), when inconsistent. ``stats``: search counters.
     """
 
     status: str
