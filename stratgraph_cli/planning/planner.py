@@ -26,6 +26,7 @@ from stratgraph_cli.io.trajectory import Branch, PickUp, PlannerInfo, TimedPath,
 from stratgraph_cli.model.constraints import is_manipulator
 from stratgraph_cli.model.graph import NodeKind, StrategyGraph
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
+from stratgraph_cli.planning.acceptance import refutation
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.rrt import Options, TDCSPRRT
 from stratgraph_cli.planning.space import PlanningSpace
@@ -133,7 +134,7 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
     current scene, so objects picked up later do not change it). A result whose samples
     are faulty (a collision between checked points, a sample off its constraints) is
     dropped and the search runs again until the deadline."""
-    iterations, rejected = 0, 0
+    iterations, rejected, last_refutation = 0, 0, None
     while True:
         search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
         found = search.solve(q, t, deadline, progress=progress)
@@ -141,18 +142,24 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
         if found is None:
             why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
             if rejected:
-                why = f"{rejected} trajectories found had faulty samples after post-processing; {why}"
+                why = (f"{rejected} trajectories found had faulty samples after post-processing"
+                       f"{f' (verify: {last_refutation})' if last_refutation else ''}; {why}")
             raise PlanningFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
                                  f"within the timeout: {why}", reason=why)
         times, configs, assignment = found
         ends = {a.index: (a.source, a.target) for a in piece.arcs}
         tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector)
         times, configs = tools.shortcut(times, configs, assignment, rng)
-        times = tools.retime(times, configs, assignment)
-        stamps, samples, faulty = tools.sample(times, configs, assignment)
-        if not faulty:
-            return PieceResult(piece, stamps, samples, assignment, iterations,
-                               (len(search.trees[0]), len(search.trees[1])))
+        retimed = tools.retime(times, configs, assignment)
+        if retimed is not None:
+            stamps, samples, faulty = tools.sample(retimed, configs, assignment)
+            if not faulty:
+                refuted = refutation(piece, space.robot, space.scene, stamps, _full(space, samples),
+                                     _node_names(assignment))
+                if refuted is None:
+                    return PieceResult(piece, stamps, samples, assignment, iterations,
+                                       (len(search.trees[0]), len(search.trees[1])))
+                last_refutation = refuted
         rejected += 1
 
 
@@ -234,6 +241,10 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     results, pick_ups, scenes = _plan_pieces(pieces, space, space.start.copy(), 0.0, rng, deadline, options,
                                              baseline, progress)
     times, configs, node_times = _assemble(results)
+    refuted = refutation(tdcsp, robot, scene_at_start, times, _full(space, configs), node_times, pick_ups)
+    if refuted is not None:  # every piece passed on its own; the joined path must pass too
+        raise PlanningFailed(f"the planned trajectory of {tdcsp.strategy} is refuted by verify: {refuted}",
+                             reason=f"refuted by verify: {refuted}")
     branches = []
     for cond in tdcsp.conditions:
         branch = _plan_branch(cond, pieces, scenes, node_times, times, configs, space, rng, deadline, options, baseline)

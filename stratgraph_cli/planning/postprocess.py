@@ -10,7 +10,7 @@ fixed, so a shortcut inside such a *phase* is projected onto that one set.
   the phase's time at the velocity limits.
 * ``retime``: inside each phase the waypoint times are redistributed in proportion to
   each motion's minimum time at the velocity limits (so no joint exceeds its limit,
-  the phase's duration is unchanged).
+  the phase's duration is unchanged); a phase that cannot fit is reported (None).
 * ``sample``: positions at a fixed step (s) plus every node time, linearly
   interpolated; an interpolated point that leaves C(t) is projected back onto it.
 """
@@ -110,14 +110,19 @@ class PathTools:
         steps = int(np.max(np.abs(b - a)) / resolution)
         return any(self.space.in_collision(a + (b - a) * (s / (steps + 1))) for s in range(1, steps + 1))
 
-    def retime(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float]) -> np.ndarray:
-        """Waypoint times redistributed within each phase by minimum motion times."""
+    def retime(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float]) -> np.ndarray | None:
+        """Waypoint times redistributed within each phase by minimum motion times, so that
+        every motion between consecutive waypoints is within the velocity limits (and,
+        the output being linear between samples, every instant in between); None when a
+        phase's motions need more time than the node times leave it."""
         out = times.copy()
         for a, b in self.phases(times, assignment):
             need = np.array([self.space.motion_time(configs[k], configs[k + 1]) for k in range(a, b)])
             span = times[b] - times[a]
             total = float(need.sum())
-            if total <= 0.0 or total > span:
+            if total > span * (1.0 + 1e-9) + 1e-12:
+                return None
+            if total <= 0.0:
                 continue
             out[a + 1:b + 1] = times[a] + span * np.cumsum(need) / total
             out[b] = times[b]
