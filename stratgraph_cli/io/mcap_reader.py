@@ -27,6 +27,7 @@ composed with that frame's pose (interpolated in time); any other parent is the 
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import os
@@ -353,7 +354,8 @@ def _decoder_for(p: Path, topic: str, encoding: str, schema, decoders):
     if encoding == "json":
         return lambda raw: json.loads(raw)
     factory = decoders.get(encoding)
-    decode = factory.decoder_for(encoding, schema) if factory else None
+    with contextlib.redirect_stderr(io.StringIO()):  # the ROS 2 schema parser prints bad lines itself
+        decode = factory.decoder_for(encoding, schema) if factory else None
     if decode is None:
         raise InputError(f"{p}: topic {topic}: cannot decode message encoding {encoding!r} "
                          f"with schema encoding {getattr(schema, 'encoding', '?')!r}")
@@ -451,8 +453,9 @@ def _resolve_poses(p: Path, poses: dict[str, _RawPoses], mapping: dict[str, str]
     for subject, raw in poses.items():
         t, order = _times(raw.stamps, start_ns)
         quats = np.asarray(raw.quaternions, dtype=float)[order]
-        norms = np.linalg.norm(quats, axis=1)
-        if np.any(norms < 1e-9) or not np.all(np.isfinite(quats)):
+        with np.errstate(over="ignore", invalid="ignore"):
+            norms = np.linalg.norm(quats, axis=1)
+        if not np.all(np.isfinite(norms)) or np.any(norms < 1e-9):
             raise InputError(f"{p}: {raw.source}: zero or invalid quaternion")
         positions = _finite_rows(p, raw.source, "position", raw.positions)[order]
         local[subject] = PoseSeries(t, positions, quats / norms[:, None], raw.source)

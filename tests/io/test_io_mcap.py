@@ -257,7 +257,7 @@ def test_a_message_that_does_not_decode_names_its_topic(tmp_path: Path) -> None:
         read_recording(path)
 
 
-def _json_pose_file(path: Path, position: object) -> Path:
+def _json_pose_file(path: Path, position: object, orientation: object = None) -> Path:
     import json
     with open(path, "wb") as f:
         w = RawWriter(f)
@@ -266,7 +266,8 @@ def _json_pose_file(path: Path, position: object) -> Path:
         cid = w.register_channel("/bottle/pose", "json", sid)
         for i in range(3):
             message = {"timestamp": {"sec": i, "nsec": 0}, "frame_id": "world",
-                       "pose": {"position": position, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}}}
+                       "pose": {"position": position,
+                                "orientation": orientation or {"x": 0, "y": 0, "z": 0, "w": 1}}}
             w.add_message(cid, log_time=i, publish_time=i, data=json.dumps(message).encode())
         w.finish()
     return path
@@ -295,3 +296,27 @@ def test_pose_series_at_interpolates_holds_ends_and_single_samples() -> None:
     single = PoseSeries(np.array([0.3]), np.array([[1.0, 2.0, 3.0]]), quats[1:], "/y")
     positions, rotations = single.at(np.array([0.0, 5.0]))
     assert np.allclose(positions, [[1, 2, 3]] * 2) and np.allclose(rotations.as_quat(), [quats[1]] * 2)
+
+
+def test_a_quaternion_too_large_to_normalise_is_an_input_error(tmp_path: Path) -> None:
+    path = _json_pose_file(tmp_path / "huge.mcap", {"x": 0, "y": 0, "z": 0},
+                           {"x": 1e300, "y": 1e300, "z": 0, "w": 1})
+    with pytest.raises(InputError, match=r"huge\.mcap: /bottle/pose: zero or invalid quaternion"):
+        read_recording(path)
+
+
+def test_a_corrupt_ros2_schema_prints_nothing_but_the_error(tmp_path: Path, capsys) -> None:
+    path = tmp_path / "schema.mcap"
+    with open(path, "wb") as f:
+        w = RawWriter(f)
+        w.start()
+        msgdef = ros2_msgdef("geometry_msgs/msg/PoseStamped")
+        cut = msgdef.index("=====") + 20
+        broken = msgdef[:cut] + "H" + msgdef[cut + 1:]  # a separator line that is not one any more
+        sid = w.register_schema("geometry_msgs/msg/PoseStamped", "ros2msg", broken.encode())
+        cid = w.register_channel("/bottle/pose", "cdr", sid)
+        w.add_message(cid, log_time=1, publish_time=1, data=b"\x00\x01\x00\x00")
+        w.finish()
+    with pytest.raises(InputError, match=r"schema\.mcap: "):
+        read_recording(path)
+    assert capsys.readouterr().err == ""
