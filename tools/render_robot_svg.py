@@ -127,23 +127,40 @@ def main() -> None:
     parser.add_argument("--size", type=float, default=0.3, help="half width of a focused view (m)")
     parser.add_argument("--in-frame", help="take the view axes in this frame (e.g. a palm)")
     args = parser.parse_args()
-    model = pin.buildModelFromUrdf(str(args.urdf), mimic=True)
-    geom = pin.buildGeomFromUrdf(model, str(args.urdf), pin.COLLISION, package_dirs=args.package_dir)
+    try:
+        model = pin.buildModelFromUrdf(str(args.urdf), mimic=True)
+        geom = pin.buildGeomFromUrdf(model, str(args.urdf), pin.COLLISION, package_dirs=args.package_dir)
+    except ValueError as exc:
+        parser.error(f"{args.urdf}: not a loadable URDF: {str(exc).splitlines()[0]}")
     values: dict[str, float] = {}
     if args.config:
-        path, name = args.config.rsplit(":", 1)
-        values.update(yaml.safe_load(Path(path).read_text())["configurations"][name])
+        path, _, name = args.config.rpartition(":")
+        configurations = (yaml.safe_load(Path(path).read_text()) or {}).get("configurations", {}) if path else {}
+        if name not in configurations:
+            parser.error(f"--config {args.config}: no configuration {name!r} (known: {', '.join(configurations) or 'none'})")
+        values.update(configurations[name])
     for item in args.set:
-        joint, value = item.split("=")
-        values[joint] = float(value)
+        joint, _, value = item.partition("=")
+        try:
+            values[joint] = float(value)
+        except ValueError:
+            parser.error(f"--set {item}: expected JOINT=VALUE (rad or m)")
+    for joint in values:
+        if not model.existJointName(joint):
+            parser.error(f"no joint {joint!r} in {args.urdf.name}")
+    for frame in [*args.mark, args.focus, args.in_frame]:
+        if frame is not None and not model.existFrame(frame):
+            parser.error(f"no frame {frame!r} in {args.urdf.name}")
     q = pin.neutral(model)
     for joint, value in values.items():
         j = model.joints[model.getJointId(joint)]
         if j.nq == 1:
             q[j.idx_q] = value
-    write_text(args.output, render(model, geom, q, args.view.split(","), args.mark, args.focus, args.size,
-                                         in_frame=args.in_frame))
-
+    try:
+        write_text(args.output, render(model, geom, q, args.view.split(","), args.mark, args.focus, args.size,
+                                       in_frame=args.in_frame))
+    except OSError as exc:  # write_atomic's CannotWrite is an OSError too
+        parser.error(str(exc))
 
 if __name__ == "__main__":
     main()
