@@ -22,7 +22,6 @@ links may touch an object (e.g. the hand that is to grasp it). Poses returned ar
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -36,7 +35,7 @@ from stratgraph_cli.pose import Pose
 from stratgraph_cli.robot.collision import CollisionWorld, WorldObject
 from stratgraph_cli.robot.model import Robot, jacobian_at_point, load_robot
 from stratgraph_cli.robot.shapes import coal_shape, se3
-from stratgraph_cli.robot.yaml_input import read_yaml_mapping
+from stratgraph_cli.robot.yaml_input import finite_number, finite_numbers, read_yaml_mapping
 
 _TOP_LEVEL_KEYS = {"robot", "objects", "obstacles", "start", "bind", "description"}
 _OBJECT_KEYS = {"type", "pose", "held_by", "grasp", "allow_contact"}
@@ -67,25 +66,14 @@ class Obstacle:
     primitive: Primitive
 
 
-def _finite(values: object, n: int, what: str, where: Path) -> tuple[float, ...]:
-    if not isinstance(values, list) or len(values) != n:
-        raise SceneError(f"{where}: {what}: expected a list of {n} numbers")
-    out = []
-    for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise SceneError(f"{where}: {what}: expected finite numbers, got {v!r}")
-        out.append(float(v))
-    return tuple(out)
-
-
 def parse_pose(raw: object, what: str, where: Path) -> Pose:
     """A ``{xyz: [m, m, m], rpy: [rad, rad, rad]}`` mapping (both optional) as a Pose."""
     if raw is None:
         return Pose()
     if not isinstance(raw, dict) or set(raw) - {"xyz", "rpy"}:
         raise SceneError(f"{where}: {what}: expected a pose {{xyz: [x, y, z], rpy: [r, p, y]}}")
-    xyz = _finite(raw["xyz"], 3, f"{what}.xyz", where) if "xyz" in raw else (0.0, 0.0, 0.0)
-    rpy = _finite(raw["rpy"], 3, f"{what}.rpy", where) if "rpy" in raw else (0.0, 0.0, 0.0)
+    xyz = finite_numbers(raw["xyz"], 3, f"{what}.xyz", where, SceneError) if "xyz" in raw else (0.0, 0.0, 0.0)
+    rpy = finite_numbers(raw["rpy"], 3, f"{what}.rpy", where, SceneError) if "rpy" in raw else (0.0, 0.0, 0.0)
     return Pose(xyz, rpy)  # type: ignore[arg-type]
 
 
@@ -294,7 +282,7 @@ def _obstacle(index: int, raw: object, path: Path) -> Obstacle:
     shape, size = spec.get("shape"), spec.get("size")
     if not isinstance(size, list):
         raise SceneError(f"{path}: {what}: size: expected a list of numbers")
-    size_values = _finite(size, len(size), f"{what}.size", path)
+    size_values = finite_numbers(size, len(size), f"{what}.size", path, SceneError)
     try:
         coal_shape(str(shape), size_values)
     except ValueError as exc:
@@ -310,7 +298,7 @@ def _start(raw: object, robot: Robot, path: Path) -> tuple[np.ndarray, str | Non
         if isinstance(raw, str):
             return robot.configuration(raw), raw
         if isinstance(raw, dict):
-            values = {str(j): _finite([v], 1, f"start.{j}", path)[0] for j, v in raw.items()}
+            values = {str(j): finite_number(v, f"start.{j}", path, SceneError, "rad or m") for j, v in raw.items()}
             return robot.configuration_from(values), None
     except RobotError as exc:
         raise SceneError(f"{path}: start: {str(exc).split(': ', 1)[-1]}") from None

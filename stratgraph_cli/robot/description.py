@@ -18,7 +18,7 @@ from pathlib import Path
 from stratgraph_cli import resources
 from stratgraph_cli.errors import InputError, RobotError
 from stratgraph_cli.io.files import read_text
-from stratgraph_cli.robot.yaml_input import read_yaml_mapping
+from stratgraph_cli.robot.yaml_input import finite_number, read_yaml_mapping
 
 MANIPULATOR_NAME = re.compile(r"^[HG][1-9][0-9]*$")
 SENSOR_NAME = re.compile(r"^F[1-9][0-9]*$")
@@ -157,12 +157,6 @@ def _names(value: object, what: str, yaml_path: Path) -> tuple[str, ...]:
     return tuple(value)
 
 
-def _number(value: object, what: str, yaml_path: Path) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise RobotError(f"{yaml_path}: {what}: expected a number (rad or m), got {value!r}")
-    return float(value)
-
-
 def _manipulators(raw: object, yaml_path: Path) -> dict[str, ManipulatorSpec]:
     out: dict[str, ManipulatorSpec] = {}
     for name, spec in _mapping(raw, "manipulators", yaml_path).items():
@@ -203,7 +197,7 @@ def _sensors(raw: object, yaml_path: Path) -> dict[str, SensorSpec]:
 
 
 def _joint_values(raw: object, what: str, yaml_path: Path) -> dict[str, float]:
-    return {str(j): _number(v, f"{what}.{j}", yaml_path) for j, v in _mapping(raw, what, yaml_path).items()}
+    return {str(j): finite_number(v, f"{what}.{j}", yaml_path, RobotError, "rad or m") for j, v in _mapping(raw, what, yaml_path).items()}
 
 
 def _collision(raw: object, yaml_path: Path) -> CollisionSpec:

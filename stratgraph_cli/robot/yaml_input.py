@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import yaml
@@ -26,3 +27,23 @@ def read_yaml_mapping(path: Path, keys: set[str], error: type[InputError]) -> di
     if unknown:
         raise error(f"{path}: unknown key {sorted(unknown)[0]!r} (expected {', '.join(sorted(keys))})")
     return raw
+
+
+def finite_numbers(values: object, count: int, what: str, path: Path, error: type[InputError]) -> tuple[float, ...]:
+    """A YAML list of ``count`` finite numbers as floats; ``error`` ("PATH: WHAT: cause") otherwise."""
+    if not isinstance(values, list) or len(values) != count:
+        raise error(f"{path}: {what}: expected a list of {count} numbers")
+    out = []
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise error(f"{path}: {what}: expected finite numbers, got {v!r}")
+        out.append(float(v))
+    return tuple(out)
+
+
+def finite_number(value: object, what: str, path: Path, error: type[InputError], unit: str = "") -> float:
+    """A YAML finite number as a float (``unit`` only names it in the message); ``error`` otherwise."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        shown = f" ({unit})" if unit else ""
+        raise error(f"{path}: {what}: expected a number{shown}, got {value!r}")
+    return float(value)

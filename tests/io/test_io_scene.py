@@ -142,6 +142,7 @@ def test_start_collision_is_reported(tmp_path):
     (("grasp: grasp", "grasp: handle"), "Bottle has no frame 'handle'"),
     (("start: home", "start: ready"), "no configuration 'ready'"),
     (("start: home", "start: {panda_joint9: 0.1}"), "no joint 'panda_joint9'"),
+    (("start: home", "start: {panda_joint1: .inf}"), "start.panda_joint1: expected a number (rad or m), got inf"),
     (("shape: cylinder", "shape: cone"), "unknown shape 'cone'"),
     (("size: [0.05, 0.6]", "size: [0.05]"), "cylinder needs 2 positive size value(s)"),
     (("cup: box", "cup: mug"), "bind.cup: no object 'mug'"),

@@ -75,6 +75,8 @@ def test_unknown_robot_name_lists_the_shipped_ones():
     (("H1: {tip: tool, joints: [j1, j2]}", "H1: {joints: [j1, j2]}"), "an arm needs a tip frame"),
     (("H1: {tip: tool, joints: [j1, j2]}", "X1: {tip: tool, joints: [j1]}"), "'X1' is not H<n>"),
     (("home: {j1: 0.3, j2: -0.6}", "home: {j1: fast}"), "configurations.home.j1: expected a number"),
+    (("home: {j1: 0.3, j2: -0.6}", "home: {j1: .nan}"), "configurations.home.j1: expected a number (rad or m), got nan"),
+    (("home: {j1: 0.3, j2: -0.6}", "home: {j1: -.inf}"), "configurations.home.j1: expected a number (rad or m), got -inf"),
     (("capsules: [upper]", "capsules: [base]"), "link 'base' has no cylinder"),
     (("name: two-link", "name: two-link\nwheels: 4"), "unknown key 'wheels'"),
     (("name: two-link", "name: [two-link"), "robot.yaml:"),
