@@ -39,7 +39,10 @@ def lower(
     as_json: bool = typer.Option(False, "--json", help="Print the TDCSP as JSON (format stratgraph.tdcsp/1)."),
     output: Path | None = typer.Option(None, "-o", "--output", help="Write the JSON to this file instead."),
 ) -> None:
-    """Print the TDCSP of a strategy: variables, windows, arcs and their domain constraints (SI)."""
+    """Print the TDCSP of a strategy: variables, windows, arcs and their domain constraints.
+
+    Text writes values as the language does (mm, deg, ms); --json and -o are in SI (m, rad, s).
+    """
     try:
         tdcsp = load_tdcsp(file, strategy)
     except LanguageError as exc:
