@@ -35,6 +35,8 @@ def render(
     output_format(output)
     if layout not in LAYOUTS:
         raise InputError(f"unknown layout {layout!r}; use {' or '.join(LAYOUTS)}")
+    if not timeout > 0:
+        raise InputError(f"--timeout {timeout:g}: must be a positive number of seconds")
     graph, available = load_graph(file, strategy)
     arc_intervals = node_windows = None
     if tight:

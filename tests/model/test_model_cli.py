@@ -139,3 +139,10 @@ strategy Tri() {
     inconsistent.write_text(path.read_text().replace("[0 s, 3 s]", "[0 s, 1 s]"))
     failed = run("render", inconsistent, "-o", out, "--tightened")
     assert failed.exit_code == 1 and "temporally inconsistent" in failed.output
+
+
+def test_render_rejects_a_non_positive_timeout_and_an_unwritable_output(tmp_path, pour_file):
+    result = run("render", pour_file, "--tightened", "--timeout", "-1", "-o", tmp_path / "x.svg")
+    assert result.exit_code == 2 and "--timeout -1: must be a positive number" in result.output
+    result = run("render", pour_file, "-o", "/proc/x.svg")
+    assert result.exit_code == 2 and "/proc/x.svg: cannot write" in result.output
