@@ -21,6 +21,10 @@ frame, m and rad)::
 
     "pick_ups": [{"object": "box", "by": "G1", "time": 3.1,
                   "grasp": {"xyz": [0, 0, 0.05], "rpy": [0, 0, 0]}}]
+
+A branch may list ``pick_ups`` of its own (same layout): every object held along the
+branch, relative to the scene at the plan's start — the nominal path's pick-ups before
+the branch leaves it and the branch's own — so that the branch verifies on its own.
 """
 
 from __future__ import annotations
@@ -77,13 +81,18 @@ class TimedPath:
 
 @dataclass
 class Branch:
-    """A conditional arc ``source -> target`` with its trajectory from the target onwards."""
+    """A conditional arc ``source -> target`` with its trajectory from the target onwards.
+
+    ``pick_ups`` are the objects held along the branch, relative to the scene at the
+    plan's start: those the nominal path picked up before the branch leaves it, and
+    those the branch picks up itself (so a branch verifies as a trajectory of its own)."""
 
     source: str
     target: str
     priority: int
     condition: tuple[str, ...]
     path: TimedPath
+    pick_ups: list[PickUp] = field(default_factory=list)
 
 
 @dataclass
@@ -134,6 +143,7 @@ class Trajectory:
                         "positions": [_floats(row) for row in b.path.positions],
                         "node_times": {k: float(v) for k, v in b.path.node_times.items()},
                     },
+                    **({"pick_ups": _pick_ups_json(b.pick_ups)} if b.pick_ups else {}),
                 }
                 for b in self.branches
             ],
@@ -141,10 +151,13 @@ class Trajectory:
         if self.scene is not None:
             out["scene"] = self.scene
         if self.pick_ups:
-            out["pick_ups"] = [{"object": p.object, "by": p.by, "time": float(p.time),
-                                "grasp": {"xyz": _floats(p.grasp.xyz), "rpy": _floats(p.grasp.rpy)}}
-                               for p in self.pick_ups]
+            out["pick_ups"] = _pick_ups_json(self.pick_ups)
         return out
+
+
+def _pick_ups_json(pick_ups: list[PickUp]) -> list[dict]:
+    return [{"object": p.object, "by": p.by, "time": float(p.time),
+             "grasp": {"xyz": _floats(p.grasp.xyz), "rpy": _floats(p.grasp.rpy)}} for p in pick_ups]
 
 
 def _floats(values) -> list[float]:
@@ -217,16 +230,23 @@ def trajectory_from_dict(raw: object, where: str = "<trajectory>") -> Trajectory
             condition=tuple(condition),
             path=_path(_object(b.get("trajectory"), f"{label}.trajectory", where), len(names),
                        f"{label}.trajectory.", where),
+            pick_ups=_pick_ups(b.get("pick_ups", []), f"{label}.pick_ups", where),
         ))
     scene = obj.get("scene")
     if scene is not None and not isinstance(scene, str):
         raise InputError(f"{where}: scene: expected a string")
-    pick_ups_raw = obj.get("pick_ups", [])
+    pick_ups = _pick_ups(obj.get("pick_ups", []), "pick_ups", where)
+    return Trajectory(robot, strategy, tuple(names), path.times, path.positions, path.node_times,
+                      planner, branches, scene, pick_ups)
+
+
+def _pick_ups(pick_ups_raw: object, prefix: str, where: str) -> list[PickUp]:
+    """The validated pick-up list at ``prefix`` (``pick_ups`` or a branch's)."""
     if not isinstance(pick_ups_raw, list):
-        raise InputError(f"{where}: pick_ups: expected a list")
+        raise InputError(f"{where}: {prefix}: expected a list")
     pick_ups = []
     for i, p in enumerate(pick_ups_raw):
-        label = f"pick_ups[{i}]"
+        label = f"{prefix}[{i}]"
         p = _object(p, label, where)
         grasp = _object(p.get("grasp"), f"{label}.grasp", where)
         xyz, rpy = grasp.get("xyz"), grasp.get("rpy", [0.0, 0.0, 0.0])
@@ -237,8 +257,7 @@ def trajectory_from_dict(raw: object, where: str = "<trajectory>") -> Trajectory
         pick_ups.append(PickUp(_string(p.get("object"), f"{label}.object", where),
                                _string(p.get("by"), f"{label}.by", where),
                                _number(p.get("time"), f"{label}.time", where), pose))
-    return Trajectory(robot, strategy, tuple(names), path.times, path.positions, path.node_times,
-                      planner, branches, scene, pick_ups)
+    return pick_ups
 
 
 def _path(obj: dict, width: int, prefix: str, where: str) -> TimedPath:

@@ -190,10 +190,11 @@ def _pick_ups(piece: TDCSP, following: TDCSP | None, space: PlanningSpace, q: np
 
 def _plan_pieces(pieces: list[TDCSP], space: PlanningSpace, q: np.ndarray, t: float, rng, deadline: float,
                  options: Options, baseline: bool, progress) -> tuple[list[PieceResult], list[PickUp], list]:
-    """Plan pieces one after the other; also the scene each piece started in."""
+    """Plan pieces one after the other; also the scene each piece started in and the
+    number of pick-ups made before it."""
     results, pick_ups, scenes = [], [], []
     for k, piece in enumerate(pieces):
-        scenes.append(space.scene)
+        scenes.append((space.scene, len(pick_ups)))
         pick_ups += _pick_ups(piece, pieces[k + 1] if k + 1 < len(pieces) else None, space, q, t)
         result = _plan_piece(piece, space, q, t, rng, deadline, options, baseline, progress)
         results.append(result)
@@ -247,7 +248,8 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
                              reason=f"refuted by verify: {refuted}")
     branches = []
     for cond in tdcsp.conditions:
-        branch = _plan_branch(cond, pieces, scenes, node_times, times, configs, space, rng, deadline, options, baseline)
+        branch = _plan_branch(cond, pieces, scenes, pick_ups, node_times, times, configs, space, rng, deadline,
+                              options, baseline)
         if isinstance(branch, str):
             if warn is not None:
                 warn(branch)
@@ -297,9 +299,31 @@ def _bridge(source: str, piece: TDCSP) -> TDCSP:
     return lower(StrategyGraph(f"{piece.strategy}.bridge", nodes=nodes, arcs=[Arc(source, target, UNBOUNDED)]))
 
 
-def _plan_branch(cond, pieces: list[TDCSP], scenes: list, node_times: dict[str, float], times: np.ndarray,
-                 configs: np.ndarray, space: PlanningSpace, rng, deadline: float, options: Options, baseline: bool):
-    """The branch of a conditional arc, or a warning text when it cannot be planned."""
+def branch_tdcsp(graph: StrategyGraph, source: str, target: str) -> TDCSP:
+    """The TDCSP a branch of the conditional arc ``source -> target`` of the expanded
+    ``graph`` is planned on, as one problem: from ``source`` an unconstrained arc into
+    ``target`` (the bridge; the target's node constraints hold on arrival), then the part
+    of the graph reachable from ``target``. A branch's trajectory verifies against it."""
+    import networkx as nx
+
+    from stratgraph_cli.model.graph import Arc, Node, UNBOUNDED
+    from stratgraph_cli.model.lower import lower
+
+    g = nx.DiGraph([(a.source, a.target) for a in graph.arcs])
+    reach = nx.descendants(g, target) | {target}
+    nodes = {source: Node(source, NodeKind.START)}
+    for name in reach:
+        node = graph.nodes[name]
+        nodes[name] = node if node.kind is NodeKind.TARGET else dataclasses.replace(node, kind=NodeKind.INNER)
+    arcs = [Arc(source, target, UNBOUNDED), *(a for a in graph.arcs if a.source in reach)]
+    return lower(StrategyGraph(f"{graph.name}.branch", parameters=graph.parameters, nodes=nodes, arcs=arcs))
+
+
+def _plan_branch(cond, pieces: list[TDCSP], scenes: list, pick_ups: list[PickUp], node_times: dict[str, float],
+                 times: np.ndarray, configs: np.ndarray, space: PlanningSpace, rng, deadline: float, options: Options,
+                 baseline: bool):
+    """The branch of a conditional arc, or a warning text when it cannot be planned; its
+    pick-ups are the nominal path's made before the branch's piece and its own."""
     source = cond.source[: -len(SPLIT_SUFFIX)] if cond.source.endswith(SPLIT_SUFFIX) else cond.source
     label = f"conditional arc {source} -> {cond.target}"
     start = next((k for k, p in enumerate(pieces) if p.start == cond.target), None)
@@ -307,12 +331,13 @@ def _plan_branch(cond, pieces: list[TDCSP], scenes: list, node_times: dict[str, 
         return f"{label}: its target is not a subgoal boundary of the plan; branch not planned"
     t = node_times[source]
     q = configs[int(np.argmin(np.abs(times - t)))].copy()
-    space.use_scene(scenes[start])
+    scene, held = scenes[start]
+    space.use_scene(scene)
     try:
-        results, pick_ups, _ = _plan_pieces([_bridge(source, pieces[start]), *pieces[start:]], space, q, t, rng,
-                                            deadline, options, baseline, None)
+        results, own, _ = _plan_pieces([_bridge(source, pieces[start]), *pieces[start:]], space, q, t, rng,
+                                       deadline, options, baseline, None)
     except PlanningFailed as exc:
         return f"{label}: branch not planned: {exc}"
     b_times, b_configs, b_nodes = _assemble(results)
     return Branch(source, cond.target, cond.priority, tuple(str(c) for c in cond.condition),
-                  TimedPath(b_times, _full(space, b_configs), b_nodes))
+                  TimedPath(b_times, _full(space, b_configs), b_nodes), [*pick_ups[:held], *own])

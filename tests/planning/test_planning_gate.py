@@ -1,0 +1,130 @@
+"""The planner returns only what ``stratgraph verify`` accepts: the time parameterisation
+keeps every motion within the velocity limits, the final gate is the verifier itself,
+the force grasp touches the box before grasping it, and every branch verifies on its own."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from stratgraph_cli import resources
+from stratgraph_cli.errors import PlanningFailed
+from stratgraph_cli.io.scene import default_scene, load_scene
+from stratgraph_cli.io.trajectory import Trajectory, load_trajectory, save_trajectory
+from stratgraph_cli.lang.compiler import compile_file
+from stratgraph_cli.model.expand import expand
+from stratgraph_cli.model.lower import lower
+from stratgraph_cli.planning import branch_tdcsp, plan, planning_pieces
+from stratgraph_cli.planning.acceptance import refutation
+from stratgraph_cli.planning.postprocess import PathTools
+from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.robot import load_robot
+from stratgraph_cli.verify import verify_trajectory
+
+
+def _problem(source: str, strategy: str, robot_name: str, scene_file: str | None = None):
+    result = compile_file(resources.strategies_dir() / source)
+    graph = expand(result.strategies[strategy], result.available)
+    robot = load_robot(robot_name)
+    path = default_scene(robot) if scene_file is None else resources.scenes_dir() / scene_file
+    return graph, lower(graph), robot, load_scene(path, robot)
+
+
+@pytest.fixture(scope="module")
+def force_grasp():
+    graph, tdcsp, robot, scene = _problem("force_grasp.sg", "ForceGrasp", "ur5-barrett")
+    trajectory = plan(tdcsp, robot, scene, seed=0, timeout=40, pieces=planning_pieces(graph))
+    return graph, tdcsp, robot, scene, trajectory
+
+
+@pytest.fixture(scope="module")
+def d2():
+    graph, tdcsp, robot, scene = _problem("d2_bypass.sg", "D2_1", "kuka-schunk", "d2_table.yaml")
+    return graph, tdcsp, robot, scene, plan(tdcsp, robot, scene, seed=8, timeout=40, pieces=planning_pieces(graph))
+
+
+def test_retime_keeps_every_motion_within_the_velocity_limits_or_reports_none(d2):
+    _, tdcsp, robot, scene, _ = d2
+    space = PlanningSpace(tdcsp, robot, scene)
+    tools = PathTools(space, {}, {}, None)
+    rng = np.random.default_rng(3)
+    configs = np.array([space.random_configuration(rng) for _ in range(6)])
+    need = sum(space.motion_time(a, b) for a, b in zip(configs, configs[1:]))
+    # waypoint times far from the motions' needs: the first motion far too fast
+    for span, fits in ((1.3 * need, True), (0.9 * need, False)):
+        times = np.array([0.0, 0.01, 0.3, 0.5, 0.7, 1.0]) * span
+        retimed = tools.retime(times, configs, {tdcsp.start: 0.0, tdcsp.target: span})
+        if not fits:
+            assert retimed is None
+            continue
+        assert retimed[0] == 0.0 and retimed[-1] == pytest.approx(span)
+        for k in range(len(configs) - 1):
+            assert space.motion_time(configs[k], configs[k + 1]) <= (retimed[k + 1] - retimed[k]) * (1 + 1e-9)
+
+
+def test_the_gate_is_the_verifier(d2):
+    _, tdcsp, robot, scene, trajectory = d2
+    args = (tdcsp, robot, scene)
+    assert refutation(*args, trajectory.times, trajectory.positions, trajectory.node_times) is None
+    fast = trajectory.times * 0.4  # the same path in 40 % of the time
+    reason = refutation(*args, fast, trajectory.positions, {k: v * 0.4 for k, v in trajectory.node_times.items()})
+    assert reason is not None and "velocity limit" in reason
+    # one sample swapped for a configuration in collision: found between the planner's checks
+    space = PlanningSpace(tdcsp, robot, scene)
+    rng = np.random.default_rng(0)
+    bad = next(q for q in (space.random_configuration(rng) for _ in range(500)) if space.in_collision(q))
+    positions = trajectory.positions.copy()
+    positions[len(positions) // 2, space.active_q] = bad
+    reason = refutation(*args, trajectory.times, positions, trajectory.node_times)
+    assert reason is not None and reason.startswith("collision")
+
+
+def test_a_plan_that_verify_refutes_is_never_returned(d2, monkeypatch):
+    graph, tdcsp, robot, scene, _ = d2
+    import stratgraph_cli.planning.planner as planner
+
+    calls = []
+
+    def refute(*args, **kwargs):
+        calls.append(args[0].strategy)
+        return "collision link – post at 0.400 s"
+
+    monkeypatch.setattr(planner, "refutation", refute)
+    with pytest.raises(PlanningFailed) as failure:
+        plan(tdcsp, robot, scene, seed=0, timeout=2.0, pieces=planning_pieces(graph))
+    assert len(calls) >= 2  # every candidate was judged and searched again
+    assert "verify: collision link – post" in failure.value.reason
+
+
+def test_the_force_grasp_touches_the_box_before_grasping(force_grasp):
+    _, _, robot, scene, trajectory = force_grasp
+    t_touch = trajectory.node_times["touched"]
+    assert t_touch > trajectory.node_times["descending"] + 0.05  # the descent takes time
+    k = int(np.argmin(np.abs(trajectory.times - t_touch)))
+    q = np.array(scene.start, dtype=float)
+    q[[robot.q_index(n) for n in trajectory.joint_names]] = trajectory.positions[k]
+    tip = robot.frame_pose(robot.manipulators["H1"].tip_id, q)[:3, 3]
+    top = scene.frame_pose("box", "top", q)
+    local = np.linalg.solve(top, np.append(tip, 1.0))[:3]  # the tip in the box's top frame
+    assert -1e-3 <= local[2] <= 0.02 + 1e-3
+    assert np.hypot(local[0], local[1]) <= 0.01 + 1e-3
+
+
+def test_every_branch_of_the_force_grasp_verifies_on_its_own(force_grasp, tmp_path):
+    graph, tdcsp, robot, scene, trajectory = force_grasp
+    assert len(trajectory.branches) == len(tdcsp.conditions) == 1
+    path = tmp_path / "fg.traj.json"
+    save_trajectory(trajectory, path)
+    loaded = load_trajectory(path)  # the branch's pick-ups survive the file
+    for branch, saved in zip(trajectory.branches, loaded.branches):
+        assert branch.pick_ups and [p.object for p in saved.pick_ups] == [p.object for p in branch.pick_ups]
+        problem = branch_tdcsp(graph, saved.source, saved.target)
+        assert problem.start == saved.source
+        as_trajectory = Trajectory(loaded.robot, problem.strategy, loaded.joint_names, saved.path.times,
+                                   saved.path.positions, saved.path.node_times, loaded.planner, [], loaded.scene,
+                                   saved.pick_ups)
+        report = verify_trajectory(as_trajectory, problem, robot, scene)
+        assert report.consistent, report.to_dict()
+        # without its pick-ups the box would stay on the table and the lift fail
+        as_trajectory.pick_ups = []
+        assert not verify_trajectory(as_trajectory, problem, robot, scene).consistent
