@@ -501,17 +501,10 @@ def parse_mapping(items: list[str] | None = None, map_file: str | os.PathLike | 
     object ignores the topic or frame. Entries of ``--map`` override the file's."""
     mapping: dict[str, str] = {}
     if map_file is not None:
-        import yaml
-
-        from stratgraph_cli.io.files import read_text
+        from stratgraph_cli.robot.yaml_input import read_yaml
 
         path = Path(map_file)
-        try:
-            data = yaml.safe_load(read_text(path))
-        except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            where = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
-            raise InputError(f"{path}{where}: not valid YAML ({getattr(exc, 'problem', None) or exc})") from None
+        data = read_yaml(path)
         if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
             raise InputError(f"{path}: expected a YAML mapping of topic or frame names to object names")
         for key, value in data.items():

@@ -11,16 +11,21 @@ from stratgraph_cli.errors import InputError
 from stratgraph_cli.io.files import read_text
 
 
-def read_yaml_mapping(path: Path, keys: set[str], error: type[InputError]) -> dict:
-    """The top-level mapping of a YAML file; ``error`` (naming file, line, cause) otherwise."""
+def read_yaml(path: Path, error: type[InputError] = InputError) -> object:
+    """The document of a UTF-8 YAML file (``yaml.safe_load``); ``error`` naming file, line and cause otherwise."""
     try:
-        raw = yaml.safe_load(read_text(path))
+        return yaml.safe_load(read_text(path))
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-        raise error(f"{path}{where}: {getattr(exc, 'problem', None) or 'invalid YAML'}") from None
+        raise error(f"{path}{where}: not valid YAML ({getattr(exc, 'problem', None) or exc})") from None
     except InputError as exc:
         raise error(str(exc)) from None
+
+
+def read_yaml_mapping(path: Path, keys: set[str], error: type[InputError]) -> dict:
+    """The top-level mapping of a YAML file; ``error`` (naming file, line, cause) otherwise."""
+    raw = read_yaml(path, error)
     if not isinstance(raw, dict):
         raise error(f"{path}: expected a mapping at the top level")
     unknown = set(raw) - keys
