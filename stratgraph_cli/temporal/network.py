@@ -24,8 +24,8 @@ from stratgraph_cli.errors import TemporallyInconsistent
 from stratgraph_cli.temporal.ac3 import initial_restrictions
 from stratgraph_cli.temporal.intervals import NONNEGATIVE, IntervalUnion
 from stratgraph_cli.temporal.problem import TemporalProblem
-from stratgraph_cli.temporal.solver import _compiled, solve
-from stratgraph_cli.temporal.stp import IncrementalSTP
+from stratgraph_cli.temporal.solver import DENSE_MEMORY_LIMIT, _capacity, _compiled, solve
+from stratgraph_cli.temporal.stp import IncrementalSTP, dense_bytes
 
 if TYPE_CHECKING:
     from stratgraph_cli.model.tdcsp import TDCSP
@@ -58,9 +58,12 @@ class MinimalNetwork:
 def component_networks(problem: TemporalProblem, limit: int = COMPONENT_LIMIT,
                        deadline: float | None = None) -> tuple[list[np.ndarray], bool]:
     """Shortest-path matrices (node n = time origin) of the consistent components, and
-    whether the enumeration completed."""
+    whether the enumeration completed (not attempted, so False, when the matrices would
+    exceed :data:`DENSE_MEMORY_LIMIT`)."""
     c = _compiled(problem)
-    stp = IncrementalSTP(c.nodes, c.base_edges, capacity=2 * len(c.owner_list) + 8)
+    if dense_bytes(c.nodes, _capacity(c)) > DENSE_MEMORY_LIMIT:
+        return [], False
+    stp = IncrementalSTP(c.nodes, c.base_edges, capacity=_capacity(c))
     if not stp.initially_consistent:
         return [], True
     leaves: list[np.ndarray] = []

@@ -36,7 +36,8 @@ import numpy as np
 
 from stratgraph_cli.temporal.intervals import IntervalUnion
 from stratgraph_cli.temporal.problem import TemporalProblem
-from stratgraph_cli.temporal.stp import IncrementalSTP, interval_edges
+from stratgraph_cli.temporal.potentials import IncrementalPotentials
+from stratgraph_cli.temporal.stp import IncrementalSTP, bellman_ford, dense_bytes, interval_edges
 
 if TYPE_CHECKING:
     from stratgraph_cli.model.tdcsp import TDCSP
@@ -167,7 +168,7 @@ class _Search:
         self.deadline = deadline
         n_g = len(c.owner_list)
         n_c = len(problem.constraints)
-        self.stp = IncrementalSTP(c.nodes, c.base_edges, track=True, capacity=2 * n_g + 8)
+        self.stp = self._theory()
         self.st = [UNKNOWN] * n_g
         self.unknown = np.ones(n_g, dtype=bool)
         self.size = [len(ids) for ids in c.disjuncts_of]
@@ -200,6 +201,26 @@ class _Search:
         self.last_seen: set[int] = set()
         self.conflicts = 0
         self.decisions = 0
+
+    def _theory(self):
+        """The STP of the current choice: a shortest-path matrix with provenance."""
+        c = self.c
+        return IncrementalSTP(c.nodes, c.base_edges, track=True, capacity=_capacity(c))
+
+    def _insert(self, lit: int) -> set[int] | None:
+        """Add a literal's edges to the STP: None, or (nothing added) the other literals
+        closing a negative cycle with them."""
+        stp = self.stp
+        mark = stp.state
+        for u, v, w in self.c.edges[lit]:
+            if stp.matrix[u, v] <= w:
+                continue
+            if not stp.add_edge(u, v, w, lit):
+                lits = stp.path_tags(v, u)
+                lits.discard(lit)
+                stp.undo(mark)
+                return lits
+        return None
 
     @property
     def level(self) -> int:
@@ -269,18 +290,10 @@ class _Search:
                 return None
             self.reason[lit] = reason
             return set(self.reason_of(lit)) | {lit ^ 1}, mask
-        stp = self.stp
-        mark = stp.state
-        for u, v, w in self.c.edges[lit]:
-            d = stp.matrix
-            if d[u, v] <= w:
-                continue
-            if not stp.add_edge(u, v, w, lit):
-                lits = stp.path_tags(v, u)
-                lits.discard(lit)
-                stp.undo(mark)
-                self.reason[lit] = reason
-                return lits | self.reason_of(lit), mask
+        cycle = self._insert(lit)
+        if cycle is not None:
+            self.reason[lit] = reason
+            return cycle | self.reason_of(lit), mask
         k = self.c.owner_list[g]
         if state == REFUTED:  # consistent after all: cannot happen, the refutation still holds
             raise AssertionError("refuted atom became consistent")
@@ -522,17 +535,20 @@ class _Search:
         d_st = d[c.idx_st]
         d_ts = d[c.idx_ts]
         entailed = (d_st <= c.hi) & (-d_ts >= c.lo)
-        ent_c = np.logical_or.reduceat(entailed, c.starts)
-        candidates = ~self.sat_mask & ~ent_c
+        return self.choose(entailed, lambda g: min(c.hi[g] + d_ts[g], d_st[g] - c.lo[g]))
+
+    def choose(self, done: np.ndarray, slack) -> int | None:
+        """Decision among the constraints with no true disjunct and none in ``done`` (per
+        disjunct): the most active; value: its saved phase, else the most ``slack``."""
+        c = self.c
+        candidates = ~self.sat_mask & ~np.logical_or.reduceat(done, c.starts)
         if not candidates.any():
             return None
-        key = np.where(candidates, self.activity, -1.0)
-        k = int(np.argmax(key))
+        k = int(np.argmax(np.where(candidates, self.activity, -1.0)))
         ids = [g for g in c.disjuncts_of[k] if self.st[g] == UNKNOWN]
         if self.phase[k] in ids:
             return 2 * self.phase[k]
-        slack = {g: min(c.hi[g] + d_ts[g], d_st[g] - c.lo[g]) for g in ids}
-        return 2 * max(ids, key=slack.__getitem__)
+        return 2 * max(ids, key=slack)
 
     def run(self) -> tuple[str, object]:
         """("consistent", None) with the solution in the STP, or ("inconsistent", mask)."""
@@ -565,11 +581,91 @@ class _Search:
                 return "consistent", None
             self.decisions += 1
             self.level_starts.append((len(self.trail), self.stp.state, len(self.undo_log)))
-            conflict = self.assign(lit, frozenset(), 0) or self.propagate()
+            conflict = self.assign(lit, frozenset(), 0)
+            if conflict is not None:  # the theory rules the decision out: its negation is implied
+                self.level_starts.pop()
+                conflict = self.assign(lit ^ 1, frozenset(conflict[0]), 0)
+            conflict = conflict or self.propagate()
 
     def earliest(self) -> list[float]:
         d = self.stp.matrix
         return [max(0.0, -float(d[v, self.c.origin])) + 0.0 for v in range(self.c.n)]
+
+
+class _SparseSearch(_Search):
+    """The same search on a sparse STP (:class:`IncrementalPotentials`, O(n + m) memory)
+    for problems whose shortest-path matrices would not fit in :data:`DENSE_MEMORY_LIMIT`.
+
+    No forward checking (there is no matrix to test open disjuncts against): a disjunct
+    the network rules out is found when it is asserted, and a refuted decision implies
+    its negation with the negative cycle as the reason. Decisions go only to constraints
+    the current potential (a solution of the chosen STP) violates; when it satisfies
+    every constraint it is a solution.
+    """
+
+    def _theory(self):
+        return IncrementalPotentials(self.c.nodes, self.c.base_edges)
+
+    def _insert(self, lit: int) -> set[int] | None:
+        stp = self.stp
+        mark = stp.state
+        for u, v, w in self.c.edges[lit]:
+            cycle = stp.add_edge(u, v, w, lit)
+            if cycle is not None:
+                cycle.discard(lit)
+                stp.undo(mark)
+                return cycle
+        return None
+
+    def forward_check(self) -> None:
+        return None
+
+    def _potential_values(self) -> tuple[np.ndarray, np.ndarray]:
+        """x_target − x_source of every disjunct under the current potential, and which
+        disjuncts the potential satisfies."""
+        c = self.c
+        x = np.array(self.stp.x)
+        diff = x[c.target] - x[c.source]
+        return diff, (diff <= c.hi) & (diff >= c.lo)
+
+    def decide(self) -> int | None:
+        c = self.c
+        diff, ok = self._potential_values()
+        return self.choose(ok, lambda g: min(c.hi[g] - diff[g], diff[g] - c.lo[g]))
+
+    def earliest(self) -> list[float]:
+        """Earliest times (s) of the scenario found: the asserted disjuncts plus, for each
+        constraint without one, a disjunct the potential satisfies."""
+        c = self.c
+        _, ok = self._potential_values()
+        edges = self.stp.edges()
+        for k, ids in enumerate(c.disjuncts_of):
+            if not self.nsat[k]:
+                g = next(g for g in ids if ok[g])
+                edges += interval_edges(int(c.source[g]), int(c.target[g]), float(c.lo[g]), float(c.hi[g]))
+        dist = bellman_ford(c.nodes, [(v, u, w) for u, v, w in edges], c.origin)  # d(v → origin)
+        if dist is None:
+            raise AssertionError("scenario found by the solver is inconsistent")
+        return [max(0.0, -dist[v]) + 0.0 for v in range(c.n)]
+
+
+#: Largest shortest-path matrix stack (bytes) the dense search may allocate; larger
+#: problems use :class:`_SparseSearch`.
+DENSE_MEMORY_LIMIT = 64 * 2**20
+
+
+def _capacity(c: _Compiled) -> int:
+    """States the dense STP needs: at most two edges per literal on the trail."""
+    return 2 * len(c.owner_list) + 8
+
+
+def _new_search(problem: TemporalProblem, deadline: float | None, sparse: bool | None = None) -> _Search:
+    """The dense search when its matrices fit in :data:`DENSE_MEMORY_LIMIT` (or ``sparse``
+    is False), else the sparse one."""
+    if sparse is None:
+        c = _compiled(problem)
+        sparse = dense_bytes(c.nodes, _capacity(c), track=True) > DENSE_MEMORY_LIMIT
+    return (_SparseSearch if sparse else _Search)(problem, deadline)
 
 
 def _mask_to_indices(mask: int) -> list[int]:
@@ -583,8 +679,9 @@ def _mask_to_indices(mask: int) -> list[int]:
     return out
 
 
-def _search(problem: TemporalProblem, deadline: float | None) -> tuple[str, list[float] | list[int] | None, dict]:
-    search = _Search(problem, deadline)
+def _search(problem: TemporalProblem, deadline: float | None,
+            sparse: bool | None = None) -> tuple[str, list[float] | list[int] | None, dict]:
+    search = _new_search(problem, deadline, sparse)
     try:
         status, data = search.run()
     except _Timeout:
@@ -596,8 +693,12 @@ def _search(problem: TemporalProblem, deadline: float | None) -> tuple[str, list
 
 
 def solve(problem: TemporalProblem, timeout: float | None = None, *, domains: bool = True,
-          minimise_core: bool = True) -> Solution:
+          minimise_core: bool = True, sparse: bool | None = None) -> Solution:
     """Decide a disjunctive temporal problem (seconds; ``timeout`` in seconds of wall time).
+
+    ``sparse``: search on the sparse STP (potentials, O(n + m) memory) instead of the
+    shortest-path matrix; None chooses sparse when the matrices would exceed
+    :data:`DENSE_MEMORY_LIMIT`.
 
     Consistent: ``assignment`` (earliest times of the found scenario, verified against
     every constraint) and, with ``domains``, each variable's feasible values (see
@@ -607,13 +708,13 @@ def solve(problem: TemporalProblem, timeout: float | None = None, *, domains: bo
     """
     start = _time.perf_counter()
     deadline = None if timeout is None else start + timeout
-    status, data, stats = _search(problem, deadline)
+    status, data, stats = _search(problem, deadline, sparse)
     if status == "unknown":
         return Solution("unknown", stats=stats)
     if status == "inconsistent":
         core = data
         if minimise_core:
-            core = _minimise(problem, core, deadline)
+            core = _minimise(problem, core, deadline, sparse)
         return Solution("inconsistent", core=tuple(core), stats=stats)
     values = data
     assignment = dict(zip(problem.variables, values))
@@ -629,7 +730,7 @@ def solve(problem: TemporalProblem, timeout: float | None = None, *, domains: bo
 
 
 def _minimise(problem: TemporalProblem, core: Sequence[int], deadline: float | None,
-              max_size: int = 40) -> list[int]:
+              sparse: bool | None = None, max_size: int = 40) -> list[int]:
     """Deletion filtering: drop each constraint whose removal keeps the rest inconsistent."""
     core = list(core)
     if len(core) > max_size:
@@ -639,7 +740,7 @@ def _minimise(problem: TemporalProblem, core: Sequence[int], deadline: float | N
         if deadline is not None and _time.perf_counter() > deadline:
             break
         trial = core[:i] + core[i + 1:]
-        status, data, _ = _search(problem.subproblem(trial), deadline)
+        status, data, _ = _search(problem.subproblem(trial), deadline, sparse)
         if status == "inconsistent":
             core = [trial[j] for j in data]  # the sub-core indexes ``trial``
             core.sort()

@@ -126,6 +126,11 @@ def shortest_paths(n: int, edges: Sequence[Edge]) -> np.ndarray | None:
     return johnson(n, edges)
 
 
+def dense_bytes(n: int, capacity: int, track: bool = False) -> int:
+    """Memory (bytes) an :class:`IncrementalSTP` of n nodes and ``capacity`` states allocates."""
+    return capacity * n * n * (12 if track else 8)
+
+
 class IncrementalSTP:
     """Shortest-path matrix of a distance graph under edge insertion, with undo.
 

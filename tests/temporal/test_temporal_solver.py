@@ -132,3 +132,73 @@ def test_tighten_falls_back_to_ac3_past_the_component_limit(rng):
     assert exact.exact and not approx.exact
     for e, a in zip(exact.variables, approx.variables):
         assert e.issubset(a)
+
+
+def test_sparse_search_agrees_with_brute_force_and_gives_valid_cores(rng, brute):
+    seen = {"consistent": 0, "inconsistent": 0}
+    for _ in range(150):
+        problem = random_tcsp(rng, int(rng.integers(2, 5)), int(rng.integers(1, 6)))
+        solution = solve(problem, domains=False, sparse=True)
+        assert solution.consistent == brute.consistent(problem)
+        assert_valid(problem, solution)
+        seen[solution.status] += 1
+    assert min(seen.values()) > 20
+
+
+@pytest.mark.parametrize("ratio", [4, 6, 8])
+def test_sparse_search_agrees_with_z3(ratio):
+    rng = np.random.default_rng(77 + ratio)
+    for _ in range(3):
+        problem = stergiou_koubarakis(rng, 10, ratio * 10, k=2, bound=100)
+        solution = solve(problem, domains=False, minimise_core=False, sparse=True)
+        assert solution.consistent == z3_consistent(problem)
+        if solution.status == "inconsistent":
+            assert z3_consistent(problem.subproblem(solution.core)) is False
+
+
+def large_sparse_problem(rng: np.random.Generator, n: int, m: int, disjunctive: int) -> tuple[TemporalProblem, np.ndarray]:
+    """n variables around hidden times in [0, 1000] s, m relative constraints that hold
+    at those times, ``disjunctive`` of them with a second, false disjunct."""
+    times = rng.uniform(0.0, 1000.0, n)
+    names = [f"x{i}" for i in range(n)]
+    cons = []
+    for k in range(m):
+        i, j = (int(v) for v in rng.choice(n, size=2, replace=False))
+        d = times[j] - times[i]
+        true = (names[i], names[j], d - float(rng.uniform(0, 5)), d + float(rng.uniform(0, 5)))
+        if k < disjunctive:
+            cons.append([(names[i], names[j], d + 50.0, d + 60.0), true])
+        else:
+            cons.append([true])
+    return TemporalProblem.build(names, cons), times
+
+
+def test_large_sparse_disjunctive_problem_is_decided_without_dense_matrices(rng):
+    import tracemalloc
+
+    problem, times = large_sparse_problem(rng, 1000, 2000, 8)
+    tracemalloc.start()
+    try:
+        solution = solve(problem, timeout=60.0)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert solution.status == "consistent"
+    assert problem.violated(solution.assignment) == []
+    assert not solution.domains_exact  # the exact enumeration would need the matrices
+    assert peak < 200 * 2**20  # a dense stack would be ~45 GiB
+    # tie the first disjunctive constraint's true disjunct into a negative cycle
+    i, j = problem.constraints[0].disjuncts[1].source, problem.constraints[0].disjuncts[1].target
+    names = problem.variables
+    d = times[j] - times[i]
+    extra = [[(names[j], names[i], -d - 40.0, -d - 30.0)], [(names[i], names[j], d + 40.0, d + 45.0)]]
+    bad = TemporalProblem.build(names, [[(names[x.source], names[x.target], x.lo, x.hi) for x in c.disjuncts]
+                                        for c in problem.constraints] + extra)
+    tracemalloc.start()
+    try:
+        refuted = solve(bad, timeout=60.0, minimise_core=False)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert refuted.status == "inconsistent" and peak < 200 * 2**20
+    assert solve(bad.subproblem(refuted.core), domains=False, minimise_core=False).status == "inconsistent"
