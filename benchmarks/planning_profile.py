@@ -10,7 +10,10 @@ splits without overlap into kinematics (pinocchio FK and Jacobians), constraint
 evaluation (distances and gradient rows), projection (its own linear algebra),
 collision checks (coal broad phase), temporal restrictions (Fig. 6, Fig. 7/8 + AC-3),
 goal tests (validity along the path and the complete temporal solver), IK sampling,
-post-processing, and the planner's own overhead (everything else). The wrappers cost
+post-processing, the final gate (``stratgraph verify`` on every piece and the joined
+trajectory; the evaluations and kinematics it calls count in their own parts), and the
+planner's own overhead (everything else). It also counts the Newton projections that
+succeed and fail, with their iterations. The wrappers cost
 about half a microsecond per call.
 """
 
@@ -77,6 +80,20 @@ def _instrument() -> None:
     for category, cls, names in targets:
         for name in names:
             setattr(cls, name, _timed(category, getattr(cls, name)))
+    from stratgraph_cli.planning import planner as planner_module
+
+    planner_module.refutation = _timed("final gate (verify)", planner_module.refutation)
+    newton = Projector._newton
+
+    def projected(self, *args, **kwargs):  # Newton projections: how many fail, and their iterations
+        before = self.iterations
+        out = newton(self, *args, **kwargs)
+        outcome = "failed" if out is None else "succeeded"
+        CALLS[f"newton {outcome}"] += 1
+        CALLS[f"newton iterations when {outcome}"] += self.iterations - before
+        return out
+
+    Projector._newton = projected
     extend = TDCSPRRT.extend
 
     def counted(self, *args, **kwargs):
@@ -121,6 +138,10 @@ def main() -> None:
     for label, value in sorted(TOTALS.items(), key=lambda item: -item[1]):
         print(f"{label:40s} {value:8.3f} {100 * value / total:6.1f}% {1e6 * value / max(extensions, 1):13.1f} "
               f"{CALLS.get(label, ''):>9}")
+    for outcome in ("succeeded", "failed"):
+        n = CALLS.get(f"newton {outcome}", 0)
+        print(f"Newton projections {outcome}: {n}, {CALLS.get(f'newton iterations when {outcome}', 0) / max(n, 1):.1f} "
+              f"iterations each")
     if args.cprofile:
         profiler = cProfile.Profile()
         profiler.enable()
