@@ -79,5 +79,5 @@ def check(robot: str = ROBOT_ARGUMENT) -> None:
         typer.echo(f"{loaded.path}: {problem}", err=True)
     if problems:
         raise JobFailed(f"robot {loaded.name}: {len(problems)} problem(s)")
-    typer.echo(f"robot {loaded.name}: ok ({loaded.nq} joints, {len(loaded.manipulators)} manipulators, "
-               f"{len(loaded.configurations)} configurations, {loaded.active_collision_pairs} collision pairs)")
+    typer.echo(f"robot {loaded.name}: ok ({loaded.nq} joint(s), {len(loaded.manipulators)} manipulator(s), "
+               f"{len(loaded.configurations)} configuration(s), {loaded.active_collision_pairs} collision pair(s))")

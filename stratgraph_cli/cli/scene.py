@@ -26,5 +26,5 @@ def check(
         typer.echo(f"{scene.path}: {problem}", err=True)
     if problems:
         raise JobFailed(f"scene {file}: {len(problems)} problem(s)")
-    typer.echo(f"scene {file}: ok ({len(scene.objects)} objects, {len(scene.obstacles)} obstacles, "
+    typer.echo(f"scene {file}: ok ({len(scene.objects)} object(s), {len(scene.obstacles)} obstacle(s), "
                f"robot {scene.robot.name}, start {scene.start_name or 'joint map'})")
