@@ -314,6 +314,12 @@ class _FileChecker:
             return None
 
     def object_type(self, root: Node, path: Path) -> ObjectType | None:
+        other = _other_kind_of_file(root)
+        if other is not None:
+            kind, command = other
+            self.diagnostics.append(error("K003", f"not an object file: its keys are those of a {kind}",
+                                          self.span(root), f"check it with `{command}`"))
+            return None
         keys = self.mapping(root, "the object file", TOP_LEVEL_KEYS)
         if keys is None:
             return None
@@ -329,6 +335,22 @@ class _FileChecker:
         if self.diagnostics or None in (name, geometry, frames, regions, axis, properties):
             return None
         return ObjectType(name, geometry, frames, regions, axis, properties, path)  # type: ignore[arg-type]
+
+
+#: Top-level keys of the other YAML files of stratgraph → (what the file is, the command checking it).
+_OTHER_FILE_KEYS = {"urdf": ("robot description (robot.yaml)", "stratgraph robot check FILE"),
+                    "objects": ("scene", "stratgraph scene check FILE"),
+                    "obstacles": ("scene", "stratgraph scene check FILE")}
+
+
+def _other_kind_of_file(root: Node) -> tuple[str, str] | None:
+    """(kind, command) if ``root`` is a robot.yaml or scene rather than an object file, else None."""
+    if not isinstance(root, MappingNode):
+        return None
+    keys = {k.value for k, _ in root.value if isinstance(k, ScalarNode)}
+    if "geometry" in keys:
+        return None
+    return next((_OTHER_FILE_KEYS[k] for k in _OTHER_FILE_KEYS if k in keys), None)
 
 
 def _kind(node: Node) -> str:

@@ -164,3 +164,15 @@ def test_knowledge_base_from_explicit_files(tmp_path):
 def test_cone_angles_are_radians_within_table_one():
     text = MINIMAL + f"regions:\n  a: {{type: Cone, a0: 0, a1: {2 * math.pi}, h: 1}}\n"
     assert diagnostics_of(text) == []
+
+
+@pytest.mark.parametrize("text, kind, command", [
+    ("name: arm\nurdf: arm.urdf\nmanipulators: {}\n", "robot description", "stratgraph robot check"),
+    ("robot: panda\nobjects: {cup: {type: Cup}}\n", "scene", "stratgraph scene check"),
+])
+def test_a_robot_or_scene_file_checked_as_an_object_file_gets_one_pointer(tmp_path, text, kind, command):
+    path = tmp_path / "thing.yaml"
+    path.write_text(text)
+    diagnostics = validate_object_file(path)
+    assert len(diagnostics) == 1 and diagnostics[0].code == "K003"
+    assert kind in diagnostics[0].message and command in diagnostics[0].notes[0]
