@@ -270,7 +270,7 @@ class SyntaxBuilder(Transformer):
 
     def strategy(self, c):
         params = [x for x in c if isinstance(x, Param)]
-        statements = [x for x in c[3:] if not isinstance(x, (Token, Param))]
+        statements = [x for x in c[2:] if not isinstance(x, (Token, Param))]
         return StrategyDecl(self.tok(c[1]), params, statements, self.span(c[0], c[-1]))
 
     def param(self, c):

@@ -259,3 +259,13 @@ def test_a_generated_strategy_of_1000_nodes_and_2000_arcs_compiles_and_lowers():
     assert len(graph.nodes) == 1000 and len(graph.arcs) == 1997
     tdcsp = lower(expand(graph, result.available))
     assert len(tdcsp.variables) == 1000 and len(tdcsp.arcs) == 1997
+
+
+def test_a_strategy_without_parameters_may_drop_the_parentheses():
+    text = "strategy Reach {\n    start s\n    target t\n    s -> t [0 s, 5 s] { H1.theta[0] in Cube(r = [90 deg]) }\n}\n"
+    result = compile_text(text, "reach.sg")
+    assert not result.diagnostics
+    graph = result.strategies["Reach"]
+    assert graph.parameters == () or list(graph.parameters) == []
+    assert [(a.source, a.target) for a in graph.arcs] == [("s", "t")]
+    assert compile_text(text.replace("Reach {", "Reach() {"), "reach.sg").strategies["Reach"].arcs == graph.arcs

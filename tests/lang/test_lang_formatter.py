@@ -120,3 +120,9 @@ def test_text_that_does_not_parse_is_not_formatted():
 
 def test_comments_in_strings_are_not_comments():
     assert scan_comments('use A from "x#y.sg"  # real\n') == [(1, 22, "# real")]
+
+
+def test_a_strategy_without_parentheses_is_formatted_with_them():
+    from stratgraph_cli.lang.formatter import format_source
+    out = format_source("strategy Reach {\n    start s\n    target t\n    s -> t\n}\n", "reach.sg")
+    assert out.startswith("strategy Reach() {\n") and format_source(out, "reach.sg") == out
