@@ -6,7 +6,10 @@ instance; times are wall-clock per instance: ours is ``solve(problem, domains=Fa
 minimise_core=False)`` (decision only, like z3), z3's includes building its formula.
 
     python benchmarks/temporal_vs_z3.py [--n 35] [--ratios 5 6 7 8] [--instances 50]
-                                        [--seed 0] [--timeout 60] [--micro-only]
+                                        [--seed 0] [--timeout 60] [--micro-only] [--sparse]
+
+``--sparse`` runs our search on the sparse STP (the engine used for problems too large
+for shortest-path matrices) instead of the dense one chosen at this size.
 """
 
 from __future__ import annotations
@@ -61,6 +64,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--timeout", type=float, default=60.0, help="per-instance timeout of each solver (s)")
     ap.add_argument("--micro-only", action="store_true", help="only the micro-benchmarks")
+    ap.add_argument("--sparse", action="store_true", help="our search on the sparse STP (potentials)")
     args = ap.parse_args(argv)
     micro()
     if args.micro_only:
@@ -74,7 +78,8 @@ def main(argv: list[str] | None = None) -> int:
         for i in range(args.instances):
             problem = stergiou_koubarakis(rng, args.n, int(round(ratio * args.n)), args.k, args.bound)
             t0 = time.perf_counter()
-            result = solve(problem, timeout=args.timeout, domains=False, minimise_core=False)
+            result = solve(problem, timeout=args.timeout, domains=False, minimise_core=False,
+                           sparse=True if args.sparse else None)
             ours.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             reference = z3_consistent(problem, timeout=args.timeout)
