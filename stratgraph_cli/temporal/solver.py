@@ -651,7 +651,7 @@ class _SparseSearch(_Search):
 
 #: Largest shortest-path matrix stack (bytes) the dense search may allocate; larger
 #: problems use :class:`_SparseSearch`.
-DENSE_MEMORY_LIMIT = 64 * 2**20
+DENSE_MEMORY_LIMIT = 256 * 2**20
 
 
 def _capacity(c: _Compiled) -> int:
