@@ -29,11 +29,10 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from stratgraph_cli import resources
+from stratgraph_cli.resources import experiments_dir
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.io.files import read_text
+from stratgraph_cli.io.files import read_yaml
 
 KINDS = ("table", "generalisation", "peer")
 PLANNER_NAMES = ("tdcsp-rrt", "rrt")
@@ -76,11 +75,6 @@ class Experiment:
     paper: dict[str, PaperNumbers] = field(default_factory=dict)
     goal_success: float | None = None
     path: Path | None = None
-
-
-def experiments_dir() -> Path:
-    """The folder of the experiments of a checkout (``examples/experiments``)."""
-    return resources.scenes_dir().parent / "experiments"
 
 
 def _fail(path: Path, message: str) -> InputError:
@@ -136,12 +130,7 @@ def _locate(path: Path, key: str, value, shipped: Path) -> Path:
 def load_experiment(path: Path) -> Experiment:
     """Load and validate one experiment file; raises InputError with a one-line cause."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(read_text(path))
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
-        raise InputError(f"{path}{where}: not valid YAML ({getattr(exc, 'problem', None) or exc})") from None
+    data = read_yaml(path)
     if not isinstance(data, dict):
         raise _fail(path, "an experiment must be a mapping")
     unknown = sorted(set(data) - _FIELDS)
@@ -197,8 +186,8 @@ def available_experiments(folder: Path | None = None) -> dict[str, Path]:
     out: dict[str, Path] = {}
     for path in sorted(folder.glob("*.yaml")):
         try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8"))
-        except (OSError, UnicodeDecodeError, yaml.YAMLError):
+            data = read_yaml(path)
+        except InputError:
             data = None
         name = data.get("name") if isinstance(data, dict) else None
         out[name if isinstance(name, str) else path.stem] = path

@@ -78,3 +78,19 @@ def read_text(path: str | os.PathLike) -> str:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"{p}: not UTF-8 text (invalid byte at offset {exc.start})") from None
+
+
+def read_yaml(path: str | os.PathLike, error: type[InputError] = InputError) -> object:
+    """The document of a UTF-8 YAML file (``yaml.safe_load``); ``error`` naming file, line and cause otherwise."""
+    import yaml
+
+    try:
+        return yaml.safe_load(read_text(path))
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
+        raise error(f"{path}{where}: not valid YAML ({getattr(exc, 'problem', None) or exc})") from None
+    except InputError as exc:
+        if type(exc) is error:
+            raise
+        raise error(str(exc)) from None

@@ -5,22 +5,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import yaml
-
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.io.files import read_text
-
-
-def read_yaml(path: Path, error: type[InputError] = InputError) -> object:
-    """The document of a UTF-8 YAML file (``yaml.safe_load``); ``error`` naming file, line and cause otherwise."""
-    try:
-        return yaml.safe_load(read_text(path))
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-        raise error(f"{path}{where}: not valid YAML ({getattr(exc, 'problem', None) or exc})") from None
-    except InputError as exc:
-        raise error(str(exc)) from None
+from stratgraph_cli.io.files import read_yaml
 
 
 def read_yaml_mapping(path: Path, keys: set[str], error: type[InputError]) -> dict:

@@ -7,7 +7,7 @@ import pytest
 from stratgraph_cli.bench.experiment import available_experiments, load_experiment, resolve_experiments
 from stratgraph_cli.errors import InputError
 
-from conftest import GOOD, run
+from bench_data import GOOD, run
 
 TABLE_II = {"A": (5.3, 90), "B": (6.2, 98), "C": (2.7, 100), "D1": (3.7, 95), "D2.1": (1.12, 99),
             "D2.2": (3.0, 98), "D2.3": (9.8, 33), "D3": (2.2, 100)}

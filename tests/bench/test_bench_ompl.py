@@ -9,7 +9,7 @@ import pytest
 from stratgraph_cli.bench.experiment import resolve_experiments
 from stratgraph_cli.bench.runs import Job, load_problem, run_job
 
-from conftest import run
+from bench_data import run
 
 
 def _job(name: str, timeout: float = 10.0) -> Job:

@@ -9,7 +9,7 @@ import pytest
 from stratgraph_cli.bench.experiment import experiments_dir, resolve_experiments
 from stratgraph_cli.bench.runs import Job, run_job
 
-from conftest import GOOD, run
+from bench_data import GOOD, run
 
 RUN_FIELDS = {"experiment", "planner", "seed", "time", "iterations", "solved", "verified", "reason", "status",
               "cpu_time"}
