@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from stratgraph_cli.temporal import kernels
 from stratgraph_cli.temporal.intervals import IntervalUnion
 from stratgraph_cli.temporal.problem import TemporalProblem
 from stratgraph_cli.temporal.potentials import IncrementalPotentials
@@ -105,9 +106,6 @@ class _Compiled:
         self.starts = np.array(starts, dtype=np.int64)
         self.idx_ts = self.target * nn + self.source  # D[t, s]
         self.idx_st = self.source * nn + self.target  # D[s, t]
-        # a disjunct is consistent with D iff D[t, s] ≥ −hi and D[s, t] ≥ lo
-        self.idx_both = np.concatenate([self.idx_ts, self.idx_st])
-        self.threshold = np.concatenate([-self.hi, self.lo])
         self.edges: list[list] = []  # per literal
         for s_, t_, a_, b_ in zip(source, target, lo, hi):
             self.edges.append(interval_edges(s_, t_, a_, b_))
@@ -213,9 +211,7 @@ class _Search:
         stp = self.stp
         mark = stp.state
         for u, v, w in self.c.edges[lit]:
-            if stp.matrix[u, v] <= w:
-                continue
-            if not stp.add_edge(u, v, w, lit):
+            if stp.tighten(u, v, w, lit) is False:
                 lits = stp.path_tags(v, u)
                 lits.discard(lit)
                 stp.undo(mark)
@@ -354,12 +350,9 @@ class _Search:
     def forward_check(self) -> None:
         """Refute every unknown disjunct that would close a negative cycle."""
         c = self.c
-        bad = np.take(self.stp.matrix, c.idx_both) < c.threshold
-        g = len(bad) // 2
-        dead = np.flatnonzero((bad[:g] | bad[g:]) & self.unknown)
+        dead = kernels.refuted_disjuncts(self.stp.matrix, c.source, c.target, c.lo, c.hi, self.unknown)
         if dead.size:
             state = self.stp.state
-            self.unknown[dead] = False
             st, nfalse, refuted_at, owner = self.st, self.nfalse, self.refuted_at, c.owner_list
             for g in dead.tolist():
                 st[g] = REFUTED
@@ -531,11 +524,11 @@ class _Search:
     def decide(self) -> int | None:
         """The next decision literal, or None when every constraint is satisfied or entailed."""
         c = self.c
-        d = self.stp.matrix.ravel()
-        d_st = d[c.idx_st]
-        d_ts = d[c.idx_ts]
-        entailed = (d_st <= c.hi) & (-d_ts >= c.lo)
-        return self.choose(entailed, lambda g: min(c.hi[g] + d_ts[g], d_st[g] - c.lo[g]))
+        d = self.stp.matrix
+        k = kernels.most_active_open(d, c.source, c.target, c.lo, c.hi, c.starts, self.sat_mask, self.activity)
+        if k < 0:
+            return None
+        return self.value(k, lambda g: min(c.hi[g] + d[c.target[g], c.source[g]], d[c.source[g], c.target[g]] - c.lo[g]))
 
     def choose(self, done: np.ndarray, slack) -> int | None:
         """Decision among the constraints with no true disjunct and none in ``done`` (per
@@ -544,8 +537,12 @@ class _Search:
         candidates = ~self.sat_mask & ~np.logical_or.reduceat(done, c.starts)
         if not candidates.any():
             return None
-        k = int(np.argmax(np.where(candidates, self.activity, -1.0)))
-        ids = [g for g in c.disjuncts_of[k] if self.st[g] == UNKNOWN]
+        return self.value(int(np.argmax(np.where(candidates, self.activity, -1.0))), slack)
+
+    def value(self, k: int, slack) -> int:
+        """Decision literal for constraint k: its saved phase, else the open disjunct
+        with the most ``slack``."""
+        ids = [g for g in self.c.disjuncts_of[k] if self.st[g] == UNKNOWN]
         if self.phase[k] in ids:
             return 2 * self.phase[k]
         return 2 * max(ids, key=slack)

@@ -22,6 +22,8 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from stratgraph_cli.temporal import kernels
+
 INF = math.inf
 
 Edge = tuple[int, int, float]  #: (u, v, w): x_v − x_u ≤ w
@@ -134,7 +136,8 @@ def dense_bytes(n: int, capacity: int, track: bool = False) -> int:
 class IncrementalSTP:
     """Shortest-path matrix of a distance graph under edge insertion, with undo.
 
-    ``add_edge`` costs O(n²) (vectorised): D' = min(D, D[:, u] + w + D[v, :]). States are
+    ``add_edge`` costs O(n²) (one compiled loop, :mod:`~stratgraph_cli.temporal.kernels`):
+    D' = min(D, D[:, u] + w + D[v, :]). States are
     numbered 0 (the initial graph) … ``state``; ``undo(s)`` returns to state s. With
     ``track=True`` it records, per matrix entry, the insertion that last shortened it,
     so :meth:`path_tags` lists the tags of the edges on a shortest path.
@@ -149,10 +152,11 @@ class IncrementalSTP:
         self.track = track
         self._d = np.empty((capacity, n, n))
         self._d[0] = d
-        self._via = np.zeros((capacity, n, n), dtype=np.int32) if track else None
-        self._edges: list[tuple[int, int, int]] = [(-1, -1, -1)]  # per state: inserted (u, v, tag)
-        self._cand = np.empty((n, n))
-        self._better = np.empty((n, n), dtype=bool)
+        self._via = np.zeros((capacity if track else 1, n, n), dtype=np.int32)
+        # per state e ≥ 1: the edge (u, v) and tag it inserted
+        self._edge_u = np.full(capacity, -1, dtype=np.int64)
+        self._edge_v = np.full(capacity, -1, dtype=np.int64)
+        self._edge_tag = np.full(capacity, -1, dtype=np.int64)
         self.state = 0
 
     @property
@@ -172,34 +176,35 @@ class IncrementalSTP:
         d = np.empty((cap,) + self._d.shape[1:])
         d[: self._d.shape[0]] = self._d
         self._d = d
-        if self._via is not None:
+        if self.track:
             via = np.zeros((cap,) + self._via.shape[1:], dtype=np.int32)
             via[: self._via.shape[0]] = self._via
             self._via = via
+        for name in ("_edge_u", "_edge_v", "_edge_tag"):
+            old = getattr(self, name)
+            new = np.full(cap, -1, dtype=np.int64)
+            new[: old.shape[0]] = old
+            setattr(self, name, new)
 
     def add_edge(self, u: int, v: int, w: float, tag: int = -1) -> bool:
         """Insert ``x_v − x_u ≤ w``; False (and no change) if it closes a negative cycle."""
+        return self._insert(u, v, w, tag, False) > 0
+
+    def tighten(self, u: int, v: int, w: float, tag: int = -1) -> bool | None:
+        """:meth:`add_edge` unless the current matrix already implies ``x_v − x_u ≤ w``:
+        then None, and no new state."""
+        result = self._insert(u, v, w, tag, True)
+        return None if result == 0 else result > 0
+
+    def _insert(self, u: int, v: int, w: float, tag: int, skip_entailed: bool) -> int:
         s = self.state
-        d = self._d[s]
-        if d[v, u] + w < 0:
-            return False
         if s + 1 >= self._d.shape[0]:
             self._grow()
-            d = self._d[s]
-        out = self._d[s + 1]
-        cand = self._cand
-        np.add(d[:, u, None] + w, d[v], out=cand)
-        np.minimum(d, cand, out=out)
-        if self._via is not None:
-            better = self._better
-            np.less(cand, d, out=better)
-            via = self._via[s + 1]
-            np.copyto(via, self._via[s])
-            np.putmask(via, better, s + 1)
-        del self._edges[s + 1:]
-        self._edges.append((u, v, tag))
-        self.state = s + 1
-        return True
+        result = kernels.add_edge(self._d, self._via, self._edge_u, self._edge_v, self._edge_tag,
+                                  s, u, v, float(w), tag, self.track, skip_entailed)
+        if result > 0:
+            self.state = s + 1
+        return result
 
     def add_interval(self, i: int, j: int, lo: float, hi: float, tag: int = -1) -> bool:
         """Insert ``lo ≤ x_j − x_i ≤ hi``; False (and no change) if inconsistent."""
@@ -216,22 +221,12 @@ class IncrementalSTP:
 
     def path_tags(self, u: int, v: int, state: int | None = None) -> set[int]:
         """Tags (≥ 0) of the inserted edges on a shortest u → v path in ``state``."""
-        if self._via is None:
+        if not self.track:
             raise ValueError("IncrementalSTP was built without track=True")
-        tags: set[int] = set()
-        stack = [(u, v, self.state if state is None else state)]
-        via = self._via
-        edges = self._edges
-        while stack:
-            p, q, s = stack.pop()
-            if p == q:
-                continue
-            e = int(via[s, p, q])
-            if e <= 0:
-                continue
-            a, b, tag = edges[e]
-            if tag >= 0:
-                tags.add(tag)
-            stack.append((p, a, e - 1))
-            stack.append((b, q, e - 1))
-        return tags
+        return set(self.path_tag_walk(u, v, state).tolist())
+
+    def path_tag_walk(self, u: int, v: int, state: int | None = None) -> np.ndarray:
+        """The tags of :meth:`path_tags` in the order a depth-first walk of the
+        provenance meets them (with repeats); needs ``track=True``."""
+        return kernels.path_tags(self._via, self._edge_u, self._edge_v, self._edge_tag,
+                                 u, v, self.state if state is None else state)
