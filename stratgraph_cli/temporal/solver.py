@@ -5,7 +5,7 @@ are the constraints, their values the disjuncts; a partial choice is a simple te
 problem kept as an incremental shortest-path matrix (:class:`IncrementalSTP`).
 
 - Forward checking: after every propagation wave all open disjuncts are tested against
-  the matrix at once (numpy); a disjunct that would close a negative cycle is refuted,
+  the matrix in one compiled pass (numba); a disjunct that would close a negative cycle is refuted,
   the cycle's choices (entry provenance of the matrix) being its explanation.
 - Unit propagation: a constraint with one live disjunct takes it; a constraint entailed
   by the matrix needs no choice at all.
