@@ -28,7 +28,9 @@ def test_checking_imports_neither_the_robot_nor_the_learning_parts(tmp_path):
         "import sys; sys.argv = ['stratgraph', 'check', '--help']\n"
         "from stratgraph_cli.cli import commands\n"
         "try:\n    commands.run()\nexcept SystemExit:\n    pass\n"
-        "print(sorted(m for m in sys.modules if m in ('pinocchio', 'coal', 'scipy', 'mcap')))\n"
+        "heavy = ('pinocchio', 'coal', 'mcap', 'stratgraph_cli.robot', 'stratgraph_cli.learning',"
+        " 'stratgraph_cli.planning')\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy or '.'.join(m.split('.')[:2]) in heavy))\n"
     )
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"
