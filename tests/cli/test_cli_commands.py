@@ -9,6 +9,7 @@ import typer.main
 
 from stratgraph_cli.cli.commands import COMMAND_MODULES, invoked_command
 from stratgraph_cli.cli.main import app
+from stratgraph_cli.resources import strategies_dir
 
 
 def test_every_command_module_registers_the_command_it_is_named_after():
@@ -25,7 +26,7 @@ def test_the_invoked_command_is_the_first_word_that_names_one():
 
 def test_checking_imports_neither_the_robot_nor_the_learning_parts(tmp_path):
     probe = (
-        "import sys; sys.argv = ['stratgraph', 'check', '--help']\n"
+        f"import sys; sys.argv = ['stratgraph', 'check', {str(strategies_dir() / 'pour_in.sg')!r}]\n"
         "from stratgraph_cli.cli import commands\n"
         "try:\n    commands.run()\nexcept SystemExit:\n    pass\n"
         "heavy = ('pinocchio', 'coal', 'mcap', 'stratgraph_cli.robot', 'stratgraph_cli.learning',"
