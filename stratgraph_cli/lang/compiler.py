@@ -268,7 +268,7 @@ def temporal_diagnostics(graph: StrategyGraph, available: dict[str, StrategyGrap
         return [warning(codes.TEMPORAL_UNDECIDED, f"temporal consistency of {graph.name} could not be "
                         f"checked: {exc}", graph.span)]
     try:
-        solution = check_tdcsp(tdcsp, timeout=TEMPORAL_TIMEOUT)
+        solution = check_tdcsp(tdcsp, timeout=TEMPORAL_TIMEOUT, domains=False)  # consistency only
     except MemoryError:
         return [warning(codes.TEMPORAL_UNDECIDED, f"temporal consistency of {graph.name} could not be "
                         "checked: the problem is too large for the temporal solver", graph.span)]

@@ -749,7 +749,13 @@ def _minimise(problem: TemporalProblem, core: Sequence[int], deadline: float | N
     return core
 
 
-def check_tdcsp(tdcsp: TDCSP, timeout: float | None = None) -> Solution:
+def check_tdcsp(tdcsp: TDCSP, timeout: float | None = None, *, domains: bool = True) -> Solution:
     """:func:`solve` on the temporal part of a TDCSP; ``core`` indexes
-    ``tdcsp.to_dict()["constraints"]`` (windows first, then arcs)."""
-    return solve(TemporalProblem.from_tdcsp(tdcsp), timeout)
+    ``tdcsp.to_dict()["constraints"]`` (windows first, then arcs).
+
+    Without ``domains`` (consistency only, as ``stratgraph check`` asks), a problem with
+    no disjunctions (an STP) goes to the sparse search: there is nothing to
+    forward-check, and it is decided in one pass without loading the compiled kernels."""
+    problem = TemporalProblem.from_tdcsp(tdcsp)
+    simple = all(len(c.disjuncts) == 1 for c in problem.constraints)
+    return solve(problem, timeout, domains=domains, sparse=True if simple and not domains else None)
