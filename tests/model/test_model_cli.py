@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import json
 import xml.etree.ElementTree as ET
 
@@ -10,39 +12,7 @@ from typer.testing import CliRunner
 
 from stratgraph_cli.cli.main import app
 
-SOURCE = '''\
-use Cup, Bottle from "objects"
-
-strategy PourIn(bottle: Bottle, cup: Cup) {
-    start s
-    target t
-    node ready, above, tilted, upright
-
-    s -> ready [0 s, 5 s] {
-        cup.opening.r in Sphere(r0 = 250 mm, r1 = 2 m) at world
-    }
-    ready -> above [0 s, 4 s] {
-        bottle.q in Cone(a0 = 0 deg, a1 = 30 deg, h = 1) at world
-    }
-    above { bottle.opening.r in cup.opening }
-    above -> tilted [500 ms, 3 s] {
-        bottle.opening.r in cup.opening
-        bottle.q in Cone(a0 = 70 deg, a1 = 120 deg, h = 1) at world
-    }
-    tilted -> upright [500 ms, 3 s] { bottle.opening.r in cup.opening }
-    upright -> t [0 s, 5 s] { bottle.q in Cone(a0 = 0 deg, a1 = 30 deg, h = 1) at world }
-
-    cond tilted -> upright priority 2 when { H1.f in Cube(r = [2 N, 2 N, 50 N]) }
-}
-
-strategy Serve(bottle: Bottle, cup: Cup) {
-    start s
-    target t
-    node poured
-    s -> poured : PourIn(bottle = bottle, cup = cup)
-    poured -> t [0 s, 10 s] { }
-}
-'''
+SOURCE = (Path(__file__).parents[1] / "data" / "design_example.sg").read_text(encoding="utf-8")
 SVG = "{http://www.w3.org/2000/svg}"
 
 
