@@ -242,8 +242,12 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     results, pick_ups, scenes = _plan_pieces(pieces, space, space.start.copy(), 0.0, rng, deadline, options,
                                              baseline, progress)
     times, configs, node_times = _assemble(results)
-    refuted = refutation(tdcsp, robot, scene_at_start, times, _full(space, configs), node_times, pick_ups)
-    if refuted is not None:  # every piece passed on its own; the joined path must pass too
+    # every piece passed the gate on its own; the joined path must pass too (unless the
+    # one piece is the whole strategy in an unchanged scene: then it is the same check)
+    judged = len(pieces) == 1 and not pick_ups and dataclasses.replace(pieces[0], strategy=tdcsp.strategy) == tdcsp
+    refuted = None if judged else refutation(tdcsp, robot, scene_at_start, times, _full(space, configs),
+                                             node_times, pick_ups)
+    if refuted is not None:
         raise PlanningFailed(f"the planned trajectory of {tdcsp.strategy} is refuted by verify: {refuted}",
                              reason=f"refuted by verify: {refuted}")
     branches = []

@@ -4,10 +4,10 @@ All three keep the node time assignment: a node time stays where the search put 
 and between two consecutive node times the set of active constraints C(t) (eq. 3) is
 fixed, so a shortcut inside such a *phase* is projected onto that one set.
 
-* ``shortcut``: random pairs of waypoints within one phase are joined by a straight
-  joint-space segment whose intermediate points are projected onto the phase's
-  constraints; accepted when every point is valid, collision-free and the motion fits
-  the phase's time at the velocity limits.
+* ``shortcut``: random pairs of waypoints within one phase are joined by a straight joint-space segment whose intermediate
+  points are projected onto the phase's constraints; accepted when every point is
+  valid, collision-free and the motion is faster and fits the phase's time at the
+  velocity limits.
 * ``retime``: inside each phase the waypoint times are redistributed in proportion to
   each motion's minimum time at the velocity limits (so no joint exceeds its limit,
   the phase's duration is unchanged); a phase that cannot fit is reported (None).
@@ -63,48 +63,57 @@ class PathTools:
         return [(a, b) for a, b in zip(cuts, cuts[1:]) if b > a]
 
     def shortcut(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
-                 rng: np.random.Generator, attempts: int = 60, resolution: float = 0.08):
-        """Shortened path (times, configs) with the same node times; see the module doc."""
+                 rng: np.random.Generator, attempts: int = 60, patience: int = 10, resolution: float = 0.08):
+        """Shortened path (times, configs) with the same node times; see the module doc.
+
+        Random pairs of waypoints within a phase, at most ``attempts`` in all, stopping
+        after ``patience`` failures in a row.
+        """
         times = list(times)
         configs = list(configs)
-        space = self.space
+        failures = 0
         for _ in range(attempts):
             phases = [(a, b) for a, b in self.phases(np.array(times), assignment) if b - a >= 2]
-            if not phases:
+            if not phases or failures >= patience:
                 break
             a, b = phases[int(rng.integers(len(phases)))]
             i = int(rng.integers(a, b - 1))
             j = int(rng.integers(i + 2, b + 1))
-            t_mid = 0.5 * (times[i] + times[j])
-            evaluators = self._evaluators(self.active(assignment, t_mid))
-            qa, qb = configs[i], configs[j]
-            steps = max(1, int(np.max(np.abs(qb - qa)) / resolution))
-            points = []
-            ok = True
-            for s in range(1, steps):
-                q = qa + (qb - qa) * (s / steps)
-                if not self._valid(q, evaluators):
-                    q = self.projector.project(q, evaluators)
-                    if q is None:
-                        ok = False
-                        break
-                if space.in_collision(q):
-                    ok = False
-                    break
-                points.append(q)
-            if not ok:
-                continue
-            chain = [qa, *points, qb]
-            need = sum(space.motion_time(p, r) for p, r in zip(chain, chain[1:]))
-            old = sum(space.motion_time(p, r) for p, r in zip(configs[i:j], configs[i + 1:j + 1]))
-            if need > times[j] - times[i] or need >= old:
-                continue
-            if any(self._edge_collides(p, r) for p, r in zip(chain, chain[1:])):
-                continue
-            new_times = list(np.linspace(times[i], times[j], len(chain)))
-            times = times[:i] + new_times + times[j + 1:]
-            configs = configs[:i] + chain + configs[j + 1:]
+            joined = self._join(times, configs, assignment, i, j, resolution)
+            if joined is None:
+                failures += 1
+            else:
+                (times, configs), failures = joined, 0
         return np.array(times), np.array(configs)
+
+    def _join(self, times: list, configs: list, assignment: dict[str, float], i: int, j: int,
+              resolution: float) -> tuple[list, list] | None:
+        """The path with waypoints i..j (one phase) replaced by a straight segment projected
+        onto the phase's constraints, or None when that segment is invalid, collides or is
+        not faster at the velocity limits."""
+        space = self.space
+        evaluators = self._evaluators(self.active(assignment, 0.5 * (times[i] + times[j])))
+        qa, qb = configs[i], configs[j]
+        steps = max(1, int(np.abs(qb - qa).max() / resolution))
+        points = []
+        for s in range(1, steps):
+            q = qa + (qb - qa) * (s / steps)
+            if not self._valid(q, evaluators):
+                q = self.projector.project(q, evaluators)
+                if q is None:
+                    return None
+            if space.in_collision(q):
+                return None
+            points.append(q)
+        chain = [qa, *points, qb]
+        need = sum(space.motion_time(p, r) for p, r in zip(chain, chain[1:]))
+        old = sum(space.motion_time(p, r) for p, r in zip(configs[i:j], configs[i + 1:j + 1]))
+        if need > times[j] - times[i] or need >= old:
+            return None
+        if any(self._edge_collides(p, r) for p, r in zip(chain, chain[1:])):
+            return None
+        new_times = list(np.linspace(times[i], times[j], len(chain)))
+        return times[:i] + new_times + times[j + 1:], configs[:i] + chain + configs[j + 1:]
 
     def _edge_collides(self, a: np.ndarray, b: np.ndarray, resolution: float = 0.04) -> bool:
         steps = int(np.max(np.abs(b - a)) / resolution)

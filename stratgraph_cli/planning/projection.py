@@ -58,7 +58,8 @@ class Projector:
 
     def _newton(self, q: np.ndarray, evaluators) -> np.ndarray | None:
         kin = self.kin
-        q = np.clip(q, self.lower, self.upper)
+        lower, upper = self.lower, self.upper
+        q = np.minimum(np.maximum(q, lower), upper)
         for it in range(NEWTON_ITERATIONS):
             self.iterations += 1
             kin.update(q, jacobians=True)
@@ -75,20 +76,23 @@ class Projector:
                     errors.append(err)
             if inside and (not errors or it >= 3):
                 return q
-            jac = np.array(rows) if len(rows) > 1 else rows[0][None, :]
-            err = np.array(errors)
-            gram = jac @ jac.T
-            gram.flat[:: len(errors) + 1] += DAMPING
-            try:
-                step = jac.T @ np.linalg.solve(gram, err)
-            except np.linalg.LinAlgError:
-                return None
-            biggest = float(np.max(np.abs(step)))
+            if len(rows) == 1:  # the common case: one violated constraint, a scalar Gram "matrix"
+                row = rows[0]
+                step = row * (errors[0] / (float(row @ row) + DAMPING))
+            else:
+                jac = np.array(rows)
+                gram = jac @ jac.T
+                gram.flat[:: len(errors) + 1] += DAMPING
+                try:
+                    step = jac.T @ np.linalg.solve(gram, np.array(errors))
+                except np.linalg.LinAlgError:
+                    return None
+            biggest = float(np.abs(step).max())
             if not np.isfinite(biggest) or (biggest < 1e-12 and not inside):
                 return None
             if biggest > MAX_STEP:
                 step *= MAX_STEP / biggest
-            q = np.clip(q - step, self.lower, self.upper)
+            q = np.minimum(np.maximum(q - step, lower), upper)
         return None
 
     def violation(self, q: np.ndarray, evaluators) -> float:

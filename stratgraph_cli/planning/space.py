@@ -198,7 +198,7 @@ class PlanningSpace:
 
     def motion_time(self, a: np.ndarray, b: np.ndarray) -> float:
         """Shortest time (s) to move from ``a`` to ``b`` within the joint velocity limits."""
-        return float(np.max(np.abs(b - a) / self.velocity)) if len(a) else 0.0
+        return float((np.abs(b - a) / self.velocity).max()) if len(a) else 0.0
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.lower, self.upper)

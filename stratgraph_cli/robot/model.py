@@ -92,8 +92,10 @@ def jacobian_at_point(jacobian: np.ndarray, lever: np.ndarray) -> np.ndarray:
     ``jacobian`` is the frame's world-aligned Jacobian (rows: linear m/s; angular rad/s),
     ``lever`` (m, world axes) the point minus the frame origin: v_point = v − lever × ω.
     """
+    x, y, z = lever
+    skew = np.array(((0.0, -z, y), (z, 0.0, -x), (-y, x, 0.0)))
     shifted = jacobian.copy()
-    shifted[:3] -= np.cross(lever, jacobian[3:].T).T
+    shifted[:3] -= skew @ jacobian[3:]
     return shifted
 
 class Robot:
