@@ -22,15 +22,12 @@ from stratgraph_cli.planning.evaluation import ConstraintEvaluator, ConstraintSe
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
 from stratgraph_cli.pose import Pose
 from stratgraph_cli.robot.model import Robot
+from stratgraph_cli.robot.shapes import se3
 
 #: Velocity limit (rad/s or m/s) assumed for joints whose URDF gives none.
 DEFAULT_VELOCITY = 1.0
 #: A picked-up object is held this far (m) above where it lay, clear of its support.
 PICK_UP_CLEARANCE = 0.002
-
-
-def _se3(pose: Pose) -> pin.SE3:
-    return pin.SE3(pose.rotation(), np.array(pose.xyz, dtype=float))
 
 
 def constraints_of(tdcsp: TDCSP) -> list[DomainConstraint]:
@@ -107,13 +104,13 @@ class PlanningSpace:
             return Attachment(m.tip_id, pin.SE3.Identity())
         obj = self.scene.object(self.bindings.get(subject, subject))
         try:
-            offset = _se3(obj.type.frame(frame))
+            offset = se3(obj.type.frame(frame))
         except KeyError as exc:
             raise PlanningFailed(f"{where}: {exc.args[0]}", reason=str(exc.args[0])) from None
         if obj.held_by is not None:
             tip = self.robot.manipulators[obj.held_by].tip_id
-            return Attachment(tip, _se3(obj.grasp) * offset)
-        return Attachment(None, _se3(obj.pose) * offset)
+            return Attachment(tip, se3(obj.grasp) * offset)
+        return Attachment(None, se3(obj.pose) * offset)
 
     def axis(self, subject: str) -> tuple[float, float, float]:
         if is_manipulator(subject):
