@@ -148,7 +148,7 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
                                  f"within the timeout: {why}", reason=why)
         times, configs, assignment = found
         ends = {a.index: (a.source, a.target) for a in piece.arcs}
-        tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector)
+        tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits)
         times, configs = tools.shortcut(times, configs, assignment, rng)
         retimed = tools.retime(times, configs, assignment)
         if retimed is not None:

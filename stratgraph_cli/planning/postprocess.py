@@ -9,8 +9,10 @@ fixed, so a shortcut inside such a *phase* is projected onto that one set.
   valid, collision-free and the motion is faster and fits the phase's time at the
   velocity limits.
 * ``retime``: inside each phase the waypoint times are redistributed in proportion to
-  each motion's minimum time at the velocity limits (so no joint exceeds its limit,
-  the phase's duration is unchanged); a phase that cannot fit is reported (None).
+  each motion's minimum time at the joint velocity limits and the phase's velocity
+  constraints (:mod:`~stratgraph_cli.planning.velocity`), so no joint exceeds its
+  limit and no constrained point its speed bound; the phase's duration is unchanged,
+  and a phase that cannot fit is reported (None).
 * ``sample``: positions at a fixed step (s) plus every node time, linearly
   interpolated; an interpolated point that leaves C(t) is projected back onto it.
 """
@@ -21,6 +23,7 @@ import numpy as np
 
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.planning.velocity import SLACK, SpeedLimit
 
 #: Output sampling step (s).
 SAMPLE_STEP = 0.02
@@ -29,11 +32,13 @@ SAMPLE_STEP = 0.02
 class PathTools:
     """Post-processing of one timed path for a planning space and its compiled arcs."""
 
-    def __init__(self, space: PlanningSpace, sets, arc_ends: dict[int, tuple[str, str]], projector: Projector) -> None:
+    def __init__(self, space: PlanningSpace, sets, arc_ends: dict[int, tuple[str, str]], projector: Projector,
+                 speed_limits: dict[int, tuple[SpeedLimit, ...]] | None = None) -> None:
         self.space = space
         self.sets = sets
         self.arc_ends = arc_ends
         self.projector = projector
+        self.speed_limits = speed_limits or {}
 
     def active(self, assignment: dict[str, float], t: float, tol: float = 1e-9) -> list[int]:
         """C(t) for the assignment: arcs with x_from ≤ t ≤ x_to."""
@@ -41,7 +46,19 @@ class PathTools:
                 if assignment[a] - tol <= t <= assignment[b] + tol]
 
     def _evaluators(self, arcs):
-        return tuple(e for k in arcs for e in self.sets[k].evaluators)
+        return tuple(e for k in arcs if k in self.sets for e in self.sets[k].evaluators)
+
+    def _limits(self, assignment: dict[str, float], t: float) -> tuple[SpeedLimit, ...]:
+        return tuple(limit for k in self.active(assignment, t) for limit in self.speed_limits.get(k, ()))
+
+    def motion_time(self, a: np.ndarray, b: np.ndarray, limits: tuple[SpeedLimit, ...] = (),
+                    slack: float = SLACK) -> float:
+        """Shortest time (s) of the motion from ``a`` to ``b`` at the joint velocity limits
+        and the speed ``limits`` (those timed ``slack`` times slower than their bound)."""
+        need = self.space.motion_time(a, b)
+        for limit in limits:
+            need = max(need, limit.shortest_time(self.space.kin, a, b, slack))
+        return need
 
     def _valid(self, q: np.ndarray, evaluators) -> bool:
         kin = self.space.kin
@@ -92,7 +109,9 @@ class PathTools:
         onto the phase's constraints, or None when that segment is invalid, collides or is
         not faster at the velocity limits."""
         space = self.space
-        evaluators = self._evaluators(self.active(assignment, 0.5 * (times[i] + times[j])))
+        t_mid = 0.5 * (times[i] + times[j])
+        evaluators = self._evaluators(self.active(assignment, t_mid))
+        limits = self._limits(assignment, t_mid)
         qa, qb = configs[i], configs[j]
         steps = max(1, int(np.abs(qb - qa).max() / resolution))
         points = []
@@ -106,8 +125,8 @@ class PathTools:
                 return None
             points.append(q)
         chain = [qa, *points, qb]
-        need = sum(space.motion_time(p, r) for p, r in zip(chain, chain[1:]))
-        old = sum(space.motion_time(p, r) for p, r in zip(configs[i:j], configs[i + 1:j + 1]))
+        need = sum(self.motion_time(p, r, limits) for p, r in zip(chain, chain[1:]))
+        old = sum(self.motion_time(p, r, limits) for p, r in zip(configs[i:j], configs[i + 1:j + 1]))
         if need > times[j] - times[i] or need >= old:
             return None
         if any(self._edge_collides(p, r) for p, r in zip(chain, chain[1:])):
@@ -126,7 +145,8 @@ class PathTools:
         phase's motions need more time than the node times leave it."""
         out = times.copy()
         for a, b in self.phases(times, assignment):
-            need = np.array([self.space.motion_time(configs[k], configs[k + 1]) for k in range(a, b)])
+            limits = self._limits(assignment, 0.5 * (times[a] + times[b]))
+            need = np.array([self.motion_time(configs[k], configs[k + 1], limits) for k in range(a, b)])
             span = times[b] - times[a]
             total = float(need.sum())
             if total > span * (1.0 + 1e-9) + 1e-12:
@@ -170,8 +190,10 @@ class PathTools:
                     ok = False
             if self.space.in_collision(q) or (n > 0 and self._edge_collides(out[n - 1], q, 0.02)):
                 ok = False
-            if n > 0 and self.space.motion_time(out[n - 1], q) > (t - stamps[n - 1]) * (1.0 + 1e-6) + 1e-9:
-                ok = False  # a projected sample jumped faster than the velocity limits allow
+            if n > 0:
+                limits = self._limits(assignment, 0.5 * float(stamps[n - 1] + t))
+                if self.motion_time(out[n - 1], q, limits, slack=1.0) > (t - stamps[n - 1]) * (1.0 + 1e-6) + 1e-9:
+                    ok = False  # a (projected) sample moves faster than the velocity limits allow
             faulty += 0 if ok else 1
             out[n] = q
         return stamps, out, faulty

@@ -40,6 +40,7 @@ from stratgraph_cli.planning.evaluation import (
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.timeline import Timeline
+from stratgraph_cli.planning.velocity import SpeedLimit, speed_limits
 from stratgraph_cli.temporal.ac3 import Restrictions
 from stratgraph_cli.temporal.problem import TemporalProblem
 
@@ -138,6 +139,11 @@ class TDCSPRRT:
         self.baseline = baseline
         self.problem = TemporalProblem.from_tdcsp(tdcsp)
         self.sets: dict[int, ConstraintSet] = space.compile_arcs(tdcsp)
+        #: speed bounds per arc; an arc with one but no configuration constraint is a
+        #: constrained arc with an empty set, so the timeline says when it is active
+        self.limits: dict[int, tuple[SpeedLimit, ...]] = speed_limits(tdcsp, space)
+        for k in self.limits:
+            self.sets.setdefault(k, ConstraintSet(k, ()))
         self.arcs = sorted(self.sets)
         self.bit = {k: 1 << i for i, k in enumerate(self.arcs)}
         self.all_bits = (1 << len(self.arcs)) - 1
@@ -280,6 +286,9 @@ class TDCSPRRT:
         motion = space.motion_time(node.q, q_new)
         if motion > 2.0 * opts.step_time or motion < 1e-6:
             return TRAPPED, index
+        for k in arcs:  # speed bounds of the active arcs take more time (kin ends at q_new)
+            for limit in self.limits.get(k, ()):
+                motion = max(motion, limit.shortest_time(space.kin, node.q, q_new))
         t_new = node.time + max(dt, motion)
         if space.in_collision(q_new) or self._motion_collides(node.q, q_new):
             stats.collisions += 1
