@@ -1,7 +1,9 @@
 """``stratgraph verify TRAJ.json|RUN.mcap --strategy FILE.sg``: check a trajectory or a
-recording against a strategy (§VII eq. 3, §IX).
+recording against a strategy (§VII eq. 3, §IX); a planned trajectory's branches
+(conditional arcs) are checked too, each on its own.
 
-Exit 0 consistent, 1 not consistent (the report says why), 2 bad input.
+Exit 0 consistent (the trajectory and every branch), 1 not consistent (the report says
+why), 2 bad input.
 """
 
 from __future__ import annotations
@@ -50,6 +52,38 @@ def pick_ups_from(metadata: dict[str, str], source: Path) -> list:
     return trajectory_from_dict(stub, f"{source} (metadata)").pick_ups
 
 
+def branch_reports(trajectory, strategy_file: Path, name: str | None, robot, scene, resolution: float,
+                   source: Path) -> list[tuple[object, object]]:
+    """(branch, report) for every conditional-arc branch of a planned ``trajectory``: each
+    is verified as a trajectory of its own against
+    :func:`stratgraph_cli.planning.branch_tdcsp` (its bridge into the arc's target, then the
+    graph from there), with the objects it holds (``branch.pick_ups``)."""
+    if not trajectory.branches:
+        return []
+    from stratgraph_cli.io.trajectory import Trajectory
+    from stratgraph_cli.lang.compiler import Compiler, pick_strategy
+    from stratgraph_cli.model.expand import expand
+    from stratgraph_cli.planning import branch_tdcsp
+    from stratgraph_cli.verify import verify_trajectory
+
+    result = Compiler(check_time=False).compile_file(strategy_file)
+    graph = expand(pick_strategy(result, name), result.available)
+    conditional = {(c.source, c.target) for c in graph.conditional_arcs}
+    out = []
+    for k, branch in enumerate(trajectory.branches):
+        if (branch.source, branch.target) not in conditional:
+            raise InputError(f"{source}: branches[{k}]: {branch.source} -> {branch.target} is not a conditional "
+                             f"arc of {graph.name}")
+        problem = branch_tdcsp(graph, branch.source, branch.target)
+        path = branch.path
+        as_trajectory = Trajectory(trajectory.robot, problem.strategy, trajectory.joint_names, path.times,
+                                   path.positions, path.node_times, trajectory.planner, [], trajectory.scene,
+                                   branch.pick_ups)
+        label = f"{source} (branch {branch.source} -> {branch.target})"
+        out.append((branch, verify_trajectory(as_trajectory, problem, robot, scene, resolution, label)))
+    return out
+
+
 @app.command()
 def verify(
     source: Path = typer.Argument(..., help="Trajectory JSON or recorded run / demonstration (.mcap)."),
@@ -64,7 +98,8 @@ def verify(
 ) -> None:
     """Verify a trajectory or recording against a strategy: constraints, limits, collisions, node times.
 
-    Exit 0 consistent, 1 not consistent, 2 bad input.
+    A planned trajectory's branches (conditional arcs) are verified too, each on its own.
+    Exit 0 consistent (trajectory and branches), 1 not consistent, 2 bad input.
     """
     from rich.console import Console
 
@@ -82,6 +117,8 @@ def verify(
         scene_path = scene if scene is not None else trajectory.scene
         loaded_robot, loaded_scene = robot_and_scene(robot or trajectory.robot, scene_path, source)
         report = verify_trajectory(trajectory, tdcsp, loaded_robot, loaded_scene, resolution, str(source))
+        branches = branch_reports(trajectory, strategy, strategy_name(strategy, name, trajectory.strategy),
+                                  loaded_robot, loaded_scene, resolution, source)
     elif suffix == ".mcap":
         from stratgraph_cli.io.mcap_reader import parse_mapping, read_recording
         from stratgraph_cli.kb import load_knowledge_base
@@ -102,10 +139,18 @@ def verify(
             bindings = (loaded_scene or load_scene(scene)).bindings
         report = verify_recording(recording, tdcsp, load_knowledge_base(), loaded_robot, loaded_scene,
                                   resolution, str(source), bindings, pick_ups_from(metadata, source))
+        branches = []
     else:
         raise InputError(f"{source}: expected a trajectory (.json) or a recording (.mcap)")
     if as_json:
-        typer.echo(json.dumps(report.to_dict(), indent=1))
+        document = report.to_dict()
+        if branches:
+            document["branches"] = [{"source": b.source, "target": b.target, "priority": b.priority,
+                                     "consistent": r.consistent, "report": r.to_dict()} for b, r in branches]
+        typer.echo(json.dumps(document, indent=1))
     else:
-        render(report, Console())
-    raise typer.Exit(report.exit_code)
+        console = Console()
+        render(report, console)
+        for _, branch_report in branches:
+            render(branch_report, console)
+    raise typer.Exit(max([report.exit_code, *(r.exit_code for _, r in branches)]))
