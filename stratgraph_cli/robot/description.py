@@ -18,14 +18,14 @@ from pathlib import Path
 from stratgraph_cli import resources
 from stratgraph_cli.errors import InputError, RobotError
 from stratgraph_cli.io.files import read_text
-from stratgraph_cli.robot.yaml_input import finite_number, read_yaml_mapping
+from stratgraph_cli.robot.yaml_input import finite_number, finite_numbers, read_yaml_mapping
 
 MANIPULATOR_NAME = re.compile(r"^[HG][1-9][0-9]*$")
 SENSOR_NAME = re.compile(r"^F[1-9][0-9]*$")
 SENSOR_TYPES = ("wrench",)
 _TOP_LEVEL_KEYS = {
     "name", "urdf", "srdf", "manipulators", "sensors", "configurations",
-    "default_scene", "locked_joints", "collision", "description",
+    "default_scene", "locked_joints", "collision", "description", "frames",
 }
 
 
@@ -37,6 +37,17 @@ class ManipulatorSpec:
     joints: tuple[str, ...]
     tip: str | None = None
     fingertips: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class FrameSpec:
+    """An extra frame of robot.yaml ``frames``, fixed to the URDF frame ``parent`` at
+    ``xyz`` (m) and ``rpy`` (rad, URDF roll-pitch-yaw) in it (e.g. a fingertip's pad)."""
+
+    name: str
+    parent: str
+    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -71,6 +82,7 @@ class RobotDescription:
     locked_joints: dict[str, float] = field(default_factory=dict)
     collision: CollisionSpec = CollisionSpec()
     default_scene: Path | None = None
+    frames: dict[str, FrameSpec] = field(default_factory=dict)
 
 
 def resolve_robot_path(name_or_path: str | Path) -> Path:
@@ -213,6 +225,22 @@ def _collision(raw: object, yaml_path: Path) -> CollisionSpec:
     return CollisionSpec(_names(spec.get("capsules"), "collision.capsules", yaml_path), tuple(pairs))
 
 
+def _frames(raw: object, yaml_path: Path) -> dict[str, FrameSpec]:
+    out: dict[str, FrameSpec] = {}
+    for name, spec in _mapping(raw, "frames", yaml_path).items():
+        what = f"frames.{name}"
+        spec = _mapping(spec, what, yaml_path)
+        unknown = set(spec) - {"parent", "xyz", "rpy"}
+        if unknown:
+            raise RobotError(f"{yaml_path}: {what}: unknown key {sorted(unknown)[0]!r} (expected parent, xyz, rpy)")
+        if not isinstance(spec.get("parent"), str):
+            raise RobotError(f"{yaml_path}: {what}: needs the name of its parent frame")
+        xyz = finite_numbers(spec.get("xyz", [0, 0, 0]), 3, f"{what}.xyz", yaml_path, RobotError)
+        rpy = finite_numbers(spec.get("rpy", [0, 0, 0]), 3, f"{what}.rpy", yaml_path, RobotError)
+        out[str(name)] = FrameSpec(str(name), spec["parent"], xyz, rpy)
+    return out
+
+
 def read_description(path: str | Path) -> RobotDescription:
     """Parse and validate a robot.yaml (file references resolved, not yet loaded)."""
     yaml_path = Path(path).resolve()
@@ -243,4 +271,5 @@ def read_description(path: str | Path) -> RobotDescription:
         locked_joints=_joint_values(raw.get("locked_joints"), "locked_joints", yaml_path),
         collision=_collision(raw.get("collision"), yaml_path),
         default_scene=default_scene,
+        frames=_frames(raw.get("frames"), yaml_path),
     )

@@ -85,6 +85,19 @@ def _build_model(desc: RobotDescription) -> pin.Model:
     return model
 
 
+def _add_frames(model: pin.Model, desc: RobotDescription) -> None:
+    """Add robot.yaml's extra ``frames`` to the model, each fixed to its parent frame."""
+    for spec in desc.frames.values():
+        if model.existFrame(spec.name):
+            raise RobotError(f"{desc.path}: frames.{spec.name}: {desc.urdf.name} already has a frame of that name")
+        if not model.existFrame(spec.parent):
+            raise RobotError(f"{desc.path}: frames.{spec.name}.parent: no frame {spec.parent!r} in {desc.urdf.name}")
+        parent_id = model.getFrameId(spec.parent)
+        parent = model.frames[parent_id]
+        local = pin.SE3(pin.rpy.rpyToMatrix(*spec.rpy), np.array(spec.xyz, dtype=float))
+        model.addFrame(pin.Frame(spec.name, parent.parentJoint, parent_id, parent.placement * local,
+                                 pin.FrameType.OP_FRAME))
+
 
 def jacobian_at_point(jacobian: np.ndarray, lever: np.ndarray) -> np.ndarray:
     """The 6×nv world-aligned Jacobian of a point rigidly attached to a frame.
@@ -106,6 +119,7 @@ class Robot:
         self.name = desc.name
         self.path = desc.path
         self.model = _build_model(desc)
+        _add_frames(self.model, desc)
         self.data = self.model.createData()
         self.nq = self.model.nq
         self.nv = self.model.nv

@@ -133,10 +133,16 @@ def test_start_collision_is_reported(tmp_path):
     assert any("post" in p and "collision" in p for p in problems)
 
 
+def test_a_hand_without_a_tip_frame_cannot_hold_an_object(tmp_path):
+    path = _write(tmp_path, "robot: baxter\nobjects:\n  box: {type: Box, held_by: G1, grasp: {xyz: [0.0, 0.0, 0.0]}}\n")
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    assert "objects.box.held_by: manipulator G1 has no tip frame" in str(info.value)
+
+
 @pytest.mark.parametrize("edit, message", [
     (("type: Box", "type: Boxx"), "unknown object type 'Boxx'"),
     (("held_by: H1", "held_by: H7"), "no manipulator 'H7'"),
-    (("held_by: H1", "held_by: G1"), "G1 has no tip frame"),
     (("xyz: [0.5, 0.2, 0.0]", "xyz: [0.5, 0.2]"), "objects.box.pose.xyz: expected a list of 3 numbers"),
     (("rpy: [0.0, 0.0, 1.5707963267948966]", "rpy: [0.0, .nan, 0.0]"), "expected finite numbers"),
     (("grasp: grasp", "grasp: handle"), "Bottle has no frame 'handle'"),
