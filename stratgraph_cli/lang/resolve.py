@@ -21,7 +21,8 @@ from stratgraph_cli.lang import codes, syntax
 from stratgraph_cli.lang.units import Dimension, UNITS, describe
 from stratgraph_cli.model import analysis
 from stratgraph_cli.model.constraints import (
-    WORLD, ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec, is_manipulator)
+    FINGERTIPS, WORLD, ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec, is_hand,
+    is_manipulator)
 from stratgraph_cli.model.graph import (
     UNBOUNDED, Arc, ConditionalArc, Interval, Node, NodeKind, Parameter, StrategyCall, StrategyGraph)
 from stratgraph_cli.pose import IDENTITY, Pose
@@ -398,19 +399,40 @@ class StrategyResolver:
                      "(H1, G1, ...) have joint values theta", quantity_name.span)
             return None
         if frame is not None:
-            if manipulator:
-                self.err(codes.UNKNOWN_FRAME, f"manipulator '{subject.text}' has no named frames in a strategy",
-                         frame.span)
+            if manipulator and frame.text == FINGERTIPS:
+                if not self.fingertips_fit(subject, quantity, ref):
+                    return None
+            elif manipulator:
+                self.err(codes.UNKNOWN_FRAME, f"manipulator '{subject.text}' has no frame '{frame.text}' in a strategy",
+                         frame.span, *((f"a hand's one frame is '{FINGERTIPS}' (all its fingertips): "
+                                        f"{subject.text}.{FINGERTIPS}.r",) if is_hand(subject.text) else ()))
                 return None
-            if frame.text not in obj_type.frames:
+            elif frame.text not in obj_type.frames:
                 self.err(codes.UNKNOWN_FRAME, f"object type {obj_type.name} has no frame '{frame.text}'",
                          frame.span, f"its frames: {', '.join(obj_type.frames) or 'none'}",
-                         *_suggest(frame.text, obj_type.frames))
+                         *_suggest(frame.text, obj_type.frames),
+                         *((f"'{FINGERTIPS}' is a frame of hands only: G1.{FINGERTIPS}.r",) if frame.text == FINGERTIPS
+                           else ()))
                 return None
         indices = self.selection(ref, quantity) if ref.selection is not None else None
         if ref.selection is not None and indices is None:
             return None
         return ConstrainedObject(subject.text, quantity, frame.text if frame else None, indices)
+
+    def fingertips_fit(self, subject: syntax.Name, quantity: Quantity, ref: syntax.ObjectRef) -> bool:
+        """``H.fingertips.r`` needs a hand ``G1..`` and a position; reports otherwise."""
+        frame = ref.parts[1]
+        if not is_hand(subject.text):
+            arm = subject.text.startswith("H")
+            notes = (f"the fingertips of the hand on that arm are G{subject.text[1:]}.{FINGERTIPS}.r",) if arm else ()
+            self.err(codes.UNKNOWN_FRAME, f"'{FINGERTIPS}' is a frame of hands (G1, G2, ...); '{subject.text}' is "
+                     f"{'an arm' if arm else 'a sensor'}", frame.span, *notes)
+            return False
+        if quantity is not Quantity.POSITION:
+            self.err(codes.BAD_CONSTRAINED_OBJECT, f"the fingertips of {subject.text} are constrained by their "
+                     f"positions only: {subject.text}.{FINGERTIPS}.r", ref.parts[-1].span)
+            return False
+        return True
 
     def selection(self, ref: syntax.ObjectRef, quantity: Quantity) -> tuple[int, ...] | None:
         if quantity is Quantity.ORIENTATION:
@@ -573,8 +595,11 @@ class StrategyResolver:
             if len(fe.parts) == 2:
                 frame_name = fe.parts[1]
                 if obj_type is None:
-                    self.err(codes.UNKNOWN_FRAME, f"manipulator '{subject}' has no named frames in a strategy",
-                             frame_name.span)
+                    message = (f"'{subject}.{FINGERTIPS}' are several frames; a region is placed in one frame "
+                               f"(e.g. at {'H' + subject[1:] if is_hand(subject) else subject})"
+                               if frame_name.text == FINGERTIPS else
+                               f"manipulator '{subject}' has no named frames in a strategy")
+                    self.err(codes.UNKNOWN_FRAME, message, frame_name.span)
                     return None
                 if frame_name.text not in obj_type.frames:
                     self.err(codes.UNKNOWN_FRAME, f"object type {obj_type.name} has no frame '{frame_name.text}'",

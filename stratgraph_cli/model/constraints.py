@@ -45,6 +45,16 @@ def is_manipulator(subject: str) -> bool:
     return len(subject) >= 2 and subject[0] in MANIPULATOR_PREFIXES and subject[1:].isdigit()
 
 
+def is_hand(subject: str) -> bool:
+    """True for hands ``G1``, ``G2``, ... (the subjects that have :data:`FINGERTIPS`)."""
+    return is_manipulator(subject) and subject[0] == "G"
+
+
+#: The reserved frame of a hand: ``G1.fingertips.r`` is every fingertip frame the robot
+#: lists for G1 (robot.yaml ``manipulators.G1.fingertips``), each in the region.
+FINGERTIPS = "fingertips"
+
+
 @dataclass(frozen=True)
 class ConstrainedObject:
     """``subject[.frame].quantity[indices]``, e.g. ``bottle.opening.r``, ``H1.theta[0]``.

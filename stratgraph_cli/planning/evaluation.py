@@ -11,9 +11,11 @@ frame*, which may move with the robot (``at cup.opening`` with the cup held by H
 Values: ``X.r`` / ``X.frame.r`` a point (m); ``X.q`` with a ``Cone`` the object's axis
 direction (a DirectionCone: distance = angle to the cone, rad); ``X.q`` with a ``Cube``
 the rotation vector of the object frame relative to the region frame;
-``H1.theta[..]`` joint values. Velocity and force constraints are not planned (force is
-a condition, velocity is honoured by the time parameterisation): their evaluators
-report "satisfied".
+``H1.theta[..]`` joint values; ``G1.fingertips.r`` every fingertip point of a hand
+(:class:`FingertipsEvaluator`: the worst fingertip's distance; in a
+:class:`ConstraintSet`, one row per fingertip). Velocity and force constraints are not
+planned (force is a condition, velocity is honoured by the time parameterisation):
+their evaluators report "satisfied".
 """
 
 from __future__ import annotations
@@ -25,7 +27,8 @@ from typing import Protocol
 import numpy as np
 import pinocchio as pin
 
-from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec
+from stratgraph_cli.model.constraints import (
+    FINGERTIPS, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec, is_hand)
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
 
 #: Default projection margins (how far inside the region a projection aims).
@@ -47,6 +50,9 @@ class SubjectFrames(Protocol):
 
     def joint_columns(self, manipulator: str, indices: tuple[int, ...] | None, where: str) -> np.ndarray:
         """Active-vector columns of the joints of ``manipulator`` (selected by ``indices``)."""
+
+    def fingertips(self, hand: str, where: str) -> tuple[Attachment, ...]:
+        """The fingertip frames of ``hand`` (``G1``), as its robot lists them."""
 
 
 def region_attachment(frames: SubjectFrames, ref: FrameRef, where: str) -> Attachment:
@@ -102,6 +108,10 @@ class ConstraintEvaluator:
     def satisfied(self, kin: Kinematics) -> bool:
         return self.distance(kin) <= self.tolerance
 
+    def parts(self) -> tuple[ConstraintEvaluator, ...]:
+        """The evaluators that stand for this one in a projection (one Jacobian row each)."""
+        return (self,)
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.constraint})"
 
@@ -140,6 +150,27 @@ class PositionEvaluator(ConstraintEvaluator):
         if self.region_frame.moves:
             row -= _point_row(kin, self.region_frame.frame, x, g)
         return d, row
+
+
+class FingertipsEvaluator(ConstraintEvaluator):
+    """``G1.fingertips.r`` in a region: every fingertip of the hand in it. The distance is
+    the worst fingertip's; :meth:`parts` gives one :class:`PositionEvaluator` per
+    fingertip, so a projection moves each fingertip with its own Jacobian row."""
+
+    def __init__(self, constraint: DomainConstraint, tips: tuple[PositionEvaluator, ...]) -> None:
+        super().__init__(constraint)
+        self.tips = tips
+        self.margin = tips[0].margin
+        self.tolerance = tips[0].tolerance
+
+    def distance(self, kin: Kinematics) -> float:
+        return max(tip.distance(kin) for tip in self.tips)
+
+    def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
+        return max((tip.distance_and_row(kin) for tip in self.tips), key=lambda pair: pair[0])
+
+    def parts(self) -> tuple[ConstraintEvaluator, ...]:
+        return self.tips
 
 
 class DirectionConeEvaluator(ConstraintEvaluator):
@@ -271,6 +302,10 @@ def compile_constraint(constraint: DomainConstraint, frames: SubjectFrames) -> C
         columns = frames.joint_columns(obj.subject, obj.indices, where)
         return JointEvaluator(constraint, columns, region_from_spec(constraint.region, Quantity.JOINTS, dim=len(columns)))
     region_frame = region_attachment(frames, constraint.region.frame, where)
+    if obj.frame == FINGERTIPS and is_hand(obj.subject) and obj.quantity is Quantity.POSITION:
+        region = region_from_spec(constraint.region, Quantity.POSITION)
+        return FingertipsEvaluator(constraint, tuple(PositionEvaluator(constraint, tip, region_frame, region)
+                                                     for tip in frames.fingertips(obj.subject, where)))
     attachment = frames.attachment(obj.subject, obj.frame, where)
     if obj.quantity is Quantity.POSITION:
         return PositionEvaluator(constraint, attachment, region_frame, region_from_spec(constraint.region, Quantity.POSITION))
@@ -287,10 +322,14 @@ def compile_constraint(constraint: DomainConstraint, frames: SubjectFrames) -> C
 
 @dataclass
 class ConstraintSet:
-    """The compiled constraints of one TDCSP arc (C_r^d), evaluated together."""
+    """The compiled constraints of one TDCSP arc (C_r^d), evaluated together; an evaluator
+    with several :meth:`~ConstraintEvaluator.parts` (the fingertips) is held as its parts."""
 
     arc: int
     evaluators: tuple[ConstraintEvaluator, ...]
+
+    def __post_init__(self) -> None:
+        self.evaluators = tuple(part for e in self.evaluators for part in e.parts())
 
     def satisfied(self, kin: Kinematics) -> bool:
         """All constraints of the arc hold at the last update."""

@@ -16,7 +16,7 @@ import pinocchio as pin
 
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.io.scene import Scene
-from stratgraph_cli.model.constraints import DomainConstraint, Quantity, is_manipulator
+from stratgraph_cli.model.constraints import FINGERTIPS, DomainConstraint, Quantity, is_manipulator
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.planning.evaluation import ConstraintEvaluator, ConstraintSet, compile_constraint
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
@@ -85,12 +85,21 @@ class PlanningSpace:
                 if holder is not None and holder.startswith("F"):
                     continue
                 if holder is not None and holder not in found:
-                    if holder.startswith("G") and c.obj.quantity is not Quantity.JOINTS:
+                    fingertips = subject == c.obj.subject and c.obj.frame == FINGERTIPS
+                    if holder.startswith("G") and c.obj.quantity is not Quantity.JOINTS and not fingertips:
                         continue
                     found.append(holder)
+                    if fingertips:  # the fingertips move with the hand's joints and its arm's
+                        found += [arm for arm in self._arms_carrying(holder) if arm not in found]
         if not found:
             found = [m for m in self.robot.manipulators if m.startswith("H")]
         return tuple(sorted(found))
+
+    def _arms_carrying(self, hand: str) -> list[str]:
+        """The arms whose joints move ``hand`` (support its first joint)."""
+        model = self.robot.model
+        supports = {model.names[j] for j in model.supports[model.getJointId(self.robot.manipulators[hand].joints[0])]}
+        return [name for name, m in self.robot.manipulators.items() if m.is_arm and supports & set(m.joints)]
 
     # ---- SubjectFrames ----------------------------------------------------------------
     def attachment(self, subject: str, frame: str | None, where: str) -> Attachment:
@@ -128,6 +137,14 @@ class PlanningSpace:
         if missing:
             raise PlanningFailed(f"{where}: joints of {manipulator} are not planned", reason=where)
         return np.array([self._column[int(i)] for i in q_idx], dtype=int)
+
+    def fingertips(self, hand: str, where: str) -> tuple[Attachment, ...]:
+        """The fingertip frames robot.yaml lists for ``hand``; PlanningFailed if it lists none."""
+        m = self.robot.manipulators[hand]
+        if not m.fingertips:
+            raise PlanningFailed(f"{where}: {hand} of robot {self.robot.name} lists no fingertips (robot.yaml "
+                                 f"manipulators.{hand}.fingertips)", reason=f"{hand} has no fingertips")
+        return tuple(Attachment(self.robot.frame_id(tip), pin.SE3.Identity()) for tip in m.fingertips)
 
     # ---- picking objects up ------------------------------------------------------------
     def use_scene(self, scene: Scene) -> None:

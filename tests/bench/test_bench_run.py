@@ -51,10 +51,17 @@ def _job(name: str, planner: str = "tdcsp-rrt", timeout: float = 5.0) -> Job:
     return Job(e.name, planner, 0, timeout, str(e.strategy_file), e.strategy_name, e.robot, str(e.scene))
 
 
-def test_force_grasp_on_panda_fails_with_the_missing_finger_joints_not_a_crash():
-    result = run_job(_job("G-panda-force-grasp"))
+def test_force_grasp_on_a_hand_that_lists_no_fingertips_fails_with_that_reason_not_a_crash(tmp_path):
+    from stratgraph_cli import resources
+
+    text = (resources.robots_dir() / "panda" / "robot.yaml").read_text()
+    robot = tmp_path / "robot.yaml"
+    robot.write_text(text.replace("fingertips: [panda_leftfinger_tip, panda_rightfinger_tip]", ""))
+    job = _job("G-panda-force-grasp")
+    result = run_job(Job(job.experiment, job.planner, 0, job.timeout, job.strategy_file, job.strategy_name,
+                         str(robot), job.scene))
     assert result.status == "failed" and not result.solved
-    assert "G1 has 1 joint(s)" in result.reason
+    assert "G1 has no fingertips" in result.reason
 
 
 def _reach(tmp_path, manipulator: str, x_mm: int, timeout: float) -> object:

@@ -14,7 +14,7 @@ from stratgraph_cli.cli.main import app
 from stratgraph_cli import resources
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.io.trajectory import load_trajectory, save_trajectory
-from stratgraph_cli.model.constraints import Quantity, is_manipulator
+from stratgraph_cli.model.constraints import FINGERTIPS, Quantity, is_manipulator
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
 from stratgraph_cli.planning import plan, planning_pieces
 from stratgraph_cli.io.scene import Scene, SceneObject, default_scene, load_scene
@@ -37,6 +37,10 @@ def _value_distance(scene, constraint, q: np.ndarray) -> float:
         joints = scene.robot.manipulators[obj.subject].q_indices
         values = q[joints if obj.indices is None else joints[list(obj.indices)]]
         return float(region_from_spec(spec, Quantity.JOINTS, dim=len(values)).distance(values))
+    if obj.frame == FINGERTIPS:  # every fingertip of the hand: the worst one
+        return max(float(region_from_spec(spec).distance(np.linalg.solve(frame, np.append(
+            scene.frame_pose(obj.subject, tip, q)[:3, 3], 1.0))[:3]))
+            for tip in scene.robot.manipulators[obj.subject].fingertips)
     pose = scene.frame_pose(obj.subject, obj.frame, q)
     if obj.quantity is Quantity.POSITION:
         local = np.linalg.solve(frame, np.append(pose[:3, 3], 1.0))[:3]
