@@ -2,11 +2,14 @@
 
 Meta-CSP in the spirit of Epilitis (Tsamardinos & Pollack 2003): the meta-variables
 are the constraints, their values the disjuncts; a partial choice is a simple temporal
-problem kept as an incremental shortest-path matrix (:class:`IncrementalSTP`).
+problem kept as a stack of shortest-path matrices with provenance. The whole search runs
+as compiled code (:mod:`~stratgraph_cli.temporal.dense_search`, numba); this module
+drives it in chunks (the timeout is checked between them) and falls back to the same
+search in Python on a sparse STP when the matrices would not fit in memory.
 
 - Forward checking: after every propagation wave all open disjuncts are tested against
-  the matrix in one compiled pass (numba); a disjunct that would close a negative cycle is refuted,
-  the cycle's choices (entry provenance of the matrix) being its explanation.
+  the matrix; a disjunct that would close a negative cycle is refuted, the cycle's
+  choices (entry provenance of the matrix) being its explanation.
 - Unit propagation: a constraint with one live disjunct takes it; a constraint entailed
   by the matrix needs no choice at all.
 - Semantic branching: a one-sided disjunct ruled out by a nogood adds the closure of
@@ -34,11 +37,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from stratgraph_cli.temporal import kernels
+from stratgraph_cli.temporal import dense_search
+from stratgraph_cli.temporal.dense_search import ACTIVITY_GROWTH, NEGATED, REDUCE_FIRST, REDUCE_GROWTH, RESTART_BASE, \
+    TRUE, UNKNOWN, luby_term
 from stratgraph_cli.temporal.intervals import IntervalUnion
 from stratgraph_cli.temporal.problem import TemporalProblem
 from stratgraph_cli.temporal.potentials import IncrementalPotentials
-from stratgraph_cli.temporal.stp import IncrementalSTP, bellman_ford, dense_bytes, interval_edges
+from stratgraph_cli.temporal.stp import bellman_ford, dense_bytes, floyd_warshall, interval_edges, weight_matrix
 
 if TYPE_CHECKING:
     from stratgraph_cli.model.tdcsp import TDCSP
@@ -116,6 +121,18 @@ class _Compiled:
             else:
                 self.edges.append([])
         self.base_edges = [(v, n, 0.0) for v in range(n)]  # x_v ≥ 0
+        # the same in flat arrays for the compiled search: constraint k owns disjuncts
+        # bounds[k] … bounds[k + 1] − 1; literal l has lit_count[l] ≤ 2 edges lit_u → lit_v (lit_w)
+        self.bounds = np.append(self.starts, len(source)).astype(np.int64)
+        n_l = len(self.edges)
+        self.lit_count = np.zeros(n_l, dtype=np.int64)
+        self.lit_u = np.zeros((n_l, 2), dtype=np.int64)
+        self.lit_v = np.zeros((n_l, 2), dtype=np.int64)
+        self.lit_w = np.zeros((n_l, 2))
+        for lit, edges in enumerate(self.edges):
+            self.lit_count[lit] = len(edges)
+            for e, (u, v, w) in enumerate(edges):
+                self.lit_u[lit, e], self.lit_v[lit, e], self.lit_w[lit, e] = u, v, w
 
 
 def _compiled(problem: TemporalProblem) -> _Compiled:
@@ -129,36 +146,17 @@ class _Timeout(Exception):
     pass
 
 
-#: Conflicts before the first restart; later restarts follow the Luby sequence.
-RESTART_BASE = 64
+class _SparseSearch:
+    """The CDCL search of :mod:`~stratgraph_cli.temporal.dense_search` in Python on a
+    sparse STP (:class:`IncrementalPotentials`, O(n + m) memory), for problems whose
+    shortest-path matrices would not fit in :data:`DENSE_MEMORY_LIMIT`.
 
-#: Conflicts between forgetting the worse half of the learned nogoods.
-REDUCE_FIRST = 2000
-REDUCE_GROWTH = 300
-
-#: Growth of the activity bump per conflict (VSIDS-style decay of older conflicts).
-ACTIVITY_GROWTH = 1.1
-
-
-def _luby(i: int) -> int:
-    """The i-th term (1-based) of the Luby sequence 1 1 2 1 1 2 4 …"""
-    k = 1
-    while (1 << k) - 1 < i:
-        k += 1
-    while True:
-        if i == (1 << k) - 1:
-            return 1 << (k - 1)
-        i -= (1 << (k - 1)) - 1
-        k = 1
-        while (1 << k) - 1 < i:
-            k += 1
-
-
-UNKNOWN, TRUE, NEGATED, REFUTED = 0, 1, 2, 3  # atom states; REFUTED: the theory rules it out
-
-
-class _Search:
-    """One run of the CDCL-style search (DPLL(T) over disjunct atoms, difference logic)."""
+    No forward checking (there is no matrix to test open disjuncts against): a disjunct
+    the network rules out is found when it is asserted, and a refuted decision implies
+    its negation with the negative cycle as the reason. Decisions go only to constraints
+    the current potential (a solution of the chosen STP) violates; when it satisfies
+    every constraint it is a solution.
+    """
 
     def __init__(self, problem: TemporalProblem, deadline: float | None) -> None:
         self.p = problem
@@ -166,9 +164,8 @@ class _Search:
         self.deadline = deadline
         n_g = len(c.owner_list)
         n_c = len(problem.constraints)
-        self.stp = self._theory()
+        self.stp = IncrementalPotentials(c.nodes, c.base_edges)
         self.st = [UNKNOWN] * n_g
-        self.unknown = np.ones(n_g, dtype=bool)
         self.size = [len(ids) for ids in c.disjuncts_of]
         self.nsat = [0] * n_c
         self.sat_mask = np.zeros(n_c, dtype=bool)
@@ -179,14 +176,11 @@ class _Search:
         n_l = 2 * n_g
         self.trail: list[int] = []
         self.level_of = [0] * n_l
-        self.pos_of = [0] * n_l
         self.reason: list = [frozenset()] * n_l  # frozenset of literals, or the constraint a unit came from
         self.root_mask: dict[int, int] = {}
         self.kmask = [0] * n_l
-        self.undo_log: list[int] = []  # literal l (≥ 0) put on the trail, or ~g for a refuted atom
+        self.undo_log: list[int] = []  # literals put on the trail
         self.level_starts: list[tuple[int, int, int]] = []  # (trail len, stp state, undo len)
-        self.refuted_at = [0] * n_g
-        self.expl_cache: dict[int, frozenset] = {}
         self.nogoods: list[tuple[list[int], int]] = []
         self.watches: list[list[int]] = [[] for _ in range(n_l)]
         self.true_code = [NEGATED if lit & 1 else TRUE for lit in range(n_l)]  # state making a literal true
@@ -200,22 +194,17 @@ class _Search:
         self.conflicts = 0
         self.decisions = 0
 
-    def _theory(self):
-        """The STP of the current choice: a shortest-path matrix with provenance."""
-        c = self.c
-        return IncrementalSTP(c.nodes, c.base_edges, track=True, capacity=_capacity(c))
-
     def _insert(self, lit: int) -> set[int] | None:
         """Add a literal's edges to the STP: None, or (nothing added) the other literals
         closing a negative cycle with them."""
         stp = self.stp
         mark = stp.state
         for u, v, w in self.c.edges[lit]:
-            if stp.tighten(u, v, w, lit) is False:
-                lits = stp.path_tags(v, u)
-                lits.discard(lit)
+            cycle = stp.add_edge(u, v, w, lit)
+            if cycle is not None:
+                cycle.discard(lit)
                 stp.undo(mark)
-                return lits
+                return cycle
         return None
 
     @property
@@ -224,21 +213,8 @@ class _Search:
 
     # --- literal values ---------------------------------------------------------
     def falsity(self, g: int) -> frozenset:
-        """Literals on the trail that make disjunct g false."""
-        if self.st[g] == NEGATED:
-            return frozenset((2 * g + 1,))
-        cached = self.expl_cache.get(g)
-        if cached is None:
-            c = self.c
-            state = self.refuted_at[g]
-            d = self.stp.matrix_at(state)
-            s, t = int(c.source[g]), int(c.target[g])
-            if c.hi[g] + d[t, s] < 0:
-                cached = frozenset(self.stp.path_tags(t, s, state))
-            else:
-                cached = frozenset(self.stp.path_tags(s, t, state))
-            self.expl_cache[g] = cached
-        return cached
+        """Literals on the trail that make disjunct g false (here only its negation)."""
+        return frozenset((2 * g + 1,))
 
     def reason_of(self, lit: int) -> frozenset:
         """The literals that implied ``lit`` (computed on demand for unit literals)."""
@@ -281,7 +257,7 @@ class _Search:
         it is the unit of); a conflict (literals, constraint mask) or None."""
         g = lit >> 1
         state = self.st[g]
-        if state != UNKNOWN and state != REFUTED:
+        if state != UNKNOWN:
             if state == (NEGATED if lit & 1 else TRUE):
                 return None
             self.reason[lit] = reason
@@ -291,9 +267,6 @@ class _Search:
             self.reason[lit] = reason
             return cycle | self.reason_of(lit), mask
         k = self.c.owner_list[g]
-        if state == REFUTED:  # consistent after all: cannot happen, the refutation still holds
-            raise AssertionError("refuted atom became consistent")
-        self.unknown[g] = False
         if lit & 1:
             self.st[g] = NEGATED
             self.nfalse[k] += 1
@@ -304,7 +277,6 @@ class _Search:
             self.sat_mask[k] = True
             self.phase[k] = g
         self.level_of[lit] = len(self.level_starts)
-        self.pos_of[lit] = len(self.trail)
         self.reason[lit] = reason
         self.kmask[lit] = mask
         self.trail.append(lit)
@@ -347,23 +319,8 @@ class _Search:
         self.watches[lit] = keep
         return None
 
-    def forward_check(self) -> None:
-        """Refute every unknown disjunct that would close a negative cycle."""
-        c = self.c
-        dead = kernels.refuted_disjuncts(self.stp.matrix, c.source, c.target, c.lo, c.hi, self.unknown)
-        if dead.size:
-            state = self.stp.state
-            st, nfalse, refuted_at, owner = self.st, self.nfalse, self.refuted_at, c.owner_list
-            for g in dead.tolist():
-                st[g] = REFUTED
-                refuted_at[g] = state
-                k = owner[g]
-                nfalse[k] += 1
-                self.pending.append(k)
-                self.undo_log.append(~g)
-
     def propagate(self) -> tuple[set, int] | None:
-        """Unit propagation and forward checking to a fixpoint; a conflict or None."""
+        """Unit propagation to a fixpoint; a conflict or None."""
         c = self.c
         while True:
             while self.implied:
@@ -372,9 +329,7 @@ class _Search:
                 if conflict is not None:
                     return conflict
             if not self.pending:
-                self.forward_check()
-                if not self.pending:
-                    return None
+                return None
             pending = self.pending
             self.pending = []
             for k in pending:
@@ -467,22 +422,16 @@ class _Search:
         c = self.c
         owner = c.owner_list
         st = self.st
-        for entry in reversed(self.undo_log[log_len:]):
-            if entry >= 0:
-                g = entry >> 1
-                k = owner[g]
-                if entry & 1:
-                    self.nfalse[k] -= 1
-                else:
-                    self.nsat[k] -= 1
-                    if not self.nsat[k]:
-                        self.sat_mask[k] = False
+        for lit in reversed(self.undo_log[log_len:]):
+            g = lit >> 1
+            k = owner[g]
+            if lit & 1:
+                self.nfalse[k] -= 1
             else:
-                g = ~entry
-                self.nfalse[owner[g]] -= 1
-                self.expl_cache.pop(g, None)
+                self.nsat[k] -= 1
+                if not self.nsat[k]:
+                    self.sat_mask[k] = False
             st[g] = UNKNOWN
-            self.unknown[g] = True
         del self.undo_log[log_len:]
         del self.trail[trail_len:]
         self.stp.undo(stp_state)
@@ -521,15 +470,6 @@ class _Search:
         self.next_reduce = self.conflicts + REDUCE_FIRST + REDUCE_GROWTH * self.reductions
 
     # --- decisions --------------------------------------------------------------
-    def decide(self) -> int | None:
-        """The next decision literal, or None when every constraint is satisfied or entailed."""
-        c = self.c
-        d = self.stp.matrix
-        k = kernels.most_active_open(d, c.source, c.target, c.lo, c.hi, c.starts, self.sat_mask, self.activity)
-        if k < 0:
-            return None
-        return self.value(k, lambda g: min(c.hi[g] + d[c.target[g], c.source[g]], d[c.source[g], c.target[g]] - c.lo[g]))
-
     def choose(self, done: np.ndarray, slack) -> int | None:
         """Decision among the constraints with no true disjunct and none in ``done`` (per
         disjunct): the most active; value: its saved phase, else the most ``slack``."""
@@ -567,7 +507,7 @@ class _Search:
                 conflict = self.learn(nogood, mask) or self.propagate()
                 if conflict is None and self.conflicts >= next_restart and self.level > 0:
                     restarts += 1
-                    next_restart = self.conflicts + RESTART_BASE * _luby(restarts)
+                    next_restart = self.conflicts + RESTART_BASE * luby_term(restarts)
                     self.backjump(0)
                     conflict = self.propagate()
             checks += 1
@@ -583,39 +523,6 @@ class _Search:
                 self.level_starts.pop()
                 conflict = self.assign(lit ^ 1, frozenset(conflict[0]), 0)
             conflict = conflict or self.propagate()
-
-    def earliest(self) -> list[float]:
-        d = self.stp.matrix
-        return [max(0.0, -float(d[v, self.c.origin])) + 0.0 for v in range(self.c.n)]
-
-
-class _SparseSearch(_Search):
-    """The same search on a sparse STP (:class:`IncrementalPotentials`, O(n + m) memory)
-    for problems whose shortest-path matrices would not fit in :data:`DENSE_MEMORY_LIMIT`.
-
-    No forward checking (there is no matrix to test open disjuncts against): a disjunct
-    the network rules out is found when it is asserted, and a refuted decision implies
-    its negation with the negative cycle as the reason. Decisions go only to constraints
-    the current potential (a solution of the chosen STP) violates; when it satisfies
-    every constraint it is a solution.
-    """
-
-    def _theory(self):
-        return IncrementalPotentials(self.c.nodes, self.c.base_edges)
-
-    def _insert(self, lit: int) -> set[int] | None:
-        stp = self.stp
-        mark = stp.state
-        for u, v, w in self.c.edges[lit]:
-            cycle = stp.add_edge(u, v, w, lit)
-            if cycle is not None:
-                cycle.discard(lit)
-                stp.undo(mark)
-                return cycle
-        return None
-
-    def forward_check(self) -> None:
-        return None
 
     def _potential_values(self) -> tuple[np.ndarray, np.ndarray]:
         """x_target − x_source of every disjunct under the current potential, and which
@@ -646,6 +553,116 @@ class _SparseSearch(_Search):
         return [max(0.0, -dist[v]) + 0.0 for v in range(c.n)]
 
 
+class _DenseSearch:
+    """The dense search (:mod:`~stratgraph_cli.temporal.dense_search`, compiled whole):
+    this class owns its arrays and calls the compiled loop in chunks, checking the
+    deadline between them."""
+
+    #: Initial nogood capacity (nogoods, literals); doubled when full.
+    NOGOODS = 1024
+    LITERALS = 16384
+    #: Conflicts + decisions of the first compiled call; later calls adapt so that each
+    #: takes ~10–50 ms (the deadline is checked between calls).
+    FIRST_CHUNK = 64
+
+    def __init__(self, problem: TemporalProblem, deadline: float | None) -> None:
+        self.c = c = _compiled(problem)
+        self.deadline = deadline
+        n_g = len(c.owner_list)
+        n_c = len(problem.constraints)
+        n_l = 2 * n_g
+        nn = c.nodes
+        words = max(1, (n_c + 63) // 64)
+        cap = _capacity(c)
+        d0 = floyd_warshall(weight_matrix(nn, c.base_edges))
+        self.initially_consistent = d0 is not None
+        self.d = np.empty((cap, nn, nn))
+        self.d[0] = d0 if d0 is not None else weight_matrix(nn, ())
+        i64 = np.int64
+        self.stp = [self.d, np.zeros((cap, nn, nn), dtype=np.int32), np.full(cap, -1, dtype=i64),
+                    np.full(cap, -1, dtype=i64), np.full(cap, -1, dtype=i64)]
+        self.atoms = [np.zeros(n_g, dtype=np.int8), np.ones(n_g, dtype=bool), np.zeros(n_c, dtype=i64),
+                      np.zeros(n_c, dtype=i64), np.zeros(n_c, dtype=bool), np.zeros(n_c),
+                      np.full(n_c, -1, dtype=i64), np.zeros(n_g, dtype=i64)]
+        self.literals = [np.zeros(n_l, dtype=i64), np.zeros(n_l, dtype=i64), np.zeros(n_l, dtype=i64),
+                         np.zeros(n_l, dtype=i64), np.zeros((n_l, words), dtype=np.uint64),
+                         np.zeros((n_l, words), dtype=np.uint64), np.full(n_l, -1, dtype=i64)]
+        self.trail = [np.zeros(n_g + 1, dtype=i64), np.zeros(n_g + 1, dtype=i64)] + \
+            [np.zeros(n_g + 2, dtype=i64) for _ in range(4)] + [np.zeros(n_g * (n_g + 1) + 1, dtype=i64)]
+        self.nogoods = [np.zeros(self.LITERALS, dtype=i64), np.zeros(self.NOGOODS, dtype=i64),
+                        np.zeros(self.NOGOODS, dtype=i64), np.zeros((self.NOGOODS, words), dtype=np.uint64),
+                        np.zeros(self.NOGOODS, dtype=bool), np.full(2 * self.NOGOODS, -1, dtype=i64),
+                        np.zeros(self.NOGOODS, dtype=i64), np.zeros(self.NOGOODS, dtype=i64)]
+        self.learn_buf = np.zeros(n_l + 2, dtype=i64)
+        self.learn_mask = np.zeros(words, dtype=np.uint64)
+        self.sc = np.zeros(dense_search.SC_SIZE, dtype=i64)
+        self.sc[dense_search.NEXT_RESTART] = dense_search.RESTART_BASE
+        self.sc[dense_search.NEXT_REDUCE] = dense_search.REDUCE_FIRST
+        self.fs = np.ones(1)
+
+    @property
+    def conflicts(self) -> int:
+        return int(self.sc[dense_search.CONFLICTS])
+
+    @property
+    def decisions(self) -> int:
+        return int(self.sc[dense_search.DECISIONS])
+
+    def _grow(self) -> None:
+        """Double the nogood arrays (the literal pool until the next nogood fits)."""
+        lits, start, length, mask, deleted, wnext, lbd, ids = self.nogoods
+        need = int(self.sc[dense_search.NG_POOL] + self.sc[dense_search.LEARN_LEN])
+        size = lits.shape[0]
+        while size < 2 * need:
+            size *= 2
+        grown_lits = np.zeros(size, dtype=np.int64)
+        grown_lits[: lits.shape[0]] = lits
+        cap = start.shape[0]
+        if self.sc[dense_search.N_NG] + 1 > cap:
+            cap *= 2
+
+        def widen(a: np.ndarray, fill=0) -> np.ndarray:
+            out = np.full((cap * a.shape[0] // start.shape[0],) + a.shape[1:], fill, dtype=a.dtype)
+            out[: a.shape[0]] = a
+            return out
+
+        self.nogoods = [grown_lits, widen(start), widen(length), widen(mask), widen(deleted), widen(wnext, -1),
+                        widen(lbd), widen(ids)]
+
+    def run(self) -> tuple[str, object]:
+        """("consistent", None) with the solution in the matrix, or ("inconsistent", mask)."""
+        if not self.initially_consistent:
+            return "inconsistent", 0
+        c = self.c
+        problem_arrays = (c.source, c.target, c.lo, c.hi, c.owner, c.bounds, c.lit_count, c.lit_u, c.lit_v, c.lit_w)
+        budget = self.FIRST_CHUNK
+        while True:
+            if self.deadline is not None and _time.perf_counter() > self.deadline:
+                raise _Timeout
+            t0 = _time.perf_counter()
+            result = dense_search.run(problem_arrays, tuple(self.stp), tuple(self.atoms), tuple(self.literals),
+                                      tuple(self.trail), tuple(self.nogoods), self.learn_buf, self.learn_mask,
+                                      self.sc, self.fs, budget)
+            elapsed = _time.perf_counter() - t0
+            if result == dense_search.GROW:
+                self._grow()
+            elif result == dense_search.CONSISTENT:
+                return "consistent", None
+            elif result == dense_search.INCONSISTENT:
+                mask = 0
+                for w, word in enumerate(self.learn_mask.tolist()):
+                    mask |= int(word) << (64 * w)
+                return "inconsistent", mask
+            if elapsed < 0.01:
+                budget = min(2 * budget, 1 << 30)
+            elif elapsed > 0.05:
+                budget = max(16, budget // 2)
+
+    def earliest(self) -> list[float]:
+        d = self.d[self.sc[dense_search.STP_STATE]]
+        return [max(0.0, -float(d[v, self.c.origin])) + 0.0 for v in range(self.c.n)]
+
+
 #: Largest shortest-path matrix stack (bytes) the dense search may allocate; larger
 #: problems use :class:`_SparseSearch`.
 DENSE_MEMORY_LIMIT = 256 * 2**20
@@ -656,13 +673,13 @@ def _capacity(c: _Compiled) -> int:
     return 2 * len(c.owner_list) + 8
 
 
-def _new_search(problem: TemporalProblem, deadline: float | None, sparse: bool | None = None) -> _Search:
+def _new_search(problem: TemporalProblem, deadline: float | None, sparse: bool | None = None) -> _SparseSearch | _DenseSearch:
     """The dense search when its matrices fit in :data:`DENSE_MEMORY_LIMIT` (or ``sparse``
     is False), else the sparse one."""
     if sparse is None:
         c = _compiled(problem)
         sparse = dense_bytes(c.nodes, _capacity(c), track=True) > DENSE_MEMORY_LIMIT
-    return (_SparseSearch if sparse else _Search)(problem, deadline)
+    return (_SparseSearch if sparse else _DenseSearch)(problem, deadline)
 
 
 def _mask_to_indices(mask: int) -> list[int]:

@@ -223,10 +223,5 @@ class IncrementalSTP:
         """Tags (≥ 0) of the inserted edges on a shortest u → v path in ``state``."""
         if not self.track:
             raise ValueError("IncrementalSTP was built without track=True")
-        return set(self.path_tag_walk(u, v, state).tolist())
-
-    def path_tag_walk(self, u: int, v: int, state: int | None = None) -> np.ndarray:
-        """The tags of :meth:`path_tags` in the order a depth-first walk of the
-        provenance meets them (with repeats); needs ``track=True``."""
-        return kernels.path_tags(self._via, self._edge_u, self._edge_v, self._edge_tag,
-                                 u, v, self.state if state is None else state)
+        return set(kernels.path_tags(self._via, self._edge_u, self._edge_v, self._edge_tag,
+                                     u, v, self.state if state is None else state).tolist())

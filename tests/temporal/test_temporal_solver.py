@@ -14,6 +14,7 @@ from stratgraph_cli.temporal.intervals import IntervalUnion
 from stratgraph_cli.temporal.network import minimal_network, tighten
 from stratgraph_cli.temporal.problem import TemporalProblem
 from stratgraph_cli.temporal.random_dtp import stergiou_koubarakis
+from stratgraph_cli.temporal import solver as solver_module
 from stratgraph_cli.temporal.solver import check_tdcsp, solve
 from stratgraph_cli.temporal.z3_oracle import z3_consistent
 
@@ -87,6 +88,24 @@ def test_agrees_with_z3_on_stergiou_koubarakis_problems(n, ratio):
             assert problem.violated(solution.assignment) == []
         else:  # the core alone is unsatisfiable for z3 too
             assert z3_consistent(problem.subproblem(solution.core)) is False
+
+
+def test_compiled_search_resumes_across_chunks_and_nogood_growth(monkeypatch):
+    """The compiled dense search returns to Python every few steps (for the timeout) and
+    whenever its nogood arrays are full; each call continues the same search, so a run
+    in one-step chunks from one-nogood arrays gives the same answer, counts and core."""
+    rng = np.random.default_rng(42)
+    problems = [stergiou_koubarakis(rng, 20, ratio * 20) for ratio in (5, 6, 6, 7, 8)]
+    reference = [solve(problem, domains=False, minimise_core=False) for problem in problems]
+    monkeypatch.setattr(solver_module._DenseSearch, "FIRST_CHUNK", 1)
+    monkeypatch.setattr(solver_module._DenseSearch, "NOGOODS", 1)
+    monkeypatch.setattr(solver_module._DenseSearch, "LITERALS", 1)
+    for problem, ref in zip(problems, reference):
+        chunked = solve(problem, domains=False, minimise_core=False)
+        assert (chunked.status, chunked.core, chunked.assignment, chunked.stats) == \
+            (ref.status, ref.core, ref.assignment, ref.stats)
+        assert chunked.consistent == z3_consistent(problem)
+    assert sum(ref.stats["conflicts"] for ref in reference) > 50  # many nogoods learned, arrays grown
 
 
 def test_timeout_reports_unknown():
