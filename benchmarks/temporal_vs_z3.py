@@ -2,8 +2,10 @@
 
 Random problems from the Stergiou–Koubarakis generator ⟨k, N, M = R·N, L⟩ (default
 ⟨2, 35, R·35, 100⟩ for R = 5…8, 50 instances per point). Both solvers decide every
-instance; times are wall-clock per instance: ours is ``solve(problem, domains=False,
-minimise_core=False)`` (decision only, like z3), z3's includes building its formula.
+instance; times are wall-clock and CPU per instance: ours is ``solve(problem,
+domains=False, minimise_core=False)`` (decision only, like z3), z3's includes building
+its formula. One solve before the timed ones loads (the first time on a machine:
+compiles) the search's machine code; its time is printed separately.
 
     python benchmarks/temporal_vs_z3.py [--n 35] [--ratios 5 6 7 8] [--instances 50]
                                         [--seed 0] [--timeout 60] [--micro-only] [--sparse]
@@ -70,29 +72,38 @@ def main(argv: list[str] | None = None) -> int:
     if args.micro_only:
         return 0
     rng = np.random.default_rng(args.seed)
+    t0 = time.perf_counter()
+    solve(stergiou_koubarakis(np.random.default_rng(args.seed + 1), 5, 10), domains=False,
+          sparse=True if args.sparse else None)
+    print(f"\nfirst solve (loads or compiles the compiled search): {time.perf_counter() - t0:.2f} s")
     print(f"\n⟨k={args.k}, N={args.n}, M=R·N, L={args.bound}⟩, {args.instances} instances per R, seed {args.seed}")
-    print(f"{'R':>4} {'sat%':>5} {'ours med':>9} {'ours max':>9} {'z3 med':>8} {'z3 max':>8} {'med ratio':>9} {'agree%':>7}")
+    print("seconds per instance; ratio = ours / z3 of the medians (wall clock, and CPU time)")
+    print(f"{'R':>4} {'sat%':>5} {'ours med':>9} {'ours max':>9} {'z3 med':>8} {'z3 max':>8} {'med ratio':>9} "
+          f"{'cpu ratio':>9} {'agree%':>7}")
     all_agree = True
     for ratio in args.ratios:
-        ours, theirs, agree, sat = [], [], 0, 0
+        ours, theirs, ours_cpu, theirs_cpu, agree, sat = [], [], [], [], 0, 0
         for i in range(args.instances):
             problem = stergiou_koubarakis(rng, args.n, int(round(ratio * args.n)), args.k, args.bound)
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             result = solve(problem, timeout=args.timeout, domains=False, minimise_core=False,
                            sparse=True if args.sparse else None)
             ours.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
+            ours_cpu.append(time.process_time() - c0)
+            t0, c0 = time.perf_counter(), time.process_time()
             reference = z3_consistent(problem, timeout=args.timeout)
             theirs.append(time.perf_counter() - t0)
+            theirs_cpu.append(time.process_time() - c0)
             agree += result.consistent == reference and reference is not None
             sat += reference is True
             print(f"\r  R={ratio:g} {i + 1}/{args.instances}", end="", file=sys.stderr, flush=True)
         print("\r" + " " * 40 + "\r", end="", file=sys.stderr, flush=True)
         om, zm = statistics.median(ours), statistics.median(theirs)
+        cpu_ratio = statistics.median(ours_cpu) / statistics.median(theirs_cpu)
         pct = 100.0 * agree / args.instances
         all_agree &= agree == args.instances
         print(f"{ratio:4g} {100.0 * sat / args.instances:5.0f} {om:9.4f} {max(ours):9.4f} {zm:8.4f} {max(theirs):8.4f} "
-              f"{om / zm:9.2f} {pct:7.1f}")
+              f"{om / zm:9.2f} {cpu_ratio:9.2f} {pct:7.1f}")
     return 0 if all_agree else 1
 
 
