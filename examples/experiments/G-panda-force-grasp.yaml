@@ -1,7 +1,8 @@
-# Generalisation (§I, §VIII-C): the library force grasp, unchanged, on the Panda. Its
-# Grasp sub-strategy constrains G1.theta[1..3], the three proximal finger joints of the
-# Barrett hand; the Panda's gripper G1 has one joint, so the strategy cannot carry
-# over: every run must fail with that reason (not crash). Goal of the issue: >= 90 %.
+# Generalisation (§I, §VIII-C): the library force grasp, unchanged, on the Panda. The
+# strategy says "fingers open" and "fingers closed onto the object" by the hand's
+# fingertips (G1.fingertips.r: every fingertip frame robot.yaml lists for G1), not by
+# joint indices, so it carries over from the Barrett hand's three fingers and four
+# joints to the Panda gripper's two fingers and one joint. Goal of the issue: >= 90 %.
 name: G-panda-force-grasp
 title: force grasp carried over to panda
 kind: generalisation

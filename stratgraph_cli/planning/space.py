@@ -4,7 +4,8 @@
 *active* joints are those of the manipulators the strategy's constraints involve: an
 arm named by a constraint (``H1.r``), the arm holding a constrained object or a region's
 frame object (the bottle in H1, the cup in H2), a hand whose joints are constrained
-(``G1.theta``); with none of these, every arm. Other joints keep their start values.
+(``G1.theta``), a hand whose fingertips are (``G1.fingertips.r``) with the arm carrying
+it; with none of these, every arm. Other joints keep their start values.
 It implements the :class:`~stratgraph_cli.planning.evaluation.SubjectFrames` protocol
 for compiling constraints, and checks collisions of active-joint vectors.
 """
