@@ -129,15 +129,18 @@ def _per_arc(by_set: Counter) -> Counter:
 
 
 def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng: np.random.Generator,
-                deadline: float, options: Options, baseline: bool, progress) -> PieceResult:
+                deadline: float, options: Options, baseline: bool, progress,
+                max_iterations: int | None = None) -> PieceResult:
     """Search one piece from (q, t), then shortcut, re-time and sample it (in the space's
     current scene, so objects picked up later do not change it). A result whose samples
     are faulty (a collision between checked points, a sample off its constraints) is
-    dropped and the search runs again until the deadline."""
+    dropped and the search runs again until the deadline, or until the searches took
+    ``max_iterations`` iterations together."""
     iterations, rejected, last_refutation = 0, 0, None
     while True:
         search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
-        found = search.solve(q, t, deadline, progress=progress)
+        left = None if max_iterations is None else max_iterations - iterations
+        found = search.solve(q, t, deadline, progress=progress, max_iterations=left)
         iterations += search.stats.iterations
         if found is None:
             why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
@@ -191,14 +194,44 @@ def _pick_ups(piece: TDCSP, following: TDCSP | None, space: PlanningSpace, q: np
 def _plan_pieces(pieces: list[TDCSP], space: PlanningSpace, q: np.ndarray, t: float, rng, deadline: float,
                  options: Options, baseline: bool, progress) -> tuple[list[PieceResult], list[PickUp], list]:
     """Plan pieces one after the other; also the scene each piece started in and the
-    number of pick-ups made before it."""
-    results, pick_ups, scenes = [], [], []
-    for k, piece in enumerate(pieces):
+    number of pick-ups made before it.
+
+    A piece starts where the previous one ended, and that state may leave it no way on (an
+    arm posture from which the next motion collides everywhere). So a piece after the
+    first that finds nothing within ``options.backtrack_iterations`` sends the planner
+    back: the previous piece is planned again, to end in another state — the n-th time
+    that piece fails, n pieces back (the posture may have been fixed earlier). When the
+    deadline passes, the failure of the furthest piece reached is raised."""
+    results: list[PieceResult] = []
+    pick_ups: list[PickUp] = []
+    scenes: list = []
+    starts = [(q, t)]
+    furthest: tuple[int, PlanningFailed] | None = None
+    failures: Counter = Counter()
+    k = 0
+    while k < len(pieces):
+        piece = pieces[k]
+        q, t = starts[k]
+        del scenes[k:]
         scenes.append((space.scene, len(pick_ups)))
         pick_ups += _pick_ups(piece, pieces[k + 1] if k + 1 < len(pieces) else None, space, q, t)
-        result = _plan_piece(piece, space, q, t, rng, deadline, options, baseline, progress)
+        try:
+            result = _plan_piece(piece, space, q, t, rng, deadline, options, baseline, progress,
+                                 max_iterations=options.backtrack_iterations if k > 0 else None)
+        except PlanningFailed as failure:
+            if furthest is None or k >= furthest[0]:
+                furthest = (k, failure)
+            if k == 0 or wallclock.monotonic() >= deadline:
+                raise furthest[1] from None
+            failures[k] += 1  # back one piece more each time this one fails, in the scene it started in
+            k -= min(k, failures[k])
+            scene, count = scenes[k]
+            space.use_scene(scene)
+            del pick_ups[count:], results[k:], starts[k + 1:]
+            continue
         results.append(result)
-        q, t = result.configs[-1].copy(), float(result.times[-1])
+        starts.append((result.configs[-1].copy(), float(result.times[-1])))
+        k += 1
     return results, pick_ups, scenes
 
 

@@ -65,6 +65,10 @@ class Options:
     projection: str = "newton"  #: "newton" (Jacobian pseudo-inverse) or "rgd" (Stilman)
     goal_test_every: int = 1  #: forward single-tree goal test at most every this many candidates
     max_nodes: int = 20000  #: per tree
+    #: iterations a piece after the first may take (its searches together) before the
+    #: previous piece is planned again, to end in another state (counted, not timed, so
+    #: a seed gives the same plan on any machine)
+    backtrack_iterations: int = 1500
 
 
 @dataclass
@@ -394,9 +398,10 @@ class TDCSPRRT:
             q = projected + self.rng.normal(0.0, self.options.goal_jitter, projected.shape)
 
     def solve(self, q_start: np.ndarray, t_start: float, deadline: float, goal_q: np.ndarray | None = None,
-              progress=None):
+              progress=None, max_iterations: int | None = None):
         """(times, configs, node times) of a consistent path from ``q_start`` at ``t_start``,
-        or None when ``deadline`` (a ``time.monotonic()`` value) passes."""
+        or None when ``deadline`` (a ``time.monotonic()`` value) passes or after
+        ``max_iterations`` iterations."""
         opts, stats = self.options, self.stats
         forward = Tree(self.forward_timeline, self.space.kin.dof, self.weights, backward=False)
         backward = Tree(self.backward_timeline, self.space.kin.dof, self.weights, backward=True)
@@ -411,7 +416,7 @@ class TDCSPRRT:
         else:
             self.sample_goal_root(backward)
         tree_a, tree_b = forward, backward
-        while wallclock.monotonic() < deadline:
+        while wallclock.monotonic() < deadline and (max_iterations is None or stats.iterations < max_iterations):
             stats.iterations += 1
             if progress is not None and stats.iterations % 25 == 0:
                 progress(self)

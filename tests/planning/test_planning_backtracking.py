@@ -1,0 +1,78 @@
+"""Pieces are planned one after the other, each from where the previous one ended; a piece
+that finds nothing within its iteration budget sends the planner back to plan earlier
+pieces again (§VII's linearisation with backtracking). Budgets count iterations, not
+seconds, so a seed still gives one plan."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import stratgraph_cli.planning.planner as planner_module
+from stratgraph_cli import resources
+from stratgraph_cli.errors import PlanningFailed
+from stratgraph_cli.io.scene import default_scene, load_scene
+from stratgraph_cli.lang.compiler import compile_file
+from stratgraph_cli.model.expand import expand
+from stratgraph_cli.model.lower import lower
+from stratgraph_cli.planning import Options, plan, planning_pieces
+from stratgraph_cli.robot import load_robot
+from stratgraph_cli.verify import verify_trajectory
+
+
+@pytest.fixture(scope="module")
+def pour_in():
+    result = compile_file(resources.strategies_dir() / "pour_in.sg")
+    graph = expand(result.strategies["PourIn"], result.available)
+    robot = load_robot("kuka-schunk")
+    return lower(graph), planning_pieces(graph), robot, load_scene(default_scene(robot), robot)
+
+
+def _planned_pieces(monkeypatch) -> list[tuple[str, bool]]:
+    """Record (piece, found) of every piece the planner plans."""
+    calls: list[tuple[str, bool]] = []
+    original = planner_module._plan_piece
+
+    def recording(piece, *args, **kwargs):
+        try:
+            result = original(piece, *args, **kwargs)
+        except PlanningFailed:
+            calls.append((piece.strategy, False))
+            raise
+        calls.append((piece.strategy, True))
+        return result
+
+    monkeypatch.setattr(planner_module, "_plan_piece", recording)
+    return calls
+
+
+def test_a_piece_out_of_budget_sends_the_planner_back_and_the_plan_still_verifies(pour_in, monkeypatch):
+    tdcsp, pieces, robot, scene = pour_in
+    calls = _planned_pieces(monkeypatch)
+    options = Options(backtrack_iterations=4)  # most pieces need more now and then
+    trajectory = plan(tdcsp, robot, scene, seed=3, timeout=120, pieces=pieces, options=options)
+    failed = [k for k, (_, found) in enumerate(calls) if not found]
+    assert failed, "the budget never ran out: the test no longer exercises backtracking"
+    for k in failed:  # after a failure, an earlier piece is planned again
+        names = [p.strategy for p in pieces]
+        assert names.index(calls[k + 1][0]) < names.index(calls[k][0])
+    assert [name for name, found in calls[-len(pieces):]] == [p.strategy for p in pieces]
+    assert verify_trajectory(trajectory, tdcsp, robot, scene).consistent
+
+
+def test_backtracking_is_reproducible(pour_in):
+    tdcsp, pieces, robot, scene = pour_in
+    options = Options(backtrack_iterations=4)
+    first = plan(tdcsp, robot, scene, seed=3, timeout=120, pieces=pieces, options=options)
+    second = plan(tdcsp, robot, scene, seed=3, timeout=120, pieces=pieces, options=options)
+    assert np.array_equal(first.times, second.times)
+    assert np.array_equal(first.positions, second.positions)
+
+
+def test_when_the_deadline_passes_the_furthest_piece_reached_is_blamed(pour_in, monkeypatch):
+    tdcsp, pieces, robot, scene = pour_in
+    calls = _planned_pieces(monkeypatch)
+    with pytest.raises(PlanningFailed) as failure:
+        plan(tdcsp, robot, scene, seed=0, timeout=3, pieces=pieces, options=Options(backtrack_iterations=0))
+    furthest = max(([p.strategy for p in pieces].index(name) for name, _ in calls))
+    assert pieces[furthest].strategy in str(failure.value)
