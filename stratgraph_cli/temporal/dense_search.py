@@ -22,14 +22,15 @@ The arrays travel in tuples (P problem, T theory, A atoms, L literals, R trail, 
 nogoods, B scratch; see :func:`run`). The functions on the hot path are compiled
 without numba's reference counting (``_nrt=False``: they allocate nothing and only
 borrow arrays the caller keeps alive); with it, atomic reference-count updates on
-every array taken from a tuple cost two thirds of the time. Small helpers are inlined
+every array taken from a tuple cost two thirds of the time; only :func:`run`, which
+allocates the scratch, counts references. Small helpers are inlined
 (``inline='always'``); the others are called, which keeps the first compilation
-(≈ 25 s CPU, once per machine: ``cache=True``) short.
+(≈ 16 s CPU, once per machine: ``cache=True``) short.
 
 :func:`run` advances the search by at most ``budget`` conflicts + decisions and returns
 to Python (which enforces the timeout) at a decision point; it also returns before
-learning when the nogood arrays are full (Python enlarges them and calls again, the
-search resumes where it stopped). The caller owns every array
+learning when the nogood arrays are full, or before a decision when the reason pool
+might be (Python enlarges them and calls again, the search resumes where it stopped). The caller owns every array
 (:class:`stratgraph_cli.temporal.solver._DenseSearch`); ``sc`` holds the scalar state
 (indices below), ``fs[0]`` the activity bump.
 """
@@ -410,7 +411,7 @@ def propagate(P, T, A, L, R, N, B):
                     break
             if lit < 0:
                 continue
-        if assign(P, T, A, L, R, N, B, lit, kind, arg, 0, (kind + 1) // 2, arg):
+        if assign(P, T, A, L, R, N, B, lit, kind, arg, np.int64(0), (kind + 1) // 2, arg):
             return 1
 
 
@@ -560,21 +561,31 @@ def analyse(P, T, A, L, R, N, B):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def reduce(P, T, A, L, R, N, B):
-    """Forget the worse half of the deletable nogoods (high LBD, old first)."""
+    """Forget the worse half of the deletable nogoods (high LBD, old first): sort them by
+    (LBD, −id) in place (Shell sort) and drop the second half."""
     ng_deleted, learned_lbd, learned_id = N[4], N[6], N[7]
     sc = B[22]
     m = sc[N_LEARNED]
-    key = learned_lbd[:m] * (np.int64(1) << 32) - learned_id[:m]
-    order = np.argsort(key)
-    ids = learned_id[:m][order]
-    lbds = learned_lbd[:m][order]
+    shift = np.int64(1) << 32
+    gap = m // 2
+    while gap > 0:
+        for i in range(gap, m):
+            lbd = learned_lbd[i]
+            ng = learned_id[i]
+            key = lbd * shift - ng
+            j = i
+            while j >= gap and learned_lbd[j - gap] * shift - learned_id[j - gap] > key:
+                learned_lbd[j] = learned_lbd[j - gap]
+                learned_id[j] = learned_id[j - gap]
+                j -= gap
+            learned_lbd[j] = lbd
+            learned_id[j] = ng
+        gap //= 2
     half = m // 2
     for r in range(half, m):
-        ng_deleted[ids[r]] = True
-    learned_id[:half] = ids[:half]
-    learned_lbd[:half] = lbds[:half]
+        ng_deleted[learned_id[r]] = True
     sc[N_LEARNED] = half
     sc[REDUCTIONS] += 1
     sc[NEXT_REDUCE] = sc[CONFLICTS] + REDUCE_FIRST + REDUCE_GROWTH * sc[REDUCTIONS]
@@ -633,7 +644,7 @@ def after_conflict(P, T, A, L, R, N, B):
     if sc[CONFLICTS] >= sc[NEXT_RESTART] and sc[LEVEL] > 0:
         sc[RESTARTS] += 1
         sc[NEXT_RESTART] = sc[CONFLICTS] + RESTART_BASE * luby(sc[RESTARTS])
-        backjump(P, T, A, L, R, N, B, 0)
+        backjump(P, T, A, L, R, N, B, np.int64(0))
         return propagate(P, T, A, L, R, N, B)
     return 0
 
@@ -676,12 +687,69 @@ def decide(P, T, A, L, R, N, B):
     return 2 * choice
 
 
+@njit(cache=True, _nrt=False)
+def search(P, T, A, L, R, N, B, budget):
+    """The search loop of :func:`run` (which allocates its scratch ``B``)."""
+    n_c = P[5].shape[0] - 1
+    n_l = 2 * P[0].shape[0]
+    n_ng = N[2].shape[0]
+    sc = B[22]
+    queue, qp = B[0], B[1]
+    end = sc[CONFLICTS] + sc[DECISIONS] + budget
+    in_conflict = 0
+    if sc[MODE] == FRESH:
+        for k in range(n_c):
+            queue[k] = k
+        qp[1] = n_c
+        in_conflict = propagate(P, T, A, L, R, N, B)
+    elif sc[MODE] == LEARN:
+        in_conflict = after_conflict(P, T, A, L, R, N, B)
+    sc[MODE] = NORMAL
+    while True:
+        while in_conflict:
+            sc[CONFLICTS] += 1
+            if analyse(P, T, A, L, R, N, B):
+                return INCONSISTENT
+            backjump(P, T, A, L, R, N, B, sc[BACK])
+            if sc[N_NG] + 1 > n_ng or sc[NG_POOL] + sc[LEARN_LEN] > N[0].shape[0]:
+                sc[MODE] = LEARN
+                return GROW
+            in_conflict = after_conflict(P, T, A, L, R, N, B)
+        if sc[CONFLICTS] + sc[DECISIONS] >= end:
+            return CONTINUE
+        if sc[POOL_LEN] + n_l + 1 > R[6].shape[0]:  # room for a refuted decision's reason
+            return GROW
+        lit = decide(P, T, A, L, R, N, B)
+        if lit < 0:
+            return CONSISTENT
+        sc[DECISIONS] += 1
+        level = sc[LEVEL]
+        ls_trail, ls_state, ls_undo, ls_pool, rpool = R[2], R[3], R[4], R[5], R[6]
+        ls_trail[level] = sc[TRAIL_LEN]
+        ls_state[level] = sc[STP_STATE]
+        ls_undo[level] = sc[UNDO_LEN]
+        ls_pool[level] = sc[POOL_LEN]
+        sc[LEVEL] = level + 1
+        none = np.int64(0)
+        in_conflict = assign(P, T, A, L, R, N, B, lit, none, none, none, none, none)
+        if in_conflict:  # the theory rules the decision out: its negation is implied
+            sc[LEVEL] = level
+            conf_buf = B[5]
+            start = sc[POOL_LEN]
+            for i in range(sc[CONF_LEN]):
+                rpool[start + i] = conf_buf[i]
+            sc[POOL_LEN] = start + sc[CONF_LEN]
+            in_conflict = assign(P, T, A, L, R, N, B, lit ^ 1, np.int64(2), start, sc[CONF_LEN], none, none)
+        if not in_conflict:
+            in_conflict = propagate(P, T, A, L, R, N, B)
+
+
 @njit(cache=True)
 def run(P, T, A, L, R, N, learn_buf, learn_mask, sc, fs, budget):
     """Advance the search by at most ``budget`` conflicts + decisions: CONTINUE (call
     again), CONSISTENT (the solution is matrix ``T[0][sc[STP_STATE]]``), INCONSISTENT
-    (the core's constraint mask is ``learn_mask``) or GROW (enlarge the nogood arrays,
-    call again).
+    (the core's constraint mask is ``learn_mask``) or GROW (enlarge the nogood arrays or
+    the reason pool ``rpool``, call again).
 
     P: source, target, lo, hi, owner, starts (n_c + 1 bounds), lit_ne, lit_u, lit_v, lit_w;
     T: d, via, edge_u, edge_v, edge_tag; A: st, unknown, nsat, nfalse, sat, activity,
@@ -710,48 +778,4 @@ def run(P, T, A, L, R, N, learn_buf, learn_mask, sc, fs, budget):
          np.empty((2 * T[0].shape[0] + 4, 3), dtype=i64),  # provenance walk stack
          np.zeros(1, dtype=i64),  # stamps
          learn_buf, learn_mask, sc, fs)
-    queue, qp = B[0], B[1]
-    end = sc[CONFLICTS] + sc[DECISIONS] + budget
-    in_conflict = 0
-    if sc[MODE] == FRESH:
-        for k in range(n_c):
-            queue[k] = k
-        qp[1] = n_c
-        in_conflict = propagate(P, T, A, L, R, N, B)
-    elif sc[MODE] == LEARN:
-        in_conflict = after_conflict(P, T, A, L, R, N, B)
-    sc[MODE] = NORMAL
-    while True:
-        while in_conflict:
-            sc[CONFLICTS] += 1
-            if analyse(P, T, A, L, R, N, B):
-                return INCONSISTENT
-            backjump(P, T, A, L, R, N, B, sc[BACK])
-            if sc[N_NG] + 1 > n_ng or sc[NG_POOL] + sc[LEARN_LEN] > N[0].shape[0]:
-                sc[MODE] = LEARN
-                return GROW
-            in_conflict = after_conflict(P, T, A, L, R, N, B)
-        if sc[CONFLICTS] + sc[DECISIONS] >= end:
-            return CONTINUE
-        lit = decide(P, T, A, L, R, N, B)
-        if lit < 0:
-            return CONSISTENT
-        sc[DECISIONS] += 1
-        level = sc[LEVEL]
-        ls_trail, ls_state, ls_undo, ls_pool, rpool = R[2], R[3], R[4], R[5], R[6]
-        ls_trail[level] = sc[TRAIL_LEN]
-        ls_state[level] = sc[STP_STATE]
-        ls_undo[level] = sc[UNDO_LEN]
-        ls_pool[level] = sc[POOL_LEN]
-        sc[LEVEL] = level + 1
-        in_conflict = assign(P, T, A, L, R, N, B, lit, 0, 0, 0, 0, 0)
-        if in_conflict:  # the theory rules the decision out: its negation is implied
-            sc[LEVEL] = level
-            conf_buf = B[5]
-            start = sc[POOL_LEN]
-            for i in range(sc[CONF_LEN]):
-                rpool[start + i] = conf_buf[i]
-            sc[POOL_LEN] = start + sc[CONF_LEN]
-            in_conflict = assign(P, T, A, L, R, N, B, lit ^ 1, 2, start, sc[CONF_LEN], 0, 0)
-        if not in_conflict:
-            in_conflict = propagate(P, T, A, L, R, N, B)
+    return search(P, T, A, L, R, N, B, budget)

@@ -558,9 +558,10 @@ class _DenseSearch:
     this class owns its arrays and calls the compiled loop in chunks, checking the
     deadline between them."""
 
-    #: Initial nogood capacity (nogoods, literals); doubled when full.
+    #: Initial nogood capacity (nogoods, literals) and reason pool (literals); doubled when full.
     NOGOODS = 1024
     LITERALS = 16384
+    REASONS = 4096
     #: Conflicts + decisions of the first compiled call; later calls adapt so that each
     #: takes ~10–50 ms (the deadline is checked between calls).
     FIRST_CHUNK = 64
@@ -588,7 +589,7 @@ class _DenseSearch:
                          np.zeros(n_l, dtype=i64), np.zeros((n_l, words), dtype=np.uint64),
                          np.zeros((n_l, words), dtype=np.uint64), np.full(n_l, -1, dtype=i64)]
         self.trail = [np.zeros(n_g + 1, dtype=i64), np.zeros(n_g + 1, dtype=i64)] + \
-            [np.zeros(n_g + 2, dtype=i64) for _ in range(4)] + [np.zeros(n_g * (n_g + 1) + 1, dtype=i64)]
+            [np.zeros(n_g + 2, dtype=i64) for _ in range(4)] + [np.zeros(self.REASONS, dtype=i64)]
         self.nogoods = [np.zeros(self.LITERALS, dtype=i64), np.zeros(self.NOGOODS, dtype=i64),
                         np.zeros(self.NOGOODS, dtype=i64), np.zeros((self.NOGOODS, words), dtype=np.uint64),
                         np.zeros(self.NOGOODS, dtype=bool), np.full(2 * self.NOGOODS, -1, dtype=i64),
@@ -609,25 +610,19 @@ class _DenseSearch:
         return int(self.sc[dense_search.DECISIONS])
 
     def _grow(self) -> None:
-        """Double the nogood arrays (the literal pool until the next nogood fits)."""
+        """Enlarge what the compiled search found too small: the reason pool (until a
+        decision's reason fits), the nogood literal pool (until the next nogood fits),
+        the nogood arrays (doubled)."""
+        sc = self.sc
+        self.trail[-1] = _widened(self.trail[-1], int(sc[dense_search.POOL_LEN]) + self.learn_buf.shape[0])
         lits, start, length, mask, deleted, wnext, lbd, ids = self.nogoods
-        need = int(self.sc[dense_search.NG_POOL] + self.sc[dense_search.LEARN_LEN])
-        size = lits.shape[0]
-        while size < 2 * need:
-            size *= 2
-        grown_lits = np.zeros(size, dtype=np.int64)
-        grown_lits[: lits.shape[0]] = lits
-        cap = start.shape[0]
-        if self.sc[dense_search.N_NG] + 1 > cap:
-            cap *= 2
-
-        def widen(a: np.ndarray, fill=0) -> np.ndarray:
-            out = np.full((cap * a.shape[0] // start.shape[0],) + a.shape[1:], fill, dtype=a.dtype)
-            out[: a.shape[0]] = a
-            return out
-
-        self.nogoods = [grown_lits, widen(start), widen(length), widen(mask), widen(deleted), widen(wnext, -1),
-                        widen(lbd), widen(ids)]
+        lits = _widened(lits, int(sc[dense_search.NG_POOL] + sc[dense_search.LEARN_LEN]))
+        if sc[dense_search.N_NG] + 1 > start.shape[0]:
+            cap = 2 * start.shape[0]
+            start, length, mask, deleted, lbd, ids = (_widened(a, cap)
+                                                      for a in (start, length, mask, deleted, lbd, ids))
+            wnext = _widened(wnext, 2 * cap, fill=-1)
+        self.nogoods = [lits, start, length, mask, deleted, wnext, lbd, ids]
 
     def run(self) -> tuple[str, object]:
         """("consistent", None) with the solution in the matrix, or ("inconsistent", mask)."""
@@ -663,6 +658,19 @@ class _DenseSearch:
         return [max(0.0, -float(d[v, self.c.origin])) + 0.0 for v in range(self.c.n)]
 
 
+def _widened(a: np.ndarray, need: int, fill: int = 0) -> np.ndarray:
+    """``a`` if it has ``need`` rows, else a copy with its row count doubled until it has
+    (new rows ``fill``)."""
+    rows = a.shape[0]
+    if rows >= need:
+        return a
+    while rows < need:
+        rows *= 2
+    out = np.full((rows,) + a.shape[1:], fill, dtype=a.dtype)
+    out[: a.shape[0]] = a
+    return out
+
+
 #: Largest shortest-path matrix stack (bytes) the dense search may allocate; larger
 #: problems use :class:`_SparseSearch`.
 DENSE_MEMORY_LIMIT = 256 * 2**20
@@ -673,7 +681,8 @@ def _capacity(c: _Compiled) -> int:
     return 2 * len(c.owner_list) + 8
 
 
-def _new_search(problem: TemporalProblem, deadline: float | None, sparse: bool | None = None) -> _SparseSearch | _DenseSearch:
+def _new_search(problem: TemporalProblem, deadline: float | None,
+                sparse: bool | None = None) -> _SparseSearch | _DenseSearch:
     """The dense search when its matrices fit in :data:`DENSE_MEMORY_LIMIT` (or ``sparse``
     is False), else the sparse one."""
     if sparse is None:

@@ -92,14 +92,16 @@ def test_agrees_with_z3_on_stergiou_koubarakis_problems(n, ratio):
 
 def test_compiled_search_resumes_across_chunks_and_nogood_growth(monkeypatch):
     """The compiled dense search returns to Python every few steps (for the timeout) and
-    whenever its nogood arrays are full; each call continues the same search, so a run
-    in one-step chunks from one-nogood arrays gives the same answer, counts and core."""
+    whenever its nogood arrays or reason pool are full; each call continues the same
+    search, so a run in one-step chunks from one-entry arrays gives the same answer,
+    counts and core."""
     rng = np.random.default_rng(42)
     problems = [stergiou_koubarakis(rng, 20, ratio * 20) for ratio in (5, 6, 6, 7, 8)]
     reference = [solve(problem, domains=False, minimise_core=False) for problem in problems]
     monkeypatch.setattr(solver_module._DenseSearch, "FIRST_CHUNK", 1)
     monkeypatch.setattr(solver_module._DenseSearch, "NOGOODS", 1)
     monkeypatch.setattr(solver_module._DenseSearch, "LITERALS", 1)
+    monkeypatch.setattr(solver_module._DenseSearch, "REASONS", 1)
     for problem, ref in zip(problems, reference):
         chunked = solve(problem, domains=False, minimise_core=False)
         assert (chunked.status, chunked.core, chunked.assignment, chunked.stats) == \
