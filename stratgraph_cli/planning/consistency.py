@@ -76,7 +76,9 @@ def assign_node_times(tdcsp: TDCSP, problem: TemporalProblem, times: np.ndarray,
             extra.append(_window(problem, arc.source, pieces, f"arc {k} from"))
             extra.append(_window(problem, arc.target, pieces, f"arc {k} to"))
         candidate = TemporalProblem(problem.variables, tuple(base + extra), problem.start, problem.target)
-        solution = solve(candidate, timeout=timeout, domains=False, minimise_core=False)
+        # a few node times: the uncompiled sparse search is as fast here, and spares the
+        # first plan on a machine the compiled dense search's one-off compilation (≈ 25 s)
+        solution = solve(candidate, timeout=timeout, domains=False, minimise_core=False, sparse=True)
         if solution.status != "consistent":
             return None
         assignment = {name: float(value) for name, value in solution.assignment.items()}

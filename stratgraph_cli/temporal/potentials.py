@@ -19,6 +19,12 @@ from collections.abc import Iterable
 
 from stratgraph_cli.temporal.stp import Edge
 
+#: Slack (s) within which an edge counts as satisfied by the potential: a cycle must be
+#: shorter than −SLACK to be negative. Point windows and [0, 0] arcs give edge pairs
+#: w, −w whose sums round to −1e-16 instead of 0, which exact comparison took for an
+#: inconsistency.
+SLACK = 1e-9
+
 
 class IncrementalPotentials:
     """A growing/shrinking set of edges with a feasible potential and negative-cycle explanations.
@@ -50,7 +56,7 @@ class IncrementalPotentials:
         (the new edge's own tag included)."""
         x = self.x
         gamma_v = x[u] + w - x[v]
-        if gamma_v >= 0:
+        if gamma_v >= -SLACK:
             self._out[u].append((v, w, len(self._edges)))
             self._edges.append((u, v, w, tag))
             return None
@@ -71,7 +77,7 @@ class IncrementalPotentials:
                 if t in new:
                     continue
                 gt = xs + wt - x[t]
-                if gt < gamma.get(t, 0.0):
+                if gt < gamma.get(t, -SLACK):
                     if t == u:
                         return self._cycle_tags(u, v, s, eid, pred, tag)
                     gamma[t] = gt
@@ -108,4 +114,4 @@ class IncrementalPotentials:
 
     def satisfied(self, u: int, v: int, w: float) -> bool:
         """Whether the current potential satisfies ``x_v − x_u ≤ w`` (not entailment)."""
-        return self.x[v] - self.x[u] <= w
+        return self.x[v] - self.x[u] <= w + SLACK

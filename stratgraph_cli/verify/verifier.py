@@ -331,7 +331,9 @@ def _temporal_core(tdcsp: TDCSP, duration: float) -> list[str]:
                  for v, t, label in ((tdcsp.start, 0.0, "the path's start"),
                                      (tdcsp.target, duration, f"the path's end at {duration:.3f} s")))
     pinned = TemporalProblem(problem.variables, problem.constraints + pins, problem.start, problem.target)
-    solution = solve(pinned, timeout=2.0, domains=False)
+    # a strategy's few node times: the uncompiled sparse search decides them at once (the
+    # compiled dense one would cost its one-off compilation on a fresh machine)
+    solution = solve(pinned, timeout=2.0, domains=False, sparse=True)
     if solution.status != "inconsistent":
         return []
     return [pinned.constraints[k].label for k in solution.core]

@@ -12,7 +12,7 @@ from stratgraph_cli.errors import TemporallyInconsistent
 from stratgraph_cli.model.tdcsp import TDCSP, TemporalArc, TemporalWindow
 from stratgraph_cli.temporal.intervals import IntervalUnion
 from stratgraph_cli.temporal.network import minimal_network, tighten
-from stratgraph_cli.temporal.problem import TemporalProblem
+from stratgraph_cli.temporal.problem import Constraint, Disjunct, TemporalProblem
 from stratgraph_cli.temporal.random_dtp import stergiou_koubarakis
 from stratgraph_cli.temporal import solver as solver_module
 from stratgraph_cli.temporal.solver import check_tdcsp, solve
@@ -223,3 +223,21 @@ def test_large_sparse_disjunctive_problem_is_decided_without_dense_matrices(rng)
         tracemalloc.stop()
     assert refuted.status == "inconsistent" and peak < 200 * 2**20
     assert solve(bad.subproblem(refuted.core), domains=False, minimise_core=False).status == "inconsistent"
+
+
+def test_round_off_on_point_windows_is_not_an_inconsistency():
+    """A node-time problem of the planner (a strike of 0.1–0.8 s between two pinned
+    times): its point windows and [0, 0] arcs give edge pairs w, −w whose sums round to
+    about −1e-16, which the sparse search used to take for a negative cycle."""
+    t0, t1 = 2.7389011199787983, 2.9179564079086147
+    names = ("aimed", "aimed.out", "struck", "struck.out")
+    arcs = [Constraint((Disjunct(0, 1, 0.0, 0.0),)), Constraint((Disjunct(1, 2, 0.1, 0.8),)),
+            Constraint((Disjunct(2, 3, 0.0, 0.0),))]
+    windows = [(0, t0, t0), (3, t1, t1), *((v, t0, t1) for v in range(4)), (0, t0, t1), (1, t0, t1),
+               (1, t0, t1), (2, t0, t1), (2, t1, t1), (3, t1, t1)]
+    problem = TemporalProblem(names, tuple(arcs) + tuple(Constraint((Disjunct(None, v, lo, hi),), kind="window")
+                                                        for v, lo, hi in windows), "aimed", "struck.out")
+    for sparse in (True, False):
+        solution = solve(problem, domains=False, sparse=sparse)
+        assert solution.status == "consistent", sparse
+        assert_valid(problem, solution)
