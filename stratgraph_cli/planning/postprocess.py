@@ -162,9 +162,9 @@ class PathTools:
         """(sample times, configurations, number of faulty samples).
 
         Samples are every waypoint, every ``step`` seconds and every node time. A sample is
-        faulty when it leaves C(t) and cannot be projected back, when it or the motion
-        from the previous sample collides (checked every 0.02 rad), or when that motion
-        exceeds the velocity limits.
+        faulty when it leaves C(t) and cannot be projected back, when it collides, or when
+        the motion from the previous sample exceeds the velocity limits. (The motions
+        between samples are judged by the final gate, which checks every 5 ms.)
         """
         t0, t1 = float(times[0]), float(times[-1])
         grid = np.arange(t0, t1, step) if t1 > t0 else np.array([t0])
@@ -188,8 +188,8 @@ class PathTools:
                     q = fixed
                 else:
                     ok = False
-            if self.space.in_collision(q) or (n > 0 and self._edge_collides(out[n - 1], q, 0.02)):
-                ok = False
+            if self.space.in_collision(q):
+                ok = False  # between samples, the final gate (verify, every 5 ms) judges
             if n > 0:
                 limits = self._limits(assignment, 0.5 * float(stamps[n - 1] + t))
                 if self.motion_time(out[n - 1], q, limits, slack=1.0) > (t - stamps[n - 1]) * (1.0 + 1e-6) + 1e-9:

@@ -79,6 +79,14 @@ class Projector:
             if len(rows) == 1:  # the common case: one violated constraint, a scalar Gram "matrix"
                 row = rows[0]
                 step = row * (errors[0] / (float(row @ row) + DAMPING))
+            elif len(rows) == 2:  # two: the 2×2 system in closed form
+                r0, r1 = rows
+                a, b, c = float(r0 @ r0) + DAMPING, float(r0 @ r1), float(r1 @ r1) + DAMPING
+                det = a * c - b * b
+                if not det > 0.0:
+                    return None
+                e0, e1 = errors
+                step = r0 * ((c * e0 - b * e1) / det) + r1 * ((a * e1 - b * e0) / det)
             else:
                 jac = np.array(rows)
                 gram = jac @ jac.T
