@@ -9,12 +9,7 @@ import numpy as np
 import pytest
 
 from stratgraph_cli.io.scene import default_scene, load_scene
-from stratgraph_cli.lang.compiler import compile_file
-from stratgraph_cli.model.expand import expand
-from stratgraph_cli.model.lower import lower
 from stratgraph_cli.robot import load_robot
-
-from verify_data import POUR_IN
 
 
 @pytest.fixture(scope="session")
@@ -28,14 +23,8 @@ def scene(robot):
 
 
 @pytest.fixture(scope="session")
-def pour_graph():
-    result = compile_file(POUR_IN)
-    return expand(result.strategies["PourIn"], result.available)
-
-
-@pytest.fixture(scope="session")
-def tdcsp(pour_graph):
-    return lower(pour_graph)
+def tdcsp(pour_tdcsp):
+    return pour_tdcsp
 
 
 @pytest.fixture(scope="session")
