@@ -52,22 +52,17 @@ def pick_ups_from(metadata: dict[str, str], source: Path) -> list:
     return trajectory_from_dict(stub, f"{source} (metadata)").pick_ups
 
 
-def branch_reports(trajectory, strategy_file: Path, name: str | None, robot, scene, resolution: float,
-                   source: Path) -> list[tuple[object, object]]:
-    """(branch, report) for every conditional-arc branch of a planned ``trajectory``: each
-    is verified as a trajectory of its own against
+def branch_reports(trajectory, graph, robot, scene, resolution: float, source: Path) -> list[tuple[object, object]]:
+    """(branch, report) for every conditional-arc branch of a planned ``trajectory`` of the
+    expanded strategy ``graph``: each is verified as a trajectory of its own against
     :func:`stratgraph_cli.planning.branch_tdcsp` (its bridge into the arc's target, then the
     graph from there), with the objects it holds (``branch.pick_ups``)."""
     if not trajectory.branches:
         return []
     from stratgraph_cli.io.trajectory import Trajectory
-    from stratgraph_cli.lang.compiler import Compiler, pick_strategy
-    from stratgraph_cli.model.expand import expand
     from stratgraph_cli.planning import branch_tdcsp
     from stratgraph_cli.verify import verify_trajectory
 
-    result = Compiler(check_time=False).compile_file(strategy_file)
-    graph = expand(pick_strategy(result, name), result.available)
     conditional = {(c.source, c.target) for c in graph.conditional_arcs}
     out = []
     for k, branch in enumerate(trajectory.branches):
@@ -112,13 +107,15 @@ def verify(
     if suffix == ".json":
         from stratgraph_cli.io.trajectory import load_trajectory
 
+        from stratgraph_cli.lang.compiler import load_expanded
+        from stratgraph_cli.model.lower import lower
+
         trajectory = load_trajectory(source)
-        tdcsp = load_tdcsp(strategy, strategy_name(strategy, name, trajectory.strategy))
+        graph = load_expanded(strategy, strategy_name(strategy, name, trajectory.strategy))
         scene_path = scene if scene is not None else trajectory.scene
         loaded_robot, loaded_scene = robot_and_scene(robot or trajectory.robot, scene_path, source)
-        report = verify_trajectory(trajectory, tdcsp, loaded_robot, loaded_scene, resolution, str(source))
-        branches = branch_reports(trajectory, strategy, strategy_name(strategy, name, trajectory.strategy),
-                                  loaded_robot, loaded_scene, resolution, source)
+        report = verify_trajectory(trajectory, lower(graph), loaded_robot, loaded_scene, resolution, str(source))
+        branches = branch_reports(trajectory, graph, loaded_robot, loaded_scene, resolution, source)
     elif suffix == ".mcap":
         from stratgraph_cli.io.mcap_reader import parse_mapping, read_recording
         from stratgraph_cli.kb import load_knowledge_base

@@ -330,12 +330,19 @@ def load_strategy(path: str | os.PathLike, name: str | None = None, kb: Knowledg
     return pick_strategy(result, name)
 
 
-def load_tdcsp(path: str | os.PathLike, name: str | None = None, kb: KnowledgeBase | None = None) -> TDCSP:
-    """The TDCSP of strategy ``name`` (default: the last): sub-strategies expanded, lowered (§VII).
+def load_expanded(path: str | os.PathLike, name: str | None = None, kb: KnowledgeBase | None = None) -> StrategyGraph:
+    """The strategy ``name`` (default: the last) with its sub-strategies expanded (§IV-D).
 
     LanguageError when the file has errors; temporal consistency is not checked here.
     """
     result = Compiler(kb, check_time=False).compile_file(path)
     _raise_errors(result)
-    graph = pick_strategy(result, name)
-    return lower(expand(graph, result.available))
+    return expand(pick_strategy(result, name), result.available)
+
+
+def load_tdcsp(path: str | os.PathLike, name: str | None = None, kb: KnowledgeBase | None = None) -> TDCSP:
+    """The TDCSP of strategy ``name`` (default: the last): sub-strategies expanded, lowered (§VII).
+
+    LanguageError when the file has errors; temporal consistency is not checked here.
+    """
+    return lower(load_expanded(path, name, kb))

@@ -49,6 +49,8 @@ class PathTools:
         return tuple(e for k in arcs if k in self.sets for e in self.sets[k].evaluators)
 
     def _limits(self, assignment: dict[str, float], t: float) -> tuple[SpeedLimit, ...]:
+        if not self.speed_limits:
+            return ()
         return tuple(limit for k in self.active(assignment, t) for limit in self.speed_limits.get(k, ()))
 
     def motion_time(self, a: np.ndarray, b: np.ndarray, limits: tuple[SpeedLimit, ...] = (),
