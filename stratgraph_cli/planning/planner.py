@@ -112,7 +112,7 @@ def _reason(search: TDCSPRRT) -> str:
     if stats.collisions:
         parts.append(f"{stats.collisions} extensions collided")
     if not search.trees[1].roots:
-        target = search.tdcsp.target
+        target = search.tdcsp.target.removesuffix(SPLIT_SUFFIX)
         parts.append(f"no collision-free configuration satisfying the constraints at `{target}` was found")
     if stats.goal_tests:
         parts.append(f"{stats.goal_tests} candidate paths were temporally inconsistent")

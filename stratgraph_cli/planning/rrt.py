@@ -283,7 +283,13 @@ class TDCSPRRT:
             arcs: list[int] = []
         else:
             arcs = timeline.constraints(node.restrictions, t_new, self.rng)
-        q_new = self.projector.project(q_step, self._evaluators(arcs))
+        within = (node.q, self.weights, 2.0 * opts.step_time)
+        q_new = self.projector.project(q_step, self._evaluators(arcs), within)
+        if q_new is None and any(k in timeline.instant for k in arcs):
+            # arriving at a split node here is out of reach: stay on the arcs before it
+            stats.projection_failed[tuple(arcs)] += 1
+            arcs = timeline.constraints(node.restrictions, t_new, self.rng, instants=False)
+            q_new = self.projector.project(q_step, self._evaluators(arcs), within)
         if q_new is None:
             stats.projection_failed[tuple(arcs)] += 1
             return TRAPPED, index

@@ -77,9 +77,12 @@ class Timeline:
         problem, constraint = self.problem, self.constraint
         return [k for k in self.arcs if may_be_active(problem, restrictions, constraint[k], time)]
 
-    def constraints(self, restrictions: Restrictions, time: float, rng: np.random.Generator) -> list[int]:
+    def constraints(self, restrictions: Restrictions, time: float, rng: np.random.Generator,
+                    instants: bool = True) -> list[int]:
         """Fig. 6: a random admissible set of parallel arcs that may be active at ``time``;
-        every arc takes part in the choice, the constrained ones of it are returned."""
+        every arc takes part in the choice, the constrained ones of it are returned.
+        ``instants=False`` leaves out the split nodes' [0, 0] arcs that need not cover the
+        time: the set of a state that has not yet arrived at those nodes."""
         chosen: list[int] = []
         blocked: set[int] = set()
         problem, constraint = self.problem, self.constraint
@@ -90,7 +93,7 @@ class Timeline:
                 blocked |= self.ordered[k]
         for position in rng.permutation(len(self.all_arcs)):
             k = self.all_arcs[int(position)]
-            if k in blocked:
+            if k in blocked or (not instants and k in self.instant):
                 continue
             if may_be_active(problem, restrictions, constraint[k], time):
                 chosen.append(k)

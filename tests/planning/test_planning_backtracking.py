@@ -49,8 +49,8 @@ def _planned_pieces(monkeypatch) -> list[tuple[str, bool]]:
 def test_a_piece_out_of_budget_sends_the_planner_back_and_the_plan_still_verifies(pour_in, monkeypatch):
     tdcsp, pieces, robot, scene = pour_in
     calls = _planned_pieces(monkeypatch)
-    options = Options(backtrack_iterations=4)  # most pieces need more now and then
-    trajectory = plan(tdcsp, robot, scene, seed=3, timeout=120, pieces=pieces, options=options)
+    options = Options(backtrack_iterations=2)  # most pieces need more now and then
+    trajectory = plan(tdcsp, robot, scene, seed=4, timeout=120, pieces=pieces, options=options)
     failed = [k for k, (_, found) in enumerate(calls) if not found]
     assert failed, "the budget never ran out: the test no longer exercises backtracking"
     for k in failed:  # after a failure, an earlier piece is planned again
@@ -62,9 +62,9 @@ def test_a_piece_out_of_budget_sends_the_planner_back_and_the_plan_still_verifie
 
 def test_backtracking_is_reproducible(pour_in):
     tdcsp, pieces, robot, scene = pour_in
-    options = Options(backtrack_iterations=4)
-    first = plan(tdcsp, robot, scene, seed=3, timeout=120, pieces=pieces, options=options)
-    second = plan(tdcsp, robot, scene, seed=3, timeout=120, pieces=pieces, options=options)
+    options = Options(backtrack_iterations=2)
+    first = plan(tdcsp, robot, scene, seed=4, timeout=120, pieces=pieces, options=options)
+    second = plan(tdcsp, robot, scene, seed=4, timeout=120, pieces=pieces, options=options)
     assert np.array_equal(first.times, second.times)
     assert np.array_equal(first.positions, second.positions)
 

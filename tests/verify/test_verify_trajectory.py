@@ -7,6 +7,7 @@ Scene.collisions), not from the verifier's evaluators."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -167,10 +168,14 @@ def test_swapped_segments_break_the_order_and_no_node_times_fit(trajectory, tdcs
 def test_velocity_constraints_use_the_motion_and_forces_are_reported_unchecked(planned, robot, scene, tmp_path):
     from stratgraph_cli.lang.compiler import load_tdcsp
 
-    points = np.array([scene.frame_pose("bottle", None, _full(robot, scene, planned, i))[:3, 3]
-                       for i in range(len(planned.times))])
-    dt = np.diff(planned.times)
-    fastest = float(np.max(np.linalg.norm(np.diff(points, axis=0), axis=1)[dt > 0] / dt[dt > 0]))  # m/s
+    # the bottle's fastest speed, measured on a 1 ms grid (finer than the verifier's 5 ms:
+    # the bottle's path is curved between joint-space samples, so chords shorten it)
+    grid = np.arange(planned.times[0], planned.times[-1], 0.001)
+    joints = np.column_stack([np.interp(grid, planned.times, planned.positions[:, k])
+                              for k in range(planned.positions.shape[1])])
+    fine = replace(planned, times=grid, positions=joints)
+    points = np.array([scene.frame_pose("bottle", None, _full(robot, scene, fine, i))[:3, 3] for i in range(len(grid))])
+    fastest = float(np.max(np.linalg.norm(np.diff(points, axis=0), axis=1) / np.diff(grid)))  # m/s
 
     def strategy(limit: float):
         source = tmp_path / f"speed_{limit:.4f}.sg"
