@@ -27,6 +27,8 @@ from stratgraph_cli.planning.velocity import SLACK, SpeedLimit
 
 #: Output sampling step (s).
 SAMPLE_STEP = 0.02
+#: Least gain (s of motion at the velocity limits) for which a shortcut is taken.
+IMPROVEMENT = 1e-6
 
 
 class PathTools:
@@ -115,6 +117,11 @@ class PathTools:
         evaluators = self._evaluators(self.active(assignment, t_mid))
         limits = self._limits(assignment, t_mid)
         qa, qb = configs[i], configs[j]
+        old = sum(self.motion_time(p, r, limits) for p, r in zip(configs[i:j], configs[i + 1:j + 1]))
+        # the straight motion's time at the joint limits bounds the segment's from below
+        # (a norm: the projected chain is no shorter), so most hopeless pairs end here
+        if self.space.motion_time(qa, qb) >= min(old - IMPROVEMENT, times[j] - times[i]):
+            return None
         steps = max(1, int(np.abs(qb - qa).max() / resolution))
         points = []
         for s in range(1, steps):
@@ -128,8 +135,7 @@ class PathTools:
             points.append(q)
         chain = [qa, *points, qb]
         need = sum(self.motion_time(p, r, limits) for p, r in zip(chain, chain[1:]))
-        old = sum(self.motion_time(p, r, limits) for p, r in zip(configs[i:j], configs[i + 1:j + 1]))
-        if need > times[j] - times[i] or need >= old:
+        if need > times[j] - times[i] or need >= old - IMPROVEMENT:
             return None
         if any(self._edge_collides(p, r) for p, r in zip(chain, chain[1:])):
             return None
