@@ -10,6 +10,7 @@ peer of :mod:`stratgraph_cli.peers.ompl`, for single-arc problems).
 
 from __future__ import annotations
 
+import importlib
 import time as wallclock
 import traceback
 from dataclasses import asdict, dataclass
@@ -76,6 +77,11 @@ class Problem:
 
 _PROBLEMS: dict[tuple, Problem] = {}
 
+#: Modules the planner and the verify gate import on first use (scipy.special: cone
+#: sampling). A worker imports them with its first problem, so the first timed run of
+#: a worker does not pay ~0.4 s of imports that every later run is spared.
+FIRST_USE_IMPORTS = ("stratgraph_cli.verify", "scipy.special")
+
 
 def load_problem(strategy_file: str, strategy_name: str | None, robot: str, scene: str) -> Problem:
     """The compiled strategy, its planning pieces, the robot and the scene (cached)."""
@@ -91,6 +97,8 @@ def load_problem(strategy_file: str, strategy_name: str | None, robot: str, scen
     from stratgraph_cli.planning import planning_pieces
     from stratgraph_cli.robot import load_robot
 
+    for module in FIRST_USE_IMPORTS:
+        importlib.import_module(module)
     result = compile_file(Path(strategy_file))
     if result.errors:
         first = result.errors[0]
