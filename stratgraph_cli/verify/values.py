@@ -30,7 +30,10 @@ from stratgraph_cli.errors import InputError, PlanningFailed
 from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionKind
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.planning.evaluation import ANGLE_TOLERANCE, POSITION_TOLERANCE, region_attachment
+from stratgraph_cli.planning.kinematics import Attachment
 from stratgraph_cli.regions import region_from_spec
+from stratgraph_cli.verify.batched import (attachment_frames, attachment_placements, batched_distances,
+                                            frame_placements)
 
 #: Tolerances (distance up to which a constraint holds) per quantity.
 TOLERANCES = {
@@ -98,6 +101,109 @@ def _region(c: DomainConstraint, dim: int | None = None):
 
 
 # ---- robot: kinematics along joint configurations ------------------------------------
+@dataclass
+class _Measured:
+    """A velocity or force constraint: the attachment of its point (None for a force),
+    of its region frame (the PlanningFailed if that frame does not exist) and its region
+    (built on first use)."""
+
+    point: Attachment | None
+    frame: Attachment | PlanningFailed
+    region: object = None
+
+
+class RobotConstraints:
+    """Every domain constraint of ``tdcsp`` (arcs and conditions) compiled once in a planning
+    ``space`` (robot + scene), evaluated along joint configurations by :meth:`traces`.
+
+    Raises InputError for a configuration or velocity constraint the robot and scene
+    cannot evaluate (for a force constraint: only when there are forces to evaluate).
+    """
+
+    def __init__(self, tdcsp: TDCSP, space) -> None:
+        self.space = space
+        forces: list[tuple[int, DomainConstraint, _Measured]] = []
+        others: list[tuple[int, DomainConstraint, object]] = []
+        for key, c in keyed_constraints(tdcsp):
+            q = c.obj.quantity
+            try:
+                if q is Quantity.FORCE:
+                    try:
+                        frame = region_attachment(space, c.region.frame, str(c))
+                    except PlanningFailed as exc:
+                        frame = exc
+                    forces.append((key, c, _Measured(None, frame)))
+                elif q is Quantity.VELOCITY:
+                    point = space.attachment(c.obj.subject, c.obj.frame, str(c))
+                    others.append((key, c, _Measured(point, region_attachment(space, c.region.frame, str(c)))))
+                else:
+                    others.append((key, c, space.compile(c)))
+            except PlanningFailed as exc:
+                raise InputError(f"{c.span or c}: {exc}") from None
+        #: (key, constraint, evaluator or _Measured), force constraints first (the order
+        #: of the traces)
+        self.entries = forces + others
+        #: the pinocchio frames whose placements the constraints read
+        self.frames: set[int] = set()
+        for _, _, e in self.entries:
+            if isinstance(e, _Measured):
+                self.frames |= {a.frame for a in (e.point, e.frame) if isinstance(a, Attachment) and a.moves}
+            else:
+                self.frames |= attachment_frames(e)
+
+    def traces(self, grid: np.ndarray, configs: np.ndarray,
+               forces: dict[str, np.ndarray] | None = None) -> list[ConstraintTrace]:
+        """The traces for full robot configurations ``configs`` (one row per grid time, s);
+        ``forces`` maps a sensor (``F1``) to recorded forces (len(grid), 3) in its frame."""
+        space = self.space
+        placements = frame_placements(space.robot.model, space.kin.data, configs, self.frames)
+        active = configs[:, space.active_q]
+        traces: list[ConstraintTrace] = []
+        for key, c, e in self.entries:
+            if isinstance(e, _Measured):
+                traces.append(self._measured(key, c, e, grid, placements, forces or {}))
+            elif not e.plannable:
+                traces.append(ConstraintTrace(key, c, None, "not a configuration constraint"))
+            else:
+                distance = batched_distances(e, placements, active)
+                traces.append(ConstraintTrace(key, c, distance if distance is not None else self._one_by_one(e, configs)))
+        return traces
+
+    @staticmethod
+    def _measured(key: int, c: DomainConstraint, e: _Measured, grid: np.ndarray, placements,
+                  forces: dict[str, np.ndarray]) -> ConstraintTrace:
+        """A velocity trace (differentiated along the grid) or a force trace (recorded), in
+        the region frame."""
+        n = len(grid)
+        if e.point is None:
+            if c.obj.subject not in forces:
+                return ConstraintTrace(key, c, None, "forces are not part of a trajectory (verify a recorded run "
+                                                     "with wrenches)")
+            values = forces[c.obj.subject]
+            rotate = not c.region.frame.is_world
+        else:
+            points = attachment_placements(e.point, placements, n)[:, :3, 3]
+            values = np.gradient(points, grid, axis=0) if n > 1 else np.zeros((n, 3))
+            rotate = True
+        if rotate:
+            if isinstance(e.frame, PlanningFailed):
+                raise InputError(f"{c.span or c}: {e.frame}")
+            values = np.einsum("ni,nij->nj", values, attachment_placements(e.frame, placements, n)[:, :3, :3])
+        if e.region is None:
+            e.region = _region(c)
+        return ConstraintTrace(key, c, np.asarray(e.region.distance(values), dtype=float))
+
+    def _one_by_one(self, evaluator, configs: np.ndarray) -> np.ndarray:
+        """Distances of an evaluator without a batched form, sample by sample."""
+        kin = self.space.kin
+        out = np.empty(len(configs))
+        for i, row in enumerate(configs):
+            kin.q_full[:] = row
+            kin.update(row[kin.active_q])
+            out[i] = evaluator.distance(kin)
+        return out
+
+
 def robot_traces(tdcsp: TDCSP, space, grid: np.ndarray, configs: np.ndarray,
                  forces: dict[str, np.ndarray] | None = None) -> list[ConstraintTrace]:
     """Traces of every domain constraint of ``tdcsp`` (arcs and conditions) for full robot configurations
@@ -105,67 +211,7 @@ def robot_traces(tdcsp: TDCSP, space, grid: np.ndarray, configs: np.ndarray,
 
     ``forces`` maps a sensor (``F1``) to recorded forces (len(grid), 3) in its frame.
     """
-    kin = space.kin
-    pending: list[tuple[int, DomainConstraint, object]] = []
-    traces: list[ConstraintTrace] = []
-    velocity_points: dict[tuple, object] = {}
-    for key, c in keyed_constraints(tdcsp):
-        q = c.obj.quantity
-        if q is Quantity.FORCE:
-            traces.append(_force_trace(key, c, space, grid, configs, forces or {}))
-            continue
-        try:
-            if q is Quantity.VELOCITY:
-                attachment = space.attachment(c.obj.subject, c.obj.frame, str(c))
-                velocity_points[(key, len(pending))] = attachment
-                pending.append((key, c, None))
-            else:
-                pending.append((key, c, space.compile(c)))
-        except PlanningFailed as exc:
-            raise InputError(f"{c.span or c}: {exc}") from None
-    n = len(grid)
-    distances = np.zeros((len(pending), n))
-    points = {key: np.zeros((n, 3)) for key in velocity_points}
-    frames = {k: region_attachment(space, c.region.frame, str(c)) for k, (_, c, e) in enumerate(pending) if e is None}
-    rotations = {k: np.zeros((n, 3, 3)) for k in frames}
-    for i, row in enumerate(configs):
-        kin.q_full[:] = row
-        kin.update(row[kin.active_q])
-        for k, (_, _, evaluator) in enumerate(pending):
-            if evaluator is not None:
-                distances[k, i] = evaluator.distance(kin)
-        for key, attachment in velocity_points.items():
-            points[key][i] = kin.placement(attachment).translation
-        for k, attachment in frames.items():
-            rotations[k][i] = kin.placement(attachment).rotation
-    for k, (arc, c, evaluator) in enumerate(pending):
-        if evaluator is None:
-            velocity = np.gradient(points[(arc, k)], grid, axis=0) if n > 1 else np.zeros((n, 3))
-            local = np.einsum("ni,nij->nj", velocity, rotations[k])
-            traces.append(ConstraintTrace(arc, c, np.asarray(_region(c).distance(local), dtype=float)))
-        elif not evaluator.plannable:
-            traces.append(ConstraintTrace(arc, c, None, "not a configuration constraint"))
-        else:
-            traces.append(ConstraintTrace(arc, c, distances[k].copy()))
-    return traces
-
-
-def _force_trace(arc: int, c: DomainConstraint, space, grid, configs, forces) -> ConstraintTrace:
-    if c.obj.subject not in forces:
-        return ConstraintTrace(arc, c, None, "forces are not part of a trajectory (verify a recorded run "
-                                             "with wrenches)")
-    raw = forces[c.obj.subject]
-    if c.region.frame.is_world:
-        local = raw
-    else:
-        frame = region_attachment(space, c.region.frame, str(c))
-        rot = np.zeros((len(grid), 3, 3))
-        for i, row in enumerate(configs):
-            space.kin.q_full[:] = row
-            space.kin.update(row[space.kin.active_q])
-            rot[i] = space.kin.placement(frame).rotation
-        local = np.einsum("ni,nij->nj", raw, rot)
-    return ConstraintTrace(arc, c, np.asarray(_region(c).distance(local), dtype=float))
+    return RobotConstraints(tdcsp, space).traces(grid, configs, forces)
 
 
 # ---- recorded subjects without a robot ------------------------------------------------
