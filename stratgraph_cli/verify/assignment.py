@@ -59,6 +59,8 @@ class ArcTable:
     run_start: np.ndarray
     run_end: np.ndarray
     intervals: tuple[tuple[float, float], ...]
+    #: per direction: (the grid times, the index ranges of each interval on them)
+    _bounds_on: dict = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
     def build(cls, arc: TemporalArc, ok: np.ndarray) -> "ArcTable":
@@ -73,40 +75,61 @@ class ArcTable:
 
     def forward(self, times: np.ndarray, source: np.ndarray, ok: np.ndarray | None = None) -> np.ndarray:
         """Targets t_v reachable from some t_u in ``source`` along this arc."""
-        ok = self.ok if ok is None else ok
+        if ok is None:
+            return _reach(source & self.ok, self._bounds(times, "forward"))
+        return _reach(source & ok, self._forward_bounds(times, ok, np.zeros(len(times), dtype=int)))
+
+    def backward(self, times: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """Sources t_u from which some t_v in ``target`` is reachable along this arc."""
+        return _reach(target & self.ok, self._bounds(times, "backward"))
+
+    def _bounds(self, times: np.ndarray, direction: str) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """The index ranges of :meth:`forward` (own constraints) or :meth:`backward` on
+        ``times``, computed once per grid."""
+        entry = self._bounds_on.get(direction)
+        if entry is None or entry[0] is not times:
+            bounds = (self._forward_bounds(times, self.ok, self.run_start) if direction == "forward"
+                      else self._backward_bounds(times))
+            entry = self._bounds_on[direction] = (times, bounds)
+        return entry[1]
+
+    def _forward_bounds(self, times: np.ndarray, ok: np.ndarray, run_start: np.ndarray):
+        """Per interval: for each target index, the source indices [a, b) that reach it
+        within one run of ``ok`` samples, and where such a range exists."""
         n = len(times)
         index = np.arange(n)
-        valid = source & ok
-        prefix = np.concatenate([[0], np.cumsum(valid)])
-        run_start = self.run_start if ok is self.ok else np.zeros(n, dtype=int)
-        reach = np.zeros(n, dtype=bool)
+        out = []
         for lo, hi in self.intervals:
             a = np.zeros(n, dtype=int) if math.isinf(hi) else np.searchsorted(times, times - hi - TIME_SLACK, "left")
             b = np.searchsorted(times, times - lo + TIME_SLACK, "right") - 1
             a = np.maximum(a, run_start)
             b = np.minimum(b, index)
-            good = b >= a
-            a_c, b_c = np.clip(a, 0, n - 1), np.clip(b, 0, n - 1)
-            reach |= ok & good & (prefix[b_c + 1] - prefix[a_c] > 0)
-        return reach
+            out.append((np.clip(a, 0, n - 1), np.clip(b, 0, n - 1) + 1, ok & (b >= a)))
+        return out
 
-    def backward(self, times: np.ndarray, target: np.ndarray) -> np.ndarray:
-        """Sources t_u from which some t_v in ``target`` is reachable along this arc."""
+    def _backward_bounds(self, times: np.ndarray):
+        """Per interval: for each source index, the target indices [a, b) it reaches
+        within its run of samples where the constraints hold, and where such a range exists."""
         n = len(times)
         index = np.arange(n)
-        valid = target & self.ok
-        prefix = np.concatenate([[0], np.cumsum(valid)])
-        reach = np.zeros(n, dtype=bool)
+        out = []
         for lo, hi in self.intervals:
             a = np.searchsorted(times, times + lo - TIME_SLACK, "left")
             b = (np.full(n, n - 1) if math.isinf(hi)
                  else np.searchsorted(times, times + hi + TIME_SLACK, "right") - 1)
             a = np.maximum(a, index)
             b = np.minimum(b, self.run_end)
-            good = b >= a
-            a_c, b_c = np.clip(a, 0, n - 1), np.clip(b, 0, n - 1)
-            reach |= self.ok & good & (prefix[b_c + 1] - prefix[a_c] > 0)
-        return reach
+            out.append((np.clip(a, 0, n - 1), np.clip(b, 0, n - 1) + 1, self.ok & (b >= a)))
+        return out
+
+
+def _reach(valid: np.ndarray, bounds) -> np.ndarray:
+    """Indices whose range [a, b) of some interval holds a ``valid`` index."""
+    prefix = np.concatenate([[0], np.cumsum(valid)])
+    reach = np.zeros(len(valid), dtype=bool)
+    for a, b, possible in bounds:
+        reach |= possible & (prefix[b] > prefix[a])
+    return reach
 
 
 @dataclass

@@ -22,12 +22,13 @@ VELOCITY_TOLERANCE = 0.01
 def joint_limit_issues(robot, grid: np.ndarray, configs: np.ndarray, columns: np.ndarray) -> list[Issue]:
     """Spans where a joint of ``columns`` (q indices) is outside its position limits."""
     out = []
-    for c in columns:
-        values = configs[:, c]
-        excess = np.maximum(robot.lower[c] - values, values - robot.upper[c])
-        for a, b in runs(excess > LIMIT_TOLERANCE):
+    values = configs[:, columns]
+    excess = np.maximum(robot.lower[columns] - values, values - robot.upper[columns])
+    for k in np.flatnonzero((excess > LIMIT_TOLERANCE).any(axis=0)):
+        c = columns[k]
+        for a, b in runs(excess[:, k] > LIMIT_TOLERANCE):
             name = robot.joint_names[c]
-            out.append(Issue("joint limit", name, float(grid[a]), float(grid[b]), float(excess[a:b + 1].max()), "rad",
+            out.append(Issue("joint limit", name, float(grid[a]), float(grid[b]), float(excess[a:b + 1, k].max()), "rad",
                              detail=f"limits [{robot.lower[c]:.4g}, {robot.upper[c]:.4g}]"))
     return out
 
@@ -39,18 +40,20 @@ def velocity_issues(robot, times: np.ndarray, positions: np.ndarray, columns: np
     out = []
     if len(times) < 2:
         return out
-    dt = np.diff(times)
-    for k, c in enumerate(columns):
-        name = robot.joint_names[c]
-        limit = float(robot.velocity_limits[robot.model.joints[robot.model.getJointId(name)].idx_v])
-        if not np.isfinite(limit) or limit <= 0:
-            continue
-        dq = np.abs(np.diff(positions[:, k]))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            speed = np.where(dt > 0, dq / np.where(dt > 0, dt, 1.0), np.where(dq > 0, np.inf, 0.0))
-        for a, b in runs(speed > limit * (1 + VELOCITY_TOLERANCE)):
+    model = robot.model
+    limits = np.array([float(robot.velocity_limits[model.joints[model.getJointId(robot.joint_names[c])].idx_v])
+                       for c in columns])
+    checked = np.isfinite(limits) & (limits > 0)
+    dt = np.diff(times)[:, None]
+    dq = np.abs(np.diff(np.asarray(positions, dtype=float), axis=0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        speed = np.where(dt > 0, dq / np.where(dt > 0, dt, 1.0), np.where(dq > 0, np.inf, 0.0))
+    fast = speed > np.where(checked, limits, np.inf) * (1 + VELOCITY_TOLERANCE)
+    for k in np.flatnonzero(fast.any(axis=0) & checked):
+        name, limit = robot.joint_names[columns[k]], limits[k]
+        for a, b in runs(fast[:, k]):
             out.append(Issue("velocity limit", name, float(times[a]), float(times[b + 1]),
-                             float(speed[a:b + 1].max() - limit), "rad/s", detail=f"limit {limit:.4g} rad/s"))
+                             float(speed[a:b + 1, k].max() - limit), "rad/s", detail=f"limit {limit:.4g} rad/s"))
     return out
 
 

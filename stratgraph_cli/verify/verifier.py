@@ -21,12 +21,13 @@ from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.temporal.problem import TemporalProblem
 from stratgraph_cli.verify.assignment import AssignmentSearch
+from stratgraph_cli.verify.cache import IdentityCache
 from stratgraph_cli.verify.phases import phase_slices, scene_phases
 from stratgraph_cli.verify.report import Issue, Report, amount_text, times_text
 from stratgraph_cli.verify.robot_checks import collision_issues, joint_limit_issues, velocity_issues
 from stratgraph_cli.verify.sampling import (DEFAULT_RESOLUTION, fine_grid, full_configurations, interpolate,
                                             robot_columns, runs)
-from stratgraph_cli.verify.values import ConstraintTrace, arc_masks, recording_traces, robot_traces
+from stratgraph_cli.verify.values import ConstraintTrace, RobotConstraints, arc_masks, recording_traces
 
 #: Default subject of the joint states of a recorded run (topic ``/joint_states``).
 JOINT_STATES_TOPIC = "/joint_states"
@@ -57,6 +58,33 @@ def planning_space(tdcsp: TDCSP, robot, scene):
         raise InputError(f"{scene.path}: {exc}") from None
 
 
+#: Compiled constraints per (TDCSP, robot, scene) and the scenes after pick-ups per scene:
+#: the planner's gate verifies every piece it plans against the same objects.
+_CONSTRAINTS = IdentityCache()
+_PHASES = IdentityCache()
+
+
+def _tdcsp_stamp(tdcsp: TDCSP) -> tuple:
+    return tuple(tdcsp.arcs), tuple(tdcsp.conditions), tuple(tdcsp.parameters.items())
+
+
+def _scene_stamp(scene) -> tuple:
+    return tuple(scene.objects.items()), tuple(scene.bindings.items())
+
+
+def robot_constraints(tdcsp: TDCSP, robot, scene) -> RobotConstraints:
+    """The TDCSP's constraints compiled in the planning space of ``robot`` and ``scene``
+    (reused while the three objects are the same and unchanged)."""
+    return _CONSTRAINTS.get((tdcsp, robot, scene), (_tdcsp_stamp(tdcsp), _scene_stamp(scene)),
+                            lambda: RobotConstraints(tdcsp, planning_space(tdcsp, robot, scene)))
+
+
+def _scene_phases(scene, pick_ups) -> list:
+    """:func:`~stratgraph_cli.verify.phases.scene_phases`, reused for the same scene and pick-ups."""
+    pick_ups = tuple(pick_ups)
+    return _PHASES.get((scene,), (pick_ups, _scene_stamp(scene)), lambda: scene_phases(scene, pick_ups))
+
+
 def verify_trajectory(trajectory, tdcsp: TDCSP, robot, scene, resolution: float = DEFAULT_RESOLUTION,
                       source: str = "<trajectory>") -> Report:
     """Verify a :class:`~stratgraph_cli.io.trajectory.Trajectory` of ``robot`` in ``scene``
@@ -68,7 +96,7 @@ def verify_trajectory(trajectory, tdcsp: TDCSP, robot, scene, resolution: float 
     configs = full_configurations(robot, scene.start, trajectory.joint_names, times, trajectory.positions, grid, source)
     report = Report(source, tdcsp.strategy, "trajectory", robot.name, str(scene.path), resolution, len(grid),
                     float(grid[0]), float(grid[-1]))
-    traces = _phased_traces(report, tdcsp, scene_phases(scene, trajectory.pick_ups), grid, configs)
+    traces = _phased_traces(report, tdcsp, _scene_phases(scene, trajectory.pick_ups), grid, configs)
     report.issues += joint_limit_issues(robot, grid, configs, columns)
     report.issues += velocity_issues(robot, times, trajectory.positions, columns)
     _judge(report, tdcsp, grid, traces, claimed or None)
@@ -81,7 +109,7 @@ def _phased_traces(report: Report, tdcsp: TDCSP, phases, grid: np.ndarray, confi
     merged: list[ConstraintTrace] | None = None
     for part, scene in phase_slices(grid, phases):
         sliced = {k: v[part] for k, v in (forces or {}).items()}
-        traces = robot_traces(tdcsp, planning_space(tdcsp, scene.robot, scene), grid[part], configs[part], sliced)
+        traces = robot_constraints(tdcsp, scene.robot, scene).traces(grid[part], configs[part], sliced)
         report.issues += collision_issues(scene, grid[part], configs[part])
         if merged is None:
             merged = traces
@@ -168,7 +196,7 @@ def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, 
               for subject, t in recording.tracks.items() if t.wrench is not None}
     report = Report(source, tdcsp.strategy, "robot recording", robot.name, str(scene.path), resolution,
                     len(grid), float(grid[0]), float(grid[-1]))
-    traces = _phased_traces(report, tdcsp, scene_phases(scene, pick_ups), grid, configs, forces)
+    traces = _phased_traces(report, tdcsp, _scene_phases(scene, pick_ups), grid, configs, forces)
     report.issues += joint_limit_issues(robot, grid, configs, columns)
     report.issues += velocity_issues(robot, stamps, samples, columns)
     _judge(report, tdcsp, grid, traces, None)
