@@ -44,14 +44,16 @@ class Projector:
         self.iterations = 0
 
     def project(self, q: np.ndarray, evaluators: tuple[ConstraintEvaluator, ...],
-                within: tuple[np.ndarray, np.ndarray, float] | None = None) -> np.ndarray | None:
+                within: tuple[np.ndarray, np.ndarray, float] | None = None,
+                iterations: int = NEWTON_ITERATIONS) -> np.ndarray | None:
         """A configuration near ``q`` satisfying every evaluator, or None.
 
         ``within = (origin, weights, reach)`` gives up (None) as soon as a Newton iterate
         is farther than ``reach`` from ``origin`` in the weighted max norm
         (max_k |q_k − origin_k| · weights_k; with weights 1/velocity, s): an extension
         whose projection runs that far is rejected anyway, so it need not converge.
-        On success the kinematics are left updated at the returned configuration.
+        ``iterations`` bounds the Newton iterations (not RGD's). On success the
+        kinematics are left updated at the returned configuration.
         """
         self.calls += 1
         if not evaluators:
@@ -59,13 +61,13 @@ class Projector:
             return q
         if self.method == "rgd":
             return self._rgd(q, evaluators)
-        return self._newton(q, evaluators, within)
+        return self._newton(q, evaluators, within, iterations)
 
-    def _newton(self, q: np.ndarray, evaluators, within=None) -> np.ndarray | None:
+    def _newton(self, q: np.ndarray, evaluators, within=None, iterations: int = NEWTON_ITERATIONS) -> np.ndarray | None:
         kin = self.kin
         lower, upper = self.lower, self.upper
         q = np.minimum(np.maximum(q, lower), upper)
-        for it in range(NEWTON_ITERATIONS):
+        for it in range(iterations):
             if within is not None and it and float((np.abs(q - within[0]) * within[1]).max()) > within[2]:
                 return None
             self.iterations += 1

@@ -56,6 +56,10 @@ class Options:
     min_dt: float = 0.01  #: smallest time step of an extension
     constrained_sample: float = 0.5  #: probability of ConstrainedSample in RandomConfiguration
     ik_sample: float = 0.5  #: probability of IK for a position/orientation pair in ConstrainedSample
+    #: Newton iterations a ConstrainedSample may spend projecting: the sample only gives
+    #: the extension a direction (the extension projects its step again), and one that
+    #: has not converged by then is used unprojected, as one whose projection fails
+    sample_projection_iterations: int = 12
     goal_roots: int = 8  #: most roots of the backward tree (goal configurations)
     new_root: float = 0.1  #: probability per iteration of sampling another goal root
     goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
@@ -221,7 +225,7 @@ class TDCSPRRT:
             q = self._ik_sample(q, posed)
         if not project:
             return q
-        projected = self.projector.project(q, evaluators)
+        projected = self.projector.project(q, evaluators, iterations=self.options.sample_projection_iterations)
         return projected if projected is not None else q
 
     def _ik_sample(self, q: np.ndarray, posed) -> np.ndarray:
