@@ -68,15 +68,33 @@ def colliding_pairs(world, q: np.ndarray) -> list[tuple[str, str]]:
                    for k, result in enumerate(world.geometry_data.collisionResults) if result.isCollision()})
 
 
-def collision_issues(scene, grid: np.ndarray, configs: np.ndarray) -> list[Issue]:
-    """Spans where a pair (robot link, scene object, held object) is in collision."""
-    world = scene.collision_world()
-    hits: dict[tuple[str, str], np.ndarray] = {}
+def collision_sweep(world, configs: np.ndarray, frames=()) -> tuple[np.ndarray, dict[int, np.ndarray]]:
+    """Per full configuration of ``configs``: does the CollisionWorld ``world`` collide there
+    (its broad phase, stopping at the first pair, as ``world.in_collision``), and the world
+    placements (len(configs), 4, 4) of the pinocchio ``frames``, read from the forward
+    kinematics the collision check computes in ``world.data`` (one pass per sample)."""
+    model, data, manager = world.model, world.data, world.manager
+    placements = {f: np.empty((len(configs), 4, 4)) for f in sorted(frames)}
+    columns = list(placements.items())
+    colliding = np.zeros(len(configs), dtype=bool)
     for i, q in enumerate(configs):
-        if world.in_collision(q):
-            for pair in colliding_pairs(world, q):
-                key = tuple(sorted(pair))
-                hits.setdefault(key, np.zeros(len(grid), dtype=bool))[i] = True
+        colliding[i] = pin.computeCollisions(model, data, manager, q, True)
+        for f, column in columns:
+            column[i] = pin.updateFramePlacement(model, data, f).homogeneous
+    return colliding, placements
+
+
+def collision_issues(scene, grid: np.ndarray, configs: np.ndarray, colliding: np.ndarray | None = None) -> list[Issue]:
+    """Spans where a pair (robot link, scene object, held object) is in collision;
+    ``colliding`` (per sample: any pair?) is :func:`collision_sweep`'s when given."""
+    world = scene.collision_world()
+    if colliding is None:
+        colliding = collision_sweep(world, configs)[0]
+    hits: dict[tuple[str, str], np.ndarray] = {}
+    for i in np.flatnonzero(colliding):
+        for pair in colliding_pairs(world, configs[i]):
+            key = tuple(sorted(pair))
+            hits.setdefault(key, np.zeros(len(grid), dtype=bool))[i] = True
     out = []
     for pair, mask in hits.items():
         for a, b in runs(mask):

@@ -151,12 +151,15 @@ class RobotConstraints:
             else:
                 self.frames |= attachment_frames(e)
 
-    def traces(self, grid: np.ndarray, configs: np.ndarray,
-               forces: dict[str, np.ndarray] | None = None) -> list[ConstraintTrace]:
+    def traces(self, grid: np.ndarray, configs: np.ndarray, forces: dict[str, np.ndarray] | None = None,
+               placements: dict[int, np.ndarray] | None = None) -> list[ConstraintTrace]:
         """The traces for full robot configurations ``configs`` (one row per grid time, s);
-        ``forces`` maps a sensor (``F1``) to recorded forces (len(grid), 3) in its frame."""
+        ``forces`` maps a sensor (``F1``) to recorded forces (len(grid), 3) in its frame;
+        ``placements`` are the world placements of :attr:`frames` at ``configs`` when the
+        caller has them (:func:`~stratgraph_cli.verify.batched.frame_placements`)."""
         space = self.space
-        placements = frame_placements(space.robot.model, space.kin.data, configs, self.frames)
+        if placements is None:
+            placements = frame_placements(space.robot.model, space.kin.data, configs, self.frames)
         active = configs[:, space.active_q]
         traces: list[ConstraintTrace] = []
         for key, c, e in self.entries:

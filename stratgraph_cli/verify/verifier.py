@@ -24,7 +24,8 @@ from stratgraph_cli.verify.assignment import AssignmentSearch
 from stratgraph_cli.verify.cache import IdentityCache
 from stratgraph_cli.verify.phases import phase_slices, scene_phases
 from stratgraph_cli.verify.report import Issue, Report, amount_text, times_text
-from stratgraph_cli.verify.robot_checks import collision_issues, joint_limit_issues, velocity_issues
+from stratgraph_cli.verify.robot_checks import (collision_issues, collision_sweep, joint_limit_issues,
+                                                velocity_issues)
 from stratgraph_cli.verify.sampling import (DEFAULT_RESOLUTION, fine_grid, full_configurations, interpolate,
                                             robot_columns, runs)
 from stratgraph_cli.verify.values import ConstraintTrace, RobotConstraints, arc_masks, recording_traces
@@ -109,8 +110,10 @@ def _phased_traces(report: Report, tdcsp: TDCSP, phases, grid: np.ndarray, confi
     merged: list[ConstraintTrace] | None = None
     for part, scene in phase_slices(grid, phases):
         sliced = {k: v[part] for k, v in (forces or {}).items()}
-        traces = robot_constraints(tdcsp, scene.robot, scene).traces(grid[part], configs[part], sliced)
-        report.issues += collision_issues(scene, grid[part], configs[part])
+        compiled = robot_constraints(tdcsp, scene.robot, scene)
+        colliding, placements = collision_sweep(scene.collision_world(), configs[part], compiled.frames)
+        traces = compiled.traces(grid[part], configs[part], sliced, placements)
+        report.issues += collision_issues(scene, grid[part], configs[part], colliding)
         if merged is None:
             merged = traces
             continue

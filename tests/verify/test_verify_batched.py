@@ -20,6 +20,7 @@ from stratgraph_cli.robot import load_robot
 from stratgraph_cli.verify import verifier
 from stratgraph_cli.verify.batched import batched_distances, frame_placements
 from stratgraph_cli.verify.phases import held_scene
+from stratgraph_cli.verify.robot_checks import collision_sweep
 from stratgraph_cli.verify.values import RobotConstraints
 
 STRATEGY = """use Box from "objects"
@@ -143,3 +144,19 @@ def test_compiled_constraints_are_reused_only_for_the_same_unchanged_objects(pro
     tdcsp.arcs = [replace(tdcsp.arcs[0], constraints=tdcsp.arcs[0].constraints[:2])]
     fresh = verifier.robot_constraints(tdcsp, robot, scene)
     assert fresh is not first and len(fresh.entries) == 2
+
+
+def test_the_collision_sweep_checks_like_in_collision_and_reads_the_same_placements(problem):
+    tdcsp, robot, scene = problem
+    scene = _scenes(scene)[1]
+    space = verifier.planning_space(tdcsp, robot, scene)
+    compiled = RobotConstraints(tdcsp, space)
+    configs = _walk(robot, space.active_q, scene.start, 80, seed=7)
+    world = scene.collision_world()
+    colliding, placements = collision_sweep(world, configs, compiled.frames)
+    expected = [world.in_collision(q) for q in configs]
+    assert colliding.tolist() == expected and any(expected) and not all(expected)
+    separate = frame_placements(robot.model, robot.model.createData(), configs, compiled.frames)
+    assert placements.keys() == separate.keys() == compiled.frames
+    for f in compiled.frames:
+        np.testing.assert_array_equal(placements[f], separate[f])
