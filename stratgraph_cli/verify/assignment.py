@@ -125,7 +125,8 @@ class ArcTable:
 
 def _reach(valid: np.ndarray, bounds) -> np.ndarray:
     """Indices whose range [a, b) of some interval holds a ``valid`` index."""
-    prefix = np.concatenate([[0], np.cumsum(valid)])
+    prefix = np.zeros(len(valid) + 1, dtype=np.intp)
+    np.cumsum(valid, out=prefix[1:])
     reach = np.zeros(len(valid), dtype=bool)
     for a, b, possible in bounds:
         reach |= possible & (prefix[b] > prefix[a])
@@ -204,7 +205,7 @@ class AssignmentSearch:
             u, v = table.arc.source, table.arc.target
             for var, new in ((v, domains[v] & table.forward(self.rel, domains[u])),
                              (u, domains[u] & table.backward(self.rel, domains[v]))):
-                if new.sum() != domains[var].sum():
+                if np.count_nonzero(new) != np.count_nonzero(domains[var]):
                     domains[var] = new
                     if not new.any():
                         return var
