@@ -233,6 +233,28 @@ class AssignmentSearch:
         self._check_temporal(assignment)
         return SearchResult(assignment, None, False, root)
 
+    def witness(self) -> SearchResult | None:
+        """The preferred node times as the result when they name every variable and are a
+        consistent assignment on the grid (start first, target last, windows, every arc's
+        interval and its constraints at every sample between its ends), else None.
+
+        Then :meth:`solve`, which tries the preferred times first and whose propagation
+        never removes a time of a consistent assignment, returns the same assignment; this
+        checks it directly instead of searching (the root ``domains`` are not computed)."""
+        if set(self.preferred) != set(self.variables):
+            return None
+        domains = self.initial_domains()
+        if not all(domains[v][i] for v, i in self.preferred.items()):
+            return None
+        for table in self.tables:
+            source = np.zeros(self.n, dtype=bool)
+            source[self.preferred[table.arc.source]] = True
+            if not table.forward(self.rel, source)[self.preferred[table.arc.target]]:
+                return None
+        assignment = {v: float(self.times[self.preferred[v]]) for v in self.variables}
+        self._check_temporal(assignment)
+        return SearchResult(assignment)
+
     def _candidates(self, var: str, domain: np.ndarray) -> np.ndarray:
         idx = np.flatnonzero(domain)
         if var in self.preferred:

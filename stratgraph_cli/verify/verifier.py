@@ -265,7 +265,7 @@ def _judge(report: Report, tdcsp: TDCSP, grid: np.ndarray, traces: list[Constrai
         if all(node_name(v) in claimed for v in tdcsp.variables):
             claimed_vars = {v: claimed[node_name(v)] for v in tdcsp.variables}
     search = AssignmentSearch(tdcsp, grid, arc_masks(tdcsp, traces, len(grid)), claimed_vars)
-    result = search.solve()
+    result = search.witness() or search.solve()
     if claimed_vars is not None:
         claimed_issues = _claimed_issues(tdcsp, grid, checked, claimed_vars)
         report.claimed_consistent = not claimed_issues

@@ -87,3 +87,43 @@ def test_a_branch_whose_constraints_break_names_its_arc():
     assert "no duration in [0 s, 2.5 s]" in result.unplaced.reason
     masks[2][3] = True
     assert AssignmentSearch(tdcsp, TIMES, masks).solve().assignment is not None
+
+
+@settings(max_examples=200, deadline=None)
+@given(inner=st.tuples(st.integers(0, N - 1), st.integers(0, N - 1)),
+       ends=st.sampled_from([(0, N - 1), (0, N - 1), (0, N - 1), (0, N - 2), (1, N - 1)]),
+       broken=st.one_of(st.none(), st.tuples(st.integers(0, 3), st.sampled_from(["early", "late", "constraint"]),
+                                             st.integers(0, N - 1))))
+def test_claimed_times_are_a_witness_exactly_when_consistent_and_then_the_search_result(inner, ends, broken):
+    """Claimed times against arcs whose intervals contain the claimed durations and whose
+    constraints hold everywhere, but for at most one arc: its interval ends just before or
+    starts just after the claimed duration, or its constraints fail at one sample."""
+    idx = dict(zip(("s", "a", "b", "t"), (ends[0], *inner, ends[1])))
+    ends_of = [("s", "a"), ("a", "t"), ("s", "b"), ("b", "t")]
+    intervals = [(max(0.0, TIMES[idx[v]] - TIMES[idx[u]] - 0.5), max(0.0, TIMES[idx[v]] - TIMES[idx[u]]) + 0.5)
+                 for u, v in ends_of]
+    arrays = {k: np.ones(N, dtype=bool) for k in range(4)}
+    if broken is not None:
+        k, how, sample = broken
+        lo, hi = intervals[k]
+        duration = TIMES[idx[ends_of[k][1]]] - TIMES[idx[ends_of[k][0]]]
+        if how == "early":
+            intervals[k] = (lo, max(lo, duration - 0.5))
+        elif how == "late":
+            intervals[k] = (duration + 0.5, hi + 0.5)
+        else:
+            arrays[k][sample] = False
+    tdcsp = _diamond(intervals)
+    search = AssignmentSearch(tdcsp, TIMES, arrays, preferred={v: float(TIMES[i]) for v, i in idx.items()})
+    witness = search.witness()
+    assert (witness is not None) == _holds(tdcsp, arrays, idx)
+    if witness is not None:
+        assert witness.assignment == search.solve().assignment == {v: float(TIMES[i]) for v, i in idx.items()}
+
+
+def test_no_witness_without_a_claimed_time_for_every_node():
+    tdcsp = _diamond([(0.0, 4.0)] * 4)
+    masks = {k: np.ones(N, dtype=bool) for k in range(4)}
+    assert AssignmentSearch(tdcsp, TIMES, masks, preferred={"a": 1.5, "b": 3.0}).witness() is None
+    claimed = {"s": 0.0, "a": 1.5, "b": 3.0, "t": 4.0}
+    assert AssignmentSearch(tdcsp, TIMES, masks, preferred=claimed).witness().assignment == claimed
