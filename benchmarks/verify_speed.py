@@ -1,21 +1,29 @@
 """Time `verify_trajectory` on planned trajectories: the planner's gate calls and whole plans.
 
     python benchmarks/verify_speed.py [--experiments panda-orientation A] [--seeds 0 1 2] [--repeat 20]
-                                      [--reports OUT.json]
+                                      [--baseline REV] [--reports OUT.json]
 
 Plans each experiment (examples/experiments/NAME.yaml) once per seed with
 ``stratgraph_cli.planning.plan``, recording every call of the planner's final gate
-(``planning.acceptance.refutation``: one per planned piece, plus the joined path);
-then times ``verify_trajectory`` on the recorded gate inputs and on the returned
-trajectories, ``--repeat`` times each, and prints the median ms per call. ``--reports``
-writes every report's JSON (to compare the verdicts of two versions of the verifier).
+(``planning.acceptance.refutation``: one per planned piece, plus the joined path when
+it is not the one piece); then times ``verify_trajectory`` on the recorded gate inputs
+and on the returned trajectories, ``--repeat`` times each, and prints the median ms per
+call (the median over the calls of each kind). ``--baseline REV`` also times the
+verifier of git revision REV (``stratgraph_cli/verify`` as it was then, on today's
+planner, regions and robot code), interleaved with today's, prints the ratio, and
+checks that both give the same reports (issue amounts to 1e-9). ``--reports`` writes
+every report's JSON.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -28,7 +36,8 @@ from stratgraph_cli.planning import plan
 from stratgraph_cli.planning import planner as planner_module
 from stratgraph_cli.verify import verify_trajectory
 
-EXPERIMENTS = Path(__file__).resolve().parent.parent / "examples" / "experiments"
+ROOT = Path(__file__).resolve().parent.parent
+EXPERIMENTS = ROOT / "examples" / "experiments"
 
 
 def gate_trajectory(tdcsp, robot, scene, times, positions, node_times, pick_ups=()):
@@ -61,13 +70,44 @@ def planned_cases(name: str, seeds: list[int]) -> list[tuple[str, tuple]]:
     return cases
 
 
-def median_ms(repeat: int, args: tuple) -> float:
+def baseline_verifier(revision: str):
+    """``verify_trajectory`` of ``stratgraph_cli/verify`` at git ``revision``, imported as a
+    package of its own (``verify_baseline``) beside today's."""
+    def git(*args: str) -> str:
+        return subprocess.run(["git", "-C", str(ROOT), *args], check=True, capture_output=True, text=True).stdout
+
+    folder = Path(tempfile.mkdtemp(prefix="verify-baseline-"))
+    package = folder / "verify_baseline"
+    package.mkdir()
+    for path in git("ls-tree", "--name-only", revision, "stratgraph_cli/verify/").split():
+        if path.endswith(".py"):
+            text = git("show", f"{revision}:{path}").replace("stratgraph_cli.verify", "verify_baseline")
+            (package / Path(path).name).write_text(text)
+    sys.path.insert(0, str(folder))
+    return importlib.import_module("verify_baseline").verify_trajectory
+
+
+def median_ms(repeat: int, verifier, args: tuple) -> float:
     samples = []
     for _ in range(repeat):
         start = time.perf_counter()
-        verify_trajectory(*args)
+        verifier(*args)
         samples.append(time.perf_counter() - start)
     return 1000 * statistics.median(samples)
+
+
+def same_reports(a: dict, b: dict) -> bool:
+    """Equal reports, issue amounts to 1e-9."""
+    a, b = dict(a), dict(b)
+    issues_a, issues_b = a.pop("issues"), b.pop("issues")
+    if a != b or len(issues_a) != len(issues_b):
+        return False
+    for x, y in zip(issues_a, issues_b):
+        x, y = dict(x), dict(y)
+        ax, ay = x.pop("amount", None), y.pop("amount", None)
+        if x != y or (ax is None) != (ay is None) or (ax is not None and abs(ax - ay) > 1e-9):
+            return False
+    return True
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -75,18 +115,32 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--experiments", nargs="+", default=["panda-orientation", "A"])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--baseline", metavar="REV", help="also time (and compare with) the verifier of git revision REV")
     parser.add_argument("--reports", type=Path, help="write every report's JSON here")
     args = parser.parse_args(argv)
+    baseline = baseline_verifier(args.baseline) if args.baseline else None
     cases = [case for name in args.experiments for case in planned_cases(name, args.seeds)]
-    for _, case in cases:  # warm-up: imports, first compilations, caches
-        verify_trajectory(*case)
-    print(f"{'case':<24} {'calls':>5} {'samples':>8} {'median ms/call':>15}")
-    reports = []
+    differing = 0
+    for _, case in cases:  # warm-up (imports, first compilations, caches) and the verdicts
+        report = verify_trajectory(*case)
+        if baseline is not None and not same_reports(baseline(*case).to_dict(), report.to_dict()):
+            differing += 1
+    header = f"{'case':<24} {'calls':>5} {'samples':>8} {'ms/call':>8}"
+    print(header + (f" {'REV ms':>8} {'REV/now':>8}" if baseline else ""))
     for label in dict.fromkeys(label for label, _ in cases):
         mine = [case for lab, case in cases if lab == label]
-        times = [median_ms(args.repeat, case) for case in mine]
-        samples = [verify_trajectory(*case).samples for case in mine]
-        print(f"{label:<24} {len(mine):>5} {statistics.median(samples):>8.0f} {statistics.median(times):>15.2f}")
+        now, before = [], []
+        for case in mine:
+            if baseline is not None:
+                before.append(median_ms(args.repeat, baseline, case))
+            now.append(median_ms(args.repeat, verify_trajectory, case))
+        samples = statistics.median(verify_trajectory(*case).samples for case in mine)
+        line = f"{label:<24} {len(mine):>5} {samples:>8.0f} {statistics.median(now):>8.2f}"
+        if baseline is not None:
+            line += f" {statistics.median(before):>8.2f} {statistics.median(before) / statistics.median(now):>8.2f}"
+        print(line)
+    if baseline is not None:
+        print(f"reports differing from {args.baseline}'s: {differing} of {len(cases)}")
     if args.reports is not None:
         reports = [{"case": label, "report": verify_trajectory(*case).to_dict()} for label, case in cases]
         args.reports.write_text(json.dumps(reports, indent=1, sort_keys=True))
