@@ -8,7 +8,7 @@ Plans each experiment (examples/experiments/NAME.yaml) once per seed with
 (``planning.acceptance.refutation``: one per planned piece, plus the joined path when
 it is not the one piece); then times ``verify_trajectory`` on the recorded gate inputs
 and on the returned trajectories, ``--repeat`` times each, and prints the median ms per
-call (the median over the calls of each kind). ``--baseline REV`` also times the
+call, wall and CPU (the median over the calls of each kind). ``--baseline REV`` also times the
 verifier of git revision REV (``stratgraph_cli/verify`` as it was then, on today's
 planner, regions and robot code), interleaved with today's, prints the ratio, and
 checks that both give the same reports (issue amounts to 1e-9). ``--reports`` writes
@@ -87,13 +87,15 @@ def baseline_verifier(revision: str):
     return importlib.import_module("verify_baseline").verify_trajectory
 
 
-def median_ms(repeat: int, verifier, args: tuple) -> float:
-    samples = []
+def median_ms(repeat: int, verifier, args: tuple) -> tuple[float, float]:
+    """Median wall and CPU time (ms) of ``verifier(*args)`` over ``repeat`` calls."""
+    wall, cpu = [], []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         verifier(*args)
-        samples.append(time.perf_counter() - start)
-    return 1000 * statistics.median(samples)
+        wall.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
+    return 1000 * statistics.median(wall), 1000 * statistics.median(cpu)
 
 
 def same_reports(a: dict, b: dict) -> bool:
@@ -125,8 +127,8 @@ def main(argv: list[str] | None = None) -> None:
         report = verify_trajectory(*case)
         if baseline is not None and not same_reports(baseline(*case).to_dict(), report.to_dict()):
             differing += 1
-    header = f"{'case':<24} {'calls':>5} {'samples':>8} {'ms/call':>8}"
-    print(header + (f" {'REV ms':>8} {'REV/now':>8}" if baseline else ""))
+    header = f"{'case':<24} {'calls':>5} {'samples':>8} {'ms/call':>8} {'CPU ms':>8}"
+    print(header + (f" {'REV ms':>8} {'REV CPU':>8} {'REV/now':>8} {'CPU':>6}" if baseline else ""))
     for label in dict.fromkeys(label for label, _ in cases):
         mine = [case for lab, case in cases if lab == label]
         now, before = [], []
@@ -135,9 +137,11 @@ def main(argv: list[str] | None = None) -> None:
                 before.append(median_ms(args.repeat, baseline, case))
             now.append(median_ms(args.repeat, verify_trajectory, case))
         samples = statistics.median(verify_trajectory(*case).samples for case in mine)
-        line = f"{label:<24} {len(mine):>5} {samples:>8.0f} {statistics.median(now):>8.2f}"
+        wall, cpu = (statistics.median(t[k] for t in now) for k in (0, 1))
+        line = f"{label:<24} {len(mine):>5} {samples:>8.0f} {wall:>8.2f} {cpu:>8.2f}"
         if baseline is not None:
-            line += f" {statistics.median(before):>8.2f} {statistics.median(before) / statistics.median(now):>8.2f}"
+            was, was_cpu = (statistics.median(t[k] for t in before) for k in (0, 1))
+            line += f" {was:>8.2f} {was_cpu:>8.2f} {was / wall:>8.2f} {was_cpu / cpu:>6.2f}"
         print(line)
     if baseline is not None:
         print(f"reports differing from {args.baseline}'s: {differing} of {len(cases)}")
