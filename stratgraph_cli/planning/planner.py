@@ -153,7 +153,14 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
         ends = {a.index: (a.source, a.target) for a in piece.arcs}
         tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits)
         times, configs = tools.shortcut(times, configs, assignment, rng)
-        retimed = tools.retime(times, configs, assignment)
+        retimed = None
+        if options.speed_share > 0.0:
+            compressed = tools.compress(times, configs, assignment, search.problem, piece.start, options.speed_share)
+            if compressed is not None:
+                retimed = tools.retime(compressed[0], configs, compressed[1])
+                assignment = compressed[1] if retimed is not None else assignment
+        if retimed is None:
+            retimed = tools.retime(times, configs, assignment)
         if retimed is not None:
             stamps, samples, faulty = tools.sample(retimed, configs, assignment)
             if not faulty:

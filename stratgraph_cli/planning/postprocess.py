@@ -21,14 +21,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from stratgraph_cli.planning.node_times import distinct_times, earliest_node_times
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.velocity import SLACK, SpeedLimit
+from stratgraph_cli.temporal.problem import TemporalProblem
 
 #: Output sampling step (s).
 SAMPLE_STEP = 0.02
 #: Least gain (s of motion at the velocity limits) for which a shortcut is taken.
 IMPROVEMENT = 1e-6
+#: Shortest phase (s) a compression leaves between two node times it keeps apart.
+SHORTEST_PHASE = 0.01
 
 
 class PathTools:
@@ -145,6 +149,30 @@ class PathTools:
     def _edge_collides(self, a: np.ndarray, b: np.ndarray, resolution: float = 0.04) -> bool:
         steps = int(np.max(np.abs(b - a)) / resolution)
         return any(self.space.in_collision(a + (b - a) * (s / (steps + 1))) for s in range(1, steps + 1))
+
+    def compress(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
+                 problem: TemporalProblem, start: str, share: float) -> tuple[np.ndarray, dict[str, float]] | None:
+        """(waypoint times, node times) with every node time as early as ``problem``
+        allows (:func:`~stratgraph_cli.planning.node_times.earliest_node_times`), each
+        phase lasting at least its motions' time at ``share`` of the velocity limits (and
+        speed bounds), never longer than now; waypoint times follow their phase linearly.
+        None when nothing can move."""
+        marks = distinct_times(assignment)
+        if len(marks) < 2 or len(times) < 2:
+            return None
+        motions = [self.motion_time(configs[k], configs[k + 1], self._limits(assignment, 0.5 * (times[k] + times[k + 1])))
+                   for k in range(len(times) - 1)]
+        needed = np.diff(np.interp(marks, times, np.concatenate(([0.0], np.cumsum(motions)))))
+        least = [float(min(gap, max(need / share, SHORTEST_PHASE))) for gap, need in zip(np.diff(marks), needed)]
+        earliest = earliest_node_times(problem, assignment, least, start)
+        if earliest is None:
+            return None
+        moved = np.array(marks)
+        for name, t in assignment.items():
+            moved[int(np.argmin(np.abs(np.array(marks) - t)))] = earliest[name]
+        if np.allclose(moved, marks, rtol=0.0, atol=1e-9):
+            return None
+        return np.interp(times, marks, moved), earliest
 
     def retime(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float]) -> np.ndarray | None:
         """Waypoint times redistributed within each phase by minimum motion times, so that

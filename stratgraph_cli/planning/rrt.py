@@ -69,6 +69,10 @@ class Options:
     projection: str = "newton"  #: "newton" (Jacobian pseudo-inverse) or "rgd" (Stilman)
     goal_test_every: int = 1  #: forward single-tree goal test at most every this many candidates
     max_nodes: int = 20000  #: per tree
+    #: after the shortcut, node times move as early as the temporal constraints allow,
+    #: each phase moving at most this share of the velocity limits (0: keep the search's
+    #: randomly slowed timing)
+    speed_share: float = 0.8
     #: iterations a piece after the first may take (its searches together) before the
     #: previous piece is planned again, to end in another state (counted, not timed, so
     #: a seed gives the same plan on any machine)
