@@ -186,33 +186,49 @@ class DirectionConeEvaluator(ConstraintEvaluator):
         p = constraint.region.param_dict
         self.margin = max(0.0, min(ANGLE_MARGIN, 0.5 * (min(p["a1"], math.pi) - p["a0"])))
         self.tolerance = ANGLE_TOLERANCE
-        self._axis = obj.local.rotation @ self.axis  # the axis in the object's moving frame
-        self._frame = region_frame.local.rotation.copy()  # the region's rotation in its frame
+        # the axis in the object's moving frame and the region's rotation in its frame, as
+        # Python floats: the hot loop works on floats (no small NumPy arrays)
+        self._axis = tuple((obj.local.rotation @ self.axis).tolist())
+        self._frame = region_frame.local.rotation.copy()
+        self._frame_rows = tuple(tuple(row) for row in self._frame.tolist())
 
     def _direction(self, kin: Kinematics):
-        a = kin.data.oMf[self.obj.frame].rotation @ self._axis if self.obj.frame is not None else self._axis
-        if self.region_frame.frame is None:
-            frame = self._frame
+        """(a, F, Fᵀa): the object's axis a in the world, the region frame's rotation F
+        (rows) and the axis in the region frame."""
+        x, y, z = self._axis
+        if self.obj.frame is None:
+            a = self._axis
         else:
-            frame = kin.data.oMf[self.region_frame.frame].rotation @ self._frame
-        return a, frame, (frame.T @ a).tolist()
+            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = kin.data.oMf[self.obj.frame].rotation.tolist()
+            a = (r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z)
+        if self.region_frame.frame is None:
+            f = self._frame_rows
+        else:
+            f = (kin.data.oMf[self.region_frame.frame].rotation @ self._frame).tolist()
+        a0, a1, a2 = a
+        local = (f[0][0] * a0 + f[1][0] * a1 + f[2][0] * a2,
+                 f[0][1] * a0 + f[1][1] * a1 + f[2][1] * a2,
+                 f[0][2] * a0 + f[1][2] * a1 + f[2][2] * a2)
+        return a, f, local
 
     def distance(self, kin: Kinematics) -> float:
         return self.region.distance_one(self._direction(kin)[2])
 
     def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
-        a, frame, local = self._direction(kin)
-        d, g_local = self.region.distance_and_gradient_one(local)
-        row = np.zeros(kin.dof)
+        a, f, local = self._direction(kin)
+        d, (l0, l1, l2) = self.region.distance_and_gradient_one(local)
         if not (self.obj.moves or self.region_frame.moves):
-            return d, row
+            return d, np.zeros(kin.dof)
         # d(a)/dt = (ω_obj − ω_frame) × a, so d(dist)/dt = (a × g)·(ω_obj − ω_frame)
-        g = frame @ np.asarray(g_local)
-        w = np.array((a[1] * g[2] - a[2] * g[1], a[2] * g[0] - a[0] * g[2], a[0] * g[1] - a[1] * g[0]))
+        g0, g1, g2 = (f[0][0] * l0 + f[0][1] * l1 + f[0][2] * l2, f[1][0] * l0 + f[1][1] * l1 + f[1][2] * l2,
+                      f[2][0] * l0 + f[2][1] * l1 + f[2][2] * l2)
+        a0, a1, a2 = a
+        w = np.array((a1 * g2 - a2 * g1, a2 * g0 - a0 * g2, a0 * g1 - a1 * g0))
+        if not self.region_frame.moves:
+            return d, w @ kin.jacobian(self.obj.frame)[3:]
+        row = -(w @ kin.jacobian(self.region_frame.frame)[3:])
         if self.obj.moves:
             row += w @ kin.jacobian(self.obj.frame)[3:]
-        if self.region_frame.moves:
-            row -= w @ kin.jacobian(self.region_frame.frame)[3:]
         return d, row
 
 

@@ -219,7 +219,13 @@ class DirectionCone(Region):
         return theta, w
 
     def distance_and_gradient_one(self, x):
-        theta, w = self._polar_one(x)
+        if type(x) is tuple and len(x) == 3 == self.dim and type(x[0]) is float:  # the planner's hot path
+            x0, x1, z = x
+            s = math.hypot(x0, x1)
+            theta = math.atan2(s, z) if (s > 0.0 or z != 0.0) else 0.0
+            w = (x0 / s, x1 / s) if s > 0.0 else (1.0, 0.0)
+        else:
+            theta, w = self._polar_one(x)
         if self._lower and self._upper:
             dl, du = self.a0 - theta, theta - self._hi
             d, sign = (dl, -1.0) if dl > du else (du, 1.0)
