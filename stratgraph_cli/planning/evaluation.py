@@ -139,16 +139,17 @@ class PositionEvaluator(ConstraintEvaluator):
 
     def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
         x, frame, local = self._local(kin)
-        d, g_local = self.region.distance_and_gradient_one(local)
-        row = np.zeros(kin.dof)
+        d, (l0, l1, l2) = self.region.distance_and_gradient_one(local)
         if not self._moves:
-            return d, row
-        g = (frame.rotation @ np.asarray(g_local)).tolist()
+            return d, np.zeros(kin.dof)
+        (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = frame.rotation.tolist()
+        g = (f00 * l0 + f01 * l1 + f02 * l2, f10 * l0 + f11 * l1 + f12 * l2, f20 * l0 + f21 * l1 + f22 * l2)
         x = x.tolist()
+        if not self.region_frame.moves:
+            return d, _point_row(kin, self.obj.frame, x, g)
+        row = -_point_row(kin, self.region_frame.frame, x, g)
         if self.obj.moves:
             row += _point_row(kin, self.obj.frame, x, g)
-        if self.region_frame.moves:
-            row -= _point_row(kin, self.region_frame.frame, x, g)
         return d, row
 
 

@@ -42,6 +42,10 @@ class Kinematics:
         self.data = model.createData()
         self.active_q = np.asarray(active_q, dtype=int)
         self.active_v = np.asarray(active_v, dtype=int)
+        # Jacobian columns of the active joints: a slice (a view, no copy) when contiguous
+        contiguous = len(self.active_v) > 0 and np.array_equal(
+            self.active_v, np.arange(self.active_v[0], self.active_v[0] + len(self.active_v)))
+        self._columns = slice(int(self.active_v[0]), int(self.active_v[-1]) + 1) if contiguous else self.active_v
         self.q_full = np.array(base_q, dtype=float)
         self._jac_cache: dict[int, np.ndarray] = {}
 
@@ -76,5 +80,5 @@ class Kinematics:
         cached = self._jac_cache.get(frame)
         if cached is None:
             full = pin.getFrameJacobian(self.model, self.data, frame, WORLD_ALIGNED)
-            cached = self._jac_cache[frame] = full[:, self.active_v]
+            cached = self._jac_cache[frame] = full[:, self._columns]
         return cached
