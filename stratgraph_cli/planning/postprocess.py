@@ -198,9 +198,10 @@ class PathTools:
         """(sample times, configurations, number of faulty samples).
 
         Samples are every waypoint, every ``step`` seconds and every node time. A sample is
-        faulty when it leaves C(t) and cannot be projected back, when it collides, or when
-        the motion from the previous sample exceeds the velocity limits. (The motions
-        between samples are judged by the final gate, which checks every 5 ms.)
+        faulty when it leaves C(t) and cannot be projected back, or when the motion from
+        the previous sample exceeds the velocity limits. Collisions, at the samples and
+        between them, are judged by the final gate (verify), whose 5 ms grid includes
+        every sample time.
         """
         t0, t1 = float(times[0]), float(times[-1])
         grid = np.arange(t0, t1, step) if t1 > t0 else np.array([t0])
@@ -224,8 +225,6 @@ class PathTools:
                     q = fixed
                 else:
                     ok = False
-            if self.space.in_collision(q):
-                ok = False  # between samples, the final gate (verify, every 5 ms) judges
             if n > 0:
                 limits = self._limits(assignment, 0.5 * float(stamps[n - 1] + t))
                 if self.motion_time(out[n - 1], q, limits, slack=1.0) > (t - stamps[n - 1]) * (1.0 + 1e-6) + 1e-9:
