@@ -40,9 +40,3 @@ class IdentityCache:
         while len(self._entries) > self.size:
             self._entries.popitem(last=False)
         return value
-
-    def __len__(self) -> int:
-        return len(self._entries)
-
-    def clear(self) -> None:
-        self._entries.clear()

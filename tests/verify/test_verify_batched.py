@@ -160,3 +160,25 @@ def test_the_collision_sweep_checks_like_in_collision_and_reads_the_same_placeme
     assert placements.keys() == separate.keys() == compiled.frames
     for f in compiled.frames:
         np.testing.assert_array_equal(placements[f], separate[f])
+
+
+def test_an_evaluator_without_a_batched_form_is_evaluated_sample_by_sample(problem):
+    """A kind of evaluator verify does not know (here a subclass: its value may differ) is
+    not batched by guess but evaluated with its own ``distance`` at every sample."""
+    from stratgraph_cli.planning.evaluation import PositionEvaluator
+
+    class Shifted(PositionEvaluator):
+        def distance(self, kin):
+            return super().distance(kin) + 1.0
+
+    tdcsp, robot, scene = problem
+    space = verifier.planning_space(tdcsp, robot, scene)
+    compiled = RobotConstraints(tdcsp, space)
+    configs = _walk(robot, space.active_q, scene.start, 30, seed=9)
+    grid = np.linspace(0.0, 0.29, 30)
+    k, (key, c, evaluator) = next((k, e) for k, e in enumerate(compiled.entries) if type(e[2]) is PositionEvaluator)
+    plain = compiled.traces(grid, configs)[k].distance
+    shifted = Shifted(c, evaluator.obj, evaluator.region_frame, evaluator.region)
+    assert batched_distances(shifted, {}, configs[:, space.active_q]) is None
+    compiled.entries[k] = (key, c, shifted)
+    np.testing.assert_allclose(compiled.traces(grid, configs)[k].distance, plain + 1.0, rtol=0, atol=1e-12)
