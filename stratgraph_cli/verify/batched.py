@@ -105,7 +105,7 @@ def batched_distances(evaluator: ConstraintEvaluator, placements: dict[int, np.n
         values = position_values(evaluator, placements, n)
     elif kind is FingertipsEvaluator:
         tips = [batched_distances(tip, placements, active_configs) for tip in evaluator.tips]
-        return np.max(tips, axis=0)
+        return None if any(tip is None for tip in tips) else np.max(tips, axis=0)
     elif kind is DirectionConeEvaluator:
         values = direction_values(evaluator, placements, n)
     elif kind is RotationCubeEvaluator:
