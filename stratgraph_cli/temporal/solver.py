@@ -775,13 +775,23 @@ def _minimise(problem: TemporalProblem, core: Sequence[int], deadline: float | N
     return core
 
 
+#: Disjunctive constraints up to which ``check_tdcsp`` decides consistency with the sparse
+#: search (measured: random problems of 20–35 variables with 50–100 disjunctive
+#: constraints, 0.6–1.3 ms median, 3 ms worst; 210 near the phase transition took the
+#: uncompiled search seconds, the compiled one milliseconds).
+CHECK_SPARSE_DISJUNCTIONS = 64
+
+
 def check_tdcsp(tdcsp: TDCSP, timeout: float | None = None, *, domains: bool = True) -> Solution:
     """:func:`solve` on the temporal part of a TDCSP; ``core`` indexes
     ``tdcsp.to_dict()["constraints"]`` (windows first, then arcs).
 
     Without ``domains`` (consistency only, as ``stratgraph check`` asks), a problem with
-    no disjunctions (an STP) goes to the sparse search: there is nothing to
-    forward-check, and it is decided in one pass without loading the compiled kernels."""
+    at most :data:`CHECK_SPARSE_DISJUNCTIONS` disjunctive constraints (every strategy of
+    the library has none) goes to the sparse search: it decides such a problem in
+    milliseconds without loading the compiled kernels, whose load takes ≈ 0.3 s and
+    whose first compilation on a machine ≈ 16 s."""
     problem = TemporalProblem.from_tdcsp(tdcsp)
-    simple = all(len(c.disjuncts) == 1 for c in problem.constraints)
-    return solve(problem, timeout, domains=domains, sparse=True if simple and not domains else None)
+    disjunctive = sum(len(c.disjuncts) > 1 for c in problem.constraints)
+    small = disjunctive <= CHECK_SPARSE_DISJUNCTIONS
+    return solve(problem, timeout, domains=domains, sparse=True if small and not domains else None)

@@ -133,6 +133,18 @@ def test_check_tdcsp_core_indexes_windows_then_arcs():
     assert [constraints[k]["kind"] for k in bad.core] == ["window", "arc", "arc"]
 
 
+def test_check_tdcsp_decides_a_few_disjunctions_without_the_compiled_search(monkeypatch):
+    def refuse(*args, **kwargs):
+        raise AssertionError("the compiled dense search was loaded")
+
+    monkeypatch.setattr(solver_module._DenseSearch, "__init__", refuse)
+    # b − a ∈ [1, 2] ∪ [6, 8] with b ≤ 5.5 leaves only the first disjunct; b ≤ 1.5 none
+    ok = check_tdcsp(tdcsp(arc_ab=((1.0, 2.0), (6.0, 8.0)), window_b=((0.0, 5.5),)), domains=False)
+    assert ok.consistent and 2.0 <= ok.assignment["b"] <= 5.0
+    bad = check_tdcsp(tdcsp(arc_ab=((1.0, 2.0), (6.0, 8.0)), window_b=((0.0, 1.5),)), domains=False)
+    assert bad.status == "inconsistent" and list(bad.core) == [1, 2, 3]
+
+
 def test_minimal_network_tightens_arcs_exactly():
     net = minimal_network(tdcsp(arc_ab=((1.0, 2.0), (6.0, 8.0)), window_b=((0.0, 5.5),)))
     assert net.exact
