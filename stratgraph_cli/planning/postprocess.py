@@ -88,7 +88,7 @@ class PathTools:
         return [(a, b) for a, b in zip(cuts, cuts[1:]) if b > a]
 
     def shortcut(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
-                 rng: np.random.Generator, attempts: int = 60, patience: int = 10, resolution: float = 0.08):
+                 rng: np.random.Generator, attempts: int = 60, patience: int = 5, resolution: float = 0.08):
         """Shortened path (times, configs) with the same node times; see the module doc.
 
         Random pairs of waypoints within a phase, at most ``attempts`` in all, stopping

@@ -56,7 +56,10 @@ def test_a_piece_out_of_budget_sends_the_planner_back_and_the_plan_still_verifie
     for k in failed:  # after a failure, an earlier piece is planned again
         names = [p.strategy for p in pieces]
         assert names.index(calls[k + 1][0]) < names.index(calls[k][0])
-    assert [name for name, found in calls[-len(pieces):]] == [p.strategy for p in pieces]
+    # the trajectory is made of each piece's last plan: all found, in piece order
+    last = {name: k for k, (name, _) in enumerate(calls)}
+    assert all(calls[last[p.strategy]][1] for p in pieces)
+    assert [last[p.strategy] for p in pieces] == sorted(last[p.strategy] for p in pieces)
     assert verify_trajectory(trajectory, tdcsp, robot, scene).consistent
 
 
