@@ -133,7 +133,7 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
                 max_iterations: int | None = None) -> PieceResult:
     """Search one piece from (q, t), then shortcut, re-time and sample it (in the space's
     current scene, so objects picked up later do not change it). A result whose samples
-    are faulty (a collision between checked points, a sample off its constraints) is
+    are faulty (a sample off its constraints or too fast) or that verify refutes is
     dropped and the search runs again until the deadline, or until the searches took
     ``max_iterations`` iterations together."""
     iterations, rejected, last_refutation = 0, 0, None
@@ -153,14 +153,8 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
         ends = {a.index: (a.source, a.target) for a in piece.arcs}
         tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits)
         times, configs = tools.shortcut(times, configs, assignment, rng)
-        retimed = None
-        if options.speed_share > 0.0:
-            compressed = tools.compress(times, configs, assignment, search.problem, piece.start, options.speed_share)
-            if compressed is not None:
-                retimed = tools.retime(compressed[0], configs, compressed[1])
-                assignment = compressed[1] if retimed is not None else assignment
-        if retimed is None:
-            retimed = tools.retime(times, configs, assignment)
+        retimed, assignment = tools.timing(times, configs, assignment, search.problem, piece.start,
+                                           options.speed_share)
         if retimed is not None:
             stamps, samples, faulty = tools.sample(retimed, configs, assignment)
             if not faulty:

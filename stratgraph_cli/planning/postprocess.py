@@ -1,13 +1,16 @@
 """After the search: shortcutting, time parameterisation and sampling at a fixed step.
 
-All three keep the node time assignment: a node time stays where the search put it,
-and between two consecutive node times the set of active constraints C(t) (eq. 3) is
-fixed, so a shortcut inside such a *phase* is projected onto that one set.
+Each keeps the order of the node times: between two consecutive node times the set of
+active constraints C(t) (eq. 3) is fixed, so a shortcut inside such a *phase* is
+projected onto that one set, and a phase may get shorter but keeps its C(t).
 
 * ``shortcut``: random pairs of waypoints within one phase are joined by a straight joint-space segment whose intermediate
   points are projected onto the phase's constraints; accepted when every point is
   valid, collision-free and the motion is faster and fits the phase's time at the
   velocity limits.
+* ``compress``: the node times move as early as the temporal constraints allow, each
+  phase keeping at least its motions' time at a share of the velocity limits
+  (:mod:`~stratgraph_cli.planning.node_times`); ``timing`` compresses, then re-times.
 * ``retime``: inside each phase the waypoint times are redistributed in proportion to
   each motion's minimum time at the joint velocity limits and the phase's velocity
   constraints (:mod:`~stratgraph_cli.planning.velocity`), so no joint exceeds its
@@ -167,12 +170,25 @@ class PathTools:
         earliest = earliest_node_times(problem, assignment, least, start)
         if earliest is None:
             return None
-        moved = np.array(marks)
+        before = np.array(marks)
+        moved = before.copy()
         for name, t in assignment.items():
-            moved[int(np.argmin(np.abs(np.array(marks) - t)))] = earliest[name]
-        if np.allclose(moved, marks, rtol=0.0, atol=1e-9):
+            moved[int(np.argmin(np.abs(before - t)))] = earliest[name]
+        if np.allclose(moved, before, rtol=0.0, atol=1e-9):
             return None
-        return np.interp(times, marks, moved), earliest
+        return np.interp(times, before, moved), earliest
+
+    def timing(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
+               problem: TemporalProblem, start: str, share: float) -> tuple[np.ndarray | None, dict[str, float]]:
+        """(waypoint times, node times) of the path: :meth:`compress`-ed (``share`` > 0)
+        and :meth:`retime`-d, or, when that cannot be re-timed, the search's node times
+        re-timed; waypoint times None when neither fits the velocity limits."""
+        compressed = self.compress(times, configs, assignment, problem, start, share) if share > 0.0 else None
+        if compressed is not None:
+            retimed = self.retime(compressed[0], configs, compressed[1])
+            if retimed is not None:
+                return retimed, compressed[1]
+        return self.retime(times, configs, assignment), assignment
 
     def retime(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float]) -> np.ndarray | None:
         """Waypoint times redistributed within each phase by minimum motion times, so that
