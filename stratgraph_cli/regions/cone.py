@@ -210,22 +210,21 @@ class DirectionCone(Region):
 
     # ---- scalar -----------------------------------------------------------------------
     def _polar_one(self, x):
-        x = self._one(x)
-        perp = x[:-1]
-        s = math.hypot(*perp)
-        z = x[-1]
+        if not (type(x) is tuple and len(x) == self.dim and type(x[0]) is float):  # the planner passes such tuples
+            x = self._one(x)
+        if self.dim == 3:
+            x0, x1, z = x
+            s = math.hypot(x0, x1)
+            w = (x0 / s, x1 / s) if s > 0.0 else (1.0, 0.0)
+        else:
+            perp, z = x[:-1], x[-1]
+            s = math.hypot(*perp)
+            w = tuple(v / s for v in perp) if s > 0.0 else (1.0,) + (0.0,) * (len(perp) - 1)
         theta = math.atan2(s, z) if (s > 0.0 or z != 0.0) else 0.0
-        w = tuple(v / s for v in perp) if s > 0.0 else (1.0,) + (0.0,) * (len(perp) - 1)
         return theta, w
 
     def distance_and_gradient_one(self, x):
-        if type(x) is tuple and len(x) == 3 == self.dim and type(x[0]) is float:  # the planner's hot path
-            x0, x1, z = x
-            s = math.hypot(x0, x1)
-            theta = math.atan2(s, z) if (s > 0.0 or z != 0.0) else 0.0
-            w = (x0 / s, x1 / s) if s > 0.0 else (1.0, 0.0)
-        else:
-            theta, w = self._polar_one(x)
+        theta, w = self._polar_one(x)
         if self._lower and self._upper:
             dl, du = self.a0 - theta, theta - self._hi
             d, sign = (dl, -1.0) if dl > du else (du, 1.0)
