@@ -29,7 +29,8 @@ from pathlib import Path
 from stratgraph_cli.lang import compiler as compiler_module
 from stratgraph_cli.lang.compiler import Compiler
 from stratgraph_cli.lang.formatter import format_source
-from stratgraph_cli.lang.parser import lark_parser, parse_source
+from stratgraph_cli.lang.parser import parse_source
+from stratgraph_cli.lang.recovery import lark_parser
 from stratgraph_cli.model.expand import expand
 from stratgraph_cli.model.lower import lower
 from stratgraph_cli.resources import strategies_dir
@@ -67,7 +68,7 @@ def cpu_timed(fn) -> tuple[float, object]:
 
 def chain_report(sizes: list[int]) -> None:
     """Each phase of checking a chain, per size, and the whole ``stratgraph check`` process."""
-    from stratgraph_cli.lang.parser import gc_paused
+    from stratgraph_cli.temporal.search_state import collector_paused
     from stratgraph_cli.temporal.solver import check_tdcsp
 
     kb = compiler_module._shipped_kb()
@@ -77,7 +78,7 @@ def chain_report(sizes: list[int]) -> None:
     print("|---:|---:|---:|---:|---:|---:|---:|")
     for arcs in sizes:
         text = chain(arcs)
-        with gc_paused():
+        with collector_paused():
             parse_s, _ = cpu_timed(lambda: parse_source(text, "chain.sg"))
             compile_s, result = cpu_timed(lambda: Compiler(kb, check_time=False).compile_source(text, "chain.sg"))
             assert result.ok, result.diagnostics[:3]

@@ -20,7 +20,7 @@ from stratgraph_cli.errors import InputError, KnowledgeBaseError, LanguageError
 from stratgraph_cli.files import read_text
 from stratgraph_cli.kb import KnowledgeBase, load_knowledge_base
 from stratgraph_cli.lang import codes, syntax
-from stratgraph_cli.lang.parser import gc_paused, normalise_line_ends, parse_source
+from stratgraph_cli.lang.parser import normalise_line_ends, parse_source
 from stratgraph_cli.lang.resolve import FileScope, Signature, StrategyResolver, check_recursion
 from stratgraph_cli.model.expand import (MAX_CALL_DEPTH, MAX_EXPANDED_SIZE, ExpansionLimit, check_expansion_limits,
                                           expand)
@@ -28,6 +28,7 @@ from stratgraph_cli.model.graph import StrategyGraph
 from stratgraph_cli.model.lower import lower
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.resources import strategies_dir
+from stratgraph_cli.temporal.search_state import collector_paused
 from stratgraph_cli.temporal.solver import check_tdcsp
 
 KB_SOURCE = "objects"
@@ -122,7 +123,7 @@ class Compiler:
 
     def compile_source(self, text: str, path: str) -> CompileResult:
         """Compile ``text`` as the contents of ``path`` (used files are relative to it)."""
-        with gc_paused():
+        with collector_paused():
             return self._compile_source(text, path)
 
     def _compile_source(self, text: str, path: str) -> CompileResult:

@@ -12,7 +12,7 @@ import math
 import re
 
 from stratgraph_cli.lang.formatter import format_source
-from stratgraph_cli.lang.lexer import KEYWORD_TERMINALS
+from stratgraph_cli.lang.terminals import KEYWORD_TERMINALS
 from stratgraph_cli.lang.constraint_check import REGION_PARAMETERS, param_dimensions
 from stratgraph_cli.lang.units import Dimension, format_quantity
 from stratgraph_cli.model.constraints import DomainConstraint, Quantity, RegionKind, RegionSpec

@@ -1,124 +1,412 @@
-"""A lean LALR driver over lark's own parse table, for text that parses.
+"""A hand-written recursive-descent parser of ``grammar/stratgraph.lark``, for text that parses.
 
-lark's parser wraps every rule callback (child filtering, position propagation) and
-feeds tokens through a general interactive state; on a large file that costs more than
-the parse itself. Here the same table (``grammar/stratgraph.lark``, built by lark) and
-the same :class:`~stratgraph_cli.lang.syntax.SyntaxBuilder` methods are driven by one
-loop: rules whose name starts with ``_`` (lark's expansions of ``*`` and ``+``) are
-spliced into their parent, ``?rule`` with one child is that child, an alias names the
-builder method. Any syntax error returns None: the caller then parses with lark, whose
-exception the error messages are made from. The two give equal syntax trees (a test
-compares them on the library and on generated files).
+It reads the same tokens as :mod:`stratgraph_cli.lang.lexer` (one regular expression,
+a word right after a number is a unit, keywords are reserved) and builds the same
+syntax tree (:mod:`stratgraph_cli.lang.syntax`) with the same spans as lark's LALR
+parser with :class:`~stratgraph_cli.lang.lark_builder.SyntaxBuilder`, several times
+faster and without importing lark. It accepts exactly the grammar's language: at the
+first token the grammar does not allow (or a character no token starts with) it
+returns None, and the caller parses with lark, whose exception the error messages are
+made from. Tests compare the two trees on the library, the bad corpus and generated
+and mutated files.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
+import re
 
-from lark import Lark, Tree
-from lark.parsers.lalr_analysis import Shift
+from stratgraph_cli.diagnostics import Span
+from stratgraph_cli.lang.syntax import (
+    Argument, ArcDecl, Block, Call, CondArcDecl, Constraint, FrameExpr, Index, Infinity, Interval, Intervals, Name,
+    NamedRegion, NodeConstraints, NodeDecl, NodeItem, ObjectRef, Param, Quantity, ShapedRegion, StrategyDecl, UseDecl,
+    Vector)
+from stratgraph_cli.lang.terminals import KEYWORD_TERMINALS, PUNCTUATION_TERMINALS
 
+# Leading white space and comments, then one token (group 1-4), the end, or a bad character.
+_TOKEN = re.compile(r"""
+    (?:[ \t\f\r\n]+|\#[^\n]*)*
+    (?:
+        ([+-]?[0-9]+(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?)
+      | ([A-Za-z_][A-Za-z0-9_]*(?:/[A-Za-z]+)?)
+      | ("[^"\n]*")
+      | (->|\.\.|[(){}\[\],:.=|*])
+      | (\Z)
+      | (.)
+    )
+""", re.VERBOSE | re.DOTALL)
+_NUMBER, _WORD, _STRING, _PUNCT, _END = 1, 2, 3, 4, 5
 
-class _Spliced(list):
-    """The children of an inlined ``_rule``, to be spliced into the parent's children."""
-
-
-@lru_cache(maxsize=1)
-def _tables(lark: Lark, builder) -> tuple:
-    """(states, start state, end state, rule -> reduce function) of a lark LALR parser."""
-    parser = lark.parser.parser.parser
-    table = parser.parse_table
-    reducers = {}
-    for rule in parser.callbacks:
-        name = rule.alias or rule.origin.name
-        size = len(rule.expansion)
-        reducers[rule] = (size, rule.origin.name, _reducer(name, rule.options.expand1 and not rule.alias, builder))
-    return table.states, table.start_states["start"], table.end_states["start"], reducers
-
-
-def _reducer(name: str, expand_single: bool, builder):
-    if name.startswith("_"):
-        return _splice
-    method = getattr(builder, name, None)
-    if method is None:  # a rule the builder leaves to lark: a tree, as lark makes it
-        def method(children: list, name=name):
-            return Tree(name, children)
-
-    def reduce(children: list):
-        flat = _flatten(children)
-        if expand_single and len(flat) == 1:
-            return flat[0]
-        return method(flat)
-
-    return reduce
+#: A token: (terminal name, text, line, column), 1-based; a token never spans lines.
+Token = tuple[str, str, int, int]
 
 
-def _flatten(children: list) -> list:
-    if not any(type(c) is _Spliced for c in children):
-        return children
-    flat: list = []
-    for c in children:
-        if type(c) is _Spliced:
-            flat.extend(c)
-        else:
-            flat.append(c)
-    return flat
+class _NoParse(Exception):
+    """The text is not in the grammar's language (lark explains why)."""
 
 
-def _splice(children: list) -> _Spliced:
-    """The children of a ``_rule``; a left-recursive one (``_x: _x item``) grows its first child in place."""
-    if children and type(children[0]) is _Spliced:
-        head = children[0]
-        for c in children[1:]:
-            if type(c) is _Spliced:
-                head.extend(c)
+def tokens(text: str) -> list[Token] | None:
+    """The tokens of ``text`` (LF line ends), ending with ``$END``; None at a bad character."""
+    out: list[Token] = []
+    append = out.append
+    line, line_start, after_number = 1, 0, False
+    keywords, punctuation = KEYWORD_TERMINALS, PUNCTUATION_TERMINALS
+    for m in _TOKEN.finditer(text):
+        group = m.lastindex
+        begin = m.start(group)
+        skipped = m.start()
+        if begin != skipped:
+            newline = text.rfind("\n", skipped, begin)
+            if newline >= 0:
+                line += text.count("\n", skipped, begin)
+                line_start = newline + 1
+        if group == _WORD:
+            value = m.group(group)
+            if after_number and value not in keywords:
+                kind = "UNIT"
+            elif "/" in value:  # 'a/b' is a unit only after a number; alone, '/' is a bad character
+                return None
             else:
-                head.append(c)
-        return head
-    return _Spliced(_flatten(children))
-
-
-def parse_fast(lark: Lark, builder, tokens) -> list | None:
-    """The syntax items of a token stream, or None at the first syntax error (or a bad character)."""
-    states, start, end, reducers = _tables(lark, builder)
-    state_stack = [start]
-    value_stack: list = []
-    try:
-        for token in tokens:
-            kind = token.type
-            while True:
-                row = states[state_stack[-1]]
-                if kind not in row:
-                    return None
-                action, arg = row[kind]
-                if action is Shift:
-                    state_stack.append(arg)
-                    value_stack.append(token)
-                    break
-                _reduce(arg, reducers, states, state_stack, value_stack)
-        while True:
-            row = states[state_stack[-1]]
-            if "$END" not in row:
-                return None
-            action, arg = row["$END"]
-            if action is Shift:
-                return None
-            _reduce(arg, reducers, states, state_stack, value_stack)
-            if state_stack[-1] == end:
-                return value_stack[-1]
-    except Exception as exc:  # noqa: BLE001 - any lexer error: let lark parse and explain it
-        if type(exc).__name__ == "UnexpectedCharacters":
+                kind = keywords.get(value, "NAME")
+            after_number = False
+        elif group == _PUNCT:
+            value = m.group(group)
+            kind = punctuation[value]
+            after_number = False
+        elif group == _NUMBER:
+            value = m.group(group)
+            kind = "NUMBER"
+            after_number = True
+        elif group == _STRING:
+            value = m.group(group)
+            kind = "STRING"
+            after_number = False
+        elif group == _END:
+            append(("$END", "", line, begin - line_start + 1))
+            return out
+        else:
             return None
-        raise
+        append((kind, value, line, begin - line_start + 1))
+    return None  # not reached: the pattern always ends with the end of the text
 
 
-def _reduce(rule, reducers, states, state_stack: list, value_stack: list) -> None:
-    size, origin, reduce = reducers[rule]
-    if size:
-        children = value_stack[-size:]
-        del state_stack[-size:]
-        del value_stack[-size:]
-    else:
-        children = []
-    value_stack.append(reduce(children))
-    state_stack.append(states[state_stack[-1]][origin][1])
+def parse_fast(text: str, path: str) -> list | None:
+    """The syntax items (``use`` and ``strategy``) of ``text`` (LF line ends), or None if it does not parse."""
+    found = tokens(text)
+    if found is None:
+        return None
+    try:
+        return _Parser(found, path).items()
+    except (_NoParse, IndexError):  # IndexError: a rule looked past ``$END``
+        return None
+
+
+class _Parser:
+    """Recursive descent over a token list; each method parses one rule of the grammar."""
+
+    __slots__ = ("tokens", "i", "path")
+
+    def __init__(self, found: list[Token], path: str) -> None:
+        self.tokens = found
+        self.i = 0
+        self.path = path
+
+    # -- tokens and spans
+    def expect(self, kind: str) -> Token:
+        t = self.tokens[self.i]
+        if t[0] != kind:
+            raise _NoParse
+        self.i += 1
+        return t
+
+    def peek(self) -> str:
+        return self.tokens[self.i][0]
+
+    def name(self, t: Token) -> Name:
+        return Name(t[1], Span(self.path, t[2], t[3], t[2], t[3] + len(t[1])))
+
+    def token_span(self, first: Token, last: Token) -> Span:
+        return Span(self.path, first[2], first[3], last[2], last[3] + len(last[1]))
+
+    def token_to(self, first: Token, last) -> Span:
+        """From the start of token ``first`` to the end of syntax node ``last``."""
+        b = last.span
+        return Span(self.path, first[2], first[3], b.end_line, b.end_col)
+
+    def node_to(self, first, last) -> Span:
+        a, b = first.span, last.span
+        return Span(self.path, a.line, a.col, b.end_line, b.end_col)
+
+    # -- top level
+    def items(self) -> list:
+        out: list = []
+        while True:
+            kind = self.peek()
+            if kind == "_STRATEGY":
+                out.append(self.strategy())
+            elif kind == "_USE":
+                out.append(self.use_decl())
+            elif kind == "$END":
+                return out
+            else:
+                raise _NoParse
+
+    def use_decl(self) -> UseDecl:
+        first = self.expect("_USE")
+        names = [self.name(self.expect("NAME"))]
+        while self.peek() == "_COMMA":
+            self.i += 1
+            names.append(self.name(self.expect("NAME")))
+        self.expect("_FROM")
+        string = self.expect("STRING")
+        return UseDecl(names, Name(string[1][1:-1], self.token_span(string, string)), self.token_span(first, string))
+
+    def strategy(self) -> StrategyDecl:
+        first = self.expect("_STRATEGY")
+        name = self.name(self.expect("NAME"))
+        params: list[Param] = []
+        if self.peek() == "_LPAR":
+            self.i += 1
+            if self.peek() == "NAME":
+                params.append(self.param())
+                while self.peek() == "_COMMA":
+                    self.i += 1
+                    params.append(self.param())
+            self.expect("_RPAR")
+        self.expect("_LBRACE")
+        statements: list = []
+        append = statements.append
+        found = self.tokens
+        while True:
+            kind = found[self.i][0]
+            if kind == "NAME":
+                after = found[self.i + 1][0]
+                if after == "_ARROW":
+                    append(self.arc())
+                elif after == "_LBRACE":
+                    t = found[self.i]
+                    self.i += 1
+                    block = self.block()
+                    append(NodeConstraints(self.name(t), block, self.token_to(t, block)))
+                else:
+                    raise _NoParse
+            elif kind == "_NODE":
+                keyword = found[self.i]
+                self.i += 1
+                items = [self.node_item()]
+                while found[self.i][0] == "_COMMA":
+                    self.i += 1
+                    items.append(self.node_item())
+                append(NodeDecl("node", items, self.token_to(keyword, items[-1])))
+            elif kind == "_START" or kind == "_TARGET":
+                keyword = found[self.i]
+                self.i += 1
+                item = self.node_item()
+                append(NodeDecl("start" if kind == "_START" else "target", [item], self.token_to(keyword, item)))
+            elif kind == "_COND":
+                append(self.cond_arc())
+            elif kind == "_RBRACE":
+                last = found[self.i]
+                self.i += 1
+                return StrategyDecl(name, params, statements, self.token_span(first, last))
+            else:
+                raise _NoParse
+
+    def param(self) -> Param:
+        a = self.expect("NAME")
+        self.expect("_COLON")
+        b = self.expect("NAME")
+        return Param(self.name(a), self.name(b), self.token_span(a, b))
+
+    # -- statements
+    def node_item(self) -> NodeItem:
+        t = self.expect("NAME")
+        name = self.name(t)
+        window = block = None
+        if self.peek() == "_AT":
+            self.i += 1
+            window = self.intervals()
+        if self.peek() == "_LBRACE":
+            block = self.block()
+        last = block or window
+        return NodeItem(name, window, block, self.token_to(t, last) if last else name.span)
+
+    def arc(self) -> ArcDecl:
+        found = self.tokens
+        a = found[self.i]
+        b = found[self.i + 2]
+        if b[0] != "NAME":
+            raise _NoParse
+        self.i += 3
+        source, target = self.name(a), self.name(b)
+        intervals = call = block = None
+        last = target
+        kind = found[self.i][0]
+        if kind == "_LBRACKET":
+            intervals = last = self.intervals()
+            kind = found[self.i][0]
+        if kind == "_COLON":
+            self.i += 1
+            call = last = self.call()
+            kind = found[self.i][0]
+        if kind == "_LBRACE":
+            block = last = self.block()
+        return ArcDecl(source, target, intervals, block, call, self.token_to(a, last))
+
+    def cond_arc(self) -> CondArcDecl:
+        first = self.expect("_COND")
+        source = self.name(self.expect("NAME"))
+        self.expect("_ARROW")
+        target = self.name(self.expect("NAME"))
+        priority = None
+        if self.peek() == "_PRIORITY":
+            self.i += 1
+            t = self.expect("NUMBER")
+            priority = Quantity(t[1], None, self.token_span(t, t))
+        self.expect("_WHEN")
+        block = self.block()
+        return CondArcDecl(source, target, priority, block, self.token_to(first, block))
+
+    # -- intervals
+    def intervals(self) -> Intervals:
+        items = [self.interval()]
+        while self.peek() == "_BAR":
+            self.i += 1
+            items.append(self.interval())
+        return Intervals(items, items[0].span if len(items) == 1 else self.node_to(items[0], items[-1]))
+
+    def interval(self) -> Interval:
+        first = self.expect("_LBRACKET")
+        lo = self.bound()
+        self.expect("_COMMA")
+        hi = self.bound()
+        last = self.expect("_RBRACKET")
+        return Interval(lo, hi, self.token_span(first, last))
+
+    def bound(self) -> Quantity | Infinity:
+        t = self.tokens[self.i]
+        if t[0] == "INF":
+            self.i += 1
+            return Infinity(self.token_span(t, t))
+        return self.quantity()
+
+    def quantity(self) -> Quantity:
+        found = self.tokens
+        number = found[self.i]
+        if number[0] != "NUMBER":
+            raise _NoParse
+        unit = found[self.i + 1]
+        if unit[0] != "UNIT":
+            self.i += 1
+            return Quantity(number[1], None, self.token_span(number, number))
+        self.i += 2
+        return Quantity(number[1], unit[1], self.token_span(number, unit), self.token_span(unit, unit))
+
+    # -- constraints
+    def block(self) -> Block:
+        first = self.expect("_LBRACE")
+        constraints: list[Constraint] = []
+        while self.peek() == "NAME":
+            obj = self.constrained_object()
+            self.expect("_IN")
+            region = self.region()
+            constraints.append(Constraint(obj, region, self.node_to(obj, region)))
+        last = self.expect("_RBRACE")
+        return Block(constraints, self.token_span(first, last))
+
+    def constrained_object(self) -> ObjectRef:
+        first = last = self.expect("NAME")
+        parts = [self.name(first)]
+        self.expect("_DOT")
+        last = self.expect("NAME")
+        parts.append(self.name(last))
+        while self.peek() == "_DOT":
+            self.i += 1
+            last = self.expect("NAME")
+            parts.append(self.name(last))
+        selection = None
+        if self.peek() == "_LBRACKET":
+            self.i += 1
+            selection = [self.index()]
+            while self.peek() == "_COMMA":
+                self.i += 1
+                selection.append(self.index())
+            last = self.expect("_RBRACKET")
+        return ObjectRef(parts, selection, self.token_span(first, last))
+
+    def index(self) -> Index:
+        first = last = self.expect("NUMBER")
+        lo = Quantity(first[1], None, self.token_span(first, first))
+        hi = None
+        if self.peek() == "_RANGE":
+            self.i += 1
+            last = self.expect("NUMBER")
+            hi = Quantity(last[1], None, self.token_span(last, last))
+        return Index(lo, hi, self.token_span(first, last))
+
+    def region(self) -> ShapedRegion | NamedRegion:
+        found = self.tokens
+        after = found[self.i + 1][0]
+        if after == "_DOT":
+            subject = self.expect("NAME")
+            self.i += 1
+            name = self.expect("NAME")
+            return NamedRegion(self.name(subject), self.name(name), self.token_span(subject, name))
+        call = self.call()
+        placement = None
+        if self.peek() == "_AT":
+            placement = self.placement()
+        return ShapedRegion(call, placement, self.node_to(call, placement or call))
+
+    def placement(self) -> FrameExpr:
+        first = self.expect("_AT")
+        t = self.tokens[self.i]
+        if t[0] == "WORLD":
+            self.i += 1
+            parts, end = [], t
+        else:
+            end = self.expect("NAME")
+            parts = [self.name(end)]
+            if self.peek() == "_DOT":
+                self.i += 1
+                end = self.expect("NAME")
+                parts.append(self.name(end))
+        poses: list[Call] = []
+        while self.peek() == "_STAR":
+            self.i += 1
+            poses.append(self.call())
+        span = self.token_to(first, poses[-1]) if poses else self.token_span(first, end)
+        return FrameExpr(parts, poses, span)
+
+    def call(self) -> Call:
+        first = self.expect("NAME")
+        self.expect("_LPAR")
+        arguments: list[Argument] = []
+        if self.peek() == "NAME":
+            arguments.append(self.argument())
+            while self.peek() == "_COMMA":
+                self.i += 1
+                arguments.append(self.argument())
+        last = self.expect("_RPAR")
+        return Call(self.name(first), arguments, self.token_span(first, last))
+
+    def argument(self) -> Argument:
+        name = self.name(self.expect("NAME"))
+        self.expect("_EQUALS")
+        t = self.tokens[self.i]
+        if t[0] == "NAME":
+            self.i += 1
+            return Argument(name, self.name(t))
+        if t[0] == "_LBRACKET":
+            return Argument(name, self.vector())
+        return Argument(name, self.quantity())
+
+    def vector(self) -> Vector:
+        first = self.expect("_LBRACKET")
+        items: list[Quantity] = []
+        if self.peek() == "NUMBER":
+            items.append(self.quantity())
+            while self.peek() == "_COMMA":
+                self.i += 1
+                items.append(self.quantity())
+        last = self.expect("_RBRACKET")
+        return Vector(items, self.token_span(first, last))

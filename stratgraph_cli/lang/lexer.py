@@ -13,15 +13,7 @@ import re
 from lark.exceptions import UnexpectedCharacters
 from lark.lexer import Lexer, Token
 
-KEYWORD_TERMINALS = {
-    "use": "_USE", "from": "_FROM", "strategy": "_STRATEGY", "start": "_START", "target": "_TARGET",
-    "node": "_NODE", "cond": "_COND", "priority": "_PRIORITY", "when": "_WHEN", "in": "_IN", "at": "_AT",
-    "world": "WORLD", "inf": "INF",
-}
-PUNCTUATION_TERMINALS = {
-    "->": "_ARROW", "..": "_RANGE", "(": "_LPAR", ")": "_RPAR", "{": "_LBRACE", "}": "_RBRACE", "[": "_LBRACKET",
-    "]": "_RBRACKET", ",": "_COMMA", ":": "_COLON", ".": "_DOT", "=": "_EQUALS", "|": "_BAR", "*": "_STAR",
-}
+from stratgraph_cli.lang.terminals import KEYWORD_TERMINALS, PUNCTUATION_TERMINALS
 
 _SCANNER = re.compile(r"""
     (?P<skip>(?:[ \t\f\r\n]+|\#[^\n]*)+)

@@ -80,16 +80,13 @@ def test_the_language_commands_exit_cleanly(tmp_path_factory, text, command):
 def test_the_lean_parser_gives_lark_s_tree_or_defers_to_it(text):
     from lark.exceptions import UnexpectedInput
 
-    from stratgraph_cli.lang import parser as parser_module
     from stratgraph_cli.lang.fast_parse import parse_fast
-    from stratgraph_cli.lang.lexer import scan
+    from stratgraph_cli.lang.recovery import lark_parse
 
     text = normalise_line_ends(text)
-    lark, builder = parser_module.lark_parser(), parser_module._BUILDER
-    builder.path = "fuzz.sg"
-    fast = parse_fast(lark, builder, scan(text))
+    fast = parse_fast(text, "fuzz.sg")
     try:
-        slow = lark.parse(text)
+        slow = lark_parse(text, "fuzz.sg")
     except UnexpectedInput:
         slow = None
     assert fast == slow

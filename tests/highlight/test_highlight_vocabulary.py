@@ -5,7 +5,7 @@ from lark.lexer import PatternStr
 
 from stratgraph_cli.highlight import vocabulary
 from stratgraph_cli.lang.lexer import KEYWORD_TERMINALS
-from stratgraph_cli.lang.parser import lark_parser
+from stratgraph_cli.lang.recovery import lark_parser
 from stratgraph_cli.lang.units import UNITS
 
 

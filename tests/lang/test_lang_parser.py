@@ -9,7 +9,8 @@ import re
 import pytest
 
 from stratgraph_cli.lang import syntax
-from stratgraph_cli.lang.parser import lark_parser, parse_source
+from stratgraph_cli.lang.parser import parse_source
+from stratgraph_cli.lang.recovery import lark_parser
 from stratgraph_cli.lang.syntax_errors import TERMINAL_WORDS
 
 DESIGN_EXAMPLE = (Path(__file__).parents[1] / "data" / "design_example.sg").read_text(encoding="utf-8")
