@@ -1,0 +1,110 @@
+"""What the robot senses in the simulation at one instant: a :class:`SensedState`.
+
+:class:`Senses` reads a ``mujoco.MjData`` of a :class:`~stratgraph_cli.execute.mjcf.SimModel`:
+world poses (4×4) of every robot link and robot.yaml frame, of every scene object, the
+robot's joint positions, and each wrench sensor's force and torque. A wrench is what a
+compensated force/torque sensor reports: the force (N, world axes) and torque (N·m about
+the sensor origin, world axes) that the environment exerts on what the sensor carries
+(so a hand pressed down onto a table feels a force along +z); the weight and the inertia
+of the carried links are taken out (rotational inertia neglected in the torque).
+Finger contact forces (N, the magnitude of all contact forces on the finger link) are
+read per fingertip frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from stratgraph_cli.execute.mjcf import SimModel
+
+
+@dataclass
+class SensedState:
+    """The simulated world at time ``t`` (s), as the monitor sees it."""
+
+    t: float
+    q: np.ndarray  #: the robot's joint positions (rad or m), Robot.joint_names order
+    frames: dict[str, np.ndarray]  #: robot link or frame → world pose (4×4)
+    objects: dict[str, np.ndarray]  #: scene object → world pose (4×4)
+    forces: dict[str, np.ndarray]  #: wrench sensor → force (N, world axes) on what it carries
+    torques: dict[str, np.ndarray] = field(default_factory=dict)  #: wrench sensor → torque (N·m, world axes)
+    finger_forces: dict[str, float] = field(default_factory=dict)  #: fingertip frame → contact force (N)
+
+
+def _pose(rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, :3] = rotation.reshape(3, 3)
+    m[:3, 3] = position
+    return m
+
+
+class Senses:
+    """Reads :class:`SensedState` from the simulation of ``sim``."""
+
+    def __init__(self, sim: SimModel) -> None:
+        import mujoco
+
+        self._mujoco = mujoco
+        self.sim = sim
+        model = sim.model
+        self._masses = {name: model.body_mass[bodies].copy() for name, bodies in sim.sensor_bodies.items()}
+        self._acc6 = np.zeros(6)
+        self._finger_of_body = {body: tip for tip, body in sim.fingers.items()}
+        self._force6 = np.zeros(6)
+
+    def frame_pose(self, data, name: str) -> np.ndarray:
+        """World pose (4×4) of a robot link (a body) or robot.yaml frame (a site)."""
+        index = self.sim.frames[name]
+        if index >= 0:
+            return _pose(data.xmat[index], data.xpos[index])
+        site = -1 - index
+        return _pose(data.site_xmat[site], data.site_xpos[site])
+
+    def wrench(self, data, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Force (N) and torque (N·m about the sensor origin), world axes, that the
+        environment exerts on what sensor ``name`` carries: the sensor's reading less
+        what moving the carried links' masses takes (their weight and m·a, the model-based
+        compensation a force-controlled arm applies)."""
+        force_adr, torque_adr, site = self.sim.sensors[name]
+        rotation = data.site_xmat[site].reshape(3, 3)
+        # MuJoCo: the force the sensor's parent exerts on the carried bodies, site axes
+        measured = rotation @ data.sensordata[force_adr:force_adr + 3]
+        torque_measured = rotation @ data.sensordata[torque_adr:torque_adr + 3]
+        origin = data.site_xpos[site]
+        needed, needed_torque = np.zeros(3), np.zeros(3)
+        for body, mass in zip(self.sim.sensor_bodies[name], self._masses[name]):
+            if mass <= 0.0:
+                continue
+            self._mujoco.mj_objectAcceleration(self.sim.model, data, self._mujoco.mjtObj.mjOBJ_BODY, int(body),
+                                               self._acc6, 0)
+            f = mass * self._acc6[3:]  # the linear acceleration includes -g
+            needed += f
+            needed_torque += np.cross(data.xipos[body] - origin, f)
+        return needed - measured, needed_torque - torque_measured
+
+    def finger_forces(self, data) -> dict[str, float]:
+        """Contact force (N) on each finger link, by fingertip frame."""
+        out = {tip: 0.0 for tip in self.sim.fingers}
+        body_of_geom = self.sim.model.geom_bodyid
+        for k in range(data.ncon):
+            contact = data.contact[k]
+            for geom in (contact.geom1, contact.geom2):
+                tip = self._finger_of_body.get(int(body_of_geom[geom]))
+                if tip is not None:
+                    self._mujoco.mj_contactForce(self.sim.model, data, k, self._force6)
+                    out[tip] += float(np.linalg.norm(self._force6[:3]))
+        return out
+
+    def read(self, data, frames: tuple[str, ...] | None = None) -> SensedState:
+        """The state now; ``frames`` limits the robot frames read (default: all)."""
+        names = self.sim.frames if frames is None else frames
+        forces, torques = {}, {}
+        for name in self.sim.sensors:
+            forces[name], torques[name] = self.wrench(data, name)
+        return SensedState(
+            t=float(data.time), q=data.qpos[self.sim.qpos].copy(),
+            frames={name: self.frame_pose(data, name) for name in names},
+            objects={name: _pose(data.xmat[body], data.xpos[body]) for name, body in self.sim.objects.items()},
+            forces=forces, torques=torques, finger_forces=self.finger_forces(data))
