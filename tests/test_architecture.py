@@ -1,5 +1,5 @@
 """The import structure: layers point down only, planning and verify are independent,
-commands build strategies and worlds through the pipeline, and no module imports itself
+commands reach the other parts only through the pipeline and the parts' facades, and no module imports itself
 back through others (docs/architecture.md). Checked with import-linter's ``lint-imports``
 on the contract in pyproject.toml, and shown to fail on a copy of the package with a
 back edge put in."""
@@ -58,12 +58,24 @@ def test_the_contract_fails_when_planning_reaches_the_verifier(copy_of_the_packa
     assert done.returncode != 0 and "the planner and its judge are independent BROKEN" in done.stdout
 
 
-def test_the_contract_fails_when_a_command_lowers_a_strategy_itself(copy_of_the_package):
+CLI_CONTRACT = "commands reach the parts through the pipeline and the facades"
+
+
+@pytest.mark.parametrize("module", ["stratgraph_cli.model.lower", "stratgraph_cli.lang.compiler",
+                                    "stratgraph_cli.world.scene", "stratgraph_cli.planning.planner"])
+def test_the_contract_fails_when_a_command_goes_past_the_pipeline(copy_of_the_package, module):
     plan = copy_of_the_package / "stratgraph_cli" / "cli" / "plan.py"
-    plan.write_text(plan.read_text() + "\n\ndef _by_hand():\n    from stratgraph_cli.model.lower import lower\n")
+    plan.write_text(plan.read_text() + f"\n\ndef _by_hand():\n    import {module}  # noqa\n")
     done = lint_imports(copy_of_the_package)
     assert done.returncode != 0
-    assert "commands build strategies, tasks and worlds through the pipeline BROKEN" in done.stdout
+    assert f"{CLI_CONTRACT} BROKEN" in done.stdout and f"stratgraph_cli.cli.plan -> {module}" in done.stdout
+
+
+def test_a_command_may_import_the_facade_of_the_part_it_drives(copy_of_the_package):
+    plan = copy_of_the_package / "stratgraph_cli" / "cli" / "plan.py"
+    plan.write_text(plan.read_text() + "\n\ndef _facades():\n    from stratgraph_cli.verify import render  # noqa\n"
+                    "    from stratgraph_cli.formats.trajectory import load_trajectory  # noqa\n")
+    assert lint_imports(copy_of_the_package).returncode == 0
 
 
 def test_no_module_imports_itself_back_through_others():

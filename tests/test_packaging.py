@@ -74,7 +74,7 @@ def test_the_installed_package_uses_its_own_data(installed):
 
 @pytest.mark.parametrize("args", [
     ["check", "{data}/library"],
-    ["lower", "{data}/library/strategies/pour_in.sg", "--json"],
+    ["lower", "{data}/library/strategies/pour_in.sg", "--format", "json"],
     ["robot", "check", "kuka-schunk"],
     ["scene", "check", "{data}/scenes/kitchen_pour.yaml", "--robot", "kuka-schunk"],
 ])

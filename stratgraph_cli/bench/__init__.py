@@ -9,10 +9,19 @@ an :class:`Executor` (``LocalExecutor(workers)``) runs :func:`run_job` on them;
 from stratgraph_cli.bench.executor import Interrupted, LocalExecutor
 from stratgraph_cli.bench.experiment import Experiment, PaperNumbers, load_experiment, resolve_experiments
 from stratgraph_cli.bench.jobs import make_jobs
+from stratgraph_cli.bench.judge import refutation
+from stratgraph_cli.bench.manifest import load_manifest
+from stratgraph_cli.bench.plot import plot_times
+from stratgraph_cli.bench.progress import BenchProgress
 from stratgraph_cli.bench.report import Summary, document, machine_info, results_table, summarise
+from stratgraph_cli.bench.results import read_results
 from stratgraph_cli.bench.runs import run_job
+from stratgraph_cli.bench.sitting import make_executor, markdown_report, plan_runs, report_of, run_all, run_sitting
+from stratgraph_cli.peers.ompl import require_ompl
 from stratgraph_cli.planning.protocol import Executor, Job, RunResult
 
-__all__ = ["Executor", "Experiment", "Interrupted", "Job", "LocalExecutor", "PaperNumbers", "RunResult",
-           "Summary", "document", "load_experiment", "machine_info", "make_jobs", "resolve_experiments",
-           "results_table", "run_job", "summarise"]
+# The commands (stratgraph_cli.cli) import the bench through this package only (docs/architecture.md).
+__all__ = ["BenchProgress", "Executor", "Experiment", "Interrupted", "Job", "LocalExecutor", "PaperNumbers",
+           "RunResult", "Summary", "document", "load_experiment", "load_manifest", "machine_info", "make_executor",
+           "make_jobs", "markdown_report", "plan_runs", "plot_times", "read_results", "refutation", "report_of",
+           "require_ompl", "resolve_experiments", "results_table", "run_all", "run_job", "run_sitting", "summarise"]

@@ -29,6 +29,9 @@ class StratgraphGroup(TyperGroup):
     """Top-level command group that turns stratgraph errors into exit codes."""
 
     def invoke(self, ctx: typer.Context):
+        from stratgraph_cli.cli.progress import set_verbosity
+
+        set_verbosity()  # -q and -v are the running command's, never a previous one's
         try:
             return super().invoke(ctx)
         except InputError as exc:

@@ -9,6 +9,8 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
+from stratgraph_cli.cli.options import TextOrJson, deprecated, format_option, hidden_option, output_option, \
+    quiet_option, report_format, seed_option, timeout_option
 from stratgraph_cli.errors import InputError, JobFailed
 
 EXIT_INTERRUPTED = 130
@@ -22,16 +24,19 @@ def bench(
                                                         "default: every table and generalisation row."),
     runs: int | None = typer.Option(None, "--runs", help="Runs per experiment and planner (default: the experiment's)."),
     jobs: int = typer.Option(1, "--jobs", help="Parallel worker processes (local pool)."),
-    timeout: float | None = typer.Option(None, "--timeout", help="Seconds per run (default: the experiment's)."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the first run; run k uses seed + k."),
-    json_out: Path | None = typer.Option(None, "--json", help="Write every run, the summary and the machine as JSON."),
+    timeout: float | None = timeout_option(None, "Seconds per run (default: the experiment's)."),
+    seed: int = seed_option("Seed of the first run; run k uses seed + k."),
+    output: Path | None = output_option("Write the report to this file: every run, the summary and the machine "
+                                        "(JSON unless --format text)."),
+    output_format: TextOrJson | None = format_option("text or json: of -o's file (default: json), or on stdout "
+                                                     "without -o (default: text, the table)."),
     plot: Path | None = typer.Option(None, "--plot", help="Write a PNG of the time distributions (needs matplotlib)."),
     markdown: Path | None = typer.Option(None, "--markdown", help="Write the table as Markdown."),
     peer: list[str] = typer.Option([], "--peer", help="Also run a peer planner on single-arc problems: ompl."),
     ompl_range: float | None = typer.Option(None, "--ompl-range", help="RRTConnect range (rad) of the OMPL peer "
                                                                        "(default: OMPL's automatic range)."),
     results_file: Path | None = typer.Option(None, "--results", help="JSON Lines file every finished run is appended "
-                                             "to (default: beside --json as .jsonl, else bench-results.jsonl)."),
+                                             "to (default: beside -o as .jsonl, else bench-results.jsonl)."),
     resume: Path | None = typer.Option(None, "--resume", help="Continue the results file FILE: skip the runs it "
                                        "holds for the same experiment contents, append the rest (no experiments "
                                        "named: the recorded sitting's experiments and options)."),
@@ -41,6 +46,8 @@ def bench(
                                          "(tcp://HOST:8786; needs stratgraph[cluster])."),
     cluster: str | None = typer.Option(None, "--cluster", help="Start a local Dask cluster: local:N "
                                        "(N worker processes; needs stratgraph[cluster])."),
+    quiet: bool = quiet_option(),
+    old_json: Path | None = hidden_option("--json"),
 ) -> None:
     """Run TDCSP-RRT and the plain RRT baseline on each experiment; print Table II.
 
@@ -50,28 +57,32 @@ def bench(
     rates), 1 when a run crashed or the cluster was lost, 2 bad input, 130 interrupted
     (the results so far are printed and written).
     """
+    from stratgraph_cli.cli.progress import say, set_verbosity
+
+    set_verbosity(quiet)
+    output = deprecated(output, old_json, "--json FILE", "-o/--output FILE")
+    chosen = report_format(output_format, output, default="json" if output is not None else "text")
     if report is not None:
         if experiments or resume or scheduler or cluster or results_file:
             raise InputError("--report FILE makes the report of a results file: it takes no experiments and no "
                              "--resume, --results, --scheduler or --cluster")
-        _check_writable([p for p in (json_out, markdown, plot) if p is not None])
-        _report(report, json_out, markdown, plot, interrupted=False)
+        _check_writable([p for p in (output, markdown, plot) if p is not None])
+        _report(report, output, chosen, markdown, plot, interrupted=False)
         return
     if resume is not None and not experiments:  # continue the recorded sitting as it was asked for
         runs, timeout, seed, peer, ompl_range, experiments = _recorded(resume, runs, timeout, seed, peer, ompl_range)
     _validate(runs, jobs, timeout, ompl_range, peer)
     if resume is not None and results_file is not None and resume != results_file:
         raise InputError("--resume FILE appends to FILE: leave out --results or give the same file")
-    results_path = resume or results_file or (json_out.with_suffix(".jsonl") if json_out else DEFAULT_RESULTS)
+    results_path = resume or results_file or (output.with_suffix(".jsonl") if output else DEFAULT_RESULTS)
     if resume is not None and not resume.is_file():
         raise InputError(f"--resume {resume}: no such results file")
-    _check_writable([p for p in (json_out, markdown, plot, results_path) if p is not None])
+    _check_writable([p for p in (output, markdown, plot, results_path) if p is not None])
     if plot is not None:
         _require_matplotlib(plot)
 
-    from stratgraph_cli.bench import Interrupted, make_jobs, resolve_experiments
-    from stratgraph_cli.bench.progress import BenchProgress
-    from stratgraph_cli.bench.sitting import make_executor, plan_runs, run_sitting
+    from stratgraph_cli.bench import BenchProgress, Interrupted, make_executor, make_jobs, plan_runs, \
+        resolve_experiments, run_sitting
 
     selectors = [str(Path(e).resolve()) if Path(e).suffix in (".yaml", ".yml") else e for e in experiments or []]
     chosen = resolve_experiments(selectors)
@@ -87,10 +98,11 @@ def bench(
     fresh: list = []
     try:
         if scheduler or cluster:
-            typer.echo(f"Dask: {scheduler or cluster}, dashboard: {executor.dashboard_link or 'none'}", err=True)
+            say(f"Dask: {scheduler or cluster}, dashboard: {executor.dashboard_link or 'none'}")
         done_before = _already_done(resume, planned)
-        typer.echo(f"results: {results_path} ({done_before} of {len(planned)} runs there already)", err=True)
-        with BenchProgress(len(planned), done_before) as progress:
+        say(f"results: {results_path} ({done_before} of {len(planned)} runs there already)")
+        quiet_progress = {"terminal": False, "echo": lambda line: None} if quiet else {}
+        with BenchProgress(len(planned), done_before, **quiet_progress) as progress:
             def on_result(index, result) -> None:
                 fresh.append(result)
                 progress(index, result)
@@ -108,7 +120,7 @@ def bench(
     bad_input = [r for r in fresh if r.status == "input"]
     if bad_input:
         raise InputError(bad_input[0].reason)
-    _report(results_path, json_out, markdown, plot, interrupted=interrupted)
+    _report(results_path, output, chosen, markdown, plot, interrupted=interrupted)
     crashed = [r for r in fresh if r.status == "crash"]
     if interrupted:
         typer.echo(f"continue with: stratgraph bench --resume {results_path}", err=True)
@@ -133,14 +145,14 @@ def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
         if name not in PEERS:
             raise InputError(f"--peer: expected one of {', '.join(PEERS)}, got {name!r}")
     if "ompl" in peer:
-        from stratgraph_cli.peers.ompl import require_ompl
+        from stratgraph_cli.bench import require_ompl
 
         require_ompl()
 
 
 def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
     """The options of the sitting recorded in ``resume``, where the command line gives none."""
-    from stratgraph_cli.bench.results import read_results
+    from stratgraph_cli.bench import read_results
 
     stored = read_results(resume).settings
     if "selectors" not in stored:
@@ -153,46 +165,52 @@ def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
 def _already_done(resume: Path | None, planned) -> int:
     if resume is None:
         return 0
-    from stratgraph_cli.bench.results import read_results
+    from stratgraph_cli.bench import read_results
 
     held = read_results(resume).runs
     return sum(1 for p in planned if p.key in held)
 
 
-def _report(results_path: Path, json_out: Path | None, markdown: Path | None, plot: Path | None,
+def _report(results_path: Path, output: Path | None, chosen: str, markdown: Path | None, plot: Path | None,
             interrupted: bool) -> None:
-    """The table on stdout and the files asked for, from the results file."""
+    """The report of the results file: the table on stdout (or, ``--format json`` without
+    ``-o``, the JSON document), ``-o``'s file in the format chosen, the Markdown and the plot."""
+    import io
     import json
 
     from rich.console import Console
 
-    from stratgraph_cli.bench import document, results_table
-    from stratgraph_cli.bench.sitting import markdown_report, report_of
+    from stratgraph_cli.bench import document, markdown_report, plot_times, report_of, results_table
+    from stratgraph_cli.cli.options import emit
+    from stratgraph_cli.cli.progress import say
     from stratgraph_cli.files import write_atomic
 
-    chosen, results, settings, done, planned = report_of(results_path)
+    chosen_experiments, results, settings, done, planned = report_of(results_path)
     complete = done >= planned
-    out = Console() if sys.stdout.isatty() else Console(width=200)
     title = "stratgraph bench (measured; the paper's numbers in parentheses)"
     if not complete:
         title += f": {'interrupted, ' if interrupted else ''}incomplete, {done} of {planned} runs"
-    out.print(results_table(chosen, results, title=title))
+    table = results_table(chosen_experiments, results, title=title)
+    settings = {**settings, "results_file": str(results_path), "runs_planned": planned, "runs_done": done}
+    doc = json.dumps(document(chosen_experiments, results, settings, complete=complete), indent=1)
+    if output is not None or chosen == "text":
+        out = Console() if sys.stdout.isatty() else Console(width=200)
+        out.print(table)
     for r in results:
         if r.status == "crash":
             typer.echo(f"crash: {r.experiment} {r.planner} seed {r.seed}: {r.reason}", err=True)
-    if json_out is not None:
-        settings = {**settings, "results_file": str(results_path), "runs_planned": planned, "runs_done": done}
-        doc = document(chosen, results, settings, complete=complete)
-        write_atomic(json_out, json.dumps(doc, indent=1) + "\n")
-        typer.echo(f"written {json_out}", err=True)
+    if chosen == "json":
+        emit(doc, output)
+    elif output is not None:
+        text = io.StringIO()
+        Console(file=text, width=200).print(table)
+        emit(text.getvalue(), output)
     if markdown is not None:
-        write_atomic(markdown, markdown_report(chosen, results, done, planned, results_path))
-        typer.echo(f"written {markdown}", err=True)
+        write_atomic(markdown, markdown_report(chosen_experiments, results, done, planned, results_path))
+        say(f"wrote {markdown}")
     if plot is not None and results:
-        from stratgraph_cli.bench.plot import plot_times
-
-        plot_times(chosen, results, plot)
-        typer.echo(f"written {plot}", err=True)
+        plot_times(chosen_experiments, results, plot)
+        say(f"wrote {plot}")
 
 
 def _check_writable(paths: list[Path]) -> None:

@@ -1,4 +1,4 @@
-"""``stratgraph export TRAJ.json -o OUT``: a trajectory as CSV, MCAP or a 3-D HTML animation.
+"""``stratgraph export TRAJ.json [FILE.sg] -o OUT``: a trajectory as CSV, MCAP or a 3-D HTML animation.
 
 The format follows the suffix of OUT; exit 2 for an unknown suffix (the message lists
 the supported ones) or unreadable input.
@@ -11,6 +11,8 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
+from stratgraph_cli.cli.options import deprecated, hidden_option, name_option, output_option, quiet_option, \
+    robot_option, scene_option
 from stratgraph_cli.errors import InputError
 
 FORMATS = {".csv": "time and one column per joint",
@@ -21,15 +23,21 @@ FORMATS = {".csv": "time and one column per joint",
 @app.command()
 def export(
     source: Path = typer.Argument(..., help="Trajectory JSON (from stratgraph plan)."),
-    output: Path = typer.Option(..., "-o", "--output", help="Output file: .csv, .mcap or .html."),
-    robot: str | None = typer.Option(None, "--robot", help="Robot name or robot.yaml (default: the trajectory's)."),
-    scene: Path | None = typer.Option(None, "--scene", help="Scene YAML (default: the trajectory's, else the robot's)."),
-    strategy: Path | None = typer.Option(None, "--strategy", help="Strategy source (.sg): draws active regions (.html)."),
-    name: str | None = typer.Option(None, "--name", help="Strategy in that file (default: the trajectory's)."),
+    strategy: Path | None = typer.Argument(None, show_default=False,
+                                           help="Strategy source (.sg): draws active regions and the graph (.html)."),
+    output: Path = output_option("Output file: .csv, .mcap or .html.", required=True),
+    robot: str | None = robot_option("Robot name or robot.yaml (default: the trajectory's)."),
+    scene: Path | None = scene_option("Scene YAML (default: the trajectory's, else the robot's)."),
+    name: str | None = name_option("Strategy in that file (default: the trajectory's)."),
+    quiet: bool = quiet_option(),
+    old_strategy: Path | None = hidden_option("--strategy"),
 ) -> None:
     """Export a trajectory: .csv (joint columns), .mcap (joint states, object poses), .html (3-D animation)."""
+    from stratgraph_cli.cli.progress import say, set_verbosity
     from stratgraph_cli.formats.trajectory import load_trajectory
 
+    set_verbosity(quiet)
+    strategy = deprecated(strategy, old_strategy, "--strategy FILE", "the STRATEGY argument (export SOURCE FILE.sg)")
     suffix = output.suffix.lower()
     if suffix not in FORMATS:
         supported = "; ".join(f"{s} ({what})" for s, what in FORMATS.items())
@@ -56,4 +64,4 @@ def export(
                 loaded = Strategy.load(strategy, Strategy.defined_in(strategy, name, trajectory.strategy))
                 tdcsp, graph = loaded.lower(), loaded.graph
             export_html(trajectory, loaded_robot, loaded_scene, output, tdcsp, graph)
-    typer.echo(f"wrote {output}", err=True)
+    say(f"wrote {output}")

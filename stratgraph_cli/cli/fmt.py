@@ -14,29 +14,20 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import EXIT_FAILED, app
-from stratgraph_cli.errors import LanguageError
+from stratgraph_cli.cli.options import quiet_option
 
 STDIN = "-"
 
 
-def _report(diagnostics, path: str, text: str) -> None:
-    from stratgraph_cli.cli.check import OutputFormat, render_diagnostics
-    typer.echo(render_diagnostics(diagnostics, OutputFormat.text, {path: text}), err=True)
-
-
 def _format(raw: bytes, path: str) -> tuple[str, str | None]:
     """(source text, formatted text or None when it does not parse; diagnostics printed)."""
-    from stratgraph_cli.lang.compiler import decode_source
-    from stratgraph_cli.lang.formatter import format_source
-    text, diagnostics = decode_source(raw, path)
+    from stratgraph_cli.cli.check import render_diagnostics
+    from stratgraph_cli.pipeline import format_file
+
+    text, formatted, diagnostics = format_file(raw, path)
     if diagnostics:
-        _report(diagnostics, path, text)
-        return text, None
-    try:
-        return text, format_source(text, path)
-    except LanguageError as exc:
-        _report(exc.diagnostics, path, text)
-        return text, None
+        typer.echo(render_diagnostics(diagnostics, "text", {path: text}), err=True)
+    return text, formatted
 
 
 @app.command()
@@ -44,10 +35,14 @@ def fmt(
     paths: list[str] = typer.Argument(..., help="Strategy files or folders; '-' reads standard input."),
     check: bool = typer.Option(False, "--check", help="Write nothing; exit 1 if a file would change."),
     diff: bool = typer.Option(False, "--diff", help="Print a unified diff instead of writing."),
+    quiet: bool = quiet_option(),
 ) -> None:
     """Format strategy files in place in the one canonical layout, keeping comments."""
-    from stratgraph_cli.cli.check import collect_files
+    from stratgraph_cli.cli.progress import say, set_verbosity
     from stratgraph_cli.files import write_atomic
+    from stratgraph_cli.pipeline import collect_files
+
+    set_verbosity(quiet)
     failed = False
     if STDIN in paths:
         if len(paths) > 1:
@@ -83,10 +78,10 @@ def fmt(
             typer.echo("".join(difflib.unified_diff(text.splitlines(True), formatted.splitlines(True),
                                                     str(path), f"{path} (formatted)")), nl=False)
         if check:
-            typer.echo(f"would reformat {path}", err=True)
+            say(f"would reformat {path}")
         elif not diff:
             write_atomic(path, formatted)
-            typer.echo(f"reformatted {path}", err=True)
+            say(f"reformatted {path}")
     if check and changed:
         failed = True
     if failed:

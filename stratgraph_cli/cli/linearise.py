@@ -13,52 +13,28 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-
-
-def describe(pieces: list[StrategyGraph], cuts: list[str], subgoals: list[str], name: str) -> str:
-    """Text listing of the pieces: their ends, windows, arcs and constraints."""
-    from stratgraph_cli.model.graph import StrategyGraph
-    from stratgraph_cli.model.render import format_constraint, format_intervals
-    where = f" at subgoal(s) {', '.join(subgoals)}" if subgoals else " (no subgoals)"
-    inside = [c for c in cuts if c not in subgoals]
-    if inside:
-        where += f"; cut node(s) without constraints inside a piece: {', '.join(inside)}"
-    lines = [f"{name}: {len(pieces)} piece(s){where}"]
-    for number, piece in enumerate(pieces, start=1):
-        lines.append(f"piece {number}: {piece.start} -> {piece.target}")
-        for node in piece.nodes.values():
-            if node.window is not None or node.constraints:
-                window = f" at {format_intervals(node.window)}" if node.window is not None else ""
-                lines.append(f"  node {node.name}{window}")
-                lines.extend(f"    {format_constraint(c)}" for c in node.constraints)
-        for arc in piece.arcs:
-            body = f"{arc.call.strategy}(...)" if arc.call else format_intervals(arc.intervals)
-            lines.append(f"  {arc.source} -> {arc.target} {body}")
-            lines.extend(f"    {format_constraint(c)}" for c in arc.constraints)
-        for c in piece.conditional_arcs:
-            lines.append(f"  cond {c.source} -> {c.target} priority {c.priority}")
-    return "\n".join(lines)
+from stratgraph_cli.cli.options import TextOrJson, deprecated, emit, format_option, hidden_option, name_option, \
+    output_option, quiet_option, report_format
 
 
 @app.command()
 def linearise(
     file: Path = typer.Argument(..., help="Strategy file (.sg)."),
-    strategy: str | None = typer.Option(None, "--strategy", help="Strategy to linearise (default: the file's last)."),
-    as_json: bool = typer.Option(False, "--json", help="Print JSON instead of text."),
+    name: str | None = name_option("Strategy to linearise (default: the file's last)."),
+    output_format: TextOrJson | None = format_option("text, or json (format stratgraph.linearised/1); default: "
+                                                     "json when -o names a .json file, else text."),
+    output: Path | None = output_option("Write the pieces to this file instead of stdout."),
     no_expand: bool = typer.Option(False, "--no-expand", help="Cut the graph as written, without inlining sub-strategies."),
+    quiet: bool = quiet_option(),
+    old_strategy: str | None = hidden_option("--strategy"),
+    old_json: bool = hidden_option("--json", flag=True),
 ) -> None:
     """Print the pieces a plan is made of: the sub-graphs between consecutive subgoals."""
-    from stratgraph_cli.model.analysis import cut_nodes
-    from stratgraph_cli.model.linearise import graph_to_dict
-    from stratgraph_cli.pipeline import Strategy
+    from stratgraph_cli.cli.progress import set_verbosity
+    from stratgraph_cli.pipeline import Linearised, Strategy
 
-    loaded = Strategy.load(file, strategy)
-    graph = loaded.written if no_expand else loaded.graph
-    cuts = cut_nodes(graph)
-    pieces = loaded.piece_graphs(expanded=not no_expand)
-    subgoals = [p.target for p in pieces[:-1]]
-    if as_json:
-        typer.echo(json.dumps({"format": "stratgraph.linearised/1", "strategy": graph.name, "cut_nodes": cuts,
-                               "subgoals": subgoals, "pieces": [graph_to_dict(p) for p in pieces]}, indent=2))
-    else:
-        typer.echo(describe(pieces, cuts, subgoals, graph.name))
+    set_verbosity(quiet)
+    name = deprecated(name, old_strategy, "--strategy", "-n/--name")
+    chosen = report_format(output_format, output, old_json)
+    pieces = Linearised(Strategy.load(file, name), expanded=not no_expand)
+    emit(json.dumps(pieces.document(), indent=2) if chosen == "json" else pieces.text(), output)

@@ -12,8 +12,10 @@ from stratgraph_cli.errors import InputError
 @app.command()
 def lsp() -> None:
     """Serve the Language Server Protocol over stdio (diagnostics, hover, definitions, outline, fmt, completion)."""
+    from stratgraph_cli.lsp import load_server
+
     try:
-        from stratgraph_cli.lsp.server import serve
+        serve = load_server()
     except ImportError as exc:
         raise InputError(f"the language server needs pygls ({exc.name} is missing): "
                          "pip install 'stratgraph[lsp]'") from None

@@ -1,4 +1,8 @@
-"""``stratgraph plan FILE.sg --robot NAME | --scene FILE``: plan a strategy into a trajectory (TDCSP-RRT)."""
+"""``stratgraph plan FILE.sg -r NAME | -s FILE``: plan a strategy into a trajectory (TDCSP-RRT).
+
+The scene's start configuration is checked first: outside the joint limits or in
+collision, the plan is refused at once (exit 2, the cause in one line).
+"""
 
 from __future__ import annotations
 
@@ -7,13 +11,24 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
+from stratgraph_cli.cli.options import deprecated, hidden_option, name_option, output_option, quiet_option, \
+    robot_option, scene_option, seed_option, timeout_option, verbose_option
 from stratgraph_cli.errors import InputError
 
 
 def _progress(status):
-    """A progress callback showing the current piece, iterations and tree sizes."""
+    """A progress callback showing the current piece, iterations and tree sizes (a line
+    with ``-v`` when a piece is started)."""
+    from stratgraph_cli.cli.progress import detail
+
+    started: list[tuple[str, str]] = []
+
     def report(search) -> None:
         forward, backward = search.trees
+        piece = (search.tdcsp.start, search.tdcsp.target)
+        if not started or started[-1] != piece:
+            started.append(piece)
+            detail(f"piece {len(started)}: {piece[0]} -> {piece[1]}")
         status.update(f"planning {search.tdcsp.strategy} ({search.tdcsp.start} -> {search.tdcsp.target}): "
                       f"{search.stats.iterations} iterations, trees {len(forward)} / {len(backward)}")
 
@@ -23,54 +38,60 @@ def _progress(status):
 @app.command()
 def plan(
     file: Path = typer.Argument(..., help="Strategy source (.sg)."),
-    robot: str | None = typer.Option(None, "--robot", help="Shipped robot name or path to a robot.yaml "
-                                                           "(default: the scene's robot: key)."),
-    strategy: str | None = typer.Option(None, "--strategy", help="Strategy to plan (default: the file's last)."),
-    scene: Path | None = typer.Option(None, "--scene", help="Scene YAML (default: the robot's default scene; "
-                                                            "with no --robot, the scene names the robot)."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the planner's random generator."),
-    timeout: float = typer.Option(60.0, "--timeout", help="Wall-time limit in seconds."),
+    robot: str | None = robot_option("Shipped robot name or path to a robot.yaml (default: the scene's robot: key)."),
+    name: str | None = name_option("Strategy to plan (default: the file's last)."),
+    scene: Path | None = scene_option("Scene YAML (default: the robot's default scene; with no --robot, the scene "
+                                      "names the robot)."),
+    seed: int = seed_option("Seed of the planner's random generator."),
+    timeout: float = timeout_option(60.0, "Wall-time limit in seconds."),
     planner: str = typer.Option("tdcsp-rrt", "--planner", help="tdcsp-rrt or rrt (the plain baseline)."),
-    output: Path | None = typer.Option(None, "-o", "--output", help="Trajectory JSON (default: <strategy>.traj.json)."),
+    output: Path | None = output_option("Trajectory JSON (default: <strategy>.traj.json)."),
+    quiet: bool = quiet_option(),
+    verbose: bool = verbose_option("A line as each piece is started; progress every second when not on a terminal."),
+    old_strategy: str | None = hidden_option("--strategy"),
 ) -> None:
     """Plan a strategy for a robot in a scene; write the trajectory JSON.
 
-    Exit 0 solved, 1 not solved within the timeout (with the reason), 2 bad input.
+    Exit 0 solved, 1 not solved within the timeout (with the reason), 2 bad input (a start
+    configuration outside the joint limits or in collision too).
     """
     from rich.console import Console
     from rich.table import Table
 
-    from stratgraph_cli.bench.judge import refutation
-    from stratgraph_cli.cli.progress import Status, say
+    from stratgraph_cli.bench import refutation
+    from stratgraph_cli.cli.progress import Status, say, set_verbosity, warn
     from stratgraph_cli.formats.trajectory import save_trajectory
     from stratgraph_cli.pipeline import Strategy, Task
     from stratgraph_cli.planning import PLANNERS
     from stratgraph_cli.planning import plan as run_plan
 
+    set_verbosity(quiet, verbose)
+    name = deprecated(name, old_strategy, "--strategy", "-n/--name")
     if planner not in PLANNERS:
         raise InputError(f"--planner: expected one of {', '.join(PLANNERS)}, got {planner!r}")
     if not timeout > 0:
         raise InputError(f"--timeout: expected a positive number of seconds, got {timeout}")
-    task = Task.create(Strategy.load(file, strategy, check_time=True), robot, scene)
+    task = Task.create(Strategy.load(file, name, check_time=True), robot, scene)
+    task.check_start()
     tdcsp, pieces = task.tdcsp, task.pieces
     say(f"planning {tdcsp.strategy} on {task.robot.name} in {task.scene.path.name} "
         f"({len(pieces)} piece{'s' if len(pieces) != 1 else ''}, {planner}, seed {seed})")
     with Status(f"planning {tdcsp.strategy}") as status:  # PlanningFailed → exit 1 with the reason
         trajectory = run_plan(tdcsp, task.robot, task.scene, seed=seed, timeout=timeout, planner=planner,
-                              pieces=pieces, progress=_progress(status), gate=refutation,
-                              warn=lambda m: say(f"warning: {m}"))
-    console = Console(stderr=True)
+                              pieces=pieces, progress=_progress(status), gate=refutation, warn=warn)
     out = output if output is not None else Path.cwd() / f"{tdcsp.strategy}.traj.json"
     save_trajectory(trajectory, out)
+    if quiet:
+        return
     table = Table(title=f"{tdcsp.strategy}: solved", show_header=False)
     info = trajectory.planner
     table.add_row("planning time", f"{info.wall_time:.2f} s")
     table.add_row("iterations", str(info.iterations))
     table.add_row("tree sizes", " / ".join(str(n) for n in info.tree_sizes) + " (forward / backward)")
     table.add_row("duration", f"{trajectory.duration:.2f} s, {len(trajectory.times)} samples")
-    for name, t in sorted(trajectory.node_times.items(), key=lambda item: item[1]):
-        table.add_row(f"node {name}", f"{t:.3f} s")
+    for node, t in sorted(trajectory.node_times.items(), key=lambda item: item[1]):
+        table.add_row(f"node {node}", f"{t:.3f} s")
     for b in trajectory.branches:
         table.add_row(f"branch {b.source} -> {b.target}", f"priority {b.priority}, {b.path.duration:.2f} s")
     table.add_row("written", str(out))
-    console.print(table)
+    Console(stderr=True).print(table)

@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
+from stratgraph_cli.cli.options import robot_option
 from stratgraph_cli.errors import JobFailed
 
 scene_app = typer.Typer(help="Validate scenes (objects, obstacles, start configuration).", no_args_is_help=True)
@@ -16,12 +17,12 @@ app.add_typer(scene_app, name="scene")
 @scene_app.command("check")
 def check(
     file: Path = typer.Argument(..., help="Scene YAML file."),
-    robot: str | None = typer.Option(None, "--robot", "-r", help="Robot name or robot.yaml (default: the scene's robot)."),
+    robot: str | None = robot_option("Robot name or robot.yaml (default: the scene's robot)."),
 ) -> None:
     """Load a scene for a robot; exit 1 if its start configuration is out of limits or in collision."""
-    from stratgraph_cli.world.scene import check_scene, load_scene
-    scene = load_scene(file, robot)
-    problems = check_scene(scene)
+    from stratgraph_cli.pipeline import load_scene_for, scene_problems
+    scene = load_scene_for(file, robot)
+    problems = scene_problems(scene)
     for problem in problems:
         typer.echo(f"{scene.path}: {problem}", err=True)
     if problems:

@@ -1,6 +1,6 @@
-"""``stratgraph verify TRAJ.json|RUN.mcap --strategy FILE.sg``: check a trajectory or a
-recording against a strategy (§VII eq. 3, §IX); a planned trajectory's branches
-(conditional arcs) are checked too, each on its own.
+"""``stratgraph verify TRAJ.json|RUN.mcap FILE.sg``: check a trajectory or a recording
+against a strategy (§VII eq. 3, §IX); a planned trajectory's branches (conditional arcs)
+are checked too, each on its own.
 
 Exit 0 consistent (the trajectory and every branch), 1 not consistent or unverified (a
 constraint the verifier cannot evaluate, e.g. a force; the report says why), 2 bad input.
@@ -14,55 +14,48 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
+from stratgraph_cli.cli.options import TextOrJson, deprecated, emit, format_option, hidden_option, name_option, \
+    output_option, quiet_option, report_format, robot_option, scene_option
 from stratgraph_cli.errors import InputError
-
-
-def pick_ups_from(metadata: dict[str, str], source: Path) -> list:
-    """The pick-ups recorded in an exported MCAP's ``stratgraph`` metadata."""
-    from stratgraph_cli.formats.trajectory import trajectory_from_dict
-
-    if not metadata.get("pick_ups"):
-        return []
-    try:
-        pick_ups = json.loads(metadata["pick_ups"])
-    except json.JSONDecodeError:
-        raise InputError(f"{source}: metadata pick_ups: not JSON") from None
-    stub = {"format": "stratgraph.trajectory/1", "robot": "-", "strategy": "-", "joint_names": ["-"],
-            "times": [0.0], "positions": [[0.0]], "planner": {"name": "-"}, "pick_ups": pick_ups}
-    return trajectory_from_dict(stub, f"{source} (metadata)").pick_ups
-
-
-def branch_reports(trajectory, task, resolution: float, source: Path) -> list[tuple[object, object]]:
-    """(branch, report) for every conditional-arc branch of a planned ``trajectory`` of
-    ``task``: :func:`stratgraph_cli.verify.verify_branches` (each branch on its own, against
-    the strategy's meaning of taking the arc, derived by the verifier)."""
-    from stratgraph_cli.verify import verify_branches
-
-    return verify_branches(trajectory, task.strategy.graph, task.robot, task.scene, resolution, str(source))
 
 
 @app.command()
 def verify(
     source: Path = typer.Argument(..., help="Trajectory JSON or recorded run / demonstration (.mcap)."),
-    strategy: Path = typer.Option(..., "--strategy", help="Strategy source (.sg)."),
-    name: str | None = typer.Option(None, "--name", help="Strategy in the file (default: the input's, else the last)."),
-    robot: str | None = typer.Option(None, "--robot", help="Robot name or robot.yaml (default: the input's)."),
-    scene: Path | None = typer.Option(None, "--scene", help="Scene YAML (default: the input's, else the robot's)."),
+    strategy: Path | None = typer.Argument(None, show_default=False,
+                                           help="Strategy source (.sg).  [required]"),
+    name: str | None = name_option("Strategy in the file (default: the input's, else the last)."),
+    robot: str | None = robot_option("Robot name or robot.yaml (default: the input's)."),
+    scene: Path | None = scene_option("Scene YAML (default: the input's, else the robot's)."),
     maps: list[str] = typer.Option([], "--map", help="TOPIC=OBJECT or FRAME=OBJECT for MCAP input (as in learn)."),
     map_file: Path | None = typer.Option(None, "--map-file", help="YAML mapping of topics/frames to objects."),
     resolution: float = typer.Option(0.005, "--resolution", help="Grid step in seconds (default 5 ms)."),
-    as_json: bool = typer.Option(False, "--json", help="Print the report as JSON on stdout."),
+    output_format: TextOrJson | None = format_option("text or json; default: json when -o names a .json file, "
+                                                     "else text."),
+    output: Path | None = output_option("Write the report to this file instead of stdout."),
+    quiet: bool = quiet_option(),
+    old_strategy: Path | None = hidden_option("--strategy"),
+    old_json: bool = hidden_option("--json", flag=True),
 ) -> None:
     """Verify a trajectory or recording against a strategy: constraints, limits, collisions, node times.
 
     A planned trajectory's branches (conditional arcs) are verified too, each on its own.
     Exit 0 consistent (trajectory and branches), 1 not consistent or unverified, 2 bad input.
     """
+    import io
+
     from rich.console import Console
 
-    from stratgraph_cli.pipeline import Strategy, Task, load_world
-    from stratgraph_cli.verify import render, verify_recording, verify_trajectory
+    from stratgraph_cli.cli.progress import set_verbosity
+    from stratgraph_cli.pipeline import RecordedTask, Task
+    from stratgraph_cli.verify import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata, render, \
+        verify_branches, verify_recording, verify_trajectory
 
+    set_verbosity(quiet)
+    strategy = deprecated(strategy, old_strategy, "--strategy FILE", "the STRATEGY argument (verify SOURCE FILE.sg)")
+    if strategy is None:
+        raise InputError("verify: give the strategy file: stratgraph verify SOURCE FILE.sg")
+    chosen = report_format(output_format, output, old_json)
     if not resolution > 0:
         raise InputError(f"--resolution: expected a positive number of seconds, got {resolution}")
     suffix = source.suffix.lower()
@@ -72,38 +65,31 @@ def verify(
         trajectory = load_trajectory(source)
         task = Task.for_trajectory(trajectory, strategy, name=name, robot=robot, scene=scene, source=source)
         report = verify_trajectory(trajectory, task.tdcsp, task.robot, task.scene, resolution, str(source))
-        branches = branch_reports(trajectory, task, resolution, source)
+        branches = verify_branches(trajectory, task.strategy.graph, task.robot, task.scene, resolution, str(source))
     elif suffix == ".mcap":
-        from stratgraph_cli.formats.mcap_reader import read_recording
         from stratgraph_cli.formats.subjects import parse_mapping
-        from stratgraph_cli.kb import load_knowledge_base
-        from stratgraph_cli.verify.verifier import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata
 
-        metadata = recording_metadata(source)
         mapping = parse_mapping(maps, map_file)
         mapping.setdefault(JOINT_STATES_TOPIC, JOINT_STATES_SUBJECT)
-        recording = read_recording(source, mapping)
-        tdcsp = Strategy.load(strategy, Strategy.defined_in(strategy, name, metadata.get("strategy"))).lower()
-        robot_name = robot or metadata.get("robot")
-        loaded_robot = loaded_scene = bindings = None
-        if robot_name is not None:
-            loaded_robot, loaded_scene = load_world(robot_name, scene or metadata.get("scene"), source)
-        if scene is not None:  # a scene given for a demonstration binds parameters to recorded subjects
-            bindings = (loaded_scene or load_world(scene=scene)[1]).bindings
-        report = verify_recording(recording, tdcsp, load_knowledge_base(), loaded_robot, loaded_scene,
-                                  resolution, str(source), bindings, pick_ups_from(metadata, source))
+        run = RecordedTask.load(source, strategy, recording_metadata(source), mapping, name=name, robot=robot,
+                                scene=scene)
+        report = verify_recording(run.recording, run.tdcsp, run.kb, run.robot, run.scene, resolution, str(source),
+                                  run.bindings, run.pick_ups)
         branches = []
     else:
         raise InputError(f"{source}: expected a trajectory (.json) or a recording (.mcap)")
-    if as_json:
+    if chosen == "json":
         document = report.to_dict()
         if branches:
             document["branches"] = [{"source": b.source, "target": b.target, "priority": b.priority,
                                      "consistent": r.consistent, "report": r.to_dict()} for b, r in branches]
-        typer.echo(json.dumps(document, indent=1))
+        emit(json.dumps(document, indent=1), output)
     else:
-        console = Console()
+        text = io.StringIO() if output is not None else None
+        console = Console(file=text, width=160) if text is not None else Console()
         render(report, console)
         for _, branch_report in branches:
             render(branch_report, console)
+        if text is not None:
+            emit(text.getvalue(), output)
     raise typer.Exit(max([report.exit_code, *(r.exit_code for _, r in branches)]))

@@ -7,37 +7,23 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.errors import InputError
+from stratgraph_cli.cli.options import deprecated, hidden_option, output_option, robot_option, scene_option
 
 
 @app.command()
 def view(
-    robot: str | None = typer.Option(None, "--robot", "-r",
-                                     help="Robot name or robot.yaml path (default: the scene's robot)."),
-    scene_file: Path | None = typer.Option(None, "--scene", "-s",
-                                           help="Scene YAML (default: the robot's default scene, if it has one)."),
-    config: str | None = typer.Option(None, "--config", "-q",
+    robot: str | None = robot_option("Robot name or robot.yaml path (default: the scene's robot)."),
+    scene_file: Path | None = scene_option("Scene YAML (default: the robot's default scene, if it has one)."),
+    config: str | None = typer.Option(None, "-c", "--config", metavar="NAME",
                                       help="Named configuration (default: the scene's start, else home, else zeros)."),
-    output: Path = typer.Option(..., "--output", "-o", help="HTML file to write."),
+    output: Path = output_option("HTML file to write.", required=True),
+    old_config: str | None = hidden_option("-q"),
 ) -> None:
     """Draw the robot's and the scene's collision primitives in 3-D (drag to orbit)."""
+    from stratgraph_cli.cli.progress import say
     from stratgraph_cli.files import write_atomic
-    from stratgraph_cli.pipeline import load_world
-    from stratgraph_cli.world import load_robot
-    from stratgraph_cli.world.viewer import render_html
+    from stratgraph_cli.pipeline import view_page
 
-    if robot is None and scene_file is None:
-        raise InputError("view: give --robot NAME, or --scene FILE of a scene that names its robot")
-    loaded = load_robot(robot) if robot is not None else None
-    if scene_file is None and loaded.description.default_scene is None:
-        scene = None  # a robot without a default scene is drawn alone
-    else:
-        loaded, scene = load_world(loaded, scene_file)
-    if config is not None:
-        q = loaded.configuration(config)
-    elif scene is not None:
-        q = scene.start
-    else:
-        q = loaded.configuration("home") if "home" in loaded.configurations else loaded.configuration_from({})
-    write_atomic(output, render_html(loaded, q, scene))
-    typer.echo(f"wrote {output}")
+    config = deprecated(config, old_config, "-q NAME", "-c/--config NAME")
+    write_atomic(output, view_page(robot, scene_file, config))
+    say(f"wrote {output}")

@@ -110,6 +110,16 @@ class Task:
         """Strategy parameter → scene object (SceneError when one is unbound)."""
         return self.scene.bind_for(self.tdcsp.parameters) if self.tdcsp.parameters else {}
 
+    def check_start(self) -> None:
+        """InputError naming the first problem of the scene's start configuration (outside
+        the joint limits or in collision), so a plan is refused before any search."""
+        from stratgraph_cli.world.scene import check_scene
+
+        problems = check_scene(self.scene)
+        if problems:
+            more = f" (and {len(problems) - 1} more; see stratgraph scene check)" if len(problems) > 1 else ""
+            raise InputError(f"{self.scene.path}: {problems[0]}{more}")
+
     @property
     def collision_world(self) -> "CollisionWorld":
         """The coal collision world of the robot in the scene (built once by the scene)."""

@@ -73,7 +73,7 @@ def test_a_run_written_twice_counts_once(tmp_path):
 
 def test_unwritable_outputs_are_found_before_any_run(write_experiment, tmp_path):
     started = time.monotonic()
-    result = run("bench", write_experiment(GOOD), "--json", tmp_path / "no" / "such" / "b.json")
+    result = run("bench", write_experiment(GOOD), "-o", tmp_path / "no" / "such" / "b.json")
     assert result.exit_code == 2 and "cannot write" in result.output and "no folder" in result.output
     assert not (tmp_path / "no").exists() and time.monotonic() - started < 5.0
     (tmp_path / "md").mkdir()

@@ -13,6 +13,7 @@ from stratgraph_cli.planning.protocol import Job
 from bench_data import GOOD, run
 
 RUN_FIELDS = {"experiment", "planner", "seed", "time", "iterations", "solved", "verified", "reason", "status",
+              "cold", "load_time", "judge_time",
               "cpu_time", "nodes", "path_length"}
 
 
@@ -20,10 +21,10 @@ def test_a_tiny_bench_run_writes_json_with_every_field_and_a_png(write_experimen
     pytest.importorskip("matplotlib")
     path = write_experiment(GOOD)
     out, png, md = tmp_path / "bench.json", tmp_path / "bench.png", tmp_path / "bench.md"
-    result = run("bench", path, "--runs", "1", "--timeout", "10", "--json", out, "--plot", png, "--markdown", md)
+    result = run("bench", path, "--runs", "1", "--timeout", "10", "-o", out, "--plot", png, "--markdown", md)
     assert result.exit_code == 0, result.output
     doc = json.loads(out.read_text())
-    assert doc["format"] == "stratgraph.bench/1" and doc["complete"] is True
+    assert doc["format"] == "stratgraph.bench/2" and doc["complete"] is True
     assert set(doc["machine"]) >= {"cpu", "cores", "python", "packages"}
     assert doc["machine"]["packages"]["numpy"] and doc["machine"]["cores"] >= 1
     (only,) = doc["runs"]

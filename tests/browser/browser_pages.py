@@ -96,5 +96,5 @@ def plan_and_export(folder: Path, strategy: str, scene: str, seed: int = 0) -> t
     page = folder / (Path(strategy).stem + ".html")
     stratgraph("plan", str(source), "--scene", str(ROOT / "examples" / "scenes" / scene), "--seed", str(seed),
                "-o", str(trajectory), cwd=folder)
-    stratgraph("export", str(trajectory), "-o", str(page), "--strategy", str(source), cwd=folder)
+    stratgraph("export", str(trajectory), str(source), "-o", str(page), cwd=folder)
     return trajectory, page

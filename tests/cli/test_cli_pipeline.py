@@ -23,7 +23,7 @@ def run(*args) -> object:
 
 
 def test_plan_takes_the_robot_the_scene_names(tmp_path):
-    result = run("plan", POUR_IN, "--strategy", "PourIn", "--scene", PANDA_POUR, "--timeout", "0.05",
+    result = run("plan", POUR_IN, "-n", "PourIn", "--scene", PANDA_POUR, "--timeout", "0.05",
                  "-o", tmp_path / "t.json")
     assert result.exit_code in (0, 1), result.output  # solved, or not within 50 ms: never bad usage
     assert "planning PourIn on panda in panda_pour.yaml (4 pieces, tdcsp-rrt, seed 0)" in result.output
@@ -39,7 +39,7 @@ def test_plan_without_a_robot_names_what_to_give(tmp_path):
 
 
 def test_plan_and_linearise_count_the_same_pieces():
-    listed = run("linearise", POUR_IN, "--strategy", "PourIn")
+    listed = run("linearise", POUR_IN, "-n", "PourIn")
     assert listed.exit_code == 0 and listed.output.startswith("PourIn: 4 piece(s)")
 
 
@@ -56,7 +56,7 @@ def test_view_of_a_robot_draws_its_default_scene(tmp_path):
 def test_the_plan_header_off_a_terminal_is_one_unwrapped_line(tmp_path):
     scene = tmp_path / ("a_scene_file_with_a_name_long_enough_to_pass_eighty_columns_" * 2 + ".yaml")
     shutil.copy(PANDA_POUR, scene)
-    done = subprocess.run([sys.executable, "-m", "stratgraph_cli", "plan", str(POUR_IN), "--strategy", "PourIn",
+    done = subprocess.run([sys.executable, "-m", "stratgraph_cli", "plan", str(POUR_IN), "-n", "PourIn",
                            "--scene", str(scene), "--timeout", "0.05", "-o", str(tmp_path / "t.json")],
                           capture_output=True, text=True, timeout=300, cwd=tmp_path)
     header = [line for line in done.stderr.splitlines() if line.startswith("planning PourIn on panda")]

@@ -103,7 +103,7 @@ def test_the_export_command_picks_the_format_by_suffix(trajectory, tmp_path):
     runner = CliRunner()
     for suffix in (".csv", ".mcap", ".html"):
         out = tmp_path / f"pour{suffix}"
-        result = runner.invoke(app, ["export", str(source), "-o", str(out), "--strategy", str(POUR_IN)])
+        result = runner.invoke(app, ["export", str(source), str(POUR_IN), "-o", str(out)])
         assert result.exit_code == 0, result.output
         assert out.stat().st_size > 0
     bad = runner.invoke(app, ["export", str(source), "-o", str(tmp_path / "pour.bag")])

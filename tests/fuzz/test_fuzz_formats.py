@@ -71,13 +71,13 @@ def test_tcsp_exits_cleanly(tmp_path_factory, text):
 @CLI
 @given(trajectory_json(BASE_TRAJECTORY))
 def test_verify_of_a_hostile_trajectory_exits_cleanly(tmp_path_factory, text):
-    assert_clean(run_stratgraph("verify", write(tmp_path_factory, "trajectory.json", text), "--strategy", POUR_IN))
+    assert_clean(run_stratgraph("verify", write(tmp_path_factory, "trajectory.json", text), POUR_IN))
 
 
 @CLI
 @given(mcap_bytes(RECORDING))
 def test_verify_of_a_corrupted_recording_exits_cleanly(tmp_path_factory, data):
-    assert_clean(run_stratgraph("verify", write(tmp_path_factory, "demo.mcap", data), "--strategy", POUR_IN))
+    assert_clean(run_stratgraph("verify", write(tmp_path_factory, "demo.mcap", data), POUR_IN))
 
 
 def test_the_unedited_trajectory_reads(tmp_path):
@@ -93,7 +93,7 @@ def test_verify_refuses_a_far_future_sample_within_the_watchdogs(tmp_path, extra
     document["positions"].append(document["positions"][-1])
     path = tmp_path / "t.json"
     path.write_text(json.dumps(document))
-    run = run_stratgraph("verify", path, "--strategy", POUR_IN)
+    run = run_stratgraph("verify", path, POUR_IN)
     assert_clean(run)
     assert run.code == 2 and "limit" in run.stderr
 

@@ -102,12 +102,12 @@ def test_fmt_reports_syntax_errors_and_leaves_the_file(runner, write):
 
 
 def test_lower_json_is_the_tdcsp(runner):
-    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--json"])
+    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--format", "json"])
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     assert data["format"] == "stratgraph.tdcsp/1" and data["strategy"] == "PourIn"
     assert "above.out" in data["variables"]
-    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--strategy", "BringOver"])
+    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "-n", "BringOver"])
     assert result.exit_code == 0 and result.stdout.startswith("strategy BringOver:")
 
 
@@ -121,7 +121,7 @@ def test_lower_writes_json_to_a_file(runner, tmp_path):
 def test_lower_of_a_bad_file_prints_diagnostics_and_exits_2(runner, write):
     result = runner.invoke(app, ["lower", str(write("bad.sg", BAD))])
     assert result.exit_code == 2 and "E108" in result.output
-    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--strategy", "Nope"])
+    result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "-n", "Nope"])
     assert result.exit_code == 2 and "no strategy named 'Nope'" in result.output
 
 

@@ -29,7 +29,7 @@ def run(*args: str):
 
 def test_render_svg_of_a_strategy(pour_file, tmp_path):
     out = tmp_path / "pour.svg"
-    result = run("render", pour_file, "--strategy", "PourIn", "-o", out)
+    result = run("render", pour_file, "-n", "PourIn", "-o", out)
     assert result.exit_code == 0, result.output
     root = ET.parse(out).getroot()
     nodes = [g.find(f"{SVG}title").text for g in root.iter(f"{SVG}g") if g.get("class") == "node"]
@@ -62,12 +62,12 @@ def test_render_bad_input_exits_2(tmp_path, pour_file):
     assert run("render", bad, "-o", tmp_path / "x.svg").exit_code == 2
     assert run("render", tmp_path / "none.sg", "-o", tmp_path / "x.svg").exit_code == 2
     assert run("render", pour_file, "-o", tmp_path / "x.jpg").exit_code == 2
-    result = run("render", pour_file, "--strategy", "Nope", "-o", tmp_path / "x.svg")
+    result = run("render", pour_file, "-n", "Nope", "-o", tmp_path / "x.svg")
     assert result.exit_code == 2 and "Nope" in result.output
 
 
 def test_linearise_text_lists_the_pieces_plan_plans_between_subgoals(pour_file):
-    result = run("linearise", pour_file, "--strategy", "PourIn")
+    result = run("linearise", pour_file, "-n", "PourIn")
     assert result.exit_code == 0, result.output
     lines = result.output.splitlines()
     assert lines[0] == ("PourIn: 2 piece(s) at subgoal(s) above; "
@@ -81,14 +81,14 @@ def test_linearise_text_lists_the_pieces_plan_plans_between_subgoals(pour_file):
 
 
 def test_linearise_json_expands_calls_by_default(pour_file):
-    result = run("linearise", pour_file, "--json")
+    result = run("linearise", pour_file, "--format", "json")
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
     assert data["strategy"] == "Serve"
     assert data["cut_nodes"] == ["PourIn/ready", "PourIn/above", "PourIn/tilted", "PourIn/upright", "poured"]
     assert data["subgoals"] == ["PourIn/above"]
     assert [(p["start"], p["target"]) for p in data["pieces"]][0] == ("s", "PourIn/above")
-    flat = json.loads(run("linearise", pour_file, "--json", "--no-expand").output)
+    flat = json.loads(run("linearise", pour_file, "--format", "json", "--no-expand").output)
     assert flat["cut_nodes"] == ["poured"]
     assert flat["pieces"][0]["arcs"][0]["call"] == {"strategy": "PourIn", "arguments": {"bottle": "bottle", "cup": "cup"}}
 

@@ -43,7 +43,7 @@ def test_check_tcsp_render_and_the_planner_give_one_verdict(case, tmp_path):
     assert check.exit_code == (0 if consistent else 1), check.output
     assert ("temporally inconsistent" in check.output) != consistent
 
-    lowered = runner.invoke(app, ["lower", str(path), "--json"])
+    lowered = runner.invoke(app, ["lower", str(path), "--format", "json"])
     assert lowered.exit_code == 0, lowered.output
     problem = tmp_path / "ms.json"
     problem.write_text(lowered.stdout)

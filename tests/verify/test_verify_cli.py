@@ -14,7 +14,7 @@ from verify_data import DEMOS, POUR_IN
 runner = CliRunner()
 
 def _verify(*args: str):
-    return runner.invoke(app, ["verify", *args, "--strategy", str(POUR_IN)])
+    return runner.invoke(app, ["verify", *args, str(POUR_IN)])
 
 def test_a_planned_trajectory_and_its_mcap_export_verify(planned, tmp_path):
     source = tmp_path / "pour.traj.json"
@@ -22,12 +22,12 @@ def test_a_planned_trajectory_and_its_mcap_export_verify(planned, tmp_path):
     text = _verify(str(source))
     assert text.exit_code == 0, text.output
     assert "consistent" in text.output and "tilted" in text.output
-    report = json.loads(_verify(str(source), "--json").output)
+    report = json.loads(_verify(str(source), "--format", "json").output)
     assert report["consistent"] and report["robot"] == "kuka-schunk" and report["issues"] == []
     assert set(report["node_times"]) == set(planned.node_times)
     run = tmp_path / "pour.mcap"
     assert runner.invoke(app, ["export", str(source), "-o", str(run)]).exit_code == 0
-    from_mcap = json.loads(_verify(str(run), "--json").output)  # robot and scene from the MCAP's metadata
+    from_mcap = json.loads(_verify(str(run), "--format", "json").output)  # robot and scene from the MCAP's metadata
     assert from_mcap["consistent"] and from_mcap["mode"] == "robot recording"
 
 def test_a_broken_trajectory_exits_1_with_the_issue_in_the_json(trajectory, tmp_path):
@@ -35,14 +35,14 @@ def test_a_broken_trajectory_exits_1_with_the_issue_in_the_json(trajectory, tmp_
     trajectory.positions[10:20, k] = -3.0  # far below the limit
     source = tmp_path / "broken.json"
     save_trajectory(trajectory, source)
-    result = _verify(str(source), "--json")
+    result = _verify(str(source), "--format", "json")
     assert result.exit_code == 1
     issues = json.loads(result.output)["issues"]
     assert any(i["kind"] == "joint limit" and i["what"] == "H1_a4" for i in issues)
     assert _verify(str(source)).exit_code == 1
 
 def test_demonstrations_verify_on_their_subject_poses():
-    ok = _verify(str(DEMOS / "pour_in_4.mcap"), "--json")
+    ok = _verify(str(DEMOS / "pour_in_4.mcap"), "--format", "json")
     assert ok.exit_code == 0, ok.output
     assert json.loads(ok.output)["mode"] == "subject recording"
     other = _verify(str(DEMOS / "place_1.mcap"))
@@ -60,7 +60,7 @@ def test_bad_input_exits_2_with_a_one_line_cause(tmp_path, planned):
     assert bad.exit_code == 2 and "--resolution" in bad.output
     unmapped = _verify(str(DEMOS / "pour_in_1.mcap"), "--map", "/cup/pose=-")
     assert unmapped.exit_code == 2 and "strategy parameter cup is not recorded" in unmapped.output
-    renamed = _verify(str(DEMOS / "pour_in_1.mcap"), "--map", "/cup/pose=mug", "--json")
+    renamed = _verify(str(DEMOS / "pour_in_1.mcap"), "--map", "/cup/pose=mug", "--format", "json")
     assert renamed.exit_code == 2 and "cup" in renamed.output
     corrupt = tmp_path / "x.mcap"
     corrupt.write_bytes(b"not an mcap")

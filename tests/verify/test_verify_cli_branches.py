@@ -28,11 +28,11 @@ def planned(tmp_path_factory):
 
 
 def _verify(path: Path, *args: str):
-    return runner.invoke(app, ["verify", str(path), "--strategy", str(SHORTCUT), *args])
+    return runner.invoke(app, ["verify", str(path), str(SHORTCUT), *args])
 
 
 def test_a_planned_branch_is_verified_and_reported(planned):
-    result = _verify(planned, "--json")
+    result = _verify(planned, "--format", "json")
     assert result.exit_code == 0, result.output
     report = json.loads(result.output)
     assert report["consistent"]
@@ -50,7 +50,7 @@ def test_a_broken_branch_fails_the_verification_though_the_nominal_path_holds(pl
     branch.path.positions[:] = branch.path.positions[0]  # the branch never leaves its start
     broken = tmp_path / "broken.json"
     save_trajectory(trajectory, broken)
-    result = _verify(broken, "--json")
+    result = _verify(broken, "--format", "json")
     assert result.exit_code == 1
     report = json.loads(result.output)
     assert report["consistent"] and not report["branches"][0]["consistent"]

@@ -54,10 +54,10 @@ def test_too_many_samples_are_refused(tdcsp, robot, scene, trajectory):
 def test_the_command_exits_2_naming_the_limit(trajectory, tmp_path):
     late = tmp_path / "late.json"
     save_trajectory(_late_sample(trajectory), late)
-    result = runner.invoke(app, ["verify", str(late), "--strategy", str(POUR_IN)])
+    result = runner.invoke(app, ["verify", str(late), str(POUR_IN)])
     assert result.exit_code == 2 and "MAX_GRID_POINTS" in result.output, result.output
     fine = tmp_path / "fine.json"
     save_trajectory(trajectory, fine)
-    result = runner.invoke(app, ["verify", str(fine), "--strategy", str(POUR_IN), "--resolution", "1e-6"])
+    result = runner.invoke(app, ["verify", str(fine), str(POUR_IN), "--resolution", "1e-6"])
     assert result.exit_code == 2 and "MIN_RESOLUTION" in result.output, result.output
     assert "Traceback" not in result.output

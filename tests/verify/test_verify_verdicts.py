@@ -26,11 +26,11 @@ def test_a_force_conditioned_strategy_comes_back_unverified(force_grasp, tmp_pat
     source = tmp_path / "grasp.json"
     save_trajectory(trajectory, source)
     strategy = str(resources.strategies_dir() / "force_grasp.sg")
-    result = runner.invoke(app, ["verify", str(source), "--strategy", strategy, "--json"])
+    result = runner.invoke(app, ["verify", str(source), strategy, "--format", "json"])
     assert result.exit_code == 1, result.output
     document = json.loads(result.output)
     assert document["verdict"] == "unverified" and document["consistent"] is False
-    text = runner.invoke(app, ["verify", str(source), "--strategy", strategy])
+    text = runner.invoke(app, ["verify", str(source), strategy])
     assert text.exit_code == 1 and "unverified" in text.output
 
 

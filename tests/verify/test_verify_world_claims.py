@@ -54,7 +54,7 @@ def test_a_raised_table_is_not_hidden_by_a_claimed_pick_up_of_it(planned, tdcsp,
     # from the command line, the forged file exits 1
     source = tmp_path / "forged.json"
     save_trajectory(forged, source)
-    result = runner.invoke(app, ["verify", str(source), "--strategy", str(POUR_IN), "--scene", str(path), "--json"])
+    result = runner.invoke(app, ["verify", str(source), str(POUR_IN), "--scene", str(path), "--format", "json"])
     assert result.exit_code == 1, result.output
     assert json.loads(result.output)["verdict"] == "inconsistent"
 

@@ -15,7 +15,7 @@ runner = CliRunner()
 
 
 def test_robot_info_json():
-    result = runner.invoke(app, ["robot", "info", "panda", "--json"])
+    result = runner.invoke(app, ["robot", "info", "panda", "--format", "json"])
     assert result.exit_code == 0, result.output
     data = json.loads(result.stdout)
     assert data["name"] == "panda" and data["nq"] == 8
@@ -66,7 +66,7 @@ def test_scene_check(tmp_path):
 def test_view_writes_a_self_contained_page(tmp_path):
     out = tmp_path / "scene.html"
     result = runner.invoke(app, ["view", "--robot", "panda", "--scene", str(resources.scenes_dir() / "panda_pour.yaml"),
-                                 "-q", "home", "-o", str(out)])
+                                 "-c", "home", "-o", str(out)])
     assert result.exit_code == 0, result.output
     page = out.read_text()
     assert page.startswith("<!DOCTYPE html>") and "<canvas" in page
