@@ -49,6 +49,7 @@ from stratgraph_cli.files import read_bytes
 from stratgraph_cli.formats.mcap_messages import (JOINT_SCHEMAS, POSE_SCHEMAS, SUPPORTED_SCHEMAS, TRANSFORM_SCHEMAS,
                                                   field_of, frame_id, joint_values, stamp_ns, transforms,
                                                   wrench_values, xyz, xyzw)
+from stratgraph_cli.formats.mcap_schemas import EVENT_SCHEMA
 from stratgraph_cli.formats.recording import JointSeries, PoseSeries, Recording, Track, WrenchSeries
 from stratgraph_cli.formats.subjects import IDENTIFIER, IGNORE, frame_subject, subject_of_topic
 
@@ -159,7 +160,7 @@ def _finite_rows(p: Path, source: str, what: str, rows: list) -> np.ndarray:
 
 def _check_channel(p: Path, topic: str, schema_name: str, mapping: dict[str, str]) -> bool:
     """True if the channel is to be read; InputError for an unsupported schema."""
-    if mapping.get(topic) == IGNORE:
+    if mapping.get(topic) == IGNORE or schema_name == EVENT_SCHEMA:  # events are not recorded quantities
         return False
     if schema_name not in SUPPORTED_SCHEMAS:
         shown = schema_name or "no schema"

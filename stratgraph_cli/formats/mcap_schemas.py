@@ -154,6 +154,8 @@ _TIME = {"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"
 _VEC = {"type": "object", "properties": {"x": _NUM, "y": _NUM, "z": _NUM}}
 _QUAT = {"type": "object", "properties": {"x": _NUM, "y": _NUM, "z": _NUM, "w": _NUM}}
 _STR = {"type": "string"}
+#: What an execution did (``stratgraph simulate``): JSON in any file, not a recorded quantity.
+EVENT_SCHEMA = "stratgraph/Event"
 _JSON_SCHEMAS = {
     "foxglove.PoseInFrame": {"timestamp": _TIME, "frame_id": _STR, "pose": {
         "type": "object", "properties": {"position": _VEC, "orientation": _QUAT}}},
@@ -164,6 +166,7 @@ _JSON_SCHEMAS = {
                                          "acceleration": _NUM, "effort": _NUM}}}},
     "stratgraph.WrenchStamped": {"timestamp": _TIME, "frame_id": _STR, "force": _VEC,
                                  "torque": _VEC},
+    EVENT_SCHEMA: {"timestamp": _TIME, "kind": _STR, "node": _STR, "detail": _STR},
 }
 
 

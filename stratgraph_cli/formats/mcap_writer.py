@@ -27,7 +27,7 @@ from mcap_protobuf.writer import Writer as ProtobufWriter
 from mcap_ros2.writer import Writer as Ros2Writer
 
 from stratgraph_cli.files import write_atomic
-from stratgraph_cli.formats.mcap_schemas import json_schema, protobuf_class, ros2_msgdef
+from stratgraph_cli.formats.mcap_schemas import EVENT_SCHEMA, json_schema, protobuf_class, ros2_msgdef
 
 ENCODINGS = ("ros2", "protobuf", "json")
 
@@ -170,6 +170,19 @@ class McapWriter:
                    t, {"header": {"stamp": {"sec": sec, "nanosec": nsec}, "frame_id": frame_id},
                        "wrench": {"force": _vec(force), "torque": _vec(torque)}},
                    {"frame_id": frame_id, "force": _vec(force), "torque": _vec(torque)})
+
+    def write_event(self, topic: str, t: float, kind: str, node: str, detail: str = "") -> None:
+        """An execution event (``stratgraph/Event``: kind, node, detail) in JSON, whatever the
+        file's encoding (an MCAP channel carries its own)."""
+        ns, sec, nsec = _split_ns(t)
+        raw = {"ros2": lambda: self._ros2._writer, "protobuf": lambda: self._proto._writer,
+               "json": lambda: self._raw}[self.encoding]()
+        channel = self._channels.get(topic)
+        if channel is None:
+            schema_id = raw.register_schema(EVENT_SCHEMA, "jsonschema", json_schema(EVENT_SCHEMA))
+            channel = self._channels[topic] = raw.register_channel(topic, "json", schema_id)
+        body = {"timestamp": {"sec": sec, "nsec": nsec}, "kind": kind, "node": node, "detail": detail}
+        raw.add_message(channel, log_time=ns, publish_time=ns, data=json.dumps(body, separators=(",", ":")).encode())
 
 
 def _fill_protobuf(message, fields: dict) -> None:
