@@ -3,11 +3,18 @@
 ``execute(task, trajectory, overrides)`` runs one execution and returns an
 :class:`~stratgraph_cli.execute.run.Execution` (success or the failure's reason, the node
 entries and arc firings, what was sensed); :mod:`stratgraph_cli.execute.mjcf` builds the
-MuJoCo model, :mod:`stratgraph_cli.execute.monitor` decides which conditional arc fires.
-MuJoCo is imported on first use (the ``sim`` extra). See docs/execute.md.
+MuJoCo model, :mod:`stratgraph_cli.execute.monitor` decides which conditional arc fires,
+:mod:`stratgraph_cli.execute.record` writes the MCAP, :mod:`stratgraph_cli.execute.trials`
+runs perturbed trials through an executor. MuJoCo is imported on first use (the ``sim``
+extra). See docs/execute.md.
 """
 
 from stratgraph_cli.execute.mjcf import ObjectOverride
+from stratgraph_cli.execute.perturb import Perturbation, draw, parse_perturbation
+from stratgraph_cli.execute.record import write_recording
 from stratgraph_cli.execute.run import Event, Execution, execute
+from stratgraph_cli.execute.trials import Summary, TrialJob, TrialResult, run_trial, run_trials, summarise
 
-__all__ = ["Event", "Execution", "ObjectOverride", "execute"]
+# The commands (stratgraph_cli.cli) import execution through this package only.
+__all__ = ["Event", "Execution", "ObjectOverride", "Perturbation", "Summary", "TrialJob", "TrialResult", "draw",
+           "execute", "parse_perturbation", "run_trial", "run_trials", "summarise", "write_recording"]

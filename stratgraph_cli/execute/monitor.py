@@ -133,6 +133,7 @@ class Monitor:
 
     def __init__(self, tdcsp: TDCSP, robot, scene, bindings: dict[str, str]) -> None:
         self.tdcsp = tdcsp
+        self.robot = robot
         self._conditional: dict[str, list[_Conditional]] = {}
         for order, c in enumerate(tdcsp.conditions):
             checks = [_Check(d, robot, scene, bindings) for d in c.condition]
@@ -144,6 +145,19 @@ class Monitor:
                 self._nodes[arc.node] = [_Check(d, robot, scene, bindings) for d in arc.constraints]
             node = arc.source[:-len(SPLIT_SUFFIX)] if arc.source.endswith(SPLIT_SUFFIX) else arc.source
             self._arcs.setdefault(node, []).extend(_Check(d, robot, scene, bindings) for d in arc.constraints)
+
+    def frames(self) -> tuple[str, ...]:
+        """The robot frames the monitor reads: tips, fingertips, sensor frames, named frames."""
+        names: set[str] = set()
+        for m in self.robot.manipulators.values():
+            names.update(([m.tip] if m.tip else []) + list(m.fingertips))
+        names.update(s.frame for s in self.robot.sensors.values())
+        for arc in self.tdcsp.arcs:
+            for c in arc.constraints:
+                for subject, frame in ((c.obj.subject, c.obj.frame), (c.region.frame.subject, c.region.frame.frame)):
+                    if subject is not None and is_manipulator(subject) and frame not in (None, FINGERTIPS):
+                        names.add(frame)
+        return tuple(sorted(names))
 
     def conditions_from(self, node: str) -> list[Condition]:
         """The conditional arcs leaving ``node``, highest priority first."""

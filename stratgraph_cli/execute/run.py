@@ -41,6 +41,7 @@ RECORD_PERIOD = 0.02  #: s (50 Hz)
 TRANSITION_SPEED = 0.5  #: fraction of each joint's velocity limit used to join a branch
 MIN_TRANSITION = 0.05  #: s
 SETTLE = 0.2  #: s of holding the start before the plan starts (objects come to rest)
+VELOCITY_MARGIN = 0.9  #: fraction of the URDF velocity limits the commanded targets move at, at most
 GUARDED_SPEED = 0.1  #: rad/s: the fastest joint's speed in a guarded move
 SQUEEZE = 0.4  #: rad (or m): how far past the planned closure a grasping hand's joints are commanded
 SQUEEZE_RAMP = 0.2  #: s: the squeeze builds up over this before the pick-up
@@ -90,8 +91,8 @@ class Execution:
     events: list[Event]
     firings: list[Firing]
     sim_time: float  #: s simulated
-    wall_time: float  #: s
-    cpu_time: float  #: s
+    wall_time: float  #: s of the control loop (the model's build left out)
+    cpu_time: float  #: s of the control loop
     samples: Samples
     overrides: dict[str, ObjectOverride] = field(default_factory=dict)
 
@@ -223,7 +224,6 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     """Execute ``trajectory`` (planned for ``task``) in MuJoCo; see the module documentation."""
     import mujoco
 
-    started, cpu_started = wallclock.perf_counter(), wallclock.process_time()
     robot, scene, tdcsp = task.robot, task.scene, task.tdcsp
     bindings = task.bindings
     sim = build_model(robot, scene, set(bindings.values()), overrides)
@@ -231,6 +231,7 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     senses = Senses(sim)
     monitor = Monitor(tdcsp, robot, scene, bindings)
     windows = _windows(tdcsp)
+    watched = monitor.frames()
     order = tdcsp.variables
     planned = _full_path(robot, scene, trajectory.joint_names, trajectory.times, trajectory.positions)
     timed = with_dwells(np.asarray(trajectory.times) + SETTLE, planned,
@@ -241,8 +242,10 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     data.qpos[sim.qpos] = nominal.configs[0]
     data.ctrl[sim.actuators] = nominal.configs[0]
     mujoco.mj_forward(model, data)
+    started, cpu_started = wallclock.perf_counter(), wallclock.process_time()  # the control loop's cost
     substeps = max(1, int(round(control_period / TIMESTEP)))
-    limits = np.where(np.isfinite(robot.velocity_limits) & (robot.velocity_limits > 0), robot.velocity_limits, 10.0)
+    limits = VELOCITY_MARGIN * np.where(np.isfinite(robot.velocity_limits) & (robot.velocity_limits > 0),
+                                        robot.velocity_limits, 10.0)
     lag = -model.actuator_biasprm[sim.actuators, 2] / model.actuator_gainprm[sim.actuators, 0]  # kv / kp, s
     events: list[Event] = []
     firings: list[Firing] = []
@@ -259,8 +262,9 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     horizon = SETTLE + float(nominal.times[-1]) + sum(windows.values()) + 1.0
     while True:
         t = float(data.time)
-        state = senses.read(data)
-        if t >= next_record - 1e-9:
+        recording = t >= next_record - 1e-9
+        state = senses.read(data, None if recording else watched, fingers=recording)
+        if recording:
             samples.add(state)
             next_record += RECORD_PERIOD
         if t >= SETTLE:

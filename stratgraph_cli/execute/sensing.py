@@ -33,10 +33,14 @@ class SensedState:
     finger_forces: dict[str, float] = field(default_factory=dict)  #: fingertip frame → contact force (N)
 
 
+_BOTTOM = np.array([0.0, 0.0, 0.0, 1.0])
+
+
 def _pose(rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
-    m = np.eye(4)
+    m = np.empty((4, 4))
     m[:3, :3] = rotation.reshape(3, 3)
     m[:3, 3] = position
+    m[3] = _BOTTOM
     return m
 
 
@@ -50,7 +54,8 @@ class Senses:
         self.sim = sim
         model = sim.model
         self._masses = {name: model.body_mass[bodies].copy() for name, bodies in sim.sensor_bodies.items()}
-        self._acc6 = np.zeros(6)
+        self._acc = {name: np.zeros((len(bodies), 6)) for name, bodies in sim.sensor_bodies.items()}
+        self._body = mujoco.mjtObj.mjOBJ_BODY
         self._finger_of_body = {body: tip for tip, body in sim.fingers.items()}
         self._force6 = np.zeros(6)
 
@@ -73,16 +78,15 @@ class Senses:
         measured = rotation @ data.sensordata[force_adr:force_adr + 3]
         torque_measured = rotation @ data.sensordata[torque_adr:torque_adr + 3]
         origin = data.site_xpos[site]
-        needed, needed_torque = np.zeros(3), np.zeros(3)
-        for body, mass in zip(self.sim.sensor_bodies[name], self._masses[name]):
-            if mass <= 0.0:
-                continue
-            self._mujoco.mj_objectAcceleration(self.sim.model, data, self._mujoco.mjtObj.mjOBJ_BODY, int(body),
-                                               self._acc6, 0)
-            f = mass * self._acc6[3:]  # the linear acceleration includes -g
-            needed += f
-            needed_torque += np.cross(data.xipos[body] - origin, f)
-        return needed - measured, needed_torque - torque_measured
+        bodies, masses, acc = self.sim.sensor_bodies[name], self._masses[name], self._acc[name]
+        for k, body in enumerate(bodies):
+            self._mujoco.mj_objectAcceleration(self.sim.model, data, self._body, int(body), acc[k], 0)
+        forces = masses[:, None] * acc[:, 3:]  # each link's m·a; the linear acceleration includes -g
+        arms = data.xipos[bodies] - origin
+        a, f = arms.T, forces.T
+        torque = np.array([(a[1] * f[2] - a[2] * f[1]).sum(), (a[2] * f[0] - a[0] * f[2]).sum(),
+                           (a[0] * f[1] - a[1] * f[0]).sum()])
+        return forces.sum(axis=0) - measured, torque - torque_measured
 
     def finger_forces(self, data) -> dict[str, float]:
         """Contact force (N) on each finger link, by fingertip frame."""
@@ -97,8 +101,9 @@ class Senses:
                     out[tip] += float(np.linalg.norm(self._force6[:3]))
         return out
 
-    def read(self, data, frames: tuple[str, ...] | None = None) -> SensedState:
-        """The state now; ``frames`` limits the robot frames read (default: all)."""
+    def read(self, data, frames: tuple[str, ...] | None = None, fingers: bool = True) -> SensedState:
+        """The state now; ``frames`` limits the robot frames read (default: all), ``fingers``
+        False skips the finger contact forces."""
         names = self.sim.frames if frames is None else frames
         forces, torques = {}, {}
         for name in self.sim.sensors:
@@ -107,4 +112,4 @@ class Senses:
             t=float(data.time), q=data.qpos[self.sim.qpos].copy(),
             frames={name: self.frame_pose(data, name) for name in names},
             objects={name: _pose(data.xmat[body], data.xpos[body]) for name, body in self.sim.objects.items()},
-            forces=forces, torques=torques, finger_forces=self.finger_forces(data))
+            forces=forces, torques=torques, finger_forces=self.finger_forces(data) if fingers else {})
