@@ -17,7 +17,7 @@ from collections.abc import Iterable, Sequence
 COMMAND_MODULES: list[str] = [
     "check", "fmt", "lower", "render", "linearise", "tcsp",
     "robot", "scene", "view",
-    "plan", "verify", "export",
+    "plan", "verify", "export", "simulate",
     "learn",
     "bench", "ci",
     "lsp",
