@@ -13,8 +13,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import networkx as nx
-
 from stratgraph_cli.diagnostics import Diagnostic, Span, error
 from stratgraph_cli.lang import codes, syntax
 from stratgraph_cli.lang.constraint_check import ConstraintChecker
@@ -227,7 +225,7 @@ class StrategyResolver(ConstraintChecker):
 
     # -- structure
     def structure(self, graph: StrategyGraph) -> None:
-        connected = nx.has_path(graph.digraph(), graph.start, graph.target)
+        connected = analysis.has_path(graph, graph.start, graph.target)
         if self.dropped_arcs:
             connected = False  # the graph is incomplete: only the cycle check still says something
         elif not connected:

@@ -11,8 +11,6 @@ import math
 from dataclasses import dataclass, field
 from enum import Enum
 
-import networkx as nx
-
 from stratgraph_cli.diagnostics import Span
 from stratgraph_cli.model.constraints import DomainConstraint
 
@@ -114,18 +112,3 @@ class StrategyGraph:
     @property
     def target(self) -> str:
         return next(n.name for n in self.nodes.values() if n.kind is NodeKind.TARGET)
-
-    def digraph(self, conditional: bool = False) -> nx.MultiDiGraph:
-        """The graph as networkx: nodes carry ``node=``, edges ``arc=`` (index into arcs).
-
-        With ``conditional=True`` conditional arcs are added with ``conditional=`` set.
-        """
-        g = nx.MultiDiGraph(name=self.name)
-        for node in self.nodes.values():
-            g.add_node(node.name, node=node)
-        for index, arc in enumerate(self.arcs):
-            g.add_edge(arc.source, arc.target, key=("arc", index), arc=index)
-        if conditional:
-            for index, carc in enumerate(self.conditional_arcs):
-                g.add_edge(carc.source, carc.target, key=("cond", index), conditional=index)
-        return g

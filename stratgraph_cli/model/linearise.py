@@ -19,8 +19,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import networkx as nx
-
 from stratgraph_cli.model.analysis import cut_nodes
 from stratgraph_cli.model.graph import NodeKind, StrategyGraph
 from stratgraph_cli.model.tdcsp import domain_constraint_to_dict
@@ -36,15 +34,24 @@ def linearise(g: StrategyGraph) -> list[StrategyGraph]:
     rank = {name: k for k, name in enumerate(boundaries)}
     last = len(boundaries) - 2
     piece_of: dict[str, int] = {}
-    rest = nx.Graph()
-    rest.add_nodes_from(n for n in g.nodes if n not in rank)
-    rest.add_edges_from((a.source, a.target) for a in g.arcs if a.source not in rank and a.target not in rank)
+    rest: dict[str, list[str]] = {n: [] for n in g.nodes if n not in rank}  # inner node → inner neighbours
     touches: dict[str, set[int]] = {n: set() for n in rest}
     for a in g.arcs:
+        if a.source in rest and a.target in rest:
+            rest[a.source].append(a.target)
+            rest[a.target].append(a.source)
         for inner, other in ((a.source, a.target), (a.target, a.source)):
             if inner not in rank and other in rank:
                 touches[inner].add(rank[other])
-    for component in nx.connected_components(rest):
+    for seed in rest:
+        if seed in piece_of:
+            continue
+        component, todo = {seed}, [seed]
+        while todo:
+            for near in rest[todo.pop()]:
+                if near not in component:
+                    component.add(near)
+                    todo.append(near)
         ranks = set().union(*(touches[n] for n in component))
         piece = min(min(ranks), last) if ranks else 0
         piece_of.update(dict.fromkeys(component, piece))

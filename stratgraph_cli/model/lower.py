@@ -14,9 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 
-import networkx as nx
-
 from stratgraph_cli.errors import InputError
+from stratgraph_cli.model.analysis import find_cycle, topological_order
 from stratgraph_cli.model.graph import StrategyGraph
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP, Condition, TemporalArc, TemporalWindow
 
@@ -77,15 +76,10 @@ def lower(g: StrategyGraph) -> TDCSP:
 
 
 def _node_order(g: StrategyGraph) -> list[str]:
-    declared = {name: i for i, name in enumerate(g.nodes)}
-    d = nx.DiGraph()
-    d.add_nodes_from(g.nodes)
-    d.add_edges_from((a.source, a.target) for a in g.arcs)
-    try:
-        order = list(nx.lexicographical_topological_sort(d, key=declared.__getitem__))
-    except nx.NetworkXUnfeasible:
-        cycle = " -> ".join(u for u, _v in nx.find_cycle(d))
-        raise InputError(f"{g.name}: cycle of arcs through {cycle}; a strategy graph must be acyclic") from None
+    order = topological_order(g)
+    if order is None:
+        cycle = " -> ".join(g.arcs[i].source for i in find_cycle(g))
+        raise InputError(f"{g.name}: cycle of arcs through {cycle}; a strategy graph must be acyclic")
     start, target = g.start, g.target
     return [start] + [n for n in order if n not in (start, target)] + [target]
 

@@ -14,8 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 
-import networkx as nx
-
+from stratgraph_cli.model.analysis import reachable
 from stratgraph_cli.model.graph import UNBOUNDED, Arc, Node, NodeKind, StrategyGraph
 from stratgraph_cli.model.linearise import linearise
 from stratgraph_cli.model.lower import lower
@@ -80,10 +79,9 @@ def branch_tdcsp(graph: StrategyGraph, source: str, target: str) -> TDCSP:
     ``graph`` is planned on, as one problem: from ``source`` an unconstrained arc into
     ``target`` (the bridge; the target's node constraints hold on arrival), then the part
     of the graph reachable from ``target``. A branch's trajectory verifies against it."""
-    g = nx.DiGraph([(a.source, a.target) for a in graph.arcs])
-    reach = nx.descendants(g, target) | {target}
+    reach = reachable(graph, target)
     nodes = {source: Node(source, NodeKind.START)}
-    for name in reach:
+    for name in (n for n in graph.nodes if n in reach):
         node = graph.nodes[name]
         nodes[name] = node if node.kind is NodeKind.TARGET else dataclasses.replace(node, kind=NodeKind.INNER)
     arcs = [Arc(source, target, UNBOUNDED), *(a for a in graph.arcs if a.source in reach)]

@@ -94,3 +94,51 @@ def test_large_graph_analysis():
 def test_biconnected_graph_has_no_cut_nodes():
     assert cut_nodes(build([("s", "a"), ("a", "t"), ("s", "t")])) == []
     assert cut_nodes(build([("s", "t")])) == []
+
+
+def _random_graphs(count: int, seed: int):
+    """Seeded random graphs of 2-12 nodes (start 's', target 't'), some with cycles and repeated arcs."""
+    import random
+
+    rng = random.Random(seed)
+    for _ in range(count):
+        names = ["s", "t"] + [f"n{i}" for i in range(rng.randrange(0, 11))]
+        arcs = [(rng.choice(names), rng.choice(names)) for _ in range(rng.randrange(1, 3 * len(names)))]
+        yield build(arcs, extra=tuple(names))
+
+
+def _networkx_reference(g):
+    """What networkx says of ``g``: cut nodes as a set, the cycle it finds (arc indices), the lexicographic
+    topological order (None with a cycle)."""
+    import networkx as nx
+
+    d = nx.DiGraph()
+    d.add_nodes_from(g.nodes)
+    for index, a in enumerate(g.arcs):
+        if not d.has_edge(a.source, a.target):
+            d.add_edge(a.source, a.target, arc=index)
+    u = nx.Graph(d.to_undirected())
+    u.remove_edges_from(nx.selfloop_edges(u))
+    cuts = set()
+    if g.start in u and g.target in u and nx.has_path(u, g.start, g.target):
+        for v in list(u.nodes):
+            if v in (g.start, g.target):
+                continue
+            w = u.copy()
+            w.remove_node(v)
+            if not nx.has_path(w, g.start, g.target):
+                cuts.add(v)
+    if nx.is_directed_acyclic_graph(d):
+        declared = {name: i for i, name in enumerate(g.nodes)}
+        return cuts, None, list(nx.lexicographical_topological_sort(d, key=declared.__getitem__))
+    return cuts, [d.edges[u, v]["arc"] for u, v in nx.find_cycle(d)], None
+
+
+def test_cut_nodes_cycles_and_order_agree_with_networkx_on_random_graphs():
+    from stratgraph_cli.model.analysis import topological_order
+
+    for g in _random_graphs(400, seed=13):
+        cuts, cycle, order = _networkx_reference(g)
+        assert set(cut_nodes(g)) == cuts
+        assert find_cycle(g) == cycle
+        assert topological_order(g) == order
