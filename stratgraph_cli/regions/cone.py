@@ -142,6 +142,8 @@ class DirectionCone(Region):
 
     def _angle_cdf(self, theta):
         """Fraction of the unit sphere within angle θ of +z."""
+        if self.dim == 3:  # I_x(1, 1) = x: no scipy (its import takes seconds inside a planner's budget)
+            return (1.0 - np.cos(theta)) / 2.0
         from scipy.special import betainc  # scipy is imported only when sampling or measuring
 
         return betainc(self._beta, self._beta, (1.0 - np.cos(theta)) / 2.0)
@@ -198,11 +200,13 @@ class DirectionCone(Region):
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
         """Unit directions uniform on the spherical zone: F(θ) = I_{(1−cos θ)/2}((n−1)/2,
         (n−1)/2) is the sphere's angle CDF (cos θ uniform in 3-D); θ = F⁻¹(U(F(a0), F(a1)))."""
-        from scipy.special import betaincinv
-
         count = check_count(n)
         lo, hi = self._angle_cdf(self.a0), self._angle_cdf(self._hi)
-        y = betaincinv(self._beta, self._beta, lo + rng.random(count) * (hi - lo))
+        y = lo + rng.random(count) * (hi - lo)
+        if self.dim != 3:  # in 3-D the CDF is the identity of y = (1 − cos θ)/2
+            from scipy.special import betaincinv
+
+            y = betaincinv(self._beta, self._beta, y)
         cos_t = np.clip(1.0 - 2.0 * y, -1.0, 1.0)
         sin_t = np.sqrt(1.0 - cos_t**2)
         w = uniform_directions(rng, count, self.dim - 1)
