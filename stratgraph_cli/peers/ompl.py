@@ -1,27 +1,31 @@
-"""OMPL as a peer planner: ProjectedStateSpace + RRTConnect on single-arc problems.
+"""OMPL as a peer planner: RRTConnect on ProjectedStateSpace or AtlasStateSpace.
 
 A *single-arc problem* is a planning piece (:func:`stratgraph_cli.model.pieces.planning_pieces`)
 whose motion is under one constraint set: its start's node constraints (held at the
 start already), one arc with domain constraints C from the start to the target, and the
 target's node constraints G. OMPL plans it in the planner's own active joint space with
 
-* the constraint function of :func:`dead_zone_constraint`: one row per constraint of C,
-  the signed distance of :mod:`stratgraph_cli.planning.evaluation` less the evaluator's
-  tolerance, clipped at zero (zero inside the region, the distance outside: a region as
-  an equality constraint with a dead zone), and its Jacobian from the same pinocchio
-  kinematics;
+* C stated as OMPL's constrained-planning tutorials state constraints
+  (:mod:`stratgraph_cli.peers.ompl_formulation`): a thin region as an equality (a slab
+  is its centre plane, a narrow cone its axis, a fixed orientation log3 = 0), a region
+  with volume as a dead-zone row (``projected``) or a validity condition (``atlas``);
+  a piece with no equality in the atlas variant is planned in the plain joint space
+  with C as a validity condition (an atlas needs a manifold);
 * the same collision checker (:meth:`PlanningSpace.in_collision`);
-* OMPL's default tolerance, projection iterations, delta and lambda; RRTConnect with
-  OMPL's automatic range (20 % of the joint space's extent) unless the job sets one
-  (``Job.ompl_range``, ``--ompl-range``): long geodesic extensions fail on narrow
-  constraint manifolds, short ones are slow on wide ones;
-* a goal configuration in C ∧ G, drawn by projecting random configurations (half near
-  the start, half uniform, as TDCSP-RRT draws its goal roots) with the planner's
-  :class:`~stratgraph_cli.planning.projection.Projector` (seeded), collision free. Its time counts in OMPL's time, as goal sampling counts in TDCSP-RRT's.
+* OMPL's default tolerance, projection iterations, delta, lambda and atlas parameters
+  (as ``ConstrainedPlanningCommon.py``); RRTConnect with OMPL's automatic range
+  (``projected``: 20 % of the space's extent) or the atlas's rho_s (``atlas``, as the
+  tutorial sets it), unless a range is given (``Job.ompl_range``, ``--ompl-range``);
+* a goal configuration in C ∧ G on the equality manifold, drawn by projecting random
+  configurations (half near the start, half uniform, as TDCSP-RRT draws its goal
+  roots) with the planner's :class:`~stratgraph_cli.planning.projection.Projector`
+  (seeded), then onto the equalities (Gauss-Newton), collision free. Its time counts
+  in OMPL's time, as goal sampling counts in TDCSP-RRT's.
 
 Pieces are planned one after the other, each from the end of the previous one.
 Temporal constraints are not OMPL's business and are not checked; OMPL's paths are
-not time-parameterised, so they are not verified (``verified`` is None).
+not time-parameterised, so they are not verified (``verified`` is None): OMPL's own
+exact solution counts as a success (which favours the peer).
 
 Needs the optional extra ``peers`` (``pip install ompl``; OMPL ≥ 2.0's nanobind
 bindings on PyPI).
@@ -35,8 +39,10 @@ import numpy as np
 
 from stratgraph_cli.errors import InputError, PlanningFailed
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
+from stratgraph_cli.peers.ompl_formulation import formulate, ompl_constraint, onto_equalities
 from stratgraph_cli.pipeline import Task
 from stratgraph_cli.planning.evaluation import ConstraintEvaluator
+from stratgraph_cli.planning.kinematics import Kinematics
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.protocol import Job, RunResult
 from stratgraph_cli.planning.space import PlanningSpace
@@ -46,6 +52,8 @@ UNBOUNDED_JOINT = 2 * np.pi
 #: Probability that a goal sample starts near the piece's start, and the spreads (rad).
 GOAL_NEAR_START = 0.5
 GOAL_SPREADS = (0.1, 0.3, 1.0)
+#: The constrained state spaces of the peer.
+VARIANTS = ("projected", "atlas")
 
 
 def require_ompl():
@@ -82,9 +90,13 @@ def single_arc(piece: TDCSP) -> tuple[list, list] | None:
 class _Peer:
     """OMPL on the pieces of one problem (see the module documentation)."""
 
-    def __init__(self, task: Task, seed: int, ob, og, rrt_range: float | None = None) -> None:
+    def __init__(self, task: Task, seed: int, ob, og, rrt_range: float | None = None,
+                 variant: str = "projected") -> None:
+        if variant not in VARIANTS:
+            raise InputError(f"OMPL peer: unknown variant {variant!r} (known: {', '.join(VARIANTS)})")
         self.ob, self.og = ob, og
         self.range = rrt_range
+        self.variant = variant
         self.space = PlanningSpace(task.tdcsp, task.robot, task.scene)
         self.rng = np.random.default_rng(seed)
         self.projector = Projector(self.space.kin, self.space.lower, self.space.upper)
@@ -94,10 +106,11 @@ class _Peer:
         return tuple(e for e in (self.space.compile(c) for c in constraints) if e.plannable)
 
     def goal(self, start: np.ndarray, evaluators, deadline: float) -> np.ndarray:
-        """A collision-free configuration meeting every evaluator: projected samples, drawn
-        like TDCSP-RRT's goal roots — half near ``start`` (normal, σ = 0.1, 0.3 or 1 rad),
-        half uniform in the joint limits."""
+        """A collision-free configuration meeting every evaluator, on the equalities of
+        their thin regions: projected samples, drawn like TDCSP-RRT's goal roots — half
+        near ``start`` (normal, σ = 0.1, 0.3 or 1 rad), half uniform in the joint limits."""
         space = self.space
+        form = formulate(evaluators)
         while wallclock.monotonic() < deadline:
             if self.rng.random() < GOAL_NEAR_START:
                 sigma = float(self.rng.choice(GOAL_SPREADS))
@@ -105,9 +118,34 @@ class _Peer:
             else:
                 seed = space.random_configuration(self.rng)
             q = self.projector.project(seed, evaluators)
+            if q is not None and form.equalities:
+                q = onto_equalities(space.kin, form, q, space.lower, space.upper)
+                if q is not None:
+                    space.kin.update(q)
+                    if not all(e.satisfied(space.kin) for e in evaluators):
+                        q = None
             if q is not None and not space.in_collision(q):
                 return q
         raise PlanningFailed("no goal configuration found in time", reason="no collision-free goal configuration")
+
+    def _state_space(self, ambient, path_evaluators):
+        """(state space, space information, constraint or None, evaluators the validity
+        checker tests) of this variant for the path constraints."""
+        ob = self.ob
+        form = formulate(tuple(path_evaluators))
+        dead_zone = form.volumes if self.variant == "projected" else ()
+        if not form.equalities and not dead_zone:
+            return ambient, ob.SpaceInformation(ambient), None, form.checked("atlas")
+        kin = self.space.kin  # the constraint's own kinematics: it caches its last update
+        constraint = ompl_constraint(ob, Kinematics(kin.model, kin.active_q, kin.active_v, kin.q_full),
+                                     form.equalities, dead_zone)
+        if self.variant == "atlas":
+            state_space = ob.AtlasStateSpace(ambient, constraint)
+        else:
+            state_space = ob.ProjectedStateSpace(ambient, constraint)
+        info = ob.ConstrainedSpaceInformation(state_space)
+        state_space.setup()
+        return state_space, info, constraint, form.checked(self.variant)
 
     def plan_piece(self, start: np.ndarray, path_evaluators, goal: np.ndarray, deadline: float) -> np.ndarray:
         """OMPL's path (configurations, rows) from ``start`` to ``goal`` under ``path_evaluators``."""
@@ -121,23 +159,30 @@ class _Peer:
             bounds.setLow(k, float(lo) if np.isfinite(lo) else -UNBOUNDED_JOINT)
             bounds.setHigh(k, float(hi) if np.isfinite(hi) else UNBOUNDED_JOINT)
         ambient.setBounds(bounds)
-        if path_evaluators:
-            constraint = dead_zone_constraint(ob, space, path_evaluators)
-            state_space = ob.ProjectedStateSpace(ambient, constraint)
-            info = ob.ConstrainedSpaceInformation(state_space)
-        else:
-            constraint = None
-            state_space = ambient
-            info = ob.SpaceInformation(ambient)
+        state_space, info, constraint, checked = self._state_space(ambient, path_evaluators)
+
+        def valid(s) -> bool:
+            q = np.fromiter((s[i] for i in range(dof)), float, dof)
+            if checked:
+                space.kin.update(q)
+                if not all(e.satisfied(space.kin) for e in checked):
+                    return False
+            return not space.in_collision(q)
+
         setup = og.SimpleSetup(info)
-        setup.setStateValidityChecker(lambda s: not space.in_collision(np.fromiter((s[i] for i in range(dof)), float, dof)))
+        setup.setStateValidityChecker(valid)
         a, b = state_space.allocState(), state_space.allocState()
         _assign(a, start)
         _assign(b, goal)
+        if constraint is not None and self.variant == "atlas":
+            state_space.anchorChart(a)
+            state_space.anchorChart(b)
         setup.setStartAndGoalStates(a, b)
         planner = og.RRTConnect(info)
         if self.range is not None:
             planner.setRange(self.range)
+        elif constraint is not None and self.variant == "atlas":
+            planner.setRange(state_space.getRho_s())
         setup.setPlanner(planner)
         setup.setup()
         remaining = deadline - wallclock.monotonic()
@@ -164,29 +209,6 @@ def _assign(state, values: np.ndarray) -> None:
             state[k] = float(v)
 
 
-def dead_zone_constraint(ob, space: PlanningSpace, evaluators: tuple[ConstraintEvaluator, ...]):
-    """An ``ompl.base.Constraint`` of the evaluators: f_k = max(d_k − tol_k, 0), J_k = ∇d_k
-    (0 inside). ``tol_k`` is the evaluator's own tolerance (0.1 mm, 1 mrad), the slack within
-    which TDCSP-RRT and the verifier count a constraint as met."""
-
-    class _DeadZone(ob.Constraint):
-        def __init__(self) -> None:
-            super().__init__(space.kin.dof, len(evaluators))
-
-        def function(self, x, out) -> None:
-            space.kin.update(np.asarray(x, dtype=float))
-            for k, e in enumerate(evaluators):
-                out[k] = max(e.distance(space.kin) - e.tolerance, 0.0)
-
-        def jacobian(self, x, out) -> None:
-            space.kin.update(np.asarray(x, dtype=float), jacobians=True)
-            for k, e in enumerate(evaluators):
-                d, row = e.distance_and_row(space.kin)
-                out[k, :] = row if d > e.tolerance else 0.0
-
-    return _DeadZone()
-
-
 _SEEDED: list[int] = []
 
 
@@ -199,7 +221,13 @@ def _seed_once(ou, seed: int) -> None:
 
 
 def run_peer(job: Job, task: Task) -> RunResult:
-    """One OMPL run on a problem whose pieces are all single-arc problems.
+    """The bench's OMPL peer (``--peer ompl``): the projected variant, ``job.ompl_range``."""
+    return run_variant(job, task, "projected", job.ompl_range)
+
+
+def run_variant(job: Job, task: Task, variant: str, rrt_range: float | None) -> RunResult:
+    """One OMPL run (``variant`` of :data:`VARIANTS`, RRTConnect range rad or None: the
+    tutorial's) on a problem whose pieces are all single-arc problems.
 
     A problem with another piece is reported with status ``skipped`` (not counted).
     """
@@ -214,7 +242,7 @@ def run_peer(job: Job, task: Task) -> RunResult:
         return RunResult(job.experiment, job.planner, job.seed, 0.0, 0, False, None, why, "skipped")
     started, cpu = wallclock.monotonic(), wallclock.process_time()
     deadline = started + job.timeout
-    peer = _Peer(task, job.seed, ob, og, job.ompl_range)
+    peer = _Peer(task, job.seed, ob, og, rrt_range, variant)
     q = peer.space.start.copy()
     try:
         for path, goal in parts:

@@ -1,0 +1,288 @@
+"""TDCSP-RRT against OMPL (projected and atlas) on generated problem families (#15).
+
+    python benchmarks/families.py generate --family all --count 10 --seed 0 --out DIR
+    python benchmarks/families.py tune --count 10 --seed 0 --timeout 5 --ranges auto 0.1 0.3 1.0
+    python benchmarks/families.py run --count 200 --seed 1000 --timeout 10 \\
+        --ranges-from docs/bench/families_tuning.json --results docs/bench/families_runs.jsonl
+    python benchmarks/families.py report --results docs/bench/families_runs.jsonl \\
+        --json docs/bench/families.json --plot docs/bench/families.png
+
+Problems come from :mod:`stratgraph_cli.bench.generate` (family ``all``: problem k is
+family k mod 5, seed ``seed + k``). ``tune`` runs both OMPL variants with every
+candidate RRTConnect range on the tuning seeds and writes, per variant, the range with
+the most successes (then the lowest median time) to ``--out`` (JSON); ``run`` then
+plans every problem with TDCSP-RRT and both OMPL variants at those fixed ranges, one
+after the other in this process (the order rotates from problem to problem), and
+appends each run to ``--results`` (JSON Lines; a rerun skips the runs it holds:
+resume). TDCSP-RRT runs through the bench (:func:`stratgraph_cli.bench.runs.run_job`),
+so its success is the judge's verdict on the written trajectory; OMPL's success is its
+own exact solution (its paths are not time-parameterised). Every failure is classified
+(:func:`failure_class`) and printed. ``report`` prints the per-family table (success,
+median wall and CPU time of the successes, ratio to the best OMPL variant, failure
+classes) and writes it as JSON and a plot.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time as wallclock
+from collections import Counter, defaultdict
+from pathlib import Path
+
+from stratgraph_cli.bench.families import FAMILIES
+from stratgraph_cli.bench.generate import generate_problem, load_problem
+from stratgraph_cli.files import write_atomic
+
+OURS = "tdcsp-rrt"
+VARIANTS = ("projected", "atlas")
+CLASSES = ("no-start-projection", "no-goal-projection", "tree-stalled", "connect-timeout", "time-window-infeasible",
+           "path-refuted", "iteration-budget")
+_TEXT_CLASSES = (  # the planner's reason text -> class, for planners that give no failure kind
+    ("violates the constraints of the arcs leaving", "no-start-projection"),
+    ("no collision-free configuration satisfying", "no-goal-projection"),
+    ("no collision-free goal configuration", "no-goal-projection"),
+    ("temporally inconsistent", "time-window-infeasible"),
+    ("time window", "time-window-infeasible"),
+    ("judge:", "path-refuted"),
+    ("verification:", "path-refuted"),
+    ("faulty samples", "path-refuted"),
+    ("OMPL: Timeout", "connect-timeout"),
+    ("OMPL: Approximate solution", "connect-timeout"),
+)
+
+
+def problem_of(k: int, family: str, seed: int, out: Path):
+    """Problem k of a sequence (family ``all`` cycles the families), generated once into ``out``."""
+    name = FAMILIES[k % len(FAMILIES)] if family == "all" else family
+    folder = out / f"{name}-{seed + k}"
+    if (folder / "problem.json").is_file():
+        return load_problem(folder)
+    return generate_problem(name, seed + k, out)
+
+
+def failure_class(run: dict) -> str | None:
+    """The class of a failed run: the planner's own failure kind when it gives one, else
+    read from its reason; ``unclassified`` when neither says."""
+    if run["success"]:
+        return None
+    if run["solved"] and run["time"] > run["timeout"]:
+        return "connect-timeout"
+    if run.get("failure"):
+        return run["failure"]
+    for text, kind in _TEXT_CLASSES:
+        if text in run["reason"]:
+            return kind
+    return "unclassified"
+
+
+def run_one(problem, planner: str, timeout: float, rrt_range: float | None) -> dict:
+    """One run of ``planner`` (tdcsp-rrt, projected, atlas) on a generated problem."""
+    from stratgraph_cli.bench.runs import load_task, run_job
+    from stratgraph_cli.planning.protocol import Job
+
+    job = Job(f"{problem.family}-{problem.seed}", OURS if planner == OURS else "ompl", problem.seed, timeout,
+              str(problem.strategy_file), problem.name, problem.robot, str(problem.scene_file))
+    if planner == OURS:
+        result = run_job(job)
+        success = bool(result.solved and result.verified is True)
+    else:
+        from stratgraph_cli.peers.ompl import run_variant
+
+        result = run_variant(job, load_task(job.strategy_file, job.strategy_name, job.robot, job.scene),
+                             planner, rrt_range)
+        success = bool(result.solved)
+    success = success and result.time <= timeout  # OMPL's solve may return past its time limit
+    run = {"problem": job.experiment, "family": problem.family, "robot": problem.robot, "seed": problem.seed,
+           "planner": planner, "range": rrt_range, "timeout": timeout, "success": success, "solved": bool(result.solved),
+           "time": result.time, "cpu": result.cpu_time, "reason": result.reason, "status": result.status,
+           "failure": getattr(result, "failure", None)}
+    run["class"] = failure_class(run)
+    return run
+
+
+def read_runs(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def sweep(problems: int, family: str, seed: int, out: Path, timeout: float, settings: list[tuple[str, float | None]],
+          results: Path) -> list[dict]:
+    """Every (planner, range) of ``settings`` on every problem, rotating the order per
+    problem; runs already in ``results`` are skipped; each new run is appended at once."""
+    runs = read_runs(results)
+    done = {(r["problem"], r["planner"], r["range"]) for r in runs}
+    for k in range(problems):
+        problem = problem_of(k, family, seed, out)
+        name = f"{problem.family}-{problem.seed}"
+        shift = k % len(settings)
+        for planner, rrt_range in settings[shift:] + settings[:shift]:
+            if (name, planner, rrt_range) in done:
+                continue
+            run = run_one(problem, planner, timeout, rrt_range)
+            runs.append(run)
+            with results.open("a") as handle:
+                handle.write(json.dumps(run) + "\n")
+            verdict = "ok" if run["success"] else f"FAILED [{run['class']}] {run['reason'][:140]}"
+            print(f"[{k + 1}/{problems}] {name} ({problem.robot}) {planner}"
+                  f"{'' if rrt_range is None or planner == OURS else f' range {rrt_range:g}'}: "
+                  f"{run['time']:.2f} s {verdict}", flush=True)
+    return runs
+
+
+def _median(values: list[float]) -> float | None:
+    return statistics.median(values) if values else None
+
+
+def summarise(runs: list[dict]) -> dict:
+    """Per family and planner: runs, successes, median wall/CPU time of the successes,
+    failure classes; per family the best OMPL variant (most successes, then lowest
+    median) and the ratio of TDCSP-RRT's median to its median."""
+    table: dict = {}
+    by = defaultdict(list)
+    for r in runs:
+        by[(r["family"], r["planner"])].append(r)
+    for family in FAMILIES + ("all",):
+        rows = {}
+        for planner in (OURS, *VARIANTS):
+            group = [r for (f, p), rs in by.items() if p == planner and family in (f, "all") for r in rs]
+            if not group:
+                continue
+            ok = [r for r in group if r["success"]]
+            rows[planner] = {"runs": len(group), "successes": len(ok), "success": 100.0 * len(ok) / len(group),
+                             "median": _median([r["time"] for r in ok]),
+                             "median_cpu": _median([r["cpu"] for r in ok if r["cpu"] is not None]),
+                             "failures": dict(Counter(r["class"] for r in group if not r["success"]))}
+        peers = [p for p in VARIANTS if p in rows]
+        if not rows:
+            continue
+        best = min(peers, key=lambda p: (-rows[p]["successes"], rows[p]["median"] or float("inf")), default=None)
+        ours = rows.get(OURS, {}).get("median")
+        theirs = rows[best]["median"] if best else None
+        table[family] = {"planners": rows, "best_ompl": best,
+                         "ratio": ours / theirs if ours is not None and theirs else None}
+    return table
+
+
+def markdown(table: dict) -> str:
+    lines = ["| family | runs | TDCSP-RRT % | TDCSP-RRT median s (CPU) | OMPL projected % | median s | "
+             "OMPL atlas % | median s | best OMPL | ratio | TDCSP-RRT failures |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def cell(row: dict | None, cpu: bool = False) -> tuple[str, str]:
+        if row is None:
+            return "-", "-"
+        median = "-" if row["median"] is None else f"{row['median']:.2f}"
+        if cpu and row["median_cpu"] is not None:
+            median += f" ({row['median_cpu']:.2f})"
+        return f"{row['success']:.0f} ({row['successes']}/{row['runs']})", median
+
+    for family, entry in table.items():
+        rows = entry["planners"]
+        ours, pj, at = cell(rows.get(OURS), True), cell(rows.get("projected")), cell(rows.get("atlas"))
+        failures = ", ".join(f"{k} {n}" for k, n in sorted(rows.get(OURS, {}).get("failures", {}).items())) or "-"
+        ratio = "-" if entry["ratio"] is None else f"{entry['ratio']:.2f}"
+        lines.append(f"| {family} | {rows.get(OURS, {}).get('runs', 0)} | {ours[0]} | {ours[1]} | {pj[0]} | {pj[1]} | "
+                     f"{at[0]} | {at[1]} | {entry['best_ompl'] or '-'} | {ratio} | {failures} |")
+    return "\n".join(lines)
+
+
+def plot(runs: list[dict], path: Path) -> None:
+    """Per family, the success rate and the wall times of the successes of each planner."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    planners = (OURS, *VARIANTS)
+    figure, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    width = 0.27
+    for j, planner in enumerate(planners):
+        xs = [i + (j - 1) * width for i in range(len(FAMILIES))]
+        rates, times = [], []
+        for family in FAMILIES:
+            group = [r for r in runs if r["family"] == family and r["planner"] == planner]
+            rates.append(100.0 * sum(r["success"] for r in group) / len(group) if group else 0.0)
+            times.append([r["time"] for r in group if r["success"]] or [float("nan")])
+        top.bar(xs, rates, width, label=planner if planner == OURS else f"OMPL {planner}")
+        parts = bottom.boxplot(times, positions=xs, widths=width * 0.9, patch_artist=True, manage_ticks=False)
+        for box in parts["boxes"]:
+            box.set_facecolor(f"C{j}")
+    top.set_ylabel("success, %")
+    top.set_ylim(0, 105)
+    top.legend(loc="lower right", fontsize=8)
+    bottom.set_yscale("log")
+    bottom.set_ylabel("wall time of successes, s")
+    bottom.set_xticks(range(len(FAMILIES)), FAMILIES)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+
+
+def _range(text: str) -> float | None:
+    return None if text == "auto" else float(text)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name in ("generate", "tune", "run"):
+        p = sub.add_parser(name)
+        p.add_argument("--family", default="all", choices=(*FAMILIES, "all"))
+        p.add_argument("--count", type=int, default=10)
+        p.add_argument("--seed", type=int, default=0)
+        p.add_argument("--out", type=Path, default=Path("generated"), help="folder of the generated problems")
+        p.add_argument("--timeout", type=float, default=10.0)
+    sub.choices["tune"].add_argument("--ranges", nargs="+", default=["auto", "0.1", "0.3", "1.0"])
+    sub.choices["tune"].add_argument("--results", type=Path, default=Path("families_tuning.jsonl"))
+    sub.choices["tune"].add_argument("--chosen", type=Path, default=Path("families_tuning.json"))
+    sub.choices["run"].add_argument("--ranges-from", type=Path, required=True)
+    sub.choices["run"].add_argument("--results", type=Path, default=Path("families_runs.jsonl"))
+    report = sub.add_parser("report")
+    report.add_argument("--results", type=Path, required=True)
+    report.add_argument("--json", type=Path)
+    report.add_argument("--plot", type=Path)
+    args = parser.parse_args(argv)
+    if args.command == "generate":
+        started = wallclock.monotonic()
+        for k in range(args.count):
+            problem = problem_of(k, args.family, args.seed, args.out)
+            print(f"{problem.folder}: {problem.family} on {problem.robot}")
+        print(f"{args.count} problems in {wallclock.monotonic() - started:.1f} s")
+        return 0
+    if args.command == "tune":
+        settings = [(v, _range(r)) for v in VARIANTS for r in args.ranges]
+        runs = sweep(args.count, args.family, args.seed, args.out, args.timeout, settings, args.results)
+        chosen = {}
+        for variant in VARIANTS:
+            scores = []
+            for r in args.ranges:
+                group = [x for x in runs if x["planner"] == variant and x["range"] == _range(r)]
+                ok = [x["time"] for x in group if x["success"]]
+                scores.append((-len(ok), _median(ok) or float("inf"), r))
+                print(f"{variant} range {r}: {len(ok)}/{len(group)} solved, median {_median(ok)}")
+            chosen[variant] = _range(min(scores)[2])
+        write_atomic(args.chosen, json.dumps({"seeds": [args.seed, args.seed + args.count - 1],
+                                              "timeout": args.timeout, "ranges": chosen}, indent=1) + "\n")
+        print(f"chosen ranges: {chosen} -> {args.chosen}")
+        return 0
+    if args.command == "run":
+        ranges = json.loads(args.ranges_from.read_text())["ranges"]
+        settings = [(OURS, None)] + [(v, ranges[v]) for v in VARIANTS]
+        runs = sweep(args.count, args.family, args.seed, args.out, args.timeout, settings, args.results)
+        print(markdown(summarise(runs)))
+        return 0
+    runs = read_runs(args.results)
+    table = summarise(runs)
+    print(markdown(table))
+    if args.json:
+        write_atomic(args.json, json.dumps({"table": table, "runs": len(runs)}, indent=1) + "\n")
+    if args.plot:
+        plot(runs, args.plot)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
