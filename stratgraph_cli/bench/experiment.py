@@ -194,9 +194,21 @@ def available_experiments(folder: Path | None = None) -> dict[str, Path]:
     return out
 
 
+def load_experiments(path: Path) -> list[Experiment]:
+    """The experiment of a file, or the problems of an experiment of kind ``generated``
+    (:func:`stratgraph_cli.bench.generate.generated_experiments`)."""
+    data = read_yaml(path)
+    if isinstance(data, dict) and data.get("kind") == "generated":
+        from stratgraph_cli.bench.generate import generated_experiments
+
+        return [load_experiment(p) for p in generated_experiments(Path(path), data)]
+    return [load_experiment(path)]
+
+
 def resolve_experiments(selectors: list[str], folder: Path | None = None) -> list[Experiment]:
-    """Experiments by name (from ``folder``) or by path; none selected means every
-    experiment in ``folder`` of kind table or generalisation."""
+    """Experiments by name (from ``folder``) or by path (a ``generated`` one: its
+    problems); none selected means every experiment in ``folder`` of kind table or
+    generalisation."""
     known = available_experiments(folder)
     if not selectors:
         loaded = [load_experiment(p) for p in known.values()]
@@ -205,11 +217,11 @@ def resolve_experiments(selectors: list[str], folder: Path | None = None) -> lis
     for selector in selectors:
         candidate = Path(selector)
         if selector in known:
-            out.append(load_experiment(known[selector]))
+            out.extend(load_experiments(known[selector]))
         elif candidate.suffix in (".yaml", ".yml") or candidate.exists():
             if not candidate.is_file():
                 raise InputError(f"{candidate}: no such experiment file")
-            out.append(load_experiment(candidate))
+            out.extend(load_experiments(candidate))
         else:
             names = ", ".join(known) or "none"
             raise InputError(f"{selector}: no experiment of that name (known: {names})")

@@ -92,3 +92,17 @@ def test_five_generated_problems_plan_and_verify_through_the_cli(tmp_path):
         assert planned.exit_code == 0, (problem.folder, planned.output)
         verified = run("verify", trajectory, "--strategy", problem.strategy_file)
         assert verified.exit_code == 0 and "consistent" in verified.output, (problem.folder, verified.output)
+
+
+def test_an_experiment_of_kind_generated_is_its_problems(tmp_path):
+    from stratgraph_cli.bench.experiment import resolve_experiments
+
+    spec = tmp_path / "families.yaml"
+    spec.write_text("name: families\nkind: generated\nfamily: all\ncount: 3\nseed: 60\ntimeout: 7\n")
+    experiments = resolve_experiments([str(spec)])
+    assert [e.name for e in experiments] == ["cone-60", "slab-61", "box-62"]
+    assert all(e.kind == "peer" and e.timeout == 7 and e.runs == 1 for e in experiments)
+    assert experiments[1].strategy_file == tmp_path / "families" / "slab-61" / "problem.sg"
+    spec.write_text("name: families\nkind: generated\nfamily: all\ncount: 0\n")
+    with pytest.raises(InputError, match="families.yaml: `count` must be a positive integer, got 0"):
+        resolve_experiments([str(spec)])
