@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from functools import lru_cache
 
-from stratgraph_cli.lang.units import UNITS
+from stratgraph_cli.model.units import UNITS
 from stratgraph_cli.model.constraints import Quantity, RegionKind
 from stratgraph_cli.resources import grammar_path
 

@@ -14,7 +14,7 @@ import math
 from stratgraph_cli.diagnostics import Span
 from stratgraph_cli.lang import codes, syntax
 from stratgraph_cli.lang.quantities import Checker, suggest
-from stratgraph_cli.lang.units import Dimension
+from stratgraph_cli.model.units import Dimension
 from stratgraph_cli.model.constraints import (
     FINGERTIPS, WORLD, ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec, is_hand,
     is_manipulator)

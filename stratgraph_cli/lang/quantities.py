@@ -13,7 +13,7 @@ import math
 
 from stratgraph_cli.diagnostics import Diagnostic, Span, error, warning
 from stratgraph_cli.lang import codes, syntax
-from stratgraph_cli.lang.units import Dimension, UNITS, describe
+from stratgraph_cli.model.units import Dimension, UNITS, describe
 from stratgraph_cli.model.graph import UNBOUNDED, Interval
 
 

@@ -17,7 +17,7 @@ from lsprotocol import types
 from stratgraph_cli.highlight import vocabulary
 from stratgraph_cli.lang.constraint_check import QUANTITIES, QUANTITY_WORDS, REGION_KINDS, REGION_PARAMETERS
 from stratgraph_cli.lang.parser import normalise_line_ends
-from stratgraph_cli.lang.units import UNITS
+from stratgraph_cli.model.units import UNITS
 from stratgraph_cli.lsp.analysis import Analysis
 from stratgraph_cli.model.constraints import FINGERTIPS, is_hand, is_manipulator
 

@@ -11,7 +11,7 @@ from stratgraph_cli.kb import ObjectType
 from stratgraph_cli.lang import syntax
 from stratgraph_cli.lang.constraint_check import (
     QUANTITIES, QUANTITY_DIMENSION, QUANTITY_UNITS, QUANTITY_WORDS, REGION_KINDS, REGION_PARAMETERS, param_dimensions)
-from stratgraph_cli.lang.units import UNITS, describe
+from stratgraph_cli.model.units import UNITS, describe
 from stratgraph_cli.lsp.analysis import Analysis
 from stratgraph_cli.lsp.occurrences import Occurrence, Role
 from stratgraph_cli.model.constraints import FrameRef, Quantity, RegionSpec, is_manipulator

@@ -14,7 +14,6 @@ forces in N.
 
 from __future__ import annotations
 
-import math
 import shutil
 import subprocess
 from collections.abc import Mapping
@@ -27,6 +26,7 @@ from stratgraph_cli.files import write_atomic
 from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionSpec
 from stratgraph_cli.model.expand import call_id_parent, call_id_strategy, expand as expand_graph
 from stratgraph_cli.model.graph import UNBOUNDED, Arc, Interval, Node, NodeKind, StrategyCall, StrategyGraph
+from stratgraph_cli.model.units import Dimension, format_reading
 
 #: Output formats by file suffix; ``.dot``/``.gv`` need no Graphviz installation.
 FORMATS = {".dot": "dot", ".gv": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf"}
@@ -42,11 +42,7 @@ LAYOUTS = {"lr": "LR", "tb": "TB"}
 
 def format_time(seconds: float) -> str:
     """``1.5 s``, ``500 ms``, ``∞``."""
-    if math.isinf(seconds):
-        return "∞" if seconds > 0 else "-∞"
-    if seconds != 0 and abs(seconds) < 1:
-        return f"{_number(seconds * 1000)} ms"
-    return f"{_number(seconds)} s"
+    return format_reading(seconds, Dimension.TIME)
 
 
 def format_intervals(intervals: tuple[Interval, ...]) -> str:
@@ -54,32 +50,22 @@ def format_intervals(intervals: tuple[Interval, ...]) -> str:
     return " | ".join(f"[{format_time(lo)}, {format_time(hi)}]" for lo, hi in intervals)
 
 
-def _number(v: float) -> str:
-    return f"{round(v, 6) + 0.0:g}"  # + 0.0 turns -0.0 into 0
-
-
-def _length(v: float) -> str:
-    return f"{_number(v * 1000)} mm" if abs(v) < 1 else f"{_number(v)} m"
-
-
-def _degrees(v: float) -> str:
-    return f"{_number(math.degrees(v))}°"
+#: The dimension of a region parameter's values, by constrained quantity (angles a0, a1 always).
+_PARAMETER_DIMENSIONS = {
+    Quantity.POSITION: {"*": Dimension.LENGTH},
+    Quantity.FORCE: {"*": Dimension.FORCE},
+    Quantity.VELOCITY: {"*": Dimension.VELOCITY},
+    Quantity.JOINTS: {"r0": Dimension.ANGLE, "r1": Dimension.ANGLE, "r": Dimension.ANGLE},
+    Quantity.ORIENTATION: {"r": Dimension.ANGLE},  # rotation-vector bounds
+}
 
 
 def _value(v: float, quantity: Quantity, name: str) -> str:
     if name in ANGLE_PARAMS:
-        return _degrees(v)
-    if quantity is Quantity.POSITION:
-        return _length(v)
-    if quantity is Quantity.FORCE:
-        return f"{_number(v)} N"
-    if quantity is Quantity.VELOCITY:
-        return f"{_number(v)} m/s"
-    if quantity is Quantity.JOINTS and name in ("r0", "r1", "r"):
-        return _degrees(v)
-    if quantity is Quantity.ORIENTATION and name == "r":  # rotation-vector bounds
-        return _degrees(v)
-    return _number(v)  # the unitless extents of a direction or joint region
+        return format_reading(v, Dimension.ANGLE)
+    by_name = _PARAMETER_DIMENSIONS.get(quantity, {})
+    # the unitless extents of a direction or joint region have no dimension
+    return format_reading(v, by_name.get(name, by_name.get("*", Dimension.NONE)))
 
 
 def format_frame(frame: FrameRef) -> str:
@@ -89,9 +75,9 @@ def format_frame(frame: FrameRef) -> str:
         return base
     parts = []
     if any(frame.offset.xyz):
-        parts.append("xyz = [" + ", ".join(_length(v) for v in frame.offset.xyz) + "]")
+        parts.append("xyz = [" + ", ".join(format_reading(v, Dimension.LENGTH) for v in frame.offset.xyz) + "]")
     if any(frame.offset.rpy):
-        parts.append("rpy = [" + ", ".join(_degrees(v) for v in frame.offset.rpy) + "]")
+        parts.append("rpy = [" + ", ".join(format_reading(v, Dimension.ANGLE) for v in frame.offset.rpy) + "]")
     return f"{base} * Pose({', '.join(parts)})"
 
 

@@ -6,7 +6,7 @@ from lark.lexer import PatternStr
 from stratgraph_cli.highlight import vocabulary
 from stratgraph_cli.lang.lexer import KEYWORD_TERMINALS
 from stratgraph_cli.lang.recovery import lark_parser
-from stratgraph_cli.lang.units import UNITS
+from stratgraph_cli.model.units import UNITS
 
 
 def test_keywords_are_the_word_terminals_lark_parses_with():

@@ -9,7 +9,7 @@ import pytest
 from stratgraph_cli.lang.compiler import compile_file, compile_text
 from stratgraph_cli.lang.emit import emit_source
 from stratgraph_cli.lang.formatter import format_source
-from stratgraph_cli.lang.units import Dimension, format_quantity, to_si
+from stratgraph_cli.model.units import Dimension, format_quantity, to_si
 from stratgraph_cli.model.constraints import (
     ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec)
 from stratgraph_cli.model.graph import Arc, ConditionalArc, Node, NodeKind, Parameter, StrategyGraph

@@ -5,7 +5,7 @@ from lsprotocol import types
 
 from lsp_session import STRATEGIES, change_document, open_document, uri_of
 from stratgraph_cli.lang.formatter import format_source
-from stratgraph_cli.lang.units import UNITS
+from stratgraph_cli.model.units import UNITS
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
 MESSY = 'use Cup from "objects"\nstrategy  Lift( cup:Cup ){start s   target t\n  s->t [0 s,5 s]{ cup.r in Sphere(r0=0 mm,r1=5 mm) at world }}\n'

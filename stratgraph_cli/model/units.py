@@ -1,8 +1,10 @@
-"""Units of the strategy language: their dimensions, SI factors and canonical writing.
+"""Units of quantities: their dimensions, SI factors, and the two ways of writing a value.
 
 Every dimensioned literal in a ``.sg`` file carries a unit; the compiler converts it to
-SI (m, rad, s, N, m/s, rad/s). Writing a value back (the emitter) uses mm, deg, ms,
-mm/s and N, unless the value is not exact in that unit and another unit is.
+SI (m, rad, s, N, m/s, rad/s). :func:`format_quantity` writes a value back as source
+text (the emitter): mm, deg, ms, mm/s and N, unless the value is not exact in that unit
+and another unit is. :func:`format_reading` writes it for people (figures, hovers):
+rounded, in the unit that suits its size, angles with ``°`` and open bounds as ``∞``.
 """
 
 from __future__ import annotations
@@ -57,6 +59,17 @@ WRITING_ORDER: dict[Dimension, tuple[str, ...]] = {
     Dimension.FORCE: ("N",),
     Dimension.VELOCITY: ("mm/s", "m/s", "cm/s"),
     Dimension.ANGULAR_VELOCITY: ("deg/s", "rad/s"),
+}
+
+
+#: Units a value is read in: (below 1 in the larger unit, from 1 on, for zero).
+READING_UNITS: dict[Dimension, tuple[str, str, str]] = {
+    Dimension.LENGTH: ("mm", "m", "mm"),
+    Dimension.ANGLE: ("deg", "deg", "deg"),
+    Dimension.TIME: ("ms", "s", "s"),
+    Dimension.FORCE: ("N", "N", "N"),
+    Dimension.VELOCITY: ("m/s", "m/s", "m/s"),
+    Dimension.ANGULAR_VELOCITY: ("deg/s", "deg/s", "deg/s"),
 }
 
 
@@ -126,3 +139,23 @@ def format_quantity(value: float, dimension: Dimension) -> str:
             return f"{text} {unit}"
     si_unit = next(u for u in order if UNITS[u][1] == 1.0)
     return f"{repr(value)} {si_unit}"
+
+
+def _rounded(value: float) -> str:
+    return f"{round(value, 6) + 0.0:g}"  # + 0.0 turns -0.0 into 0
+
+
+def format_reading(value: float, dimension: Dimension) -> str:
+    """``value`` (SI) for people to read: ``500 ms``, ``1.5 s``, ``250 mm``, ``2 m``, ``30°``, ``∞``.
+
+    Rounded to 6 decimals in the unit of :data:`READING_UNITS` (milli- below 1 s or
+    1 m); dimensionless values without a unit. Not source text: see :func:`format_quantity`.
+    """
+    if math.isinf(value):
+        return "∞" if value > 0 else "-∞"
+    if dimension is Dimension.NONE:
+        return _rounded(value)
+    small, large, zero = READING_UNITS[dimension]
+    unit = zero if value == 0 else small if abs(value) < 1 else large
+    text = _rounded(value / UNITS[unit][1])
+    return f"{text}°" if unit == "deg" else f"{text} {unit}"
