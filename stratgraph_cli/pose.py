@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported where a matrix is made: reading a pose needs none
+    import numpy as np
 
 
 @dataclass(frozen=True)
@@ -27,6 +29,8 @@ class Pose:
 
     def matrix(self) -> np.ndarray:
         """4×4 homogeneous transform (child → parent)."""
+        import numpy as np
+
         out = np.eye(4)
         out[:3, :3] = self.rotation()
         out[:3, 3] = self.xyz
@@ -42,6 +46,8 @@ class Pose:
         return Pose.from_matrix(self.matrix() @ other.matrix())
 
     def inverse(self) -> "Pose":
+        import numpy as np
+
         return Pose.from_matrix(np.linalg.inv(self.matrix()))
 
 
@@ -49,6 +55,8 @@ IDENTITY = Pose()
 
 
 def rpy_to_matrix(rpy: tuple[float, float, float] | np.ndarray) -> np.ndarray:
+    import numpy as np
+
     r, p, y = (float(v) for v in rpy)
     cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
     return np.array([
