@@ -9,8 +9,10 @@ and runs the control loop at :data:`CONTROL_PERIOD`:
 - the path's schedule says when the next node is due; on arrival its node constraints
   are checked on what is sensed. When they hold the node is entered. When they do not
   and conditional arcs leave the current node, the motion goes on past the planned end
-  (a guarded move: the arc's last joint velocity, kept) until a condition fires; with no
-  conditional arc the robot holds the arrival configuration until the constraints hold;
+  (a guarded move: the arc's last joint velocity, slowed to :data:`GUARDED_SPEED`)
+  until a condition fires; the strategy's target is waited for (the robot holds still)
+  until its constraints hold; any other node is entered all the same, the violation
+  recorded as an event (the plan goes on open loop; the judge sees it in the recording);
 - at every step the :class:`~stratgraph_cli.execute.monitor.Monitor` evaluates every arc
   leaving the current node; when a conditional arc fires, its target node is entered at
   once and the branch planned ahead for it (``trajectory.branches``) becomes the active
@@ -231,6 +233,7 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     senses = Senses(sim)
     monitor = Monitor(tdcsp, robot, scene, bindings)
     windows = _windows(tdcsp)
+    goal = tdcsp.target[:-len(SPLIT_SUFFIX)] if tdcsp.target.endswith(SPLIT_SUFFIX) else tdcsp.target
     watched = monitor.frames()
     order = tdcsp.variables
     planned = _full_path(robot, scene, trajectory.joint_names, trajectory.times, trajectory.positions)
@@ -286,7 +289,7 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
                 events.append(Event(t, "enter", node, f"by {firing.source} -> {firing.target} (condition)"))
             following = path.after(node)
             due = path.due(following) if following is not None else None
-            if following is None and node == tdcsp.target:
+            if following is None and node == goal:
                 success = True
                 events.append(Event(t, "success", node, "the strategy's target node was entered"))
                 break
@@ -301,9 +304,14 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
                         guarded_from = t
                         events.append(Event(t, "guarded", node, f"{following} not reached ({violated[0]}): moving "
                                             "on until a condition of the node's conditional arcs holds"))
-                    else:
+                    elif following == goal:
                         hold_at = t
                         events.append(Event(t, "violated", node, f"waiting for {following}: {violated[0]}"))
+                    else:  # open loop: the plan goes on; the judge sees the violation in the recording
+                        events.append(Event(t, "violated", following, "entered with " + "; ".join(violated)))
+                        node, entered = following, t
+                        events.append(Event(t, "enter", node, path.label))
+                        continue
             window = windows.get(node)
             if window is not None and t - entered > window + 1e-6:
                 pending = f"; {following} not reached" if following is not None else ""
