@@ -45,19 +45,20 @@ def lower(g: StrategyGraph) -> TDCSP:
             variables.append(exit_of(name))
     position = {var: i for i, var in enumerate(variables)}
 
-    pending: list[tuple[int, int, TemporalArc]] = []
+    # (position of the source variable, declaration order, the arc's fields but its index)
+    pending: list[tuple[int, int, dict]] = []
     for index, arc in enumerate(g.arcs):
         source = exit_of(arc.source)
-        pending.append((position[source], index, TemporalArc(
-            index=0, source=source, target=arc.target, intervals=arc.intervals,
-            constraints=arc.constraints, label=arc.label, origin=arc.span, arc=index)))
+        pending.append((position[source], index, {
+            "source": source, "target": arc.target, "intervals": arc.intervals, "constraints": arc.constraints,
+            "label": arc.label, "origin": arc.span, "arc": index}))
     for name in split:
         node = g.nodes[name]
-        pending.append((position[name], -1, TemporalArc(
-            index=0, source=name, target=exit_of(name), intervals=((0.0, 0.0),),
-            constraints=node.constraints, node=name, label=f"node {name}", origin=node.span)))
+        pending.append((position[name], -1, {
+            "source": name, "target": exit_of(name), "intervals": ((0.0, 0.0),), "constraints": node.constraints,
+            "node": name, "label": f"node {name}", "origin": node.span}))
     pending.sort(key=lambda item: (item[0], item[1]))
-    arcs = tuple(dataclasses.replace(a, index=i) for i, (_, _, a) in enumerate(pending))
+    arcs = tuple(TemporalArc(index=i, **fields) for i, (_, _, fields) in enumerate(pending))
 
     windows = tuple(TemporalWindow(name, g.nodes[name].window, g.nodes[name].span)
                     for name in order if g.nodes[name].window is not None)
