@@ -49,6 +49,8 @@ def _text(summary, results, perturbations, trajectory: Path) -> str:
         lines.append(f"fired: {arc} in {count} trial(s) ({every})")
     for reason, count in sorted(summary.failures.items(), key=lambda item: -item[1]):
         lines.append(f"failed {count}x: {reason}")
+    if summary.verdicts:
+        lines.append("verify: " + ", ".join(f"{v} {n}" for v, n in sorted(summary.verdicts.items())))
     lines.append(f"simulated {summary.sim_time:.1f} s in {summary.wall_time:.1f} s of control loop "
                  f"({summary.real_time_factor:.1f}x real time; {summary.cpu_time:.1f} s CPU)")
     for r in results:
@@ -84,6 +86,7 @@ def simulate(
                                        help="MCAP of the trial (one trial; default <Strategy>.sim.mcap) or folder "
                                             "for trial_<seed>.mcap (several)."),
     require: float = typer.Option(1.0, "--require", help="Success rate (0-1) for exit 0."),
+    judge: bool = typer.Option(False, "--judge", help="Verify every trial's recording (verify's verdict per trial)."),
     output_format: Format | None = format_option(),
     output: Path | None = output_option("Write the report to this file instead of stdout."),
     quiet: bool = quiet_option(),
@@ -125,7 +128,7 @@ def simulate(
     else:
         records = [None] * trials
     jobs_list = [TrialJob(str(file), name, str(robot) if robot is not None else task.robot.name,
-                          str(task.scene.path), str(trajectory), perturbations, seed + k, records[k], timeout)
+                          str(task.scene.path), str(trajectory), perturbations, seed + k, records[k], timeout, judge)
                  for k in range(trials)]
     executor = make_executor(jobs, scheduler, cluster)
     done = [0]
@@ -133,6 +136,8 @@ def simulate(
     def progress(index: int, result) -> None:
         done[0] += 1
         verdict = "ok" if result.success else f"failed: {result.reason}"
+        if result.verdict is not None:
+            verdict += f"; verify: {result.verdict}" + (f" ({result.refuted_by})" if result.refuted_by else "")
         say(f"trial {done[0]}/{trials} (seed {result.seed}): {verdict}; fired: {', '.join(result.firings) or 'none'}")
         for event in result.events if verbose else ():
             say(f"  {event['t']:8.3f} s  {event['kind']:<8} {event['node']}: {event['detail']}")

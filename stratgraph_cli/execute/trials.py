@@ -4,14 +4,18 @@ A :class:`TrialJob` is picklable (file names, the perturbations, a seed), so the
 local process pool or a Dask cluster can run :func:`run_trial` on it. Each trial draws
 its world from its own seed (``base seed + trial index``), executes the plan once and
 returns a :class:`TrialResult`; :func:`summarise` counts successes, arc firings and
-timing. A trial's recording is written when the job names a file for it.
+timing. A trial's recording is written when the job names a file for it; with ``judge``
+the recording is verified (``stratgraph verify``'s verdict, the independent judge: the
+executor's own success is that the strategy's target was reached in time).
 """
 
 from __future__ import annotations
 
+import tempfile
 from collections import Counter
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 from stratgraph_cli.execute.perturb import Perturbation, draw
 
@@ -29,6 +33,7 @@ class TrialJob:
     seed: int
     recording: str | None = None  #: MCAP path, or None
     wall_limit: float = 600.0  #: s
+    judge: bool = False  #: verify the run's recording (the independent judge)
 
 
 @dataclass
@@ -45,6 +50,8 @@ class TrialResult:
     offsets: dict[str, list[float]] = field(default_factory=dict)  #: object → real − modelled position (m)
     recording: str | None = None
     events: list[dict] = field(default_factory=list)
+    verdict: str | None = None  #: verify's verdict of the recording (consistent, inconsistent, unverified)
+    refuted_by: str | None = None  #: verify's first issue when it is not consistent
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -66,14 +73,34 @@ def run_trial(job: TrialJob) -> TrialResult:
     task, trajectory = _task_and_plan(job.strategy_file, job.strategy_name, job.robot, job.scene, job.trajectory)
     overrides = draw(list(job.perturbations), task.scene, job.seed)
     execution = execute(task, trajectory, overrides, wall_limit=job.wall_limit)
+    verdict = refuted_by = None
     if job.recording is not None:
         write_recording(task, execution, job.recording)
+    if job.judge:
+        with tempfile.TemporaryDirectory() as folder:
+            path = job.recording or write_recording(task, execution, Path(folder) / f"trial_{job.seed}.mcap")
+            verdict, refuted_by = _judged(job, path)
     offsets = {name: [round(float(a - b), 6) for a, b in zip(o.pose.xyz, task.scene.objects[name].pose.xyz)]
                for name, o in overrides.items() if o.pose is not None}
     return TrialResult(job.seed, execution.success, execution.reason,
                        [f"{f.source} -> {f.target}" for f in execution.firings], execution.sim_time,
                        execution.wall_time, execution.cpu_time, offsets, job.recording,
-                       [e.to_dict() for e in execution.events])
+                       [e.to_dict() for e in execution.events], verdict, refuted_by)
+
+
+def _judged(job: TrialJob, path) -> tuple[str, str | None]:
+    """verify's verdict of a recording, and its first issue (the judge shares nothing with the executor)."""
+    from stratgraph_cli.pipeline import RecordedTask
+    from stratgraph_cli.verify import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata, verify_recording
+
+    loaded = RecordedTask.load(path, job.strategy_file, recording_metadata(path),
+                               {JOINT_STATES_TOPIC: JOINT_STATES_SUBJECT}, name=job.strategy_name)
+    report = verify_recording(loaded.recording, loaded.tdcsp, loaded.kb, loaded.robot, loaded.scene,
+                              source=str(path), bindings=loaded.bindings, pick_ups=loaded.pick_ups).to_dict()
+    issue = next(iter(report["issues"]), None)
+    first = None if issue is None else f"{issue['kind']}: {issue['what']}" + (
+        f" at {issue['start']:.3f} s" if issue.get("start") is not None else "")
+    return report["verdict"], first if report["verdict"] != "consistent" else None
 
 
 @dataclass
@@ -85,6 +112,7 @@ class Summary:
     firings: dict[str, int]  #: arc → trials in which it fired
     fired_in_every_success: dict[str, bool]
     failures: dict[str, int]  #: reason → trials
+    verdicts: dict[str, int]  #: verify's verdict → trials (empty when not judged)
     sim_time: float  #: s simulated, all trials
     wall_time: float  #: s of the control loops, all trials
     cpu_time: float  #: s, all trials
@@ -113,6 +141,7 @@ def summarise(results: list[TrialResult]) -> Summary:
         trials=len(results), successes=len(successes), firings=dict(fired),
         fired_in_every_success={arc: all(arc in r.firings for r in successes) for arc in fired},
         failures=dict(Counter(_reason_kind(r.reason) for r in results if not r.success)),
+        verdicts=dict(Counter(r.verdict for r in results if r.verdict is not None)),
         sim_time=sum(r.sim_time for r in results), wall_time=sum(r.wall_time for r in results),
         cpu_time=sum(r.cpu_time for r in results))
 
