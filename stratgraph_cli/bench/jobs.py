@@ -5,12 +5,17 @@ from __future__ import annotations
 from stratgraph_cli.bench.experiment import Experiment
 from stratgraph_cli.planning.protocol import Job
 
+#: Most runs of the plain RRT baseline per experiment: it mostly runs to its time limit,
+#: and 10 runs tell 0 % (Wilson 95 %: 0-28 %) from the paper's 81 %.
+BASELINE_RUNS = 10
+
 
 def make_jobs(experiments: list[Experiment], runs: int | None = None, timeout: float | None = None,
               seed: int = 0, peers: tuple[str, ...] = (), ompl_range: float | None = None) -> list[Job]:
     """Jobs for every experiment × planner (its own, then ``peers``) × run.
 
-    Run k uses seed ``seed + k`` with every planner (paired runs, distinct seeds).
+    Run k uses seed ``seed + k`` with every planner (paired runs, distinct seeds); the
+    plain RRT baseline runs at most :data:`BASELINE_RUNS` of them.
     ``runs`` and ``timeout`` (s) override the experiment's own when given;
     ``ompl_range`` (rad) is the OMPL peer's RRTConnect range (None: OMPL's automatic one).
     """
@@ -19,7 +24,7 @@ def make_jobs(experiments: list[Experiment], runs: int | None = None, timeout: f
         n = runs if runs is not None else e.runs
         limit = timeout if timeout is not None else e.timeout
         for planner in (*e.planners, *peers):
-            for k in range(n):
+            for k in range(min(n, BASELINE_RUNS) if planner == "rrt" else n):
                 jobs.append(Job(e.name, planner, seed + k, limit, str(e.strategy_file), e.strategy_name,
                                 e.robot, str(e.scene), ompl_range if planner == "ompl" else None))
     return jobs

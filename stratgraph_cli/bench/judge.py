@@ -1,33 +1,24 @@
-"""Verify's verdict in one line: the planner's gate and the bench's success column.
+"""Verify's verdict: the planner's gate, and the bench's success column from a judge process.
 
 :func:`refutation` is the :class:`~stratgraph_cli.planning.acceptance.Gate` the
-commands hand to the planner; :func:`judge` decides whether a bench run's trajectory
-counts as a success. Both ask :func:`stratgraph_cli.verify.verify_trajectory` and
-name its first issue.
+commands hand to the planner (in the planner's process). :func:`judge_file` decides
+whether a bench run counts as a success: the trajectory file the planner wrote is judged
+by :mod:`stratgraph_cli.verify.worker` in a process of its own (one per bench worker,
+started on first use), which never loads planning code and loads the strategy, robot
+and scene from their files anew for every judgement, so nothing the planner built or
+cached takes part in the verdict.
 """
 
 from __future__ import annotations
 
-import re
+import json
+import subprocess
+import sys
 
 import numpy as np
 
 from stratgraph_cli.formats.trajectory import PickUp, PlannerInfo, Trajectory
 from stratgraph_cli.model.tdcsp import TDCSP
-
-
-_TIMED = re.compile(r" at -?[0-9.]+ s$")
-
-
-def first_issue(report, digits: int = 3) -> str:
-    """The first issue of a refuting verify report: kind, what, where (s) and why."""
-    if not report.issues:
-        return "no consistent node times"
-    issue = report.issues[0]
-    timed = _TIMED.search(issue.what) is not None  # e.g. a pick-up names its own time
-    where = f" at {issue.start:.{digits}f} s" if issue.start is not None and not timed else ""
-    why = f": {issue.detail}" if issue.detail else ""
-    return f"{issue.kind} {issue.what}{where}{why}"
 
 
 def refutation(tdcsp: TDCSP, robot, scene, times: np.ndarray, positions: np.ndarray,
@@ -43,15 +34,50 @@ def refutation(tdcsp: TDCSP, robot, scene, times: np.ndarray, positions: np.ndar
     # a piece starts where the previous one ended; the planner cannot plan what the
     # verifier cannot evaluate (forces), so only an inconsistent path is refuted here
     report = verify_trajectory(trajectory, tdcsp, robot, scene, start=np.asarray(positions)[0])
-    return None if report.verdict != "inconsistent" else first_issue(report)
+    return None if report.verdict != "inconsistent" else report.first_issue()
 
 
-def judge(trajectory: Trajectory, task) -> tuple[bool, str]:
-    """Is a planned trajectory consistent with its :class:`~stratgraph_cli.pipeline.Task`?
-    (consistent, the first issue prefixed ``verification:``)."""
-    from stratgraph_cli.verify import verify_trajectory
+class JudgeProcess:
+    """A ``python -m stratgraph_cli.verify.worker`` process, started on first use and
+    started again when it died."""
 
-    report = verify_trajectory(trajectory, task.tdcsp, task.robot, task.scene)
-    if report.consistent:
-        return True, ""
-    return False, f"verification: {first_issue(report, digits=2)}"
+    def __init__(self) -> None:
+        self._process: subprocess.Popen | None = None
+
+    def _running(self) -> subprocess.Popen:
+        if self._process is None or self._process.poll() is not None:
+            self._process = subprocess.Popen([sys.executable, "-m", "stratgraph_cli.verify.worker"],
+                                             stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, bufsize=1)
+        return self._process
+
+    def ask(self, request: dict) -> dict:
+        """The judge's reply to ``request`` (see :mod:`stratgraph_cli.verify.worker`); a
+        judge that dies answers ``error``."""
+        process = self._running()
+        try:
+            process.stdin.write(json.dumps(request) + "\n")
+            process.stdin.flush()
+            line = process.stdout.readline()
+        except (BrokenPipeError, OSError):
+            line = ""
+        if not line:
+            code = process.wait()
+            return {"verdict": "error", "why": f"the judge process ended (exit {code})", "branches": 0,
+                    "seconds": 0.0, "planning_loaded": False}
+        return json.loads(line)
+
+    def close(self) -> None:
+        if self._process is not None and self._process.poll() is None:
+            self._process.stdin.close()
+            self._process.wait()
+        self._process = None
+
+
+_JUDGE = JudgeProcess()
+
+
+def judge_file(trajectory: str, strategy_file: str, strategy_name: str | None, robot: str, scene: str) -> dict:
+    """The judge process's verdict on the ``trajectory`` file as a plan of the strategy
+    ``strategy_name`` of ``strategy_file`` by ``robot`` in ``scene``."""
+    return _JUDGE.ask({"trajectory": trajectory, "strategy": strategy_file, "name": strategy_name,
+                       "robot": robot, "scene": scene})

@@ -31,6 +31,18 @@ from stratgraph_cli.planning.protocol import Job, RunResult
 FORMAT = "stratgraph.bench.results/1"
 
 
+@dataclass
+class BenchRun(RunResult):
+    """A run as the bench records it: the planner's :class:`RunResult`, whether it was the
+    first run of its experiment in its worker process (``cold``: the task was loaded for
+    it, ``load_time`` s; the planner's and the scene's caches were empty), and the judge's
+    wall time (``judge_time`` s, outside ``time``); None where it does not apply."""
+
+    cold: bool | None = None
+    load_time: float | None = None
+    judge_time: float | None = None
+
+
 def package_version() -> str:
     """The installed stratgraph version ("unknown" outside an installed package)."""
     try:
@@ -70,9 +82,9 @@ def run_record(key: str, experiment_hash: str, result: RunResult) -> dict:
             "run": result.to_dict()}
 
 
-def _run(fields: dict) -> RunResult:
-    known = {f.name for f in dataclasses.fields(RunResult)}
-    return RunResult(**{k: v for k, v in fields.items() if k in known})
+def _run(fields: dict) -> BenchRun:
+    known = {f.name for f in dataclasses.fields(BenchRun)}
+    return BenchRun(**{k: v for k, v in fields.items() if k in known})
 
 
 class ResultsWriter:
@@ -126,7 +138,7 @@ class Results:
     def missing(self) -> int:
         return sum(1 for k in self.planned if k not in self.runs)
 
-    def ordered(self) -> tuple[list[Experiment], list[RunResult]]:
+    def ordered(self) -> tuple[list[Experiment], list[BenchRun]]:
         """The experiments and the runs of their current hashes, in the planned order
         (runs outside the plan follow, in file order)."""
         current = {h for h, _ in self.experiments.values()}

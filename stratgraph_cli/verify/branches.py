@@ -25,9 +25,8 @@ from stratgraph_cli.verify.sampling import DEFAULT_RESOLUTION
 from stratgraph_cli.world.phases import interpolate, robot_columns
 
 
-def branch_tdcsp(graph: StrategyGraph, source: str, target: str) -> TDCSP:
-    """The TDCSP of a branch of the conditional arc ``source -> target`` of the expanded
-    ``graph`` (see the module documentation)."""
+def _reach(graph: StrategyGraph, target: str) -> set[str]:
+    """The nodes reachable from ``target`` (itself included) by the arcs of ``graph``."""
     reach, frontier = {target}, [target]
     while frontier:
         node = frontier.pop()
@@ -35,11 +34,26 @@ def branch_tdcsp(graph: StrategyGraph, source: str, target: str) -> TDCSP:
             if arc.source == node and arc.target not in reach:
                 reach.add(arc.target)
                 frontier.append(arc.target)
-    nodes = {source: Node(source, NodeKind.START)}
+    return reach
+
+
+def leaving_node(graph: StrategyGraph, source: str, target: str) -> str:
+    """The start node of the branch of ``source -> target``: ``source``, or, for an arc
+    back to an earlier node (a retry, which passes ``source`` again later),
+    ``source.branch``."""
+    return f"{source}.branch" if source in _reach(graph, target) else source
+
+
+def branch_tdcsp(graph: StrategyGraph, source: str, target: str) -> TDCSP:
+    """The TDCSP of a branch of the conditional arc ``source -> target`` of the expanded
+    ``graph`` (see the module documentation)."""
+    reach = _reach(graph, target)
+    leaving = leaving_node(graph, source, target)
+    nodes = {leaving: Node(leaving, NodeKind.START)}
     for name in sorted(reach):
         node = graph.nodes[name]
         nodes[name] = node if node.kind is NodeKind.TARGET else dataclasses.replace(node, kind=NodeKind.INNER)
-    arcs = [Arc(source, target, UNBOUNDED), *(a for a in graph.arcs if a.source in reach)]
+    arcs = [Arc(leaving, target, UNBOUNDED), *(a for a in graph.arcs if a.source in reach)]
     return lower(StrategyGraph(f"{graph.name}.branch", parameters=graph.parameters, nodes=nodes, arcs=arcs))
 
 
@@ -72,8 +86,12 @@ def verify_branches(trajectory, graph: StrategyGraph, robot, scene, resolution: 
         start = np.asarray(scene.start, dtype=float).copy()
         start[columns] = interpolate(times, np.asarray(trajectory.positions, dtype=float), np.array([t0]))[0]
         inherited = [p for p in branch.pick_ups if p.time < t0 - 1e-9]
+        claimed = dict(path.node_times)
+        leaving = leaving_node(graph, branch.source, branch.target)
+        if leaving != branch.source:  # a retry: the branch leaves at its first time
+            claimed[leaving] = t0
         as_trajectory = Trajectory(trajectory.robot, f"{graph.name}.branch", trajectory.joint_names, path.times,
-                                   path.positions, path.node_times, trajectory.planner, [], trajectory.scene,
+                                   path.positions, claimed, trajectory.planner, [], trajectory.scene,
                                    list(branch.pick_ups))
         report = verify_with(as_trajectory, branch_tdcsp(graph, branch.source, branch.target), robot, scene,
                              resolution, label, start, len(inherited))

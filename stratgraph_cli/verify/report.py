@@ -17,12 +17,15 @@ force without a force model); only ``consistent`` exits 0.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 #: Kinds of findings, in the order a report lists them.
 KINDS = ("start", "pick-up", "resting", "unplaced", "constraint", "temporal", "joint limit", "velocity limit",
          "collision")
+_TIMED = re.compile(r" at -?[0-9.]+ s$")
+
 #: The verdicts, in the order of :attr:`Report.verdict`.
 VERDICTS = ("consistent", "inconsistent", "unverified")
 
@@ -102,6 +105,20 @@ class Report:
 
     def first(self, kind: str) -> Issue | None:
         return next((i for i in self.issues if i.kind == kind), None)
+
+    def first_issue(self, digits: int = 3) -> str:
+        """Why the verdict is not ``consistent``, in one line: the first issue's kind, what,
+        where (s, unless ``what`` names its own time) and why; else the first constraint
+        not evaluated; "" when consistent."""
+        if self.consistent:
+            return ""
+        if not self.issues:
+            return f"unverified: {self.unchecked[0]}" if self.unchecked else "no consistent node times"
+        issue = self.issues[0]
+        timed = _TIMED.search(issue.what) is not None  # e.g. a pick-up names its own time
+        where = f" at {issue.start:.{digits}f} s" if issue.start is not None and not timed else ""
+        why = f": {issue.detail}" if issue.detail else ""
+        return f"{issue.kind} {issue.what}{where}{why}"
 
     def to_dict(self) -> dict:
         return {

@@ -35,10 +35,11 @@ TIMEOUT = 60.0
 
 
 def answer(result) -> tuple:
-    """What a run must give wherever it runs (times aside): success, verdict, reason,
-    iterations, node count, path length."""
+    """What a run must give wherever it runs (times, and whether it ran first in its
+    worker, aside): success, verdict, reason, iterations, node count, path length."""
     d = result.to_dict()
-    return tuple((k, v) for k, v in sorted(d.items()) if k not in ("time", "cpu_time"))
+    return tuple((k, v) for k, v in sorted(d.items()) if k not in ("time", "cpu_time", "cold", "load_time",
+                                                                   "judge_time"))
 
 
 def worker_pids(executor: DaskExecutor) -> dict[str, int]:

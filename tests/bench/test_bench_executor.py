@@ -8,7 +8,7 @@ import time
 import pytest
 
 from stratgraph_cli.bench.executor import LocalExecutor
-from stratgraph_cli.bench.jobs import make_jobs
+from stratgraph_cli.bench.jobs import BASELINE_RUNS, make_jobs
 from stratgraph_cli.bench.experiment import resolve_experiments
 
 
@@ -43,7 +43,16 @@ def test_jobs_pair_planners_on_distinct_seeds_in_seed_order():
     assert [(j.planner, j.seed) for j in jobs] == [(p, s) for p in ("tdcsp-rrt", "rrt", "ompl") for s in (10, 11, 12)]
     assert {j.timeout for j in jobs} == {2.0}
     default = make_jobs([experiment])
-    assert len(default) == 2 * experiment.runs and default[0].timeout == experiment.timeout
+    assert len(default) == experiment.runs + min(experiment.runs, BASELINE_RUNS)
+    assert default[0].timeout == experiment.timeout
+
+
+def test_the_plain_rrt_baseline_runs_at_most_ten_times_and_the_others_every_run():
+    experiment = resolve_experiments(["D2.1"])[0]
+    jobs = make_jobs([experiment], runs=100, peers=("ompl",))
+    counts = {p: sum(1 for j in jobs if j.planner == p) for p in ("tdcsp-rrt", "rrt", "ompl")}
+    assert counts == {"tdcsp-rrt": 100, "rrt": BASELINE_RUNS, "ompl": 100} and BASELINE_RUNS == 10
+    assert [j.seed for j in jobs if j.planner == "rrt"] == list(range(10))  # paired with TDCSP-RRT's first seeds
 
 
 def test_ctrl_c_stops_the_workers_and_hands_back_the_results_so_far():

@@ -13,7 +13,7 @@ from stratgraph_cli.planning.protocol import Job
 from bench_data import GOOD, run
 
 RUN_FIELDS = {"experiment", "planner", "seed", "time", "iterations", "solved", "verified", "reason", "status",
-              "cold", "load_time", "judge_time",
+              "cold", "load_time", "judge_time", "failure",
               "cpu_time", "nodes", "path_length"}
 
 

@@ -25,7 +25,7 @@ from stratgraph_cli.model.lower import lower
 from stratgraph_cli.regions import region_from_spec
 from stratgraph_cli.regions.frames import orientation_to_rotvec
 from stratgraph_cli.world import load_robot
-from stratgraph_cli.verify import verify_trajectory
+from stratgraph_cli.verify import verify_branches, verify_trajectory
 
 
 
@@ -171,10 +171,8 @@ LIBRARY = [  # (file, strategy, robot, scene file or None for the robot's defaul
     ("d2_bypass.sg", "D2_2", "kuka-schunk", "d2_table.yaml", 0),
     ("d2_bypass.sg", "D2_3", "kuka-schunk", "d2_table.yaml", 0),
     ("d3_parallel.sg", "D3", "kuka-schunk", "d3_table.yaml", 0),
-    pytest.param("fig1_example.sg", "PickAndPlace", "panda", FIG1_SCENE, 0, marks=pytest.mark.xfail(
-        strict=True, raises=PlanningFailed,
-        reason="known gap: Fig. 1's strategy never says the hand reaches the box before `grasped`, so the "
-               "planner picks it up from 59 mm away and the independent judge refutes the pick-up (reach 10 mm)")),
+    # the hand comes down onto the box (node `reached`) before the box moves: picked up there
+    ("fig1_example.sg", "PickAndPlace", "panda", FIG1_SCENE, 0),
 ]
 
 
@@ -205,6 +203,8 @@ def test_library_strategy_plans_on_its_robot(source, strategy, robot_name, scene
     for branch in trajectory.branches:  # a branch starts where the nominal path is at the arc's source
         k = int(np.argmin(np.abs(trajectory.times - trajectory.node_times[branch.source])))
         np.testing.assert_allclose(branch.path.positions[0], trajectory.positions[k], atol=1e-9)
+    for branch, branch_report in verify_branches(trajectory, graph, robot, scene):  # the judge accepts each branch
+        assert branch_report.verdict == "consistent", (branch.source, branch_report.to_dict())
 
 
 def test_the_plain_rrt_baseline_plans_free_motions_but_not_constrained_ones(tmp_path):
