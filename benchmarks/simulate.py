@@ -1,0 +1,124 @@
+"""Row C for real, and the simulation's speed: the force grasp executed in MuJoCo under perturbation.
+
+    python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 2] [--sigma 20]
+                                  [--strategy force_grasp.sg] [--markdown docs/bench/simulate.md]
+
+Row C: the strategy is planned with ``--plans`` planner seeds (reporting seeds 100, 101,
+…; seeds 0-9 were the ones looked at while the executor was written), each plan executed
+``--trials`` times on the ur5-barrett with the box's position perturbed (Gaussian σ =
+``--sigma`` mm along x and y, trial seeds 1000, 1001, …). Reported: the executor's success
+(the strategy's target reached within its time windows), how often the contact-triggered
+arc fired (and whether in every success), verify's verdicts of the recordings (the
+independent judge; ``--judge``), the failures' reasons.
+
+Speed: simulated seconds per second of the control loop (wall, and CPU: this machine's
+2 cores are shared, so the CPU figure is the one that does not depend on the load), for
+one arm (UR5 + Barrett hand, a 0.1 kg box, 2 ms physics steps, control and monitor at
+250 Hz, recording at 50 Hz), over every trial of the Row C run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+from stratgraph_cli import resources
+from stratgraph_cli.bench import LocalExecutor
+from stratgraph_cli.errors import PlanningFailed
+from stratgraph_cli.execute import TrialJob, parse_perturbation, run_trials, summarise
+from stratgraph_cli.files import write_atomic
+from stratgraph_cli.formats.trajectory import save_trajectory
+from stratgraph_cli.pipeline import Task
+from stratgraph_cli.planning import plan
+
+PLAN_SEEDS = 100
+TRIAL_SEEDS = 1000
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--plans", type=int, default=10)
+    parser.add_argument("--trials", type=int, default=10, help="trials per plan")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--sigma", type=float, default=20.0, help="mm")
+    parser.add_argument("--strategy", default="force_grasp.sg")
+    parser.add_argument("--judge", action="store_true", help="verify every trial's recording")
+    parser.add_argument("--markdown", type=Path)
+    parser.add_argument("--json", type=Path)
+    args = parser.parse_args()
+
+    strategy = resources.strategies_dir() / args.strategy
+    task = Task.create(strategy, "ur5-barrett")
+    perturbation = parse_perturbation(f"object=box,sigma={args.sigma:g}mm")
+    folder = Path(tempfile.mkdtemp(prefix="simulate-bench-"))
+    jobs, unplanned = [], []
+    planning_started = time.perf_counter()
+    for k in range(args.plans):
+        seed = PLAN_SEEDS + k
+        try:
+            trajectory = plan(task.tdcsp, task.robot, task.scene, seed=seed, timeout=120.0, pieces=task.pieces)
+        except PlanningFailed as exc:
+            unplanned.append((seed, str(exc)))
+            continue
+        path = folder / f"plan_{seed}.traj.json"
+        save_trajectory(trajectory, path)
+        jobs += [TrialJob(str(strategy), None, "ur5-barrett", str(task.scene.path), str(path), (perturbation,),
+                          TRIAL_SEEDS + k * args.trials + j, None, 600.0, args.judge)
+                 for j in range(args.trials)]
+    planning_time = time.perf_counter() - planning_started
+    started = time.perf_counter()
+    results = run_trials(LocalExecutor(args.jobs), jobs)
+    wall = time.perf_counter() - started
+    summary = summarise(results)
+    per_plan = {}
+    for job, result in zip(jobs, results):
+        per_plan.setdefault(Path(job.trajectory).name, []).append(result.success)
+    lines = [
+        f"# Row C in simulation: {task.tdcsp.strategy} on ur5-barrett, box perturbed (σ = {args.sigma:g} mm in x, y)",
+        "",
+        f"`python benchmarks/simulate.py --plans {args.plans} --trials {args.trials} --sigma {args.sigma:g}"
+        f"{' --judge' if args.judge else ''}` on {platform.machine()} ({platform.python_version()}), "
+        f"{args.jobs} worker(s); plan seeds {PLAN_SEEDS}-{PLAN_SEEDS + args.plans - 1}, "
+        f"trial seeds from {TRIAL_SEEDS}.",
+        "",
+        "| measure | value |",
+        "|---|---|",
+        f"| trials | {summary.trials} ({len(per_plan)} plans; {len(unplanned)} planner seed(s) found no plan) |",
+        f"| success (target reached in time) | {summary.successes}/{summary.trials} "
+        f"({100 * summary.success_rate:.1f} %) |",
+    ]
+    for arc, count in sorted(summary.firings.items()):
+        lines.append(f"| `{arc}` fired | {count} trial(s); in every success: "
+                     f"{'yes' if summary.fired_in_every_success[arc] else 'no'} |")
+    successes_fired = sum(1 for r in results if r.success and r.firings)
+    lines.append(f"| successes in which a conditional arc fired | {successes_fired}/{summary.successes} |")
+    for reason, count in sorted(summary.failures.items(), key=lambda item: -item[1]):
+        lines.append(f"| failed: {reason} | {count} |")
+    for verdict, count in sorted(summary.verdicts.items()):
+        lines.append(f"| verify: {verdict} | {count} |")
+    lines += [
+        f"| simulated | {summary.sim_time:.1f} s |",
+        f"| control loop, wall | {summary.wall_time:.1f} s ({summary.real_time_factor:.1f}x real time) |",
+        f"| control loop, CPU | {summary.cpu_time:.1f} s ({summary.sim_time / max(summary.cpu_time, 1e-9):.1f}x "
+        "real time per core) |",
+        f"| whole run (wall, {args.jobs} workers, model builds and judging included) | {wall:.1f} s; "
+        f"planning {planning_time:.1f} s |",
+        "",
+        "Success per plan: " + ", ".join(f"{name.split('_')[1].split('.')[0]}: {sum(v)}/{len(v)}"
+                                         for name, v in per_plan.items()),
+    ]
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if args.markdown:
+        write_atomic(args.markdown, text)
+    if args.json:
+        write_atomic(args.json, json.dumps({"summary": summary.to_dict(), "trials": [r.to_dict() for r in results],
+                                            "unplanned": unplanned}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
