@@ -135,3 +135,20 @@ def test_the_fast_lexer_yields_the_tokens_of_the_grammar():
                     for t in reference.parse_interactive(text).iter_parse() if t.type != "$END"]
         got = [(t.type, str(t), t.line, t.column, t.end_column) for t in fast.lex(SimpleNamespace(text=text), None)]
         assert got == expected, path.name
+
+
+def test_compiling_a_file_that_parses_imports_neither_lark_nor_networkx():
+    """lark is for explaining syntax errors only, and the graph checks are plain Python (start-up of check)."""
+    import subprocess
+    import sys
+
+    from stratgraph_cli.resources import strategies_dir
+
+    probe = ("import sys; from stratgraph_cli.lang.compiler import compile_file; "
+             f"r = compile_file({str(strategies_dir() / 'pour_in.sg')!r}); assert r.ok, r.diagnostics; "
+             "print(sorted(m for m in ('lark', 'networkx') if m in sys.modules))")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+    bad = parse_source("strategy A() { start s target t s -> }", "t.sg")
+    assert bad.diagnostics  # with an error, lark explains it
