@@ -29,6 +29,8 @@ from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.planning.acceptance import Gate
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.options import Options
+from stratgraph_cli.planning.path_check import PathCheck
+from stratgraph_cli.planning.protocol import SearchFailed
 from stratgraph_cli.planning.rrt import TDCSPRRT
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.world.model import Robot
@@ -70,6 +72,22 @@ def _reason(search: TDCSPRRT) -> str:
     return "; ".join(parts) or "no extension succeeded"
 
 
+def _kind(search: TDCSPRRT, rejected: int, why: str) -> str:
+    """The :data:`~stratgraph_cli.planning.protocol.FAILURES` key of a search that found nothing."""
+    forward, backward = search.trees
+    if not forward.nodes:
+        return "time-window-infeasible" if "temporal restriction" in why else "no-start-projection"
+    if not backward.roots:
+        return "no-goal-projection"
+    if rejected:
+        return "path-refuted"
+    if search.stats.goal_tests:
+        return "time-window-infeasible"
+    if search.stats.grown_at < search.stats.iterations // 2:
+        return "tree-stalled"
+    return "connect-timeout"
+
+
 def _per_arc(by_set: Counter) -> Counter:
     """Projection failures per single arc from failures per arc set."""
     out: Counter = Counter()
@@ -83,39 +101,54 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
                 deadline: float, options: Options, baseline: bool, progress, gate: Gate | None,
                 max_iterations: int | None = None) -> PieceResult:
     """Search one piece from (q, t), then shortcut, re-time and sample it (in the space's
-    current scene, so objects picked up later do not change it). A result whose samples
-    are faulty (a sample off its constraints or too fast) or that the ``gate`` refutes is
-    dropped and the search runs again until the deadline, or until the searches took
-    ``max_iterations`` iterations together."""
-    iterations, rejected, last_refutation = 0, 0, None
+    current scene, so objects picked up later do not change it). Of the processed
+    versions of a found path the first that passes the planner's own check
+    (:class:`~stratgraph_cli.planning.path_check.PathCheck`) and the ``gate`` is kept; when
+    none does, the search goes on without the edge of the searched path at fault (or
+    afresh, when only the gate refused it), until the deadline, or until the searches
+    took ``max_iterations`` iterations together."""
+    iterations, rejected, last_refutation, last_fault = 0, 0, None, None
+    check = PathCheck(space)
+    search = None
     while True:
-        search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
-        left = None if max_iterations is None else max_iterations - iterations
-        found = search.solve(q, t, deadline, progress=progress, max_iterations=left)
-        iterations += search.stats.iterations
+        if search is None:  # a new search (the first, or after a refused path gave no edge to drop)
+            search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
+            left = None if max_iterations is None else max_iterations - iterations
+            counted = 0
+            found = search.solve(q, t, deadline, progress=progress, max_iterations=left)
+        else:
+            found = search.resume(deadline, progress=progress)
+        iterations += search.stats.iterations - counted
+        counted = search.stats.iterations
         if found is None:
             why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
             if rejected:
-                why = (f"{rejected} trajectories found had faulty samples after post-processing"
+                why = (f"{rejected} paths found failed the check of their samples ({last_fault})"
                        f"{f' (verify: {last_refutation})' if last_refutation else ''}; {why}")
-            raise PlanningFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
-                                 f"within the timeout: {why}", reason=why)
+            kind = _kind(search, rejected, why)
+            raise SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
+                               f"within the {'iteration budget' if left is not None else 'timeout'}: {why}",
+                               why, "iteration-budget" if left is not None and kind != "no-start-projection" else kind)
         times, configs, assignment = found
         ends = {a.index: (a.source, a.target) for a in piece.arcs}
-        tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits)
-        times, configs = tools.shortcut(times, configs, assignment, rng)
-        retimed, assignment = tools.timing(times, configs, assignment, search.problem, piece.start,
-                                           options.speed_share)
-        if retimed is not None:
-            stamps, samples, faulty = tools.sample(retimed, configs, assignment)
-            if not faulty:
-                refuted = None if gate is None else gate(piece, space.robot, space.scene, stamps,
-                                                         _full(space, samples), _node_names(assignment))
-                if refuted is None:
-                    return PieceResult(piece, stamps, samples, assignment, iterations,
-                                       (len(search.trees[0]), len(search.trees[1])))
-                last_refutation = refuted
+        tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits,
+                          check)
+        segment = None
+        for stamps, samples, nodes, fault, segment in tools.candidates(times, configs, assignment, search.problem,
+                                                                       piece.start, options.speed_share, rng):
+            if fault is None and gate is not None:
+                fault = gate(piece, space.robot, space.scene, stamps, _full(space, samples), _node_names(nodes))
+                if fault is not None:
+                    last_refutation = fault
+            if fault is None:
+                return PieceResult(piece, stamps, samples, nodes, iterations,
+                                   (len(search.trees[0]), len(search.trees[1])))
+            last_fault = fault
         rejected += 1
+        # the searched path itself failed the check: drop the edge at fault and go on with
+        # the same trees; otherwise (only the gate refuted it) search afresh
+        if segment is None or not search.discard_edge(segment):
+            search = None
 
 
 def _leaving(piece: TDCSP) -> set:
@@ -238,8 +271,8 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     refuted = None if judged or gate is None else gate(tdcsp, robot, scene_at_start, times, _full(space, configs),
                                                        node_times, pick_ups)
     if refuted is not None:
-        raise PlanningFailed(f"the planned trajectory of {tdcsp.strategy} is refuted by verify: {refuted}",
-                             reason=f"refuted by verify: {refuted}")
+        raise SearchFailed(f"the planned trajectory of {tdcsp.strategy} is refuted by verify: {refuted}",
+                           f"refuted by verify: {refuted}", "path-refuted")
     branches = []
     for cond in tdcsp.conditions:
         branch = _plan_branch(cond, pieces, scenes, pick_ups, node_times, times, configs, space, rng, deadline,

@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from stratgraph_cli.planning.node_times import distinct_times, earliest_node_times
+from stratgraph_cli.planning.path_check import PathCheck
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.velocity import SLACK, SpeedLimit
@@ -42,12 +43,13 @@ class PathTools:
     """Post-processing of one timed path for a planning space and its compiled arcs."""
 
     def __init__(self, space: PlanningSpace, sets, arc_ends: dict[int, tuple[str, str]], projector: Projector,
-                 speed_limits: dict[int, tuple[SpeedLimit, ...]] | None = None) -> None:
+                 speed_limits: dict[int, tuple[SpeedLimit, ...]] | None = None, check: PathCheck | None = None) -> None:
         self.space = space
         self.sets = sets
         self.arc_ends = arc_ends
         self.projector = projector
         self.speed_limits = speed_limits or {}
+        self.check = check if check is not None else PathCheck(space)
 
     def active(self, assignment: dict[str, float], t: float, tol: float = 1e-9) -> list[int]:
         """C(t) for the assignment: arcs with x_from ≤ t ≤ x_to."""
@@ -150,6 +152,8 @@ class PathTools:
         return times[:i] + new_times + times[j + 1:], configs[:i] + chain + configs[j + 1:]
 
     def _edge_collides(self, a: np.ndarray, b: np.ndarray, resolution: float = 0.04) -> bool:
+        """A collision on the motion a → b at joint steps of ``resolution`` (rad): the
+        search's own check; the sampled result is checked finely by :meth:`candidates`."""
         steps = int(np.max(np.abs(b - a)) / resolution)
         return any(self.space.in_collision(a + (b - a) * (s / (steps + 1))) for s in range(1, steps + 1))
 
@@ -248,3 +252,38 @@ class PathTools:
             faulty += 0 if ok else 1
             out[n] = q
         return stamps, out, faulty
+
+    def candidates(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
+                   problem: TemporalProblem, start: str, share: float, rng: np.random.Generator):
+        """Sampled versions of a searched path, most processed first: shortcut and
+        compressed, compressed only, the search's own node times (each re-timed and
+        sampled). Yields (sample times, configurations, node times, fault, segment):
+        ``fault`` is None for a path whose samples and the segments between them pass
+        :class:`~stratgraph_cli.planning.path_check.PathCheck`, else why not; for the
+        last, unshortened candidate ``segment`` is the waypoint k of the searched path
+        whose motion to waypoint k + 1 holds the fault (else None). A step that fails
+        leaves the less processed path, so processing never turns a valid path into an
+        invalid one."""
+        short_times, short_configs = self.shortcut(times, configs, assignment, rng)
+        shortened = len(short_times) != len(times) or not np.array_equal(short_configs, configs)
+        tried = [(short_times, short_configs, share)] if shortened else []
+        tried += [(times, configs, share)] if share > 0.0 else []
+        tried.append((times, configs, 0.0))
+        for n, (path_times, path_configs, path_share) in enumerate(tried):
+            last = n == len(tried) - 1
+            retimed, nodes = self.timing(path_times, path_configs, assignment, problem, start, path_share)
+            if retimed is None:
+                yield None, None, nodes, "the path does not fit its phases at the velocity limits", None
+                continue
+            stamps, samples, faulty = self.sample(retimed, path_configs, nodes)
+            if faulty:
+                yield stamps, samples, nodes, f"{faulty} samples off their constraints or too fast", None
+                continue
+            found = self.check.path_fault(stamps, samples,
+                                          lambda t, nodes=nodes: self._evaluators(self.active(nodes, t)))
+            if found is None:
+                yield stamps, samples, nodes, None, None
+                continue
+            fault, when = found
+            segment = int(np.clip(np.searchsorted(retimed, when, side="right") - 1, 0, len(retimed) - 2))
+            yield stamps, samples, nodes, fault, segment if last and len(retimed) > 1 else None

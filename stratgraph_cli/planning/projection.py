@@ -26,6 +26,10 @@ NEWTON_ITERATIONS = 40
 DAMPING = 1e-6
 #: Largest joint step per Newton iteration (rad or m, max norm).
 MAX_STEP = 0.3
+#: Newton steps after which a configuration within every region's tolerance is accepted
+#: although it is not yet ``margin`` inside (the first step of a projection lands close
+#: to the margin already; further steps cost a Jacobian each, about two per projection).
+ACCEPT_AFTER = 1
 
 
 class Projector:
@@ -83,7 +87,7 @@ class Projector:
                 if err > 1e-9:
                     rows.append(row)
                     errors.append(err)
-            if inside and (not errors or it >= 3):
+            if inside and (not errors or it >= ACCEPT_AFTER):
                 return q
             if len(rows) == 1:  # the common case: one violated constraint, a scalar Gram "matrix"
                 row = rows[0]

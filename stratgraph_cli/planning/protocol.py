@@ -13,6 +13,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
+from stratgraph_cli.errors import PlanningFailed
+
 if TYPE_CHECKING:
     from stratgraph_cli.pipeline import Task
 
@@ -30,6 +32,33 @@ class Job:
     robot: str
     scene: str
     ompl_range: float | None = None  #: RRTConnect range (rad) of the OMPL peer; None: OMPL's
+
+
+#: Why a plan failed (:attr:`RunResult.failure`, :attr:`SearchFailed.kind`), with what each means.
+FAILURES = {
+    "no-start-projection": "the start state violates the constraints of the arcs leaving the start",
+    "no-goal-projection": "no collision-free configuration satisfying the target's constraints was found",
+    "tree-stalled": "the trees stopped growing (every extension failed to project, collided or emptied "
+                    "its restrictions) in the last half of the search",
+    "connect-timeout": "the trees kept growing but did not connect within the timeout",
+    "time-window-infeasible": "the start's time window is empty, or every path found had no node times "
+                              "meeting the temporal constraints",
+    "path-refuted": "paths were found, but none passed the check at the judge's resolution or the gate",
+    "iteration-budget": "a piece after the first ran out of its iterations and backtracking did not help",
+}
+
+
+class SearchFailed(PlanningFailed):
+    """A plan failed for the reason ``kind`` (a key of :data:`FAILURES`)."""
+
+    def __init__(self, message: str, reason: str | None, kind: str) -> None:
+        super().__init__(message, reason=reason)
+        self.kind = kind
+
+
+def failure_kind(exc: PlanningFailed) -> str | None:
+    """The :data:`FAILURES` key of a failed plan (None: failed before the search, bad input)."""
+    return getattr(exc, "kind", None)
 
 
 @dataclass
@@ -51,6 +80,7 @@ class RunResult:
     cpu_time: float | None = None  #: s of CPU used by the worker process for the run
     nodes: int | None = None  #: tree nodes of the searches that gave the path (None: not solved)
     path_length: float | None = None  #: rad, joint-space length of the trajectory (None: not solved)
+    failure: str | None = None  #: why not solved, a key of :data:`FAILURES` (None: solved, or failed before the search)
 
     @property
     def success(self) -> bool:

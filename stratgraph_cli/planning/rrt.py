@@ -231,6 +231,7 @@ class TDCSPRRT:
         if len(tree) >= opts.max_nodes:
             return TRAPPED, index
         new = tree.add(Node(q_new, t_new, restrictions, index, node.seen | bits))
+        stats.grown_at = stats.iterations
         close = reached and space.motion_time(q_new, target) < 1e-3
         return (REACHED if close else ADVANCED), new
 
@@ -268,8 +269,11 @@ class TDCSPRRT:
         if not all(self.sets[k].satisfied(kin) for k in self.into_target):
             return None
         ids = tree.branch(index)
+        if tree.discarded(ids):
+            return None
         times = np.array([tree.nodes[i].time for i in ids])
         configs = np.array([tree.nodes[i].q for i in ids])
+        self.path_edges = [(tree, i) for i in ids[1:]]
         assignment = self.goal_test(times, configs)
         return None if assignment is None else (times, configs, assignment)
 
@@ -287,7 +291,13 @@ class TDCSPRRT:
                 if not ahead.intersection(behind).intervals:
                     return None
         ids_f = forward.branch(f)
-        ids_b = backward.branch(b)[::-1][1:]  # b itself coincides with f
+        to_b = backward.branch(b)
+        from_b = to_b[::-1]
+        ids_b = from_b[1:]  # b itself coincides with f
+        if forward.discarded(ids_f) or backward.discarded(to_b):
+            return None
+        # the node whose edge to its parent is each segment of the path
+        self.path_edges = [(forward, i) for i in ids_f[1:]] + [(backward, i) for i in from_b[:-1]]
         times = [forward.nodes[i].time for i in ids_f] + [horizon - backward.nodes[i].time for i in ids_b]
         configs = [forward.nodes[i].q for i in ids_f] + [backward.nodes[i].q for i in ids_b]
         times_a, configs_a = np.array(times), np.array(configs)
@@ -322,11 +332,13 @@ class TDCSPRRT:
               progress=None, max_iterations: int | None = None):
         """(times, configs, node times) of a consistent path from ``q_start`` at ``t_start``,
         or None when ``deadline`` (a ``time.monotonic()`` value) passes or after
-        ``max_iterations`` iterations."""
-        opts, stats = self.options, self.stats
+        ``max_iterations`` iterations (of this search, resumed or not)."""
         forward = Tree(self.forward_timeline, self.space.kin.dof, self.weights, backward=False)
         backward = Tree(self.backward_timeline, self.space.kin.dof, self.weights, backward=True)
         self.trees = (forward, backward)
+        self._goal_q, self._max_iterations = goal_q, max_iterations
+        self._turn = (forward, backward)
+        self.path_edges: list[tuple[Tree, int]] = []
         if self._root(forward, q_start, t_start, {self.tdcsp.start: t_start}) is None:
             return None
         found = None if self.baseline else self._forward_goal(forward, 0)
@@ -336,12 +348,30 @@ class TDCSPRRT:
             self._root(backward, goal_q, 0.0, {self.tdcsp.target: 0.0})
         else:
             self.sample_goal_root(backward)
-        tree_a, tree_b = forward, backward
+        return self.resume(deadline, progress)
+
+    def discard_edge(self, segment: int) -> bool:
+        """Drop the tree edge that is segment ``segment`` (waypoint k → k + 1) of the path
+        last returned, so a resumed search does not return that path again; False when
+        there is no such edge (the path was the start alone)."""
+        if not 0 <= segment < len(self.path_edges):
+            return False
+        tree, index = self.path_edges[segment]
+        tree.discard(index)
+        return True
+
+    def resume(self, deadline: float, progress=None):
+        """Go on searching (after :meth:`solve`, or after a returned path was refused and
+        one of its edges discarded); as :meth:`solve`."""
+        opts, stats = self.options, self.stats
+        forward, backward = self.trees
+        tree_a, tree_b = self._turn
+        max_iterations = self._max_iterations
         while wallclock.monotonic() < deadline and (max_iterations is None or stats.iterations < max_iterations):
             stats.iterations += 1
             if progress is not None and stats.iterations % 25 == 0:
                 progress(self)
-            if (len(backward.roots) < opts.goal_roots and goal_q is None
+            if (len(backward.roots) < opts.goal_roots and self._goal_q is None
                     and (not backward.roots or self.rng.random() < opts.new_root)):
                 self.sample_goal_root(backward)
             if not tree_a.nodes:
@@ -349,15 +379,16 @@ class TDCSPRRT:
                 continue
             q_rand = self.random_configuration(tree_a)
             status, new = self.extend(tree_a, tree_a.nearest(q_rand), q_rand)
+            found = None
             if status != TRAPPED:
                 if tree_a is forward and not self.baseline:
                     found = self._forward_goal(forward, new)
-                    if found is not None:
-                        return found
-                found = self._connect(tree_b, tree_a, new)
-                if found is not None:
-                    return found
+                if found is None:
+                    found = self._connect(tree_b, tree_a, new)
             tree_a, tree_b = tree_b, tree_a
+            if found is not None:
+                self._turn = (tree_a, tree_b)
+                return found
         return None
 
     def _connect(self, tree: Tree, other: Tree, index: int):

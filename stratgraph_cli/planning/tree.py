@@ -36,6 +36,7 @@ class Statistics:
     emptied: Counter = field(default_factory=Counter)  # arc → count
     goal_tests: int = 0
     joins: int = 0
+    grown_at: int = 0  #: the iteration that added the latest node to either tree
 
 
 class Tree:
@@ -48,6 +49,7 @@ class Tree:
         self.roots: list[int] = []
         self._configs = np.zeros((64, dof))
         self._weights = weights
+        self._discarded: set[int] = set()
 
     def __len__(self) -> int:
         return len(self.nodes)
@@ -66,6 +68,20 @@ class Tree:
         """Index of the node nearest to ``q`` in the time metric (max over joints)."""
         diff = np.abs(self._configs[: len(self.nodes)] - q) * self._weights
         return int(np.argmin(diff.max(axis=1)))
+
+    def discard(self, index: int) -> None:
+        """Drop node ``index`` and with it the edge to its parent: it is never nearest
+        again, and no path through it is taken (:meth:`discarded`)."""
+        self._discarded.add(index)
+        self._configs[index] = np.inf
+
+    def discarded(self, ids: list[int]) -> bool:
+        """Whether a path of node ``ids`` runs through a dropped node; if so, the path's last
+        node is dropped too (its subtree would keep offering the same path)."""
+        if not self._discarded.isdisjoint(ids):
+            self.discard(ids[-1])
+            return True
+        return False
 
     def branch(self, index: int) -> list[int]:
         """Node indices from the root to ``index``."""

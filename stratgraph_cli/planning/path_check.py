@@ -1,0 +1,220 @@
+"""The planner's own check of a sampled path, as fine as an independent judge looks.
+
+A planned path is handed over as samples joined by straight joint-space segments. The
+search checks its edges at a joint step of ``edge_resolution`` and post-processing
+moves points (shortcuts, projections of interpolated samples); between those points a
+link can graze an obstacle or a constrained frame can leave a 2 mm slab. So before a
+path leaves the planner, :class:`PathCheck` cuts every segment into steps along which
+no point of the robot (or of a held object) moves more than :data:`MOTION_STEP` (m) and
+no frame turns more than :data:`ANGLE_STEP` (rad), and checks collisions and the active
+constraints C(t) at every step.
+
+The bound on point motion is the planner's own (planning does not import the verifier):
+per active joint j, ``lever_j`` is the length of the kinematic chain from j's origin to
+the farthest collision geometry it carries (joint placements plus the geometry's
+bounding ball), so a joint change Δq moves any point by at most Σ_j |Δq_j| · lever_j.
+Constraints and collisions are certified with bounds instead of being evaluated at every
+such step (:meth:`PathCheck.segment_fault`): far fewer evaluations away from region
+boundaries and obstacles, the same judgement.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from stratgraph_cli.planning.evaluation import DirectionConeEvaluator, JointEvaluator, PositionEvaluator
+from stratgraph_cli.planning.space import PlanningSpace
+
+#: Largest motion (m) of any robot or held-object point between two checks.
+MOTION_STEP = 0.002
+#: Largest rotation (rad) of any frame between two checks.
+ANGLE_STEP = 0.01
+
+
+def joint_levers(space: PlanningSpace) -> np.ndarray:
+    """Per active joint (column): an upper bound (m/rad; 1 for a prismatic joint) on how
+    far a unit change of the joint moves any collision geometry or frame it carries."""
+    model = space.robot.model
+    geometry = space.world.geometry
+    chain = np.zeros(model.njoints)  # root → joint origin, summed placement lengths (m)
+    for j in range(1, model.njoints):
+        chain[j] = chain[model.parents[j]] + float(np.linalg.norm(model.jointPlacements[j].translation))
+    reach = np.zeros(model.njoints)
+    carried = [(int(f.parentJoint), float(np.linalg.norm(f.placement.translation))) for f in model.frames]
+    for obj in geometry.geometryObjects:
+        shape = obj.geometry
+        shape.computeLocalAABB()
+        far = float(np.linalg.norm(obj.placement.act(np.asarray(shape.aabb_center, dtype=float))))
+        carried.append((int(obj.parentJoint), far + float(shape.aabb_radius)))
+    for joint, far in carried:
+        for j in model.supports[joint]:
+            if j > 0:
+                reach[j] = max(reach[j], chain[joint] - chain[j] + far)
+    by_q = {int(model.joints[j].idx_q): j for j in range(1, model.njoints) if model.joints[j].nq == 1}
+    levers = np.empty(len(space.active_q))
+    for c, q in enumerate(space.active_q):
+        j = by_q.get(int(q))
+        prismatic = j is not None and model.joints[j].shortname().startswith("JointModelP")
+        travel = max(abs(float(space.lower[c])), abs(float(space.upper[c]))) if prismatic else 0.0
+        levers[c] = 1.0 + travel if prismatic else (reach[j] if j is not None else 0.0)
+    return levers
+
+
+class PathCheck:
+    """Collision and constraint check of sampled paths at judge resolution (see the module doc).
+
+    Collisions along a segment are certified with distances rather than checked at every
+    step: when the robot is ``d_a`` from everything at one end and ``d_b`` at the other
+    and no pair of bodies can close in by ``d_a + d_b`` over the segment (twice the
+    lever bound: both bodies of a pair may move), nothing collides in between; otherwise
+    the segment is halved, and one too close to an obstacle to be certified in a few
+    halvings is checked at every step."""
+
+    def __init__(self, space: PlanningSpace) -> None:
+        self.space = space
+        self.checks = 0
+        self._world = None
+
+    def _use_world(self) -> None:
+        """Levers and distance buffers of the space's current world (objects may be held)."""
+        world = self.space.world
+        if world is not self._world:
+            self._world = world
+            self._levers = joint_levers(self.space)
+            # pairs rigid to each other while the active joints move (fingers of a hand
+            # at rest) keep their distance: only the others bound the clearance
+            self._moving = world.moving(self.space.active_q)
+            self._data = world.model.createData()
+            self._geometry_data = pin.GeometryData(self._moving.geometry)
+
+    @property
+    def levers(self) -> np.ndarray:
+        """Per active joint, the lever bound (m/rad) of :func:`joint_levers` in the current world."""
+        self._use_world()
+        return self._levers
+
+    def steps(self, a: np.ndarray, b: np.ndarray) -> int:
+        """Equal steps the segment a → b is cut into at judge resolution (≥ 1)."""
+        dq = np.abs(b - a)
+        need = max(float(dq @ self.levers) / MOTION_STEP, float(dq.sum()) / ANGLE_STEP)
+        return max(1, math.ceil(need))
+
+    def clearance(self, q: np.ndarray) -> float:
+        """Smallest distance (m) between the checked pairs of bodies at active joints ``q``."""
+        self._use_world()
+        world = self._moving
+        if not world.geometry.collisionPairs:
+            return math.inf
+        k = pin.computeDistances(world.model, self._data, world.geometry, self._geometry_data,
+                                 self.space.kin.full(q))
+        return float(self._geometry_data.distanceResults[k].min_distance)
+
+    def _collision_free(self, a: np.ndarray, b: np.ndarray, da: float, db: float, depth: int = 0) -> bool:
+        """No collision strictly between a and b (free ends at clearances da and db, m)."""
+        closing = 2.0 * float(np.abs(b - a) @ self._levers)
+        if closing < da + db or closing <= MOTION_STEP:
+            return True
+        if depth >= 4 or da + db < closing / 16.0:  # near contact: every step, as the judge does
+            n = self.steps(a, b)
+            return not any(self.space.in_collision(a + (b - a) * (s / n)) for s in range(1, n))
+        middle = 0.5 * (a + b)
+        self.checks += 1
+        if self.space.in_collision(middle):
+            return False
+        dm = self.clearance(middle)
+        return self._collision_free(a, middle, da, dm, depth + 1) and self._collision_free(middle, b, dm, db, depth + 1)
+
+    def _constraint_fault(self, q: np.ndarray, evaluators) -> str | None:
+        kin = self.space.kin
+        kin.update(q)
+        for e in evaluators:
+            if e.distance(kin) > e.tolerance:
+                return f"`{e.constraint}` left"
+        return None
+
+    def _distances(self, q: np.ndarray, evaluators) -> list[float]:
+        kin = self.space.kin
+        kin.update(q)
+        return [e.distance(kin) for e in evaluators]
+
+    def _change_bound(self, e, dq: np.ndarray) -> float:
+        """How much the distance of ``e`` can change (m or rad) over a joint change ``dq``
+        (absolute values): distances to a region are 1-Lipschitz in its value, a point moves
+        by at most the lever bound, a direction turns by at most Σ|Δq|, joints by their own
+        change; inf when the region's frame moves or the value is a rotation vector."""
+        if isinstance(e, JointEvaluator):
+            return float(dq[e.columns].sum())
+        if isinstance(e, (PositionEvaluator, DirectionConeEvaluator)) and not e.region_frame.moves:
+            return float(dq @ self._levers) if isinstance(e, PositionEvaluator) else float(dq.sum())
+        return math.inf
+
+    def _constraints_hold(self, a: np.ndarray, b: np.ndarray, evaluators, da: list[float], db: list[float],
+                          depth: int = 0) -> str | None:
+        """Why a constraint fails strictly between a and b (distances da, db at the ends), or
+        None: certified when no distance can rise above its tolerance in between (it is at
+        most (d_a + d_b + change) / 2), else halved, and checked at every step when that
+        does not certify it in a few halvings."""
+        dq = np.abs(b - a)
+        if all((x + y + self._change_bound(e, dq)) / 2.0 <= e.tolerance for e, x, y in zip(evaluators, da, db)):
+            return None
+        n = self.steps(a, b)
+        if depth >= 5 or n <= 4:
+            for s in range(1, n):
+                fault = self._constraint_fault(a + (b - a) * (s / n), evaluators)
+                if fault is not None:
+                    return fault
+            return None
+        middle = 0.5 * (a + b)
+        dm = self._distances(middle, evaluators)
+        for e, d in zip(evaluators, dm):
+            if d > e.tolerance:
+                return f"`{e.constraint}` left"
+        return (self._constraints_hold(a, middle, evaluators, da, dm, depth + 1)
+                or self._constraints_hold(middle, b, evaluators, dm, db, depth + 1))
+
+    def segment_fault(self, a: np.ndarray, b: np.ndarray, evaluators, da: float | None = None,
+                      db: float | None = None) -> str | None:
+        """Why the straight segment a → b is not valid strictly between its (collision-free)
+        ends — a collision, a constraint left — or None; ``da``/``db`` are the ends'
+        clearances when known."""
+        if evaluators:
+            self._use_world()
+            fault = self._constraints_hold(a, b, evaluators, self._distances(a, evaluators),
+                                           self._distances(b, evaluators))
+            if fault is not None:
+                return fault
+        da = self.clearance(a) if da is None else da
+        db = self.clearance(b) if db is None else db
+        return None if self._collision_free(a, b, da, db) else "a collision"
+
+    def point_fault(self, q: np.ndarray, evaluators) -> str | None:
+        """Why configuration ``q`` is not valid under ``evaluators``, or None."""
+        self.checks += 1
+        if self.space.in_collision(q):
+            return "a collision"
+        return self._constraint_fault(q, evaluators) if evaluators else None
+
+    def path_fault(self, times: np.ndarray, configs: np.ndarray,
+                   evaluators_at: Callable[[float], tuple]) -> tuple[str, float] | None:
+        """(why, when: s) of the first fault of the sampled path (times s, active-joint
+        rows, linear in between), or None when it is valid. A segment between two samples
+        is checked under the constraints active inside it (at its middle)."""
+        clearance = None
+        for k in range(len(times)):
+            fault = self.point_fault(configs[k], evaluators_at(float(times[k])))
+            if fault is not None:
+                return f"{fault} at {times[k]:.3f} s", float(times[k])
+            here = self.clearance(configs[k]) if clearance is None else clearance
+            if k + 1 < len(times):
+                if self.space.in_collision(configs[k + 1]):
+                    return f"a collision at {times[k + 1]:.3f} s", float(times[k + 1])
+                clearance = self.clearance(configs[k + 1])
+                mid = 0.5 * float(times[k] + times[k + 1])
+                fault = self.segment_fault(configs[k], configs[k + 1], evaluators_at(mid), here, clearance)
+                if fault is not None:
+                    return f"{fault} between {times[k]:.3f} s and {times[k + 1]:.3f} s", mid
+        return None

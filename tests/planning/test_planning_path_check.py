@@ -1,0 +1,115 @@
+"""The planner checks its paths as finely as the judge: the joint levers bound how far any
+collision geometry moves, a collision between two collision-free samples is found, a
+slab-constrained plan passes verify with no gate at all (post-processing never turns a
+valid path into an invalid one), and every failure names its kind."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from stratgraph_cli.errors import PlanningFailed
+from stratgraph_cli.pipeline import Strategy, Task
+from stratgraph_cli.planning import plan
+from stratgraph_cli.planning.path_check import MOTION_STEP, PathCheck
+from stratgraph_cli.planning.protocol import FAILURES, failure_kind
+from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.verify import verify_trajectory
+
+DATA = Path(__file__).parent / "data"
+
+
+@pytest.fixture(scope="module")
+def slab_wall():
+    return Task.create(Strategy.load(DATA / "slab_wall.sg", "SlabWall", check_time=True), None,
+                       DATA / "slab_wall.yaml")
+
+
+@pytest.fixture(scope="module")
+def check(slab_wall):
+    return PathCheck(PlanningSpace(slab_wall.tdcsp, slab_wall.robot, slab_wall.scene))
+
+
+def _geometry_centres(space: PlanningSpace, q: np.ndarray) -> np.ndarray:
+    world = space.world
+    data, gdata = world.model.createData(), pin.GeometryData(world.geometry)
+    pin.updateGeometryPlacements(world.model, data, world.geometry, gdata, space.kin.full(q))
+    return np.array([gdata.oMg[i].translation for i in range(world.geometry.ngeoms)])
+
+
+def test_levers_bound_how_far_every_collision_geometry_moves(check):
+    space = check.space
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, 0.2, a.shape), space.lower, space.upper)
+        moved = np.linalg.norm(_geometry_centres(space, b) - _geometry_centres(space, a), axis=1).max()
+        assert moved <= float(np.abs(b - a) @ check.levers) + 1e-9
+    assert check.steps(a, b) >= float(np.abs(b - a) @ check.levers) / MOTION_STEP
+
+
+def test_a_collision_between_two_collision_free_samples_is_found(check):
+    space = check.space
+    rng = np.random.default_rng(0)
+    for _ in range(20000):  # two free ends 0.2 rad apart whose straight motion collides in between
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, 0.1, a.shape), space.lower, space.upper)
+        if space.in_collision(a) or space.in_collision(b):
+            continue
+        if any(space.in_collision(a + (b - a) * s) for s in np.linspace(0.0, 1.0, 400)[1:-1]):
+            break
+    else:
+        pytest.fail("no such pair found")
+    assert check.segment_fault(a, b, ()) == "a collision"
+    fault, when = check.path_fault(np.array([0.0, 1.0]), np.array([a, b]), lambda t: ())
+    assert fault.startswith("a collision between") and 0.0 < when < 1.0
+
+
+def test_a_path_leaving_the_slab_between_samples_is_refused(check, slab_wall):
+    space = check.space
+    slab = next(iter(space.compile_arcs(slab_wall.tdcsp).values())).evaluators
+    q = space.start.copy()
+    bent = q.copy()
+    bent[3] += 0.3  # the elbow: the hand leaves the slab's 403 mm height
+    assert check.point_fault(q, slab) is None  # the start is on the slab
+    assert check.path_fault(np.array([0.0, 0.5, 1.0]), np.array([q, bent, q]), lambda t: slab) is not None
+
+
+@pytest.mark.parametrize("seed", [1, 4])
+def test_a_slab_plan_over_a_wall_passes_verify_without_a_gate(slab_wall, seed):
+    # with the search's coarse edge checks, these seeds' fingers grazed the wall between samples
+    trajectory = plan(slab_wall.tdcsp, slab_wall.robot, slab_wall.scene, seed=seed, timeout=60,
+                      pieces=slab_wall.pieces)
+    report = verify_trajectory(trajectory, slab_wall.tdcsp, slab_wall.robot, slab_wall.scene)
+    assert report.verdict != "inconsistent", report.first_issue()
+
+
+def _failure(tmp_path: Path, target: str, arc: str, timeout: float = 1.5) -> PlanningFailed:
+    source = DATA.joinpath("slab_wall.sg").read_text()
+    source = source.replace("xyz = [383 mm, 262 mm, 403 mm]", target).replace("xyz = [450 mm, 0 mm, 403 mm]", arc)
+    path = tmp_path / "problem.sg"
+    path.write_text(source)
+    task = Task.create(Strategy.load(path, "SlabWall", check_time=True), None, DATA / "slab_wall.yaml")
+    with pytest.raises(PlanningFailed) as failed:
+        plan(task.tdcsp, task.robot, task.scene, seed=0, timeout=timeout, pieces=task.pieces)
+    return failed.value
+
+
+def test_a_goal_out_of_reach_fails_as_no_goal_projection(tmp_path):
+    failure = _failure(tmp_path, "xyz = [3000 mm, 0 mm, 403 mm]", "xyz = [450 mm, 0 mm, 403 mm]")
+    assert failure_kind(failure) == "no-goal-projection"
+
+
+def test_a_start_off_the_slab_fails_as_no_start_projection(tmp_path):
+    failure = _failure(tmp_path, "xyz = [383 mm, 262 mm, 403 mm]", "xyz = [450 mm, 0 mm, 803 mm]")
+    assert failure_kind(failure) == "no-start-projection"
+    assert "violates" in str(failure)
+
+
+def test_every_failure_kind_is_explained():
+    assert set(FAILURES) >= {"no-start-projection", "no-goal-projection", "tree-stalled", "connect-timeout",
+                             "time-window-infeasible"}
+    assert all(FAILURES.values())
