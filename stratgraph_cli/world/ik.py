@@ -8,7 +8,7 @@ Errors are measured in the world: position error in m, orientation error as the 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import Mapping, Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -17,13 +17,27 @@ from stratgraph_cli.pose import Pose
 from stratgraph_cli.world.collision import CollisionScene
 from stratgraph_cli.world.kinematics import WORLD_ALIGNED, jacobian_at_point
 
-if TYPE_CHECKING:
-    from stratgraph_cli.world.model import Robot
-
 STALL_ITERATIONS = 12  # iterations without a 2 % drop of the squared error before a restart
 
 
-def _columns(robot: "Robot", frame: str | int, joints: np.ndarray | str | None) -> tuple[int, np.ndarray]:
+class IkRobot(Protocol):
+    """What IK reads of a robot (a :class:`stratgraph_cli.world.model.Robot` is one)."""
+
+    model: pin.Model
+    data: pin.Data
+    lower: np.ndarray
+    upper: np.ndarray
+    free_indices: np.ndarray
+    manipulators: Mapping
+
+    def manipulator(self, name: str): ...
+    def frame_id(self, frame: str | int) -> int: ...
+    def clip(self, q: np.ndarray) -> np.ndarray: ...
+    def random_configuration(self, rng: np.random.Generator) -> np.ndarray: ...
+    def in_collision(self, q: np.ndarray, scene: CollisionScene | None = None) -> bool: ...
+
+
+def _columns(robot: IkRobot, frame: str | int, joints: np.ndarray | str | None) -> tuple[int, np.ndarray]:
     """Frame id and the q indices IK may move (a manipulator's joints by default)."""
     if isinstance(frame, str) and frame in robot.manipulators:
         manipulator = robot.manipulator(frame)
@@ -42,7 +56,7 @@ def _columns(robot: "Robot", frame: str | int, joints: np.ndarray | str | None) 
 
 
 def solve_ik(
-    robot: "Robot",
+    robot: IkRobot,
     frame: str | int,
     target: np.ndarray | Pose,
     q0: np.ndarray | None = None,

@@ -21,6 +21,7 @@ import pinocchio as pin
 from stratgraph_cli.errors import RobotError
 from stratgraph_cli.world.collision import CollisionScene, CollisionWorld, build_robot_geometry
 from stratgraph_cli.world.description import RobotDescription, read_description, resolve_robot_path
+from stratgraph_cli.world.ik import solve_ik
 from stratgraph_cli.world.kinematics import WORLD_ALIGNED, jacobian_at_point
 
 @dataclass(frozen=True)
@@ -249,8 +250,6 @@ class Robot:
     def ik(self, frame: str | int, target: np.ndarray, q0: np.ndarray | None = None,
            rng: np.random.Generator | None = None, joints: np.ndarray | str | None = None, **options) -> np.ndarray | None:
         """Joint configuration placing ``frame`` at ``target`` (see :func:`stratgraph_cli.world.ik.solve_ik`)."""
-        from stratgraph_cli.world.ik import solve_ik
-
         return solve_ik(self, frame, target, q0=q0, rng=rng, joints=joints, **options)
 
     # ---- collision ------------------------------------------------------------------
