@@ -32,6 +32,42 @@ found, no plan found, a trajectory that is not consistent); **2** bad usage or u
 input (one line on stderr naming the file and the cause, never a traceback).
 """
 
+#: The shared options, in the order the conventions table lists them (stratgraph_cli/cli/options.py).
+CONVENTIONS = [
+    ("--robot", "`-r, --robot NAME|PATH`", "a shipped robot (`panda`) or a `robot.yaml`; default: the scene's `robot:`, or the input's"),
+    ("--scene", "`-s, --scene FILE`", "scene YAML; default: the robot's default scene, or the input's"),
+    ("--name", "`-n, --name NAME`", "the strategy of a `.sg` file (default: the file's last, or the one the input names)"),
+    ("--output", "`-o, --output FILE`", "the file a command writes; a command that reports writes its report there instead of "
+                                      "on stdout and says `wrote FILE` on stderr"),
+    ("--format", "`--format text|json|github`", "the form of a report: text for people, JSON for programs, GitHub "
+                                                "annotations; default text (`tcsp`: json), or json when `-o` names a `.json` file"),
+    ("--seed", "`--seed N`", "seed of the random generator (the same seed gives the same result)"),
+    ("--timeout", "`--timeout SECONDS`", "wall-time limit"),
+    ("--quiet", "`-q, --quiet`", "no progress and no notes on stderr (warnings and errors are still printed)"),
+    ("--verbose", "`-v, --verbose`", "more detail on stderr"),
+]
+
+CONVENTIONS_TEXT = """\
+## Conventions
+
+Every command spells a shared option the same way, with the same short name and meaning
+(`tests/cli/test_cli_flags.py` walks every command's options and fails on a difference):
+
+{table}
+
+Results go to stdout (or to `-o FILE`), progress and notes to stderr: on a terminal a live
+display, elsewhere (a pipe, a CI log) plain lines that are never wrapped. Strategy files
+are arguments: `stratgraph plan FILE.sg`, `stratgraph verify TRAJ.json FILE.sg`,
+`stratgraph export TRAJ.json [FILE.sg] -o OUT`.
+
+Old spellings still work for this release, hidden from `--help`, each with a warning on
+stderr (`warning: --strategy is deprecated, use -n/--name`): `--strategy NAME` (lower,
+render, linearise, plan) is `-n NAME`; `--strategy FILE` (verify, export) is the strategy
+argument; `--json` (lower, linearise, verify, robot info) is `--format json`; `bench --json
+FILE` is `bench -o FILE`; `view -q NAME` is `view -c NAME` (`-q` will then mean `--quiet` in
+`view` too). Given together with its new spelling and a different value, an old one is an error.
+"""
+
 
 def _escaped(text: str) -> str:
     """``text`` safe inside Markdown prose and table cells (no HTML, no stray emphasis)."""
@@ -79,6 +115,22 @@ def _section(command, ctx: typer.Context, path: list[str], level: int) -> list[s
     return lines
 
 
+def _conventions(group, root: typer.Context) -> str:
+    """The conventions section: each shared option and the commands that take it (from the app)."""
+    users: dict[str, list[str]] = {long: [] for long, _, _ in CONVENTIONS}
+    for name, command in group.commands.items():
+        subs = getattr(command, "commands", None) or {"": command}
+        for sub_name, sub in subs.items():
+            longs = {o for p in sub.params if not getattr(p, "hidden", False) for o in p.opts}
+            for long in users:
+                if long in longs:
+                    users[long].append(f"`{' '.join(filter(None, (name, sub_name)))}`")
+    rows = ["| option | meaning | commands |", "|---|---|---|"]
+    rows += [f"| {spelling.replace('|', chr(92) + '|')} | {_escaped(meaning)} | {', '.join(users[long])} |"
+             for long, spelling, meaning in CONVENTIONS]
+    return CONVENTIONS_TEXT.format(table="\n".join(rows))
+
+
 def render() -> str:
     """The text of docs/cli.md for the app as it is now."""
     sys.path.insert(0, str(ROOT))
@@ -92,6 +144,7 @@ def render() -> str:
     lines += [f"| [`stratgraph {n}`](#stratgraph-{n}) | {(_help_paragraphs(c.help) or [''])[0]} |"
               for n, c in listed]
     lines.append("")
+    lines.append(_conventions(group, root))
     for name, command in listed:
         ctx = typer.Context(command, info_name=name, parent=root)
         lines += _section(command, ctx, ["stratgraph", name], 2)

@@ -57,17 +57,17 @@ def bench(
     rates), 1 when a run crashed or the cluster was lost, 2 bad input, 130 interrupted
     (the results so far are printed and written).
     """
-    from stratgraph_cli.cli.progress import say, set_verbosity
+    from stratgraph_cli.cli.progress import bench_progress_options, say, set_verbosity
 
     set_verbosity(quiet)
     output = deprecated(output, old_json, "--json FILE", "-o/--output FILE")
-    chosen = report_format(output_format, output, default="json" if output is not None else "text")
+    report_as = report_format(output_format, output, default="json" if output is not None else "text")
     if report is not None:
         if experiments or resume or scheduler or cluster or results_file:
             raise InputError("--report FILE makes the report of a results file: it takes no experiments and no "
                              "--resume, --results, --scheduler or --cluster")
         _check_writable([p for p in (output, markdown, plot) if p is not None])
-        _report(report, output, chosen, markdown, plot, interrupted=False)
+        _report(report, output, report_as, markdown, plot, interrupted=False)
         return
     if resume is not None and not experiments:  # continue the recorded sitting as it was asked for
         runs, timeout, seed, peer, ompl_range, experiments = _recorded(resume, runs, timeout, seed, peer, ompl_range)
@@ -101,8 +101,7 @@ def bench(
             say(f"Dask: {scheduler or cluster}, dashboard: {executor.dashboard_link or 'none'}")
         done_before = _already_done(resume, planned)
         say(f"results: {results_path} ({done_before} of {len(planned)} runs there already)")
-        quiet_progress = {"terminal": False, "echo": lambda line: None} if quiet else {}
-        with BenchProgress(len(planned), done_before, **quiet_progress) as progress:
+        with BenchProgress(len(planned), done_before, **bench_progress_options()) as progress:
             def on_result(index, result) -> None:
                 fresh.append(result)
                 progress(index, result)
@@ -120,7 +119,7 @@ def bench(
     bad_input = [r for r in fresh if r.status == "input"]
     if bad_input:
         raise InputError(bad_input[0].reason)
-    _report(results_path, output, chosen, markdown, plot, interrupted=interrupted)
+    _report(results_path, output, report_as, markdown, plot, interrupted=interrupted)
     crashed = [r for r in fresh if r.status == "crash"]
     if interrupted:
         typer.echo(f"continue with: stratgraph bench --resume {results_path}", err=True)
@@ -171,45 +170,39 @@ def _already_done(resume: Path | None, planned) -> int:
     return sum(1 for p in planned if p.key in held)
 
 
-def _report(results_path: Path, output: Path | None, chosen: str, markdown: Path | None, plot: Path | None,
+def _report(results_path: Path, output: Path | None, report_as: str, markdown: Path | None, plot: Path | None,
             interrupted: bool) -> None:
     """The report of the results file: the table on stdout (or, ``--format json`` without
     ``-o``, the JSON document), ``-o``'s file in the format chosen, the Markdown and the plot."""
-    import io
     import json
 
-    from rich.console import Console
-
     from stratgraph_cli.bench import document, markdown_report, plot_times, report_of, results_table
-    from stratgraph_cli.cli.options import emit
+    from stratgraph_cli.cli.options import emit, rich_report
     from stratgraph_cli.cli.progress import say
     from stratgraph_cli.files import write_atomic
 
-    chosen_experiments, results, settings, done, planned = report_of(results_path)
+    experiments, results, settings, done, planned = report_of(results_path)
     complete = done >= planned
     title = "stratgraph bench (measured; the paper's numbers in parentheses)"
     if not complete:
         title += f": {'interrupted, ' if interrupted else ''}incomplete, {done} of {planned} runs"
-    table = results_table(chosen_experiments, results, title=title)
+    table = results_table(experiments, results, title=title)
     settings = {**settings, "results_file": str(results_path), "runs_planned": planned, "runs_done": done}
-    doc = json.dumps(document(chosen_experiments, results, settings, complete=complete), indent=1)
-    if output is not None or chosen == "text":
-        out = Console() if sys.stdout.isatty() else Console(width=200)
-        out.print(table)
+    doc = json.dumps(document(experiments, results, settings, complete=complete), indent=1)
+    if output is not None or report_as == "text":
+        rich_report(None, lambda console: console.print(table), width=200)
     for r in results:
         if r.status == "crash":
             typer.echo(f"crash: {r.experiment} {r.planner} seed {r.seed}: {r.reason}", err=True)
-    if chosen == "json":
+    if report_as == "json":
         emit(doc, output)
     elif output is not None:
-        text = io.StringIO()
-        Console(file=text, width=200).print(table)
-        emit(text.getvalue(), output)
+        rich_report(output, lambda console: console.print(table), width=200)
     if markdown is not None:
-        write_atomic(markdown, markdown_report(chosen_experiments, results, done, planned, results_path))
+        write_atomic(markdown, markdown_report(experiments, results, done, planned, results_path))
         say(f"wrote {markdown}")
     if plot is not None and results:
-        plot_times(chosen_experiments, results, plot)
+        plot_times(experiments, results, plot)
         say(f"wrote {plot}")
 
 

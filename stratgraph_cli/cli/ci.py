@@ -31,7 +31,7 @@ def ci(
     from stratgraph_cli.bench import BenchProgress, load_manifest, make_executor, make_jobs, plan_runs, run_all
     from stratgraph_cli.cli.check import render_diagnostics
     from stratgraph_cli.cli.options import Report
-    from stratgraph_cli.cli.progress import say, set_verbosity
+    from stratgraph_cli.cli.progress import bench_progress_options, say, set_verbosity
     from stratgraph_cli.errors import InputError
     from stratgraph_cli.pipeline import check_paths
 
@@ -54,7 +54,7 @@ def ci(
         if scheduler is not None or cluster is not None:
             say(f"Dask: {scheduler or cluster}, dashboard: {executor.dashboard_link or 'none'}")
             bundles = {p.job.experiment: p.bundle for p in plan_runs(plannable, work)}
-        with BenchProgress(len(work), label="ci", **_progress_echo(quiet)) as progress:
+        with BenchProgress(len(work), label="ci", **bench_progress_options()) as progress:
             results = run_all(executor, work, progress, bundles)
     finally:
         close = getattr(executor, "close", None)
@@ -78,11 +78,6 @@ def ci(
     say(f"{len(checks)} check(s): {len(checks) - failed} ok, {failed} failed")
     if failed:
         raise typer.Exit(EXIT_FAILED)
-
-
-def _progress_echo(quiet: bool) -> dict:
-    """BenchProgress's keywords: with ``-q`` no bar and no lines."""
-    return {"terminal": False, "echo": lambda line: None} if quiet else {}
 
 
 def _annotation(check, why: str) -> str:

@@ -9,12 +9,17 @@ warns on stderr and hands their value to the new option.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from enum import Enum
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
 from stratgraph_cli.errors import InputError
+
+if TYPE_CHECKING:
+    from rich.console import Console
 
 
 class Format(str, Enum):
@@ -141,3 +146,19 @@ def emit(text: str, output: Path | None) -> None:
     report = Report(output)
     report.line(text)
     report.close()
+
+
+def rich_report(output: Path | None, draw: Callable[["Console"], None], width: int = 160) -> None:
+    """Tables drawn by ``draw(console)``: on stdout (``width`` columns when stdout is not a
+    terminal, so names stay on one line), or as plain text into ``output``."""
+    import io
+
+    from rich.console import Console
+
+    if output is None:
+        console = Console()
+        draw(console if console.is_terminal else Console(width=width))
+        return
+    text = io.StringIO()
+    draw(Console(file=text, width=width))
+    emit(text.getvalue(), output)

@@ -8,7 +8,8 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.cli.options import TextOrJson, emit, format_option, hidden_option, output_option, report_format
+from stratgraph_cli.cli.options import TextOrJson, emit, format_option, hidden_option, output_option, report_format, \
+    rich_report
 from stratgraph_cli.errors import JobFailed
 
 robot_app = typer.Typer(help="Describe and validate robots (robots/<name>/robot.yaml).", no_args_is_help=True)
@@ -25,29 +26,11 @@ def _joint_list(joints: list[str]) -> str:
     return ", ".join(joints) if len(joints) <= 3 else f"{len(joints)}: {joints[0]} … {joints[-1]}"
 
 
-@robot_app.command("info")
-def info(robot: str = ROBOT_ARGUMENT,
-         output_format: TextOrJson | None = format_option("text (tables) or json; default: json when -o names "
-                                                          "a .json file, else text."),
-         output: Path | None = output_option("Write the description to this file instead of stdout."),
-         old_json: bool = hidden_option("--json", flag=True)) -> None:
-    """Joints, limits, manipulators, sensors and active collision pairs of a robot."""
-    import io
-
-    from rich.console import Console
+def _draw_info(data: dict, console) -> None:
+    """The robot's description as rich tables."""
     from rich.markup import escape
     from rich.table import Table
 
-    from stratgraph_cli.pipeline import load_robot, robot_description
-    chosen = report_format(output_format, output, old_json)
-    data = robot_description(load_robot(robot))
-    if chosen == "json":
-        emit(json.dumps(data, indent=2), output)
-        return
-    text = io.StringIO() if output is not None else None
-    console = Console(file=text, width=160) if text is not None else Console()
-    if text is None and not console.is_terminal:  # a pipe or file: wide enough that names and paths stay on one line
-        console = Console(width=160)
     console.print(f"[bold]{escape(data['name'])}[/bold]  {escape(str(data['path']))}", soft_wrap=True)
     console.print(f"URDF {escape(str(data['urdf']))}\nSRDF {escape(str(data['srdf'] or '-'))}", soft_wrap=True)
     console.print(f"{data['nq']} joints in q, {len(data['mimic_joints'])} mimic joints, "
@@ -76,8 +59,23 @@ def info(robot: str = ROBOT_ARGUMENT,
         console.print(sensors)
     if data["configurations"]:
         console.print("Configurations: " + ", ".join(data["configurations"]))
-    if text is not None:
-        emit(text.getvalue(), output)
+
+
+@robot_app.command("info")
+def info(robot: str = ROBOT_ARGUMENT,
+         output_format: TextOrJson | None = format_option("text (tables) or json; default: json when -o names "
+                                                          "a .json file, else text."),
+         output: Path | None = output_option("Write the description to this file instead of stdout."),
+         old_json: bool = hidden_option("--json", flag=True)) -> None:
+    """Joints, limits, manipulators, sensors and active collision pairs of a robot."""
+    from stratgraph_cli.pipeline import load_robot, robot_description
+
+    chosen = report_format(output_format, output, old_json)
+    data = robot_description(load_robot(robot))
+    if chosen == "json":
+        emit(json.dumps(data, indent=2), output)
+    else:
+        rich_report(output, lambda console: _draw_info(data, console))
 
 
 @robot_app.command("check")

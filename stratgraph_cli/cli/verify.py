@@ -42,10 +42,7 @@ def verify(
     A planned trajectory's branches (conditional arcs) are verified too, each on its own.
     Exit 0 consistent (trajectory and branches), 1 not consistent or unverified, 2 bad input.
     """
-    import io
-
-    from rich.console import Console
-
+    from stratgraph_cli.cli.options import rich_report
     from stratgraph_cli.cli.progress import set_verbosity
     from stratgraph_cli.pipeline import RecordedTask, Task
     from stratgraph_cli.verify import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata, render, \
@@ -85,11 +82,10 @@ def verify(
                                      "consistent": r.consistent, "report": r.to_dict()} for b, r in branches]
         emit(json.dumps(document, indent=1), output)
     else:
-        text = io.StringIO() if output is not None else None
-        console = Console(file=text, width=160) if text is not None else Console()
-        render(report, console)
-        for _, branch_report in branches:
-            render(branch_report, console)
-        if text is not None:
-            emit(text.getvalue(), output)
+        def draw(console) -> None:
+            render(report, console)
+            for _, branch_report in branches:
+                render(branch_report, console)
+
+        rich_report(output, draw)
     raise typer.Exit(max([report.exit_code, *(r.exit_code for _, r in branches)]))

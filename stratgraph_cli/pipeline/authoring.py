@@ -27,7 +27,7 @@ def quantity(text: str, dimension: str, option: str) -> float:
     the strategy language, a number other than 0 needs its unit: ``--margin 5`` would
     otherwise silently mean 5 m. InputError naming ``option`` for anything else, or < 0.
     """
-    from stratgraph_cli.lang.units import Dimension, to_si, unit_dimension
+    from stratgraph_cli.model.units import Dimension, to_si, unit_dimension
 
     wanted = Dimension(dimension)
     m = _QUANTITY.match(text)
