@@ -32,7 +32,7 @@ from stratgraph_cli.bench.judge import judge_file
 from stratgraph_cli.bench.results import BenchRun
 from stratgraph_cli.errors import InputError, PlanningFailed
 from stratgraph_cli.pipeline import Strategy, Task
-from stratgraph_cli.planning.protocol import Job, Planner
+from stratgraph_cli.planning.protocol import Job, Planner, failure_kind
 
 #: Planners a job may name.
 JOB_PLANNERS = ("tdcsp-rrt", "rrt", "ompl")
@@ -110,7 +110,8 @@ def run_ours(job: Job, task: Task) -> BenchRun:
                           planner=job.planner, pieces=task.pieces, progress=counter, gate=PLANNER_GATE)
     except PlanningFailed as exc:
         return BenchRun(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, counter.total,
-                        False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu)
+                        False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu,
+                        failure=failure_kind(exc))
     cpu = wallclock.process_time() - cpu
     info = trajectory.planner
     consistent, why, judge_time = judged(job, trajectory)
