@@ -70,6 +70,8 @@ def failure_class(run: dict) -> str | None:
         return None
     if run["solved"] and run["time"] > run["timeout"]:
         return "connect-timeout"
+    if run["solved"]:
+        return "path-refuted"  # solved, refuted by the judge
     if run.get("failure"):
         return run["failure"]
     for text, kind in _TEXT_CLASSES:

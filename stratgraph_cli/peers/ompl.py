@@ -44,7 +44,7 @@ from stratgraph_cli.pipeline import Task
 from stratgraph_cli.planning.evaluation import ConstraintEvaluator
 from stratgraph_cli.planning.kinematics import Kinematics
 from stratgraph_cli.planning.projection import Projector
-from stratgraph_cli.planning.protocol import Job, RunResult
+from stratgraph_cli.planning.protocol import Job, RunResult, SearchFailed, failure_kind
 from stratgraph_cli.planning.space import PlanningSpace
 
 #: Bound used for joints without finite limits (rad).
@@ -126,7 +126,8 @@ class _Peer:
                         q = None
             if q is not None and not space.in_collision(q):
                 return q
-        raise PlanningFailed("no goal configuration found in time", reason="no collision-free goal configuration")
+        raise SearchFailed("no goal configuration found in time", "no collision-free goal configuration",
+                           "no-goal-projection")
 
     def _state_space(self, ambient, path_evaluators):
         """(state space, space information, constraint or None, evaluators the validity
@@ -187,14 +188,15 @@ class _Peer:
         setup.setup()
         remaining = deadline - wallclock.monotonic()
         if remaining <= 0:
-            raise PlanningFailed("timeout before OMPL started", reason="timeout")
+            raise SearchFailed("timeout before OMPL started", "timeout", "connect-timeout")
         status = setup.solve(remaining)
         name = str(status)
         data = ob.PlannerData(info)
         planner.getPlannerData(data)
         self.states += data.numVertices()
         if not setup.haveExactSolutionPath():
-            raise PlanningFailed(f"OMPL: {name}", reason=f"OMPL: {name}")
+            kind = "no-start-projection" if "start" in name.lower() else "connect-timeout"
+            raise SearchFailed(f"OMPL: {name}", f"OMPL: {name}", kind)
         path = setup.getSolutionPath()
         rows = [[path.getState(i)[k] for k in range(dof)] for i in range(path.getStateCount())]
         del constraint
@@ -251,6 +253,7 @@ def run_variant(job: Job, task: Task, variant: str, rrt_range: float | None) -> 
             q = peer.plan_piece(q, path_evaluators, target, deadline)[-1]
     except PlanningFailed as exc:
         return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states,
-                         False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu)
+                         False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu,
+                         failure=failure_kind(exc))
     return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states, True,
                      None, "", "ok", wallclock.process_time() - cpu)
