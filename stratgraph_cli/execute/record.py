@@ -2,7 +2,8 @@
 
 Topics (ROS 2 CDR unless another encoding is asked for), every
 :data:`~stratgraph_cli.execute.run.RECORD_PERIOD`: ``/joint_states`` (every joint of the
-robot), ``/tf`` (every scene object's world pose as sensed, child frame = object name),
+robot), ``/tf`` (every scene object's world pose as sensed, child frame = object name, and
+each manipulator's tip frame, child frame = ``H1``, ``G1``, … as in a demonstration),
 ``/F1/wrench`` per wrench sensor (force N and torque N·m on what it carries, world axes,
 frame ``world``), and ``/stratgraph/events`` (``stratgraph/Event``: node entries, arc
 firings, guarded moves, the failure or success). Times are simulated seconds.
@@ -79,8 +80,12 @@ def write_recording(task, execution, path: str | os.PathLike, encoding: str = "r
     names = list(task.robot.joint_names)
     picks = [{"object": p.object, "by": p.by, "time": p.time,
               "grasp": {"xyz": list(p.grasp.xyz), "rpy": list(p.grasp.rpy)}} for p in pick_ups(task, execution)]
+    frames = dict(samples.objects)
+    for name, m in task.robot.manipulators.items():  # the tips, as the demonstrations' H1, G1 tracks
+        if m.tip_id >= 0:
+            frames[name] = [task.robot.frame_pose(m.tip_id, np.asarray(q)) for q in samples.q]
     quaternions = {name: Rotation.from_matrix(np.array([m[:3, :3] for m in poses])).as_quat()
-                   for name, poses in samples.objects.items()}
+                   for name, poses in frames.items()}
     with McapWriter(path, encoding) as writer:
         writer.write_metadata("stratgraph", {
             "robot": task.robot.name, "scene": str(scene_file.resolve()), "strategy": task.tdcsp.strategy,
@@ -88,7 +93,7 @@ def write_recording(task, execution, path: str | os.PathLike, encoding: str = "r
         })
         for k, t in enumerate(samples.times):
             writer.write_joint_state(JOINT_STATES_TOPIC, t, names, samples.q[k])
-            for name, poses in samples.objects.items():
+            for name, poses in frames.items():
                 writer.write_transform(TF_TOPIC, t, WORLD_FRAME, name, poses[k][:3, 3], quaternions[name][k])
             for sensor, forces in samples.forces.items():
                 writer.write_wrench(f"/{sensor}/wrench", t, WORLD_FRAME, forces[k], samples.torques[sensor][k])

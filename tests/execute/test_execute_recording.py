@@ -36,7 +36,7 @@ def test_the_recording_holds_joints_objects_wrenches_and_events(recorded):
     assert metadata["robot"] == "ur5-barrett" and metadata["strategy"] == "ForceGrasp"
     assert metadata["success"] == str(run.success).lower()
     recording = read_recording(path, {JOINT_STATES_TOPIC: JOINT_STATES_SUBJECT})
-    assert {"box", "F1", JOINT_STATES_SUBJECT} <= set(recording.tracks)
+    assert {"box", "F1", "H1", "G1", JOINT_STATES_SUBJECT} <= set(recording.tracks)
     np.testing.assert_allclose(recording.tracks["F1"].wrench.forces[-1], run.samples.forces["F1"][-1], atol=1e-6)
 
 
