@@ -8,7 +8,12 @@ tcsp`` of the 3-variable example of the temporal docs. Goals ([install] issue):
 --help <= 0.25 s, check <= 0.5 s, tcsp <= 0.5 s. Before the timed runs each command
 runs once untimed, so compiled-code caches are warm; ``--cold`` instead points
 NUMBA_CACHE_DIR and XDG_CACHE_HOME at a new empty folder for every run, the first
-call on a fresh machine.
+call on a fresh machine. Either way Python's bytecode cache is warm, as after ``pip
+install`` (which compiles the package): a machine that sets PYTHONDONTWRITEBYTECODE
+would otherwise compile every module from source in every run, so the processes write
+their bytecode under a temporary PYTHONPYCACHEPREFIX (never into the source tree) in
+an untimed first run. Beside the wall times (the goal) it reports each process's CPU
+time (user + system, median), which other load on a shared machine inflates far less.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import shutil
 import statistics
 import subprocess
@@ -48,24 +54,31 @@ def stratgraph_executable() -> str:
     return found
 
 
-def time_command(argv: list[str], runs: int, cold: bool, cwd: Path) -> list[float]:
-    """Wall seconds of ``runs`` fresh processes of ``argv`` (exit codes 0 or 1 accepted)."""
-    times = []
-    env = dict(os.environ)
-    if not cold:
-        subprocess.run(argv, cwd=cwd, env=env, capture_output=True, check=False)
+def time_command(argv: list[str], runs: int, cold: bool, cwd: Path, bytecode: Path) -> tuple[list[float], list[float]]:
+    """(wall seconds, CPU seconds) of ``runs`` fresh processes of ``argv`` (exit codes 0 or 1 accepted).
+
+    ``bytecode`` is the folder the processes keep their compiled modules in.
+    """
+    times, cpu = [], []
+    base = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env = {**base, "PYTHONPYCACHEPREFIX": str(bytecode)}
+    subprocess.run(argv, cwd=cwd, env=env, capture_output=True, check=False)  # bytecode (and, warm, caches)
     for _ in range(runs):
         if cold:
             cache = tempfile.mkdtemp(prefix="stratgraph-cold-")
-            env = {**os.environ, "XDG_CACHE_HOME": cache, "NUMBA_CACHE_DIR": str(Path(cache) / "numba")}
+            env = {**base, "PYTHONPYCACHEPREFIX": str(bytecode), "XDG_CACHE_HOME": cache,
+                   "NUMBA_CACHE_DIR": str(Path(cache) / "numba")}
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, check=False)
         times.append(time.perf_counter() - start)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
         if done.returncode not in (0, 1):
             raise SystemExit(f"{' '.join(argv)} exited {done.returncode}: {done.stderr.decode()[-400:]}")
         if cold:
             shutil.rmtree(cache, ignore_errors=True)
-    return times
+    return times, cpu
 
 
 def main() -> None:
@@ -84,11 +97,11 @@ def main() -> None:
     }
     rows = []
     for label, argv in commands.items():
-        times = time_command(argv, args.runs, args.cold, work)
+        times, cpu = time_command(argv, args.runs, args.cold, work, work / "bytecode")
         median = statistics.median(times)
         goal = GOALS_S[label]
         rows.append(f"| `stratgraph {label}` | {median:.3f} | {min(times):.3f} | {max(times):.3f} | "
-                    f"{goal} | {'✓' if median <= goal else '✗ missed'} |")
+                    f"{statistics.median(cpu):.3f} | {goal} | {'✓' if median <= goal else '✗ missed'} |")
         print(rows[-1], file=sys.stderr)
     shutil.rmtree(work, ignore_errors=True)
     kind = "cold (empty caches every run)" if args.cold else "warm"
@@ -96,8 +109,8 @@ def main() -> None:
         f"{kind}; {args.runs} runs each; Python {platform.python_version()}, {platform.machine()}, "
         f"{os.cpu_count()} cores",
         "",
-        "| command | median, s | min, s | max, s | goal, s | |",
-        "|---|---|---|---|---|---|",
+        "| command | median, s | min, s | max, s | CPU median, s | goal, s | |",
+        "|---|---|---|---|---|---|---|",
         *rows,
     ])
     print(table)
