@@ -3,8 +3,8 @@
 matplotlib is not a dependency of stratgraph: it comes with the optional extra
 ``bench`` (``pip install 'stratgraph[bench]'``); without it :func:`plot_times` raises an
 InputError saying so. Successful runs are dots on a log time axis with a bar at their
-median; failed runs are crosses at the time they gave up; the paper's median is a
-diamond.
+median; failed runs are crosses at the time they gave up; the paper's time is a diamond
+(Table II does not say whether it is a median or a mean).
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def plot_times(experiments: list[Experiment], results: list[RunResult], out: Pat
             paper = e.paper.get(planner)
             if paper is not None and paper.median is not None:
                 ax.scatter([x0], [paper.median], marker="D", s=30, facecolors="none", edgecolors="black",
-                           label=label("paper median"))
+                           label=label("paper's time (Table II)"))
     ax.set_yscale("log")
     ax.set_xticks(range(len(names)), names, rotation=30 if len(names) > 5 else 0)
     ax.set_ylabel("planning time, s (x: failed at)")
