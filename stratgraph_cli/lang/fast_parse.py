@@ -40,6 +40,37 @@ _NUMBER, _WORD, _STRING, _PUNCT, _END = 1, 2, 3, 4, 5
 Token = tuple[str, str, int, int]
 
 
+def _span_maker():
+    """A function equal to ``Span(path, line, col, end_line, end_col)``, three times faster.
+
+    A frozen dataclass's ``__init__`` sets each field through ``object.__setattr__``; on a
+    large file that is a third of the parse. The instances made here hold the same
+    fields in their ``__dict__`` (equal, hashable, immutable through ``Span``'s own
+    ``__setattr__``). Should ``Span`` ever keep its fields elsewhere (slots), ``Span`` itself.
+    """
+    new = object.__new__
+
+    def make(path: str, line: int, col: int, end_line: int, end_col: int) -> Span:
+        span = new(Span)
+        fields = span.__dict__
+        fields["path"] = path
+        fields["line"] = line
+        fields["col"] = col
+        fields["end_line"] = end_line
+        fields["end_col"] = end_col
+        return span
+
+    probe = ("p", 1, 2, 3, 4)
+    try:
+        same = make(*probe) == Span(*probe) and vars(make(*probe)) == vars(Span(*probe))
+    except (AttributeError, TypeError):
+        same = False
+    return make if same else Span
+
+
+_span = _span_maker()
+
+
 class _NoParse(Exception):
     """The text is not in the grammar's language (lark explains why)."""
 
@@ -122,19 +153,19 @@ class _Parser:
         return self.tokens[self.i][0]
 
     def name(self, t: Token) -> Name:
-        return Name(t[1], Span(self.path, t[2], t[3], t[2], t[3] + len(t[1])))
+        return Name(t[1], _span(self.path, t[2], t[3], t[2], t[3] + len(t[1])))
 
     def token_span(self, first: Token, last: Token) -> Span:
-        return Span(self.path, first[2], first[3], last[2], last[3] + len(last[1]))
+        return _span(self.path, first[2], first[3], last[2], last[3] + len(last[1]))
 
     def token_to(self, first: Token, last) -> Span:
         """From the start of token ``first`` to the end of syntax node ``last``."""
         b = last.span
-        return Span(self.path, first[2], first[3], b.end_line, b.end_col)
+        return _span(self.path, first[2], first[3], b.end_line, b.end_col)
 
     def node_to(self, first, last) -> Span:
         a, b = first.span, last.span
-        return Span(self.path, a.line, a.col, b.end_line, b.end_col)
+        return _span(self.path, a.line, a.col, b.end_line, b.end_col)
 
     # -- top level
     def items(self) -> list:

@@ -71,3 +71,17 @@ def test_the_same_tree_or_none_on_token_level_mutants_of_the_library():
             text = " ".join(mutant)
             fast, slow = both(text)
             assert fast == slow, (path.name, text)
+
+
+def test_its_spans_are_ordinary_spans():
+    """Equal to and hashed like spans made by Span(...), and as immutable."""
+    import dataclasses
+
+    from stratgraph_cli.diagnostics import Span
+
+    (strategy,) = parse_fast("strategy A() { start s }", "f.sg")
+    span = strategy.name.span
+    assert span == Span("f.sg", 1, 10, 1, 11) and hash(span) == hash(Span("f.sg", 1, 10, 1, 11))
+    assert type(span) is Span and str(span) == "f.sg:1:10"
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        span.line = 2
