@@ -5,14 +5,15 @@ per step, every arc with an interval and a domain constraint), then times parsin
 checking (resolution, graph checks, temporal consistency), expansion + lowering, and
 formatting, and ``stratgraph check`` on the shipped library.
 
-``--chain 10000,50000`` instead times a plain chain of that many arcs (``s -> n1 -> ...``,
-each ``[0 ms, 100 ms]``; the hostile-input issue's growth case) phase by phase, in CPU
-seconds of this process (so other load on the machine counts less), and ``stratgraph
-check`` of it as a whole process (wall and CPU of the child), to show each phase grows
-linearly. The goal is ``check`` of 50,000 arcs within 5 s.
+``--chain 2000,5000,10000,50000`` instead times a plain chain of that many arcs
+(``n0 -> n1 -> ...``, each ``[0 ms, 100 ms]``; the hostile-input issue's growth case)
+phase by phase, in CPU seconds of this process (so other load on the machine counts
+less), and ``stratgraph check`` of it as a whole process (wall and CPU of the child,
+start-up included), to show each phase grows linearly. The goal is ``check`` of 50,000
+arcs within 5 s.
 
     python benchmarks/lang_compile.py [--nodes 1000] [--repeat 3]
-    python benchmarks/lang_compile.py --chain 10000,25000,50000
+    python benchmarks/lang_compile.py --chain 2000,5000,10000,50000
 """
 
 from __future__ import annotations
