@@ -65,8 +65,8 @@ def format_option(help: str = "text, json or github; default: json when -o names
     return typer.Option(None, "--format", help=help)
 
 
-def seed_option(help: str = "Seed of the random generator.", default: int = 0) -> typer.models.OptionInfo:
-    return typer.Option(default, "--seed", help=help)
+def seed_option(help: str) -> typer.models.OptionInfo:
+    return typer.Option(0, "--seed", help=help)
 
 
 def timeout_option(default: float | None, help: str) -> typer.models.OptionInfo:
