@@ -1,0 +1,62 @@
+"""``stratgraph simulate``: bad input is one line and exit 2; a run writes its recording and
+reports its trials; the exit code follows --require."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from stratgraph_cli import resources
+from stratgraph_cli.cli.main import app
+from stratgraph_cli.execute import parse_perturbation
+from stratgraph_cli.formats.trajectory import save_trajectory
+
+runner = CliRunner()
+FORCE_GRASP = str(resources.strategies_dir() / "force_grasp.sg")
+
+
+@pytest.mark.parametrize("spec, says", [
+    ("object=nope,sigma=20mm", "no object 'nope'"),
+    ("object=box,sigma=20", "expected a non-negative number with a unit"),
+    ("object=box,sigma=-3mm", "expected a non-negative number with a unit"),
+    ("object=box,sigma=5km", "expected a non-negative number with a unit"),
+    ("object=box,sigma=2m", "larger than the limit"),
+    ("object=box,colour=red", "expected key=value"),
+    ("object=box,sigma=1mm,range=1mm", "sigma or range, not both"),
+    ("object=box,sigma=1mm,axes=xq", "expected some of x, y, z"),
+    ("sigma=20mm", "name the object"),
+])
+def test_a_bad_perturbation_is_one_line_and_exit_2(spec, says):
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "--perturb", spec])
+    assert result.exit_code == 2
+    assert says in result.output and "Traceback" not in result.output
+
+
+def test_perturbations_read_as_si_units():
+    p = parse_perturbation("object=box,range=2cm,axes=xyz,yaw=90deg,mass=20%,friction=0.5")
+    assert (p.object, p.range, p.axes, p.mass, p.friction) == ("box", 0.02, "xyz", 0.2, 0.5)
+    assert abs(p.yaw - 3.141592653589793 / 2) < 1e-12
+    assert p.describe() == "object=box,range=20mm,axes=xyz,yaw=90deg,mass=20%,friction=50%"
+
+
+def test_a_run_writes_its_recording_and_reports_as_json(force_grasp, tmp_path):
+    task, trajectory = force_grasp
+    plan_file = tmp_path / "plan.traj.json"
+    save_trajectory(trajectory, plan_file)
+    record, report = tmp_path / "run.mcap", tmp_path / "report.json"
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "--trajectory", str(plan_file),
+                                 "--perturb", "object=box,range=10mm", "--record", str(record), "-o", str(report),
+                                 "--require", "0", "-q"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(report.read_text())
+    trial = document["trials"][0]
+    assert document["summary"]["trials"] == 1 and trial["recording"] == str(record)
+    assert record.is_file() and record.with_suffix(".scene.yaml").is_file()
+    assert max(abs(v) for v in trial["offsets"]["box"]) <= 0.01
+    assert trial["events"][0]["kind"] == "enter" and trial["events"][-1]["kind"] in ("success", "failure")
+    # --require 1 (the default) exits 1 exactly when the trial failed
+    again = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "--trajectory", str(plan_file),
+                                "--perturb", "object=box,range=10mm", "--record", str(record), "-q"])
+    assert again.exit_code == (0 if trial["success"] else 1)
