@@ -98,7 +98,7 @@ def simulate(
     """
     from stratgraph_cli.bench import make_executor
     from stratgraph_cli.cli.progress import set_verbosity, say
-    from stratgraph_cli.execute import TrialJob, parse_perturbation, run_trials, summarise
+    from stratgraph_cli.execute import TrialJob, check_executable, parse_perturbation, run_trials, summarise
     from stratgraph_cli.pipeline import Strategy, Task
 
     set_verbosity(quiet, verbose)
@@ -115,6 +115,7 @@ def simulate(
         if p.object not in task.scene.objects:
             raise InputError(f"--perturb: no object {p.object!r} in {task.scene.path} "
                              f"(has {', '.join(task.scene.objects)})")
+    check_executable(task)
     strategy = task.tdcsp.strategy
     if trajectory is None:
         trajectory = _plan(task, seed, timeout, Path.cwd() / f"{strategy}.traj.json")

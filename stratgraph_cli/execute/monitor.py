@@ -62,6 +62,11 @@ class _Check:
                                        len(constraint.obj.indices) if constraint.obj.quantity is Quantity.JOINTS
                                        and constraint.obj.indices is not None else None)
         self.previous: tuple[float, np.ndarray] | None = None
+        subject = constraint.obj.subject
+        if constraint.obj.quantity is Quantity.FORCE and robot.sensors.get(subject, None) is None:
+            have = ", ".join(robot.sensors) or "none"
+            raise InputError(f"{self.text}: robot {robot.name} has no wrench sensor {subject} (has {have}): "
+                             "the condition cannot be sensed")
 
     # -- frames --------------------------------------------------------------
     def _frames(self, subject: str, frame: str | None, state: SensedState) -> list[np.ndarray]:

@@ -66,7 +66,19 @@ def _task_and_plan(strategy_file: str, strategy_name: str | None, robot: str, sc
 
 
 def run_trial(job: TrialJob) -> TrialResult:
-    """Execute one trial (top level, picklable: executors call it in their workers)."""
+    """Execute one trial (top level, picklable: executors call it in their workers); never
+    raises: bad input or a crash is a failed trial whose reason says so."""
+    from stratgraph_cli.errors import StratgraphError
+
+    try:
+        return _run_trial(job)
+    except StratgraphError as exc:
+        return TrialResult(job.seed, False, f"input: {exc}")
+    except Exception as exc:  # a bug: the trial fails with its cause, the others go on
+        return TrialResult(job.seed, False, f"crash: {type(exc).__name__}: {exc}")
+
+
+def _run_trial(job: TrialJob) -> TrialResult:
     from stratgraph_cli.execute.record import write_recording
     from stratgraph_cli.execute.run import execute
 
@@ -150,6 +162,14 @@ def _reason_kind(reason: str) -> str:
     """A failure's reason without its times (so that like failures count together)."""
     head = reason.split(": entered at")[0]
     return head
+
+
+def check_executable(task) -> None:
+    """InputError when the task's conditions cannot be sensed (e.g. a force condition on a
+    robot without that wrench sensor), before anything is planned or simulated."""
+    from stratgraph_cli.execute.monitor import Monitor
+
+    Monitor(task.tdcsp, task.robot, task.scene, task.bindings)
 
 
 def run_trials(executor, jobs: list[TrialJob], on_result=None) -> list[TrialResult]:

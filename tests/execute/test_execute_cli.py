@@ -60,3 +60,12 @@ def test_a_run_writes_its_recording_and_reports_as_json(force_grasp, tmp_path):
     again = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "--trajectory", str(plan_file),
                                 "--perturb", "object=box,range=10mm", "--record", str(record), "-q"])
     assert again.exit_code == (0 if trial["success"] else 1)
+
+
+def test_a_force_condition_on_a_robot_without_the_sensor_is_refused_before_planning(tmp_path):
+    scene = resources.scenes_dir() / "panda_force_grasp.yaml"
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "panda", "-s", str(scene), "--record",
+                                 str(tmp_path / "run.mcap")])
+    assert result.exit_code == 2
+    assert "robot panda has no wrench sensor F1" in result.output and "Traceback" not in result.output
+    assert not (tmp_path / "run.mcap").exists()
