@@ -14,9 +14,9 @@ import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from stratgraph_cli.diagnostics import error
-from stratgraph_cli.kb.types import PRIMITIVE_SIZES, REGION_PARAMETERS, KBRegion, ObjectType, Primitive
+from stratgraph_cli.kb.types import PRIMITIVE_SIZES, KBRegion, ObjectType, Primitive
 from stratgraph_cli.kb.yaml_nodes import NodeReader, kind_of
-from stratgraph_cli.model.constraints import Quantity, RegionKind
+from stratgraph_cli.model.constraints import REGION_PARAMETERS, Quantity, RegionKind
 from stratgraph_cli.pose import Pose
 
 TOP_LEVEL_KEYS = ("name", "geometry", "frames", "regions", "axis", "properties")

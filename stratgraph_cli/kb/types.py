@@ -21,13 +21,6 @@ PRIMITIVE_SIZES = {
     "capsule": ("radius", "length"),  # length of the cylindrical part, along local z
 }
 
-#: Parameters of each region kind in their canonical order (Table I).
-REGION_PARAMETERS = {
-    RegionKind.SPHERE: ("r0", "r1"),
-    RegionKind.CUBE: ("r",),
-    RegionKind.CONE: ("a0", "a1", "h"),
-    RegionKind.CYLINDER: ("r0", "r1", "h"),
-}
 
 
 @dataclass(frozen=True)
@@ -45,7 +38,7 @@ class KBRegion:
 
     ``frame`` is a frame name of the type (``None`` = the object's origin); ``offset``
     places the region in that frame. ``params`` are SI, in the order of
-    :data:`REGION_PARAMETERS` (Cube ``r`` is a tuple of half-extents).
+    :data:`~stratgraph_cli.model.constraints.REGION_PARAMETERS` (Cube ``r`` is a tuple of half-extents).
     """
 
     name: str

@@ -14,22 +14,13 @@ import math
 from stratgraph_cli.diagnostics import Span
 from stratgraph_cli.lang import codes, syntax
 from stratgraph_cli.lang.quantities import Checker, suggest
-from stratgraph_cli.model.units import Dimension
 from stratgraph_cli.model.constraints import (
-    FINGERTIPS, WORLD, ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec, is_hand,
-    is_manipulator)
+    FINGERTIPS, MIN_DIMENSION, REGION_PARAMETERS, WORLD, ConstrainedObject, DomainConstraint, FrameRef, Quantity,
+    RegionKind, RegionSpec, is_hand, is_manipulator)
+from stratgraph_cli.model.units import Dimension
 from stratgraph_cli.pose import IDENTITY, Pose
 from stratgraph_cli.regions.spec import validate_params
 
-#: Parameters of each region kind, in canonical order (Table I).
-REGION_PARAMETERS: dict[RegionKind, tuple[str, ...]] = {
-    RegionKind.SPHERE: ("r0", "r1"),
-    RegionKind.CUBE: ("r",),
-    RegionKind.CONE: ("a0", "a1", "h"),
-    RegionKind.CYLINDER: ("r0", "r1", "h"),
-}
-#: Smallest dimension n of the space R^n each kind lives in (Table I).
-MIN_DIMENSION = {RegionKind.SPHERE: 2, RegionKind.CUBE: 1, RegionKind.CONE: 2, RegionKind.CYLINDER: 3}
 #: Dimension of each quantity's values (θ: the number of selected joints).
 QUANTITY_DIMENSION = {Quantity.POSITION: 3, Quantity.ORIENTATION: 3, Quantity.VELOCITY: 3,
                       Quantity.FORCE: 3, Quantity.JOINTS: None}

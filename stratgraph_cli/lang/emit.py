@@ -13,10 +13,10 @@ import re
 
 from stratgraph_cli.lang.formatter import format_source
 from stratgraph_cli.lang.terminals import KEYWORD_TERMINALS
-from stratgraph_cli.lang.constraint_check import REGION_PARAMETERS, param_dimensions
-from stratgraph_cli.model.units import Dimension, format_quantity
-from stratgraph_cli.model.constraints import DomainConstraint, Quantity, RegionKind, RegionSpec
+from stratgraph_cli.lang.constraint_check import param_dimensions
+from stratgraph_cli.model.constraints import REGION_PARAMETERS, DomainConstraint, Quantity, RegionKind, RegionSpec
 from stratgraph_cli.model.graph import UNBOUNDED, Interval, NodeKind, StrategyGraph
+from stratgraph_cli.model.units import Dimension, format_quantity
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 

@@ -13,8 +13,8 @@ import math
 
 from stratgraph_cli.diagnostics import Diagnostic, Span, error, warning
 from stratgraph_cli.lang import codes, syntax
-from stratgraph_cli.model.units import Dimension, UNITS, describe
 from stratgraph_cli.model.graph import UNBOUNDED, Interval
+from stratgraph_cli.model.units import UNITS, Dimension, describe
 
 
 def suggest(word: str, candidates) -> tuple[str, ...]:

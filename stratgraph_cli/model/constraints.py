@@ -33,6 +33,17 @@ class RegionKind(str, Enum):
     CYLINDER = "Cylinder"
 
 
+#: Parameters of each region kind in their canonical order (Table I; SI: m, rad).
+REGION_PARAMETERS: dict[RegionKind, tuple[str, ...]] = {
+    RegionKind.SPHERE: ("r0", "r1"),
+    RegionKind.CUBE: ("r",),
+    RegionKind.CONE: ("a0", "a1", "h"),
+    RegionKind.CYLINDER: ("r0", "r1", "h"),
+}
+#: Smallest dimension n of the space R^n each kind lives in (Table I).
+MIN_DIMENSION: dict[RegionKind, int] = {RegionKind.SPHERE: 2, RegionKind.CUBE: 1, RegionKind.CONE: 2,
+                                        RegionKind.CYLINDER: 3}
+
 #: Table I icons, used by the renderer.
 REGION_ICONS = {RegionKind.SPHERE: "○", RegionKind.CUBE: "□", RegionKind.CONE: "▽", RegionKind.CYLINDER: "◻"}
 
