@@ -23,7 +23,6 @@ import re
 
 import graphviz
 import numpy as np
-import pinocchio as pin
 
 from stratgraph_cli.files import write_atomic
 from stratgraph_cli.lang.emit import constraint_text
@@ -107,7 +106,7 @@ def animation_data(trajectory, robot, scene, tdcsp=None, graph: StrategyGraph | 
     """The animation's JSON: local geometry, per-frame placements, regions and their spans,
     node times and arc spans of the nominal plan, and the same for each branch (``branches``)."""
     world = robot.collision_world(scene)
-    shapes = [triangulate(obj.geometry) for obj in world.geometry.geometryObjects]
+    shapes = [triangulate(shape) for shape in world.shapes()]
     used = [i for i, (verts, _) in enumerate(shapes) if verts]
     arcs = [(a.source, a.target) for a in graph.arcs] if graph is not None else []
     data = _plan_data(trajectory, robot, scene, tdcsp, used, arcs)
@@ -147,11 +146,9 @@ def _plan_data(trajectory, robot, scene, tdcsp, used: list[int], arcs: list[tupl
     for k in frames:
         phase = next(s for part, s in slices if part.start <= k < part.stop)
         if id(phase) not in buffers:
-            phase_world = robot.collision_world(phase)
-            buffers[id(phase)] = (phase_world, phase_world.model.createData(), pin.GeometryData(phase_world.geometry))
-        phase_world, data, geometry_data = buffers[id(phase)]
-        pin.updateGeometryPlacements(phase_world.model, data, phase_world.geometry, geometry_data, configs[k])
-        placements.append([_placement(geometry_data.oMg[i]) for i in used])
+            buffers[id(phase)] = robot.collision_world(phase)
+        placed = buffers[id(phase)].placements(configs[k])
+        placements.append([_placement(placed[i]) for i in used])
     node_times = {k: float(v) for k, v in trajectory.node_times.items()}
     return {
         "times": [round(float(times[k]), 6) for k in frames],

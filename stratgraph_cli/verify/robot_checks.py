@@ -58,27 +58,22 @@ def velocity_issues(robot, times: np.ndarray, positions: np.ndarray, columns: np
 
 
 def colliding_pairs(world, q: np.ndarray) -> list[tuple[str, str]]:
-    """Every colliding pair of a CollisionWorld at ``q`` through its broad phase (the same
-    pairs as ``world.collisions(q)``, which tests every pair in the narrow phase)."""
-    for result in world.geometry_data.collisionResults:
-        result.clear()
-    pin.computeCollisions(world.model, world.data, world.manager, q, False)
-    pairs = world.geometry.collisionPairs
-    return sorted({(world.names[pairs[k].first], world.names[pairs[k].second])
-                   for k, result in enumerate(world.geometry_data.collisionResults) if result.isCollision()})
+    """Every colliding pair of a CollisionWorld at ``q`` (``world.collisions``: through its
+    broad phases, its geometry's and its obstacle tree's), sorted."""
+    return sorted(set(world.collisions(q)))
 
 
 def collision_sweep(world, configs: np.ndarray, frames=()) -> tuple[np.ndarray, dict[int, np.ndarray]]:
     """Per full configuration of ``configs``: does the CollisionWorld ``world`` collide there
-    (its broad phase, stopping at the first pair, as ``world.in_collision``), and the world
+    (``world.in_collision``: its broad phases, stopping at the first pair), and the world
     placements (len(configs), 4, 4) of the pinocchio ``frames``, read from the forward
-    kinematics the collision check computes in ``world.data`` (one pass per sample)."""
-    model, data, manager = world.model, world.data, world.manager
+    kinematics the collision check leaves in ``world.data`` (one pass per sample)."""
+    model, data = world.model, world.data
     placements = {f: np.empty((len(configs), 4, 4)) for f in sorted(frames)}
     columns = list(placements.items())
     colliding = np.zeros(len(configs), dtype=bool)
     for i, q in enumerate(configs):
-        colliding[i] = pin.computeCollisions(model, data, manager, q, True)
+        colliding[i] = world.in_collision(q)
         for f, column in columns:
             column[i] = pin.updateFramePlacement(model, data, f).homogeneous
     return colliding, placements

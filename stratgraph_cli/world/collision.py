@@ -3,10 +3,11 @@
 The robot's collision pairs are all pairs of geometries on different joints, minus
 adjacent (parent–child) links, minus the SRDF's ``disable_collisions``, minus
 robot.yaml's ``collision.disable``. A :class:`CollisionWorld` adds scene geometry to a
-copy of that model — static obstacles on the universe, held objects on the joint of
-the holding tip — and checks a configuration with a broad-phase manager
-(a dynamic AABB tree), answering exactly what pairwise checks of the active pairs
-would answer.
+copy of that model — lying objects on the universe, held objects on the joint of the
+holding tip, a few obstacles — and checks a configuration with broad-phase managers,
+answering exactly what pairwise checks of the active pairs would answer; many
+obstacles go into a static tree of their own (:mod:`stratgraph_cli.world.obstacles`),
+so that building a world is linear in their number, not quadratic.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import pinocchio as pin
 
 from stratgraph_cli.errors import RobotError
 from stratgraph_cli.world.description import RobotDescription
+from stratgraph_cli.world.obstacles import ObstacleTree
 
 
 @dataclass(frozen=True)
@@ -107,31 +109,62 @@ def build_robot_geometry(desc: RobotDescription, model: pin.Model) -> pin.Geomet
     return geom
 
 
+#: Up to this many obstacles are pairs of the pinocchio geometry model, checked in its one
+#: broad phase (the cheapest for a few: a query of the tree costs about 5 µs more, as much
+#: as 16 obstacles' pairs on the panda, docs/bench/obstacles.md); more go into an
+#: :class:`~stratgraph_cli.world.obstacles.ObstacleTree` built once.
+PAIRWISE_OBSTACLES = 16
+
+
 class CollisionWorld:
-    """Robot geometry plus scene objects, checked at a configuration with a broad phase.
+    """Robot geometry plus scene objects and obstacles, checked at a configuration with a broad phase.
 
     Build one with :meth:`build`. Active pairs: the robot's own pairs; every scene
     object against every robot geometry on another joint that it does not ignore;
     scene objects against each other unless both are fixed to the same joint (e.g. two
-    obstacles in the world). The broad phase is coal's sweep-and-prune (SSaP), which
-    measured faster than the dynamic AABB tree on every shipped robot.
+    objects lying in the world); every obstacle against every geometry on a joint other
+    than the universe (:attr:`movers`). :attr:`geometry` holds the robot, the objects and
+    up to :data:`PAIRWISE_OBSTACLES` obstacles, checked with coal's sweep-and-prune
+    (SSaP), which measured faster than the dynamic AABB tree on every shipped robot;
+    more obstacles stay out of it, in :attr:`obstacles` (a tree built once), and the
+    movers are checked against that tree.
     """
 
-    def __init__(self, model: pin.Model, geometry: pin.GeometryModel, names: list[str]) -> None:
+    def __init__(self, model: pin.Model, geometry: pin.GeometryModel, names: list[str],
+                 obstacles: ObstacleTree | None = None, movers: tuple[int, ...] = ()) -> None:
         self.model = model
         self.data = model.createData()
         self.geometry = geometry
         self.names = names
         self.geometry_data = pin.GeometryData(self.geometry)
         self.manager = pin.BroadPhaseManager_SSaPCollisionManager(self.model, self.geometry, self.geometry_data)
+        self.obstacles = obstacles if obstacles is not None and len(obstacles) else None
+        self.movers = movers if self.obstacles is not None else ()
+        if self.movers:  # the movers' own geometry model, data and tree, updated per query
+            self._movers = pin.GeometryModel()
+            for i in self.movers:
+                obj = geometry.geometryObjects[i]
+                self._movers.addGeometryObject(
+                    pin.GeometryObject(obj.name, obj.parentJoint, obj.parentFrame, obj.placement, obj.geometry))
+            self._movers_data = pin.GeometryData(self._movers)
+            self._movers_manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
+                self.model, self._movers, self._movers_data)
+            self._movers_tree = self._movers_manager.getManager()
 
     @classmethod
-    def build(cls, model: pin.Model, robot_geometry: pin.GeometryModel, objects: list[WorldObject] = ()) -> "CollisionWorld":
-        """The world of the robot (its filtered pairs) and ``objects``."""
+    def build(cls, model: pin.Model, robot_geometry: pin.GeometryModel, objects: list[WorldObject] = (),
+              obstacles: ObstacleTree | None = None) -> "CollisionWorld":
+        """The world of the robot (its filtered pairs), ``objects`` and static ``obstacles``."""
         geometry = robot_geometry.copy()
         n_robot = robot_geometry.ngeoms
         names = [link_of_geometry(model, robot_geometry, i) for i in range(n_robot)]
         robot_joints = [robot_geometry.geometryObjects[i].parentJoint for i in range(n_robot)]
+        objects = list(objects)
+        tree = obstacles
+        if obstacles is not None and len(obstacles) <= PAIRWISE_OBSTACLES:
+            objects += [WorldObject(name, g, p) for name, g, p in
+                        zip(obstacles.names, obstacles.geometries, obstacles.placements)]
+            tree = None
         added: list[tuple[int, WorldObject]] = []
         for obj in objects:
             index = geometry.addGeometryObject(
@@ -145,7 +178,8 @@ class CollisionWorld:
                 if other.parent_joint != obj.parent_joint and other.name != obj.name:
                     geometry.addCollisionPair(pin.CollisionPair(other_index, index))
             added.append((index, obj))
-        return cls(model, geometry, names)
+        movers = tuple(i for i in range(geometry.ngeoms) if geometry.geometryObjects[i].parentJoint != 0)
+        return cls(model, geometry, names, tree, movers)
 
     def moving(self, q_indices: np.ndarray) -> "CollisionWorld":
         """A world checking only the pairs whose relative pose changes when the joints at
@@ -163,28 +197,74 @@ class CollisionWorld:
         geometry = self.geometry.copy()
         joints = [obj.parentJoint for obj in geometry.geometryObjects]
         _remove_pairs(geometry, lambda a, b: support[joints[a]] == support[joints[b]])
-        return CollisionWorld(model, geometry, list(self.names))
+        movers = tuple(i for i in self.movers if support[joints[i]])  # an obstacle's support is empty
+        return CollisionWorld(model, geometry, list(self.names), self.obstacles, movers)
 
     @property
     def active_pairs(self) -> list[tuple[int, int]]:
-        """Indices of the geometry pairs that are checked."""
+        """Indices of the pairs of :attr:`geometry` that are checked."""
         return [(cp.first, cp.second) for cp in self.geometry.collisionPairs]
 
+    @property
+    def obstacle_pairs(self) -> list[tuple[int, int]]:
+        """(geometry index, obstacle index) of the pairs checked against :attr:`obstacles`."""
+        count = len(self.obstacles) if self.obstacles is not None else 0
+        return [(i, k) for k in range(count) for i in self.movers]
+
     def in_collision(self, q: np.ndarray) -> bool:
-        """True if any active pair collides at configuration ``q`` (stops at the first)."""
-        return bool(pin.computeCollisions(self.model, self.data, self.manager, q, True))
+        """True if any active pair collides at configuration ``q`` (stops at the first).
+
+        Leaves the forward kinematics of ``q`` in :attr:`data` (``oMi``) either way."""
+        if pin.computeCollisions(self.model, self.data, self.manager, q, True):
+            return True
+        return self._movers_meet_obstacles()
+
+    def _movers_meet_obstacles(self) -> bool:
+        """True if a mover, placed by the forward kinematics in :attr:`data`, collides
+        with an obstacle of the tree."""
+        if not self.movers:
+            return False
+        pin.updateGeometryPlacements(self.model, self.data, self._movers, self._movers_data)
+        self._movers_manager.update(False)
+        return self.obstacles.collides_with(self._movers_tree)
 
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
-        """Every colliding pair at ``q`` as (name, name): robot link names or scene object names."""
-        pin.updateGeometryPlacements(self.model, self.data, self.geometry, self.geometry_data, q)
-        pin.computeCollisions(self.geometry, self.geometry_data, False)
+        """Every colliding pair at ``q`` as (name, name): robot link names or scene object
+        names, in the order of :attr:`active_pairs` then :attr:`obstacle_pairs`."""
+        for result in self.geometry_data.collisionResults:
+            result.clear()
+        pin.computeCollisions(self.model, self.data, self.manager, q, False)
         found: list[tuple[str, str]] = []
         for k, cp in enumerate(self.geometry.collisionPairs):
             if self.geometry_data.collisionResults[k].isCollision():
                 pair = (self.names[cp.first], self.names[cp.second])
                 if pair not in found:
                     found.append(pair)
+        hits = []
+        if self._movers_meet_obstacles():
+            hits = sorted((k, i) for i in self.movers for k in
+                          self.obstacles.hits(self.geometry.geometryObjects[i].geometry, self.geometry_data.oMg[i]))
+        for k, i in hits:
+            pair = (self.names[i], self.obstacles.names[k])
+            if pair not in found:
+                found.append(pair)
         return found
+
+    @property
+    def shape_names(self) -> list[str]:
+        """Names of :meth:`shapes`: those of :attr:`geometry`, then the tree's obstacles."""
+        return list(self.names) + (list(self.obstacles.names) if self.obstacles is not None else [])
+
+    def shapes(self) -> list[coal.CollisionGeometry]:
+        """Every shape of the world (local frame): those of :attr:`geometry`, then the tree's obstacles."""
+        own = [obj.geometry for obj in self.geometry.geometryObjects]
+        return own + (list(self.obstacles.geometries) if self.obstacles is not None else [])
+
+    def placements(self, q: np.ndarray) -> list[pin.SE3]:
+        """World placement of each of :meth:`shapes` at configuration ``q``."""
+        pin.updateGeometryPlacements(self.model, self.data, self.geometry, self.geometry_data, q)
+        own = [self.geometry_data.oMg[i].copy() for i in range(self.geometry.ngeoms)]
+        return own + (list(self.obstacles.placements) if self.obstacles is not None else [])
 
 
 class CollisionScene(Protocol):

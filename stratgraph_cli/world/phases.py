@@ -26,7 +26,7 @@ def held_scene(scene: Scene, name: str, by: str, grasp) -> Scene:
     objects = dict(scene.objects)
     objects[name] = SceneObject(name, obj.type, None, by, grasp, obj.allow_contact)
     return Scene(scene.path, scene.robot, scene.kb, objects, scene.obstacles, scene.start, scene.start_name,
-                 scene.bindings)
+                 scene.bindings, obstacle_tree=scene.obstacle_tree())
 
 
 def scene_phases(scene: Scene, pick_ups) -> list[tuple[float, Scene]]:

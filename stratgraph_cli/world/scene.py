@@ -22,6 +22,7 @@ links may touch an object (e.g. the hand that is to grasp it). Poses returned ar
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping
@@ -34,6 +35,7 @@ from stratgraph_cli.kb import KnowledgeBase, ObjectType, Primitive, load_knowled
 from stratgraph_cli.pose import Pose
 from stratgraph_cli.world.collision import CollisionWorld, WorldObject
 from stratgraph_cli.world.model import Robot, jacobian_at_point, load_robot
+from stratgraph_cli.world.obstacles import ObstacleTree
 from stratgraph_cli.world.shapes import coal_shape, se3
 from stratgraph_cli.world.yaml_input import finite_number, finite_numbers, first_key, read_pose, read_yaml_mapping, shown_value
 
@@ -71,7 +73,7 @@ class Scene:
 
     def __init__(self, path: Path, robot: Robot, kb: KnowledgeBase, objects: dict[str, SceneObject],
                  obstacles: list[Obstacle], start: np.ndarray, start_name: str | None,
-                 bindings: dict[str, str]) -> None:
+                 bindings: dict[str, str], obstacle_tree: ObstacleTree | None = None) -> None:
         self.path = path
         self.robot = robot
         self.kb = kb
@@ -81,6 +83,7 @@ class Scene:
         self.start_name = start_name
         self.bindings = bindings
         self._world: CollisionWorld | None = None
+        self._obstacle_tree = obstacle_tree
         self._grasp = {name: o.grasp.matrix() for name, o in objects.items() if o.grasp is not None}
         self._pose = {name: o.pose.matrix() for name, o in objects.items() if o.pose is not None}
 
@@ -159,8 +162,19 @@ class Scene:
     def collision_world(self) -> CollisionWorld:
         """The robot with every object and obstacle of the scene (built once)."""
         if self._world is None:
-            self._world = CollisionWorld.build(self.robot.model, self.robot.geometry, self._world_objects())
+            self._world = CollisionWorld.build(self.robot.model, self.robot.geometry, self._world_objects(),
+                                               self.obstacle_tree())
         return self._world
+
+    def obstacle_tree(self) -> ObstacleTree:
+        """The obstacles in one static broad phase (built once; a copy of the scene made
+        with ``obstacle_tree=`` this shares it)."""
+        if self._obstacle_tree is None:
+            shapes = [o.primitive for o in self.obstacles]
+            self._obstacle_tree = ObstacleTree([o.name for o in self.obstacles],
+                                               [coal_shape(p.shape, p.size) for p in shapes],
+                                               [se3(p.pose) for p in shapes])
+        return self._obstacle_tree
 
     def in_collision(self, q: np.ndarray) -> bool:
         """True if the robot at ``q`` collides with itself, the scene or a held object."""
@@ -198,9 +212,6 @@ class Scene:
             for primitive in obj.type.geometry:
                 out.append(WorldObject(obj.name, coal_shape(primitive.shape, primitive.size),
                                        base * se3(primitive.pose), joint, frame, frozenset(ignore)))
-        for obstacle in self.obstacles:
-            p = obstacle.primitive
-            out.append(WorldObject(obstacle.name, coal_shape(p.shape, p.size), se3(p.pose)))
         return out
 
     def __repr__(self) -> str:
@@ -327,7 +338,8 @@ def load_scene(path: str | Path, robot: Robot | str | Path | None = None, kb: Kn
         raise SceneError(f"{scene_path}: obstacles: expected a list")
     obstacles = [_obstacle(i, o, scene_path) for i, o in enumerate(obstacles_raw)]
     names = [o.name for o in obstacles] + list(objects)
-    duplicate = next((n for n in names if names.count(n) > 1), None)
+    uses = Counter(names)
+    duplicate = next((n for n in names if uses[n] > 1), None)
     if duplicate is not None:
         raise SceneError(f"{scene_path}: the name {duplicate!r} is used twice (objects and obstacles need unique names)")
     held = {}

@@ -13,7 +13,6 @@ import math
 
 import coal
 import numpy as np
-import pinocchio as pin
 from scipy.spatial import ConvexHull
 
 from stratgraph_cli.world.collision import CollisionWorld
@@ -100,25 +99,21 @@ def _robot_kind(robot: Robot, world: CollisionWorld, index: int) -> tuple[str, s
 def scene_meshes(robot: Robot, q: np.ndarray, scene=None) -> list[dict]:
     """One entry per collision geometry at ``q``: name, kind, colour, world vertices, triangles."""
     world = robot.collision_world(scene)
-    data = world.model.createData()
-    geometry_data = pin.GeometryData(world.geometry)
-    pin.updateGeometryPlacements(world.model, data, world.geometry, geometry_data, q)
     n_robot = robot.geometry.ngeoms
     held = {o.name for o in scene.objects.values() if o.is_held} if scene is not None else set()
     obstacles = {o.name for o in scene.obstacles} if scene is not None else set()
     out = []
-    for i, obj in enumerate(world.geometry.geometryObjects):
-        verts, tris = triangulate(obj.geometry)
+    for i, (name, shape, placement) in enumerate(zip(world.shape_names, world.shapes(), world.placements(q))):
+        verts, tris = triangulate(shape)
         if not verts:
             continue
-        placement = geometry_data.oMg[i]
         world_verts = (np.asarray(verts) @ placement.rotation.T + placement.translation).round(5)
         if i < n_robot:
             kind, owner = _robot_kind(robot, world, i)
         else:
-            kind = "held" if world.names[i] in held else "obstacle" if world.names[i] in obstacles else "object"
+            kind = "held" if name in held else "obstacle" if name in obstacles else "object"
             owner = ""
-        label = world.names[i] + (f" ({owner})" if owner else "")
+        label = name + (f" ({owner})" if owner else "")
         out.append({"name": label, "kind": kind, "colour": COLOURS[kind],
                     "v": world_verts.ravel().tolist(), "t": [int(k) for tri in tris for k in tri]})
     return out

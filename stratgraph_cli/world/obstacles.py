@@ -1,0 +1,69 @@
+"""A scene's static obstacles in one coal broad phase, built once.
+
+Obstacles never move, are never held and may touch nothing: each is checked against
+every geometry that moves with a joint (robot links off the base, held objects) and
+against nothing fixed. An :class:`ObstacleTree` keeps their coal collision objects (world
+placements, m) in a dynamic AABB tree, so building it is O(N log N) and a query costs
+about log N per moving geometry, however many obstacles there are.
+"""
+
+from __future__ import annotations
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+
+class ObstacleTree:
+    """Named static shapes at world placements, in a coal ``DynamicAABBTreeCollisionManager``."""
+
+    def __init__(self, names: list[str], geometries: list[coal.CollisionGeometry], placements: list[pin.SE3]) -> None:
+        self.names = tuple(names)
+        self.geometries = tuple(geometries)
+        self.placements = tuple(placements)
+        self._objects = [coal.CollisionObject(g, coal.Transform3s(p.rotation, p.translation))
+                         for g, p in zip(geometries, placements)]  # the tree holds raw pointers to these
+        self.manager = coal.DynamicAABBTreeCollisionManager()
+        for obj in self._objects:
+            obj.computeAABB()
+            self.manager.registerObject(obj)
+        self.manager.setup()
+        boxes = [obj.getAABB() for obj in self._objects]
+        lower = np.array([b.min_ for b in boxes], dtype=float).reshape(-1, 3)
+        upper = np.array([b.max_ for b in boxes], dtype=float).reshape(-1, 3)
+        self._bounds = [np.ascontiguousarray(a[:, k]) for a in (lower, upper) for k in range(3)]  # per axis
+        self._callback = coal.CollisionCallBackDefault()
+        self._callback.data.request.enable_contact = False  # a yes/no answer: no contact points
+        self._result = self._callback.data.result
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def collides_with(self, movers: coal.DynamicAABBTreeCollisionManager) -> bool:
+        """True if any object of ``movers`` (updated to its current placements) collides
+        with an obstacle; stops at the first such pair."""
+        self.manager.collide(movers, self._callback)  # the manager initialises the callback
+        return self._result.isCollision()
+
+    def hits(self, geometry: coal.CollisionGeometry, placement: pin.SE3) -> list[int]:
+        """Indices of the obstacles that ``geometry`` at world ``placement`` collides with,
+        in index order (the tree first says whether there is any; then candidates by
+        bounding box, and coal's narrow phase on each)."""
+        transform = coal.Transform3s(placement.rotation, placement.translation)
+        probe = coal.CollisionObject(geometry, transform)
+        probe.computeAABB()
+        self.manager.collide(probe, self._callback)
+        if not self._result.isCollision():
+            return []
+        box = probe.getAABB()
+        low, high = np.asarray(box.min_), np.asarray(box.max_)
+        x0, y0, z0, x1, y1, z1 = self._bounds
+        overlap = ((x0 <= high[0]) & (y0 <= high[1]) & (z0 <= high[2])
+                   & (x1 >= low[0]) & (y1 >= low[1]) & (z1 >= low[2]))
+        out = []
+        for k in np.flatnonzero(overlap):
+            p = self.placements[k]
+            if coal.collide(geometry, transform, self.geometries[k], coal.Transform3s(p.rotation, p.translation),
+                            coal.CollisionRequest(), coal.CollisionResult()):
+                out.append(int(k))
+        return out
