@@ -9,8 +9,8 @@ and runs the control loop at :data:`CONTROL_PERIOD`:
 - the path's schedule says when the next node is due; on arrival its node constraints
   are checked on what is sensed. When they hold the node is entered. When they do not
   and conditional arcs leave the current node, the motion goes on past the planned end
-  (a guarded move: the arc's last joint velocity, slowed to :data:`GUARDED_SPEED`)
-  until a condition fires; the strategy's target is waited for (the robot holds still)
+  (a guarded move, :mod:`~stratgraph_cli.execute.guarded`: the arm's tip slowly on along
+  the arc's direction) until a condition fires; the strategy's target is waited for (the robot holds still)
   until its constraints hold; any other node is entered all the same, the violation
   recorded as an event (the plan goes on open loop; the judge sees it in the recording);
 - at every step the :class:`~stratgraph_cli.execute.monitor.Monitor` evaluates every arc
@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from stratgraph_cli.execute.guarded import GuardedMove
 from stratgraph_cli.execute.mjcf import TIMESTEP, ObjectOverride, build_model
 from stratgraph_cli.execute.monitor import Firing, Monitor
 from stratgraph_cli.execute.sensing import Senses
@@ -44,7 +45,6 @@ TRANSITION_SPEED = 0.5  #: fraction of each joint's velocity limit used to join 
 MIN_TRANSITION = 0.05  #: s
 SETTLE = 0.2  #: s of holding the start before the plan starts (objects come to rest)
 VELOCITY_MARGIN = 0.9  #: fraction of the URDF velocity limits the commanded targets move at, at most
-GUARDED_SPEED = 0.1  #: rad/s: the fastest joint's speed in a guarded move
 SQUEEZE = 0.4  #: rad (or m): how far past the planned closure a grasping hand's joints are commanded
 SQUEEZE_RAMP = 0.2  #: s: the squeeze builds up over this before the pick-up
 GRIP_DWELL = 0.3  #: s the hand holds still at a pick-up while its grip force builds up
@@ -258,6 +258,7 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     entered = SETTLE
     events.append(Event(entered, "enter", node, "start"))
     guarded_from: float | None = None  # time the guarded move began
+    guard: GuardedMove | None = None
     hold_at: float | None = None  # path time frozen while waiting for a node's constraints
     command = nominal.configs[0].copy()
     next_record = 0.0
@@ -324,11 +325,11 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
             events.append(Event(t, "failure", node, reason))
             break
         if guarded_from is not None:
-            end = path.due(path.after(node)) or t
-            velocity = path.velocity_before(end)
-            velocity *= min(1.0, GUARDED_SPEED / max(float(np.max(np.abs(velocity))), 1e-9))
-            target = path.reference(end) + velocity * (t - guarded_from)
+            if guard is None:
+                guard = GuardedMove(robot, path, path.due(node) or entered, path.due(path.after(node)) or t)
+            target = guard.advance(control_period)
         else:
+            guard = None
             target = path.reference(hold_at if hold_at is not None else t)
         step = np.clip(target - command, -limits * control_period, limits * control_period)
         command = np.clip(command + step, robot.lower, robot.upper)
