@@ -48,6 +48,7 @@ nav:
       - Planning: planning.md
       - Verify and export: verify.md
       - Learning from demonstrations: learning.md
+      - Executing in MuJoCo: execute.md
   - Reference:
       - Command line: cli.md
       - File formats: formats.md
@@ -59,6 +60,8 @@ nav:
       - Language front end: bench/lang_compile.md
       - Learning evaluation: bench/learning_eval.md
       - Start-up: bench/startup.md
+      - Generated problem families: bench/families.md
+      - Row C in MuJoCo: bench/simulate.md
       - Clusters, resume and library CI: cluster.md
   - Development:
       - Architecture: architecture.md
