@@ -1,20 +1,32 @@
 """Profile the TDCSP-RRT hot loop: where the time of one extension goes.
 
     python benchmarks/planning_profile.py [--robot kuka-schunk] [--runs 5] [--timeout 30]
+    python benchmarks/planning_profile.py --problem plane --runs 10   # the Panda slab problem
+    python benchmarks/planning_profile.py --problem orientation       # the Panda pointing down
     python benchmarks/planning_profile.py --cprofile 25     # also the top functions by own time
 
-Plans the library's pour-in (linearised) on the robot's default scene with seeds
-0..runs-1. The functions an extension calls are wrapped with exclusive timers (time
+Plans the library's pour-in (linearised) on the robot's default scene, or (``--problem``)
+one of the Panda constrained-planning problems of examples/experiments/panda_constrained.sg
+(a 2 mm slab, or the hand pointing down within 10 deg, past a post), with seeds
+0..runs-1 and the verifier as the gate (``--no-gate``: none). The functions an
+extension calls are wrapped with exclusive timers (time
 inside a wrapped function minus the time of wrapped functions it calls), so the total
 splits without overlap into kinematics (pinocchio FK and Jacobians), constraint
 evaluation (distances and gradient rows), projection (its own linear algebra),
 collision checks (coal broad phase), temporal restrictions (Fig. 6, Fig. 7/8 + AC-3),
 goal tests (validity along the path and the complete temporal solver), IK sampling,
-post-processing, the final gate (``stratgraph verify`` on every piece and the joined
+post-processing, the planner's own path check at judge resolution, the final gate (``stratgraph verify`` on every piece and the joined
 trajectory; the evaluations and kinematics it calls count in their own parts), and the
 planner's own overhead (everything else). It also counts the Newton projections that
 succeed and fail, with their iterations. The wrappers cost
-about half a microsecond per call.
+about half a microsecond per call. Every time is CPU time of the process
+(``time.process_time``), so a busy machine does not inflate the parts.
+
+*Overhead per extension*: every pinocchio and coal call (forward kinematics, frame
+placements, Jacobians, collision checks) is timed on its own, and the time of
+``ConstrainedExtend`` (projection, collision checks, restrictions) is split into the
+time spent inside those calls and the rest (the Python around them); the ratio of
+the two is what issue 15 bounds (≤ 2).
 """
 
 from __future__ import annotations
@@ -25,6 +37,9 @@ import functools
 import pstats
 import time
 from collections import defaultdict
+from pathlib import Path
+
+import pinocchio as pin
 
 from stratgraph_cli import resources
 from stratgraph_cli.bench.judge import refutation
@@ -34,7 +49,9 @@ from stratgraph_cli.lang.compiler import compile_file
 from stratgraph_cli.model.expand import expand
 from stratgraph_cli.model.lower import lower
 from stratgraph_cli.planning import evaluation, plan, planning_pieces
+from stratgraph_cli.pipeline import Strategy, Task
 from stratgraph_cli.planning.kinematics import Kinematics
+from stratgraph_cli.planning.path_check import PathCheck
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.rrt import TDCSPRRT
@@ -42,6 +59,8 @@ from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.timeline import Timeline
 from stratgraph_cli.world.model import Robot, load_robot
 
+#: CPU time of this process (s): on a shared machine wall time counts other processes' turns
+CLOCK = time.process_time
 TOTALS: dict[str, float] = defaultdict(float)
 CALLS: dict[str, int] = defaultdict(int)
 #: The planner's gate: verify's verdict, timed when the profile is instrumented.
@@ -53,11 +72,11 @@ def _timed(category: str, fn):
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         _STACK.append(0.0)
-        start = time.perf_counter()
+        start = CLOCK()
         try:
             return fn(*args, **kwargs)
         finally:
-            elapsed = time.perf_counter() - start
+            elapsed = CLOCK() - start
             children = _STACK.pop()
             TOTALS[category] += elapsed - children
             CALLS[category] += 1
@@ -75,6 +94,7 @@ def _instrument() -> None:
         ("goal tests (path validity, solver)", TDCSPRRT, ("goal_test",)),
         ("IK sampling", Robot, ("ik",)),
         ("post-processing", PathTools, ("shortcut", "retime", "sample")),
+        ("path check at judge resolution", PathCheck, ("path_fault",)),
         ("planner's own overhead", TDCSPRRT, ("solve",)),
     ]
     for cls in (evaluation.PositionEvaluator, evaluation.DirectionConeEvaluator, evaluation.RotationCubeEvaluator,
@@ -100,46 +120,94 @@ def _instrument() -> None:
 
     def counted(self, *args, **kwargs):
         CALLS["extensions"] += 1
-        return extend(self, *args, **kwargs)
+        NATIVE["open"] += 1
+        start = CLOCK()
+        try:
+            return extend(self, *args, **kwargs)
+        finally:
+            NATIVE["open"] -= 1
+            NATIVE["extension"] += CLOCK() - start
 
     TDCSPRRT.extend = counted
+    for name in NATIVE_CALLS:
+        setattr(pin, name, _native(getattr(pin, name)))
+
+
+#: pinocchio / coal functions the planner calls, timed inside extensions.
+NATIVE_CALLS = ("forwardKinematics", "computeJointJacobians", "updateFramePlacements", "getFrameJacobian",
+                "computeCollisions", "computeDistances")
+NATIVE: dict[str, float] = defaultdict(float)  # "extension": s in extend; "native": s in NATIVE_CALLS within it
+
+
+def _native(fn):
+    def wrapper(*args, **kwargs):
+        if not NATIVE["open"]:
+            return fn(*args, **kwargs)
+        start = CLOCK()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            NATIVE["native"] += CLOCK() - start
+            NATIVE["native calls"] += 1
+    return wrapper
+
+
+#: --problem: (strategy file, strategy, scene) of the Panda constrained-planning problems.
+PROBLEMS = {
+    "plane": ("examples/experiments/panda_constrained.sg", "PandaPlane", "examples/scenes/panda_constrained.yaml"),
+    "orientation": ("examples/experiments/panda_constrained.sg", "PandaOrientation",
+                    "examples/scenes/panda_constrained.yaml"),
+}
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", default="kuka-schunk")
+    parser.add_argument("--problem", choices=["pour-in", *PROBLEMS], default="pour-in")
+    parser.add_argument("--no-gate", action="store_true", help="plan without the verifier as the gate")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--timeout", type=float, default=30.0)
     parser.add_argument("--cprofile", type=int, default=0, metavar="N",
                         help="run once more under cProfile and list the N functions with most own time")
     args = parser.parse_args()
-    result = compile_file(resources.strategies_dir() / "pour_in.sg")
-    graph = expand(result.strategies["PourIn"], result.available)
-    tdcsp, pieces = lower(graph), planning_pieces(graph)
-    robot = load_robot(args.robot)
-    scene = load_scene(default_scene(robot), robot)
+    if args.problem == "pour-in":
+        result = compile_file(resources.strategies_dir() / "pour_in.sg")
+        graph = expand(result.strategies["PourIn"], result.available)
+        tdcsp, pieces = lower(graph), planning_pieces(graph)
+        robot = load_robot(args.robot)
+        scene = load_scene(default_scene(robot), robot)
+    else:
+        source, name, scene_file = PROBLEMS[args.problem]
+        task = Task.create(Strategy.load(ROOT / source, name, check_time=True), None, ROOT / scene_file)
+        tdcsp, pieces, robot, scene = task.tdcsp, task.pieces, task.robot, task.scene
     _instrument()
-    solved, times = 0, []
-    cpu = time.process_time()
+    gate = None if args.no_gate else GATE
+    solved, times, walls = 0, [], []
     for seed in range(args.runs):
-        start = time.perf_counter()
+        start, wall = CLOCK(), time.perf_counter()
         try:
-            plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces, gate=GATE)
+            plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces, gate=gate)
             solved += 1
         except PlanningFailed:
             pass
-        times.append(time.perf_counter() - start)
-    total = sum(times)
-    cpu = time.process_time() - cpu
+        times.append(CLOCK() - start)
+        walls.append(time.perf_counter() - wall)
+    total = sum(times)  # CPU s
     extensions = CALLS["extensions"]
     TOTALS["setup (compiling constraints, pieces)"] = total - sum(TOTALS.values())
-    print(f"{args.robot}: pour-in, {solved}/{args.runs} solved, {total:.2f} s in plan() ({cpu:.2f} s CPU; "
-          f"a busy machine shows as wall > CPU), median {sorted(times)[len(times) // 2]:.2f} s, "
-          f"{extensions} extensions")
-    print(f"{'part':40s} {'total s':>8s} {'share':>7s} {'µs/extension':>13s} {'calls':>9s}")
+    print(f"{robot.name}: {args.problem}, {solved}/{args.runs} solved, {total:.2f} s CPU in plan() "
+          f"({sum(walls):.2f} s wall; a busy machine shows as wall > CPU), median {sorted(times)[len(times) // 2]:.2f} s "
+          f"CPU, {sorted(walls)[len(walls) // 2]:.2f} s wall, {extensions} extensions")
+    print(f"{'part':40s} {'CPU s':>8s} {'share':>7s} {'µs/extension':>13s} {'calls':>9s}")
     for label, value in sorted(TOTALS.items(), key=lambda item: -item[1]):
         print(f"{label:40s} {value:8.3f} {100 * value / total:6.1f}% {1e6 * value / max(extensions, 1):13.1f} "
               f"{CALLS.get(label, ''):>9}")
+    inside = NATIVE["native"]
+    rest = NATIVE["extension"] - inside
+    print(f"per extension: {1e6 * NATIVE['extension'] / max(extensions, 1):.1f} µs, of which pinocchio + coal calls "
+          f"{1e6 * inside / max(extensions, 1):.1f} µs ({NATIVE['native calls'] / max(extensions, 1):.1f} calls) and "
+          f"Python around them {1e6 * rest / max(extensions, 1):.1f} µs: overhead / native = {rest / max(inside, 1e-12):.2f}")
     for outcome in ("succeeded", "failed"):
         n = CALLS.get(f"newton {outcome}", 0)
         print(f"Newton projections {outcome}: {n}, {CALLS.get(f'newton iterations when {outcome}', 0) / max(n, 1):.1f} "
@@ -148,7 +216,7 @@ def main() -> None:
         profiler = cProfile.Profile()
         profiler.enable()
         try:
-            plan(tdcsp, robot, scene, seed=0, timeout=args.timeout, pieces=pieces, gate=GATE)
+            plan(tdcsp, robot, scene, seed=0, timeout=args.timeout, pieces=pieces, gate=gate)
         except PlanningFailed:
             pass
         profiler.disable()

@@ -79,8 +79,8 @@ def _thickness(spec: RegionSpec) -> float:
 def _point_row(kin: Kinematics, frame: int, x, g) -> np.ndarray:
     """gᵀ·J of the material point at ``x`` fixed to pinocchio frame ``frame`` (one product
     [g, r × g]ᵀ·J with r = x − the frame's origin; x and g are 3-sequences)."""
-    o = kin.data.oMf[frame].translation
-    r0, r1, r2 = x[0] - o[0], x[1] - o[1], x[2] - o[2]
+    rows = kin.frame_rows(frame)
+    r0, r1, r2 = x[0] - rows[0][3], x[1] - rows[1][3], x[2] - rows[2][3]
     g0, g1, g2 = g
     w = np.array((g0, g1, g2, r1 * g2 - r2 * g1, r2 * g0 - r0 * g2, r0 * g1 - r1 * g0))
     return w @ kin.jacobian(frame)
@@ -128,23 +128,46 @@ class PositionEvaluator(ConstraintEvaluator):
         self.tolerance = POSITION_TOLERANCE
         self._moves = obj.moves or region_frame.moves
         self._offset = obj.local.translation.copy()  # the point in its frame
+        self._offset_floats = tuple(self._offset.tolist())
+        # a region in a fixed frame: its rotation F (rows) and the inverse placement as
+        # Python floats, so the hot loop does no SE3 or small-array arithmetic
+        fixed = region_frame.local
+        self._fixed_rows = None if region_frame.moves else tuple(tuple(r) for r in fixed.rotation.tolist())
+        inverse = fixed.inverse()
+        self._fixed_inverse = None if region_frame.moves else (tuple(tuple(r) for r in inverse.rotation.tolist()),
+                                                               tuple(inverse.translation.tolist()))
+
+    def _point(self, kin: Kinematics) -> tuple[float, float, float]:
+        """The constrained point in the world (m), floats."""
+        o0, o1, o2 = self._offset_floats
+        if self.obj.frame is None:
+            return o0, o1, o2
+        (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23) = kin.frame_rows(self.obj.frame)
+        return (a00 * o0 + a01 * o1 + a02 * o2 + a03, a10 * o0 + a11 * o1 + a12 * o2 + a13,
+                a20 * o0 + a21 * o1 + a22 * o2 + a23)
 
     def _local(self, kin: Kinematics):
-        x = kin.data.oMf[self.obj.frame].act(self._offset) if self.obj.frame is not None else self._offset
-        frame = kin.placement(self.region_frame)
-        return x, frame, frame.actInv(x).tolist()
+        """(the point in the world, the region frame's rotation rows, the point in the region frame)."""
+        x = self._point(kin)
+        if self._fixed_inverse is None:
+            frame = kin.placement(self.region_frame)
+            return x, frame.rotation.tolist(), tuple(frame.actInv(np.array(x)).tolist())
+        (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = self._fixed_inverse[0]
+        t0, t1, t2 = self._fixed_inverse[1]
+        x0, x1, x2 = x
+        return x, self._fixed_rows, (i00 * x0 + i01 * x1 + i02 * x2 + t0, i10 * x0 + i11 * x1 + i12 * x2 + t1,
+                                     i20 * x0 + i21 * x1 + i22 * x2 + t2)
 
     def distance(self, kin: Kinematics) -> float:
         return self.region.distance_one(self._local(kin)[2])
 
     def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
-        x, frame, local = self._local(kin)
+        x, rows, local = self._local(kin)
         d, (l0, l1, l2) = self.region.distance_and_gradient_one(local)
         if not self._moves:
             return d, np.zeros(kin.dof)
-        (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = frame.rotation.tolist()
+        (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = rows
         g = (f00 * l0 + f01 * l1 + f02 * l2, f10 * l0 + f11 * l1 + f12 * l2, f20 * l0 + f21 * l1 + f22 * l2)
-        x = x.tolist()
         if not self.region_frame.moves:
             return d, _point_row(kin, self.obj.frame, x, g)
         row = -_point_row(kin, self.region_frame.frame, x, g)
@@ -200,7 +223,7 @@ class DirectionConeEvaluator(ConstraintEvaluator):
         if self.obj.frame is None:
             a = self._axis
         else:
-            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = kin.data.oMf[self.obj.frame].rotation.tolist()
+            (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _) = kin.frame_rows(self.obj.frame)
             a = (r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z)
         if self.region_frame.frame is None:
             f = self._frame_rows

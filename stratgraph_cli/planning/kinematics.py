@@ -48,6 +48,7 @@ class Kinematics:
         self._columns = slice(int(self.active_v[0]), int(self.active_v[-1]) + 1) if contiguous else self.active_v
         self.q_full = np.array(base_q, dtype=float)
         self._jac_cache: dict[int, np.ndarray] = {}
+        self._rows_cache: dict[int, list[list[float]]] = {}
 
     @property
     def dof(self) -> int:
@@ -68,6 +69,16 @@ class Kinematics:
             pin.forwardKinematics(self.model, self.data, self.q_full)
         pin.updateFramePlacements(self.model, self.data)
         self._jac_cache.clear()
+        self._rows_cache.clear()
+
+    def frame_rows(self, frame: int) -> list[list[float]]:
+        """The top three rows of pinocchio frame ``frame``'s world placement at the last
+        :meth:`update`, as Python floats ([R | t], m): read once per update, however many
+        constraints look at the frame."""
+        rows = self._rows_cache.get(frame)
+        if rows is None:
+            rows = self._rows_cache[frame] = self.data.oMf[frame].homogeneous[:3].tolist()
+        return rows
 
     def placement(self, att: Attachment) -> pin.SE3:
         """World placement of an attachment at the last :meth:`update`."""

@@ -116,8 +116,12 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
             left = None if max_iterations is None else max_iterations - iterations
             counted = 0
             found = search.solve(q, t, deadline, progress=progress, max_iterations=left)
-        else:
-            found = search.resume(deadline, progress=progress)
+        else:  # the same trees, for as many iterations as the refused path took; then afresh
+            found = search.resume(deadline, progress=progress, more=counted)
+            if found is None and wallclock.monotonic() < deadline and (left is None or search.stats.iterations < left):
+                iterations += search.stats.iterations - counted
+                search = None
+                continue
         iterations += search.stats.iterations - counted
         counted = search.stats.iterations
         if found is None:

@@ -360,13 +360,16 @@ class TDCSPRRT:
         tree.discard(index)
         return True
 
-    def resume(self, deadline: float, progress=None):
+    def resume(self, deadline: float, progress=None, more: int | None = None):
         """Go on searching (after :meth:`solve`, or after a returned path was refused and
-        one of its edges discarded); as :meth:`solve`."""
+        one of its edges discarded) for at most ``more`` iterations; as :meth:`solve`."""
         opts, stats = self.options, self.stats
         forward, backward = self.trees
         tree_a, tree_b = self._turn
         max_iterations = self._max_iterations
+        if more is not None:
+            max_iterations = stats.iterations + more if max_iterations is None else min(max_iterations,
+                                                                                         stats.iterations + more)
         while wallclock.monotonic() < deadline and (max_iterations is None or stats.iterations < max_iterations):
             stats.iterations += 1
             if progress is not None and stats.iterations % 25 == 0:
