@@ -18,8 +18,7 @@ import shutil
 import subprocess
 from collections.abc import Mapping
 from pathlib import Path
-
-import graphviz
+from typing import TYPE_CHECKING
 
 from stratgraph_cli.errors import InputError, JobFailed
 from stratgraph_cli.files import write_atomic
@@ -27,6 +26,9 @@ from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantit
 from stratgraph_cli.model.expand import call_id_parent, call_id_strategy, expand as expand_graph
 from stratgraph_cli.model.graph import UNBOUNDED, Arc, Interval, Node, NodeKind, StrategyCall, StrategyGraph
 from stratgraph_cli.model.units import Dimension, format_reading
+
+if TYPE_CHECKING:  # graphviz is imported by the drawing itself: the label formatters need none
+    import graphviz
 
 #: Output formats by file suffix; ``.dot``/``.gv`` need no Graphviz installation.
 FORMATS = {".dot": "dot", ".gv": "dot", ".svg": "svg", ".png": "png", ".pdf": "pdf"}
@@ -107,6 +109,8 @@ class _Drawing:
 
     def __init__(self, title: str, strategies: Mapping[str, StrategyGraph], arc_intervals: Mapping[int, tuple[Interval, ...]] | None,
                  node_windows: Mapping[str, tuple[Interval, ...]] | None, rankdir: str) -> None:
+        import graphviz
+
         self.dot = graphviz.Digraph(name=title, graph_attr={
             "rankdir": rankdir, "label": title, "labelloc": "t", "fontname": "DejaVu Sans", "nodesep": "0.4"},
             node_attr={"fontname": "DejaVu Sans", "fontsize": "11", "shape": "ellipse"},
@@ -227,6 +231,8 @@ def render_graph(g: StrategyGraph, strategies: Mapping[str, StrategyGraph] | Non
 
 def _origin_clusters(g: StrategyGraph) -> dict[str, graphviz.Digraph]:
     """One cluster per call id of the expanded graph (and its enclosing calls)."""
+    import graphviz
+
     ids = set()
     for node in g.nodes.values():
         call_id = node.origin_call
