@@ -139,6 +139,28 @@ def _median(values: list[float]) -> float | None:
     return statistics.median(values) if values else None
 
 
+def _paired_ratio(runs: list[dict], family: str, peer: str | None) -> float | None:
+    """Median of TDCSP-RRT's times over the median of ``peer``'s, both on the problems
+    of ``family`` that both solved."""
+    times = defaultdict(dict)
+    for r in runs:
+        if r["success"] and family in (r["family"], "all"):
+            times[r["problem"]][r["planner"]] = r["time"]
+    both = [t for t in times.values() if OURS in t and peer in t]
+    if not both:
+        return None
+    return statistics.median(t[OURS] for t in both) / statistics.median(t[peer] for t in both)
+
+
+def _unsolved(runs: list[dict], family: str) -> int:
+    """Problems of ``family`` that no planner solved."""
+    solved = defaultdict(bool)
+    for r in runs:
+        if family in (r["family"], "all"):
+            solved[r["problem"]] |= r["success"]
+    return sum(1 for v in solved.values() if not v)
+
+
 def summarise(runs: list[dict]) -> dict:
     """Per family and planner: runs, successes, median wall/CPU time of the successes,
     failure classes; per family the best OMPL variant (most successes, then lowest
@@ -146,6 +168,7 @@ def summarise(runs: list[dict]) -> dict:
     table: dict = {}
     by = defaultdict(list)
     for r in runs:
+        r["class"] = failure_class(r)
         by[(r["family"], r["planner"])].append(r)
     for family in FAMILIES + ("all",):
         rows = {}
@@ -165,14 +188,16 @@ def summarise(runs: list[dict]) -> dict:
         ours = rows.get(OURS, {}).get("median")
         theirs = rows[best]["median"] if best else None
         table[family] = {"planners": rows, "best_ompl": best,
-                         "ratio": ours / theirs if ours is not None and theirs else None}
+                         "ratio": ours / theirs if ours is not None and theirs else None,
+                         "paired_ratio": _paired_ratio(runs, family, best), "unsolved": _unsolved(runs, family)}
     return table
 
 
 def markdown(table: dict) -> str:
-    lines = ["| family | runs | TDCSP-RRT % | TDCSP-RRT median s (CPU) | OMPL projected % | median s | "
-             "OMPL atlas % | median s | best OMPL | ratio | TDCSP-RRT failures |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| family | runs | TDCSP-RRT % | median s (CPU) | OMPL projected % | median s (CPU) | "
+             "OMPL atlas % | median s (CPU) | best OMPL | ratio | ratio, both solved | solved by none | "
+             "TDCSP-RRT failures |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def cell(row: dict | None, cpu: bool = False) -> tuple[str, str]:
         if row is None:
@@ -184,11 +209,13 @@ def markdown(table: dict) -> str:
 
     for family, entry in table.items():
         rows = entry["planners"]
-        ours, pj, at = cell(rows.get(OURS), True), cell(rows.get("projected")), cell(rows.get("atlas"))
+        ours, pj, at = (cell(rows.get(p), True) for p in (OURS, "projected", "atlas"))
         failures = ", ".join(f"{k} {n}" for k, n in sorted(rows.get(OURS, {}).get("failures", {}).items())) or "-"
         ratio = "-" if entry["ratio"] is None else f"{entry['ratio']:.2f}"
+        paired = "-" if entry["paired_ratio"] is None else f"{entry['paired_ratio']:.2f}"
         lines.append(f"| {family} | {rows.get(OURS, {}).get('runs', 0)} | {ours[0]} | {ours[1]} | {pj[0]} | {pj[1]} | "
-                     f"{at[0]} | {at[1]} | {entry['best_ompl'] or '-'} | {ratio} | {failures} |")
+                     f"{at[0]} | {at[1]} | {entry['best_ompl'] or '-'} | {ratio} | {paired} | {entry['unsolved']} | "
+                     f"{failures} |")
     return "\n".join(lines)
 
 
@@ -215,7 +242,7 @@ def plot(runs: list[dict], path: Path) -> None:
             box.set_facecolor(f"C{j}")
     top.set_ylabel("success, %")
     top.set_ylim(0, 105)
-    top.legend(loc="lower right", fontsize=8)
+    top.legend(loc="upper center", bbox_to_anchor=(0.5, 1.18), ncol=3, fontsize=8)
     bottom.set_yscale("log")
     bottom.set_ylabel("wall time of successes, s")
     bottom.set_xticks(range(len(FAMILIES)), FAMILIES)
