@@ -35,9 +35,23 @@ MOTION_STEP = 0.002
 ANGLE_STEP = 0.01
 
 
+def joint_columns(space: PlanningSpace) -> dict[int, tuple[int, float]]:
+    """pinocchio joint → (active column that moves it, |multiplier|): the active joints
+    themselves, and the mimic joints that follow one of them."""
+    model = space.robot.model
+    column = {int(q): c for c, q in enumerate(space.active_q)}
+    out = {j: (column[int(model.joints[j].idx_q)], 1.0) for j in range(1, model.njoints)
+           if model.joints[j].nq == 1 and int(model.joints[j].idx_q) in column}
+    for mimicking, mimicked in zip(model.mimicking_joints, model.mimicked_joints):
+        if int(mimicked) in out:
+            out[int(mimicking)] = (out[int(mimicked)][0], abs(float(model.joints[mimicking].extract().scaling)))
+    return out
+
+
 def joint_levers(space: PlanningSpace) -> np.ndarray:
     """Per active joint (column): an upper bound (m/rad; 1 for a prismatic joint) on how
-    far a unit change of the joint moves any collision geometry or frame it carries."""
+    far a unit change of the joint moves any collision geometry or frame it carries (a
+    mimic joint's lever, times its multiplier, adds to the joint it follows)."""
     model = space.robot.model
     geometry = space.world.geometry
     chain = np.zeros(model.njoints)  # root → joint origin, summed placement lengths (m)
@@ -54,24 +68,41 @@ def joint_levers(space: PlanningSpace) -> np.ndarray:
         for j in model.supports[joint]:
             if j > 0:
                 reach[j] = max(reach[j], chain[joint] - chain[j] + far)
-    by_q = {int(model.joints[j].idx_q): j for j in range(1, model.njoints) if model.joints[j].nq == 1}
-    levers = np.empty(len(space.active_q))
-    for c, q in enumerate(space.active_q):
-        j = by_q.get(int(q))
-        prismatic = j is not None and model.joints[j].shortname().startswith("JointModelP")
-        travel = max(abs(float(space.lower[c])), abs(float(space.upper[c]))) if prismatic else 0.0
-        levers[c] = 1.0 + travel if prismatic else (reach[j] if j is not None else 0.0)
+    levers = np.zeros(len(space.active_q))
+    for j, (c, scale) in joint_columns(space).items():
+        joint = model.joints[j] if model.joints[j].nq == 1 else model.joints[j].extract()
+        if joint.shortname().startswith("JointModelP"):
+            levers[c] += scale * (1.0 + max(abs(float(space.lower[c])), abs(float(space.upper[c]))))
+        else:
+            levers[c] += scale * reach[j]
     return levers
+
+
+def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel, levers: np.ndarray) -> np.ndarray:
+    """Per collision pair of ``geometry`` and active joint: the joint's lever when it moves
+    one body of the pair but not the other, else 0 — so ``pair_levers @ |Δq|`` bounds how
+    much the pair's distance can change (in the frame of their common support, the joints
+    both hang from move them together)."""
+    model = space.robot.model
+    columns = joint_columns(space)
+    moved_by = []  # per geometry: the set of active columns that move it
+    for obj in geometry.geometryObjects:
+        moved_by.append({columns[j][0] for j in model.supports[int(obj.parentJoint)] if j in columns})
+    out = np.zeros((len(geometry.collisionPairs), len(levers)))
+    for p, cp in enumerate(geometry.collisionPairs):
+        for c in moved_by[cp.first] ^ moved_by[cp.second]:
+            out[p, c] = levers[c]
+    return out
 
 
 class PathCheck:
     """Collision and constraint check of sampled paths at judge resolution (see the module doc).
 
     Collisions along a segment are certified with distances rather than checked at every
-    step: when the robot is ``d_a`` from everything at one end and ``d_b`` at the other
-    and no pair of bodies can close in by ``d_a + d_b`` over the segment (twice the
-    lever bound: both bodies of a pair may move), nothing collides in between; otherwise
-    the segment is halved, and one too close to an obstacle to be certified in a few
+    step: when no pair of bodies, ``d_a`` apart at one end and ``d_b`` at the other, can
+    close in by ``d_a + d_b`` over the segment (:func:`pair_levers`: only the joints that
+    move one body and not the other count), nothing collides in between; otherwise the
+    segment is halved, and one too close to an obstacle to be certified in a few
     halvings is checked at every step."""
 
     def __init__(self, space: PlanningSpace) -> None:
@@ -88,6 +119,7 @@ class PathCheck:
             # pairs rigid to each other while the active joints move (fingers of a hand
             # at rest) keep their distance: only the others bound the clearance
             self._moving = world.moving(self.space.active_q)
+            self._pair_levers = pair_levers(self.space, self._moving.geometry, self._levers)
             self._data = world.model.createData()
             self._geometry_data = pin.GeometryData(self._moving.geometry)
 
@@ -103,22 +135,23 @@ class PathCheck:
         need = max(float(dq @ self.levers) / MOTION_STEP, float(dq.sum()) / ANGLE_STEP)
         return max(1, math.ceil(need))
 
-    def clearance(self, q: np.ndarray) -> float:
-        """Smallest distance (m) between the checked pairs of bodies at active joints ``q``."""
+    def clearance(self, q: np.ndarray) -> np.ndarray:
+        """Distance (m) of every checked pair of bodies whose relative pose the active
+        joints change, at active joints ``q``."""
         self._use_world()
         world = self._moving
         if not world.geometry.collisionPairs:
-            return math.inf
-        k = pin.computeDistances(world.model, self._data, world.geometry, self._geometry_data,
-                                 self.space.kin.full(q))
-        return float(self._geometry_data.distanceResults[k].min_distance)
+            return np.zeros(0)
+        pin.computeDistances(world.model, self._data, world.geometry, self._geometry_data, self.space.kin.full(q))
+        return np.array([r.min_distance for r in self._geometry_data.distanceResults])
 
-    def _collision_free(self, a: np.ndarray, b: np.ndarray, da: float, db: float, depth: int = 0) -> bool:
-        """No collision strictly between a and b (free ends at clearances da and db, m)."""
-        closing = 2.0 * float(np.abs(b - a) @ self._levers)
-        if closing < da + db or closing <= MOTION_STEP:
+    def _collision_free(self, a: np.ndarray, b: np.ndarray, da: np.ndarray, db: np.ndarray, depth: int = 0) -> bool:
+        """No collision strictly between a and b (free ends at pair clearances da and db, m)."""
+        closing = self._pair_levers @ np.abs(b - a)
+        short = closing >= da + db
+        if not short.any() or float(closing.max(initial=0.0)) <= MOTION_STEP:
             return True
-        if depth >= 4 or da + db < closing / 16.0:  # near contact: every step, as the judge does
+        if depth >= 4 or bool((da + db < closing / 16.0)[short].any()):  # near contact: every step, as the judge does
             n = self.steps(a, b)
             return not any(self.space.in_collision(a + (b - a) * (s / n)) for s in range(1, n))
         middle = 0.5 * (a + b)
@@ -176,8 +209,8 @@ class PathCheck:
         return (self._constraints_hold(a, middle, evaluators, da, dm, depth + 1)
                 or self._constraints_hold(middle, b, evaluators, dm, db, depth + 1))
 
-    def segment_fault(self, a: np.ndarray, b: np.ndarray, evaluators, da: float | None = None,
-                      db: float | None = None) -> str | None:
+    def segment_fault(self, a: np.ndarray, b: np.ndarray, evaluators, da: np.ndarray | None = None,
+                      db: np.ndarray | None = None) -> str | None:
         """Why the straight segment a → b is not valid strictly between its (collision-free)
         ends — a collision, a constraint left — or None; ``da``/``db`` are the ends'
         clearances when known."""
