@@ -42,7 +42,12 @@ def _task_demos():
 
 DEMOS = _task_demos()
 TASKS, make_set = DEMOS.TASKS, DEMOS.make_set
-SEEDS = {"tune": lambda t, k: 100 + 10 * t + k, "report": lambda t, k: 10_000 + 100 * t + k}
+#: Demonstrator seeds: ``tune`` while choosing the learner's rules and margins; ``report``
+#: reported once, then looked at (its wipe confusions led to the free-motion rules), so it
+#: is a tuning range now; ``heldout`` never looked at before its one reported run.
+SEEDS = {"tune": lambda t, k: 100 + 10 * t + k, "report": lambda t, k: 10_000 + 100 * t + k,
+         "heldout": lambda t, k: 50_000 + 1000 * t + k}
+SEED_TEXT = {"tune": "100 + 10·task + k", "report": "10 000 + 100·task + k", "heldout": "50 000 + 1000·task + k"}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -55,6 +60,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--held-out", type=int, help="only the first N held-out demonstrations per task")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
+    if args.seeds == "tune" and args.count > 10:
+        parser.error("--seeds tune has 10 seeds per task (100 + 10·task + k)")
     kb = load_knowledge_base()
     tasks = args.tasks.split(",")
     sizes = tuple(int(s) for s in args.sizes.split(","))
@@ -66,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
             seeds = [SEEDS[args.seeds](TASKS.index(task), k) for k in range(args.count)]
             demos[task] = [read_recording(p) for p in make_set(task, seeds, Path(tmp), kb)]
         verdicts = evaluate(demos, kb, options, sizes, args.held_out, progress=lambda what: print(what, file=sys.stderr, flush=True))
-    seeds_text = {"tune": "100 + 10·task + k", "report": "10 000 + 100·task + k"}[args.seeds]
+    seeds_text = SEED_TEXT[args.seeds]
     held = f"held out: the first {args.held_out} per task; " if args.held_out else ""
     lines = [f"Seeds: {args.seeds} ({seeds_text}, k = 0..{args.count - 1}); {held}segmentation {args.segmentation}; "
              f"{len(verdicts)} verdicts in {time.perf_counter() - start:.0f} s.", "", *table(verdicts), "",

@@ -99,8 +99,26 @@ def evaluate(demos: dict[str, list[Recording]], kb: KnowledgeBase, options: Lear
     return verdicts
 
 
+#: z of a two-sided 95 % interval.
+Z95 = 1.959964
+
+
+def wilson(hits: int, total: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson score interval (share, 0–1) of a binomial rate ``hits / total``."""
+    if total == 0:
+        return 0.0, 1.0
+    p = hits / total
+    centre = (p + z * z / (2 * total)) / (1 + z * z / total)
+    half = z / (1 + z * z / total) * (p * (1 - p) / total + z * z / (4 * total * total)) ** 0.5
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
 def _rate(hits: int, total: int) -> str:
-    return f"{hits}/{total} ({100.0 * hits / total:.0f} %)" if total else "–"
+    """``17/18 (94 %, 95 % CI 74–99 %)``: the rate with its Wilson interval."""
+    if not total:
+        return "–"
+    lo, hi = wilson(hits, total)
+    return f"{hits}/{total} ({100.0 * hits / total:.0f} %, 95 % CI {100 * lo:.0f}–{100 * hi:.0f} %)"
 
 
 def table(verdicts: list[Verdict]) -> list[str]:

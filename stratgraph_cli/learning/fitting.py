@@ -49,7 +49,8 @@ KINDS = {
 class FitOptions:
     """Margins (added to every fitted region) and optimiser settings."""
 
-    margin: float = 0.005                  # m for positions (m/s for velocities)
+    margin: float = 0.005                  # m for positions
+    speed_margin: float = 0.03             # m/s for velocities (the tremor a hand's speed carries)
     angle_margin: float = math.radians(3)  # rad, cones
     force_margin: float = 0.5              # N
     joint_margin: float = math.radians(3)  # rad

@@ -29,6 +29,14 @@ along the signal (:class:`SegmentationParams`):
    ``min_segment`` between two pauses are merged into the pause.
 4. The start node is the beginning of the recording and the target node its end (a
    pause within ``min_segment`` of an end is that end's node).
+5. A *free* subject (a hand moving with nothing held, nothing near: its path is all the
+   task says, and it is placed anywhere) is segmented further where its path changes
+   character: a stroke is a local maximum of its speed whose prominence is at least
+   ``stroke_prominence`` × the motion's top speed; a node where the stroke reaches half
+   its top speed and one where it falls below it again (fitted over ± ``stroke_window``),
+   so that the arc between them is a motion that never stops. A circle is one stroke;
+   a line wiped back and forth is one stroke per pass (it stops to reverse), so their
+   strategies differ in shape, not only in size.
 
 ``method="threshold"`` keeps the earlier heuristic for comparison (velocity minima with
 hysteresis between ``still_speed`` and ``move_speed``, force jumps of ``force_jump``
@@ -64,6 +72,8 @@ class SegmentationParams:
     force_window: float = 0.2      # threshold method only
     penalty: float = 1.5           # change-point method: × log(n) per change point
     rate: float = 20.0             # change-point method: feature grid (Hz)
+    stroke_prominence: float = 0.3  # free subjects: a stroke's speed peak rises this × top speed above its dips
+    stroke_window: float = 0.05     # s: a stroke node is fitted over its time ± this
 
 
 @dataclass(frozen=True)
@@ -221,8 +231,45 @@ def _merge_pauses(spans: list[NodeSpan], params: SegmentationParams) -> list[Nod
     return sorted(merged + events, key=lambda s: s.time)
 
 
-def segment(signals: Signals, params: SegmentationParams = SegmentationParams()) -> Segmentation:
-    """Nodes of a demonstration (see the module docstring for the method)."""
+def _stroke_nodes(signals: Signals, speeds: dict[str, np.ndarray], nodes: list[NodeSpan],
+                  params: SegmentationParams) -> list[NodeSpan]:
+    """Nodes where the strokes of free subjects between ``nodes`` reach and leave half
+    their top speed (step 5)."""
+    from scipy.signal import find_peaks
+
+    out: list[NodeSpan] = []
+    times, w = signals.times, params.stroke_window
+    for a, b in zip(nodes, nodes[1:]):
+        idx = signals.window(a.hi, b.lo)
+        for subject, speed in sorted(speeds.items()):
+            v = speed[idx]
+            if len(idx) < 3 or float(v.max()) < 2 * params.still_speed:
+                continue
+            peaks, _ = find_peaks(v, prominence=params.stroke_prominence * float(v.max()))
+            spans: list[list[int]] = []
+            for k in peaks:
+                lo, hi = k, k
+                while lo > 0 and v[lo - 1] >= 0.5 * v[k]:
+                    lo -= 1
+                while hi < len(v) - 1 and v[hi + 1] >= 0.5 * v[k]:
+                    hi += 1
+                if spans and lo <= spans[-1][1]:  # no dip below half speed: the same stroke
+                    spans[-1][1] = max(spans[-1][1], hi)
+                else:
+                    spans.append([lo, hi])
+            for n, (lo, hi) in enumerate(spans, start=1):
+                for k, what in ((lo, "reaches"), (hi, "falls below")):
+                    t = float(times[idx[k]])
+                    out.append(NodeSpan(t, max(t - w, a.hi), min(t + w, b.lo),
+                                        f"stroke {n} of {subject} {what} half its top speed ({v[k]:.2f} m/s): "
+                                        f"a free motion is segmented where its path changes character"))
+    return out
+
+
+def segment(signals: Signals, params: SegmentationParams = SegmentationParams(),
+            free: tuple[str, ...] = ()) -> Segmentation:
+    """Nodes of a demonstration (see the module docstring for the method); ``free``
+    names the subjects whose strokes are nodes too (step 5)."""
     if params.method not in METHODS:
         raise ValueError(f"unknown segmentation method {params.method!r} (use one of {', '.join(METHODS)})")
     per_subject = subject_activity(signals, params)
@@ -247,6 +294,11 @@ def segment(signals: Signals, params: SegmentationParams = SegmentationParams())
         nodes.append(NodeSpan(t1, last.lo, t1, "end of the recording, " + last.cause))
     else:
         nodes.append(NodeSpan(t1, t1, t1, "end of the recording"))
+    if free:
+        speeds = {s: np.linalg.norm(gaussian_filter1d(np.gradient(signals.positions[s], times, axis=0),
+                                                      params.smoothing * signals.rate, axis=0, mode="nearest"), axis=1)
+                  for s in free if s in signals.positions}
+        nodes = sorted(nodes + _stroke_nodes(signals, speeds, nodes, params), key=lambda n: n.time)
     movers = []
     for a, b in zip(nodes, nodes[1:]):
         idx = signals.window(a.time, b.time)

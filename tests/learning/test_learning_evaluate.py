@@ -8,7 +8,8 @@ import pytest
 
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.formats.mcap_reader import read_recording
-from stratgraph_cli.learning.evaluate import evaluate, group_by_task, table
+from stratgraph_cli.learning.evaluate import evaluate, group_by_task, table, wilson
+from stratgraph_cli.learning.learner import learn
 
 
 def test_files_are_grouped_by_task_in_index_order() -> None:
@@ -27,4 +28,30 @@ def test_a_strategy_of_one_task_is_judged_on_its_held_out_demonstration_and_on_t
     assert all(v.accepted is False and v.correct for v in others), [v.reason for v in others]
     assert all(v.accepted is not None for v in verdicts)
     lines = table(verdicts)
-    assert lines[2].startswith("| place_on | 1 |") and "2/2 (100 %)" in lines[2].split("|")[4]
+    assert lines[2].startswith("| place_on | 1 |") and "2/2 (100 %, 95 % CI 34–100 %)" in lines[2].split("|")[4]
+
+
+def test_rates_carry_wilson_intervals_that_shrink_with_the_number_of_verdicts() -> None:
+    lo, hi = wilson(17, 18)  # 94 %: 74–99 % (Wilson score, z = 1.96)
+    assert round(lo, 3) == 0.742 and round(hi, 3) == 0.990
+    assert wilson(0, 10)[0] == 0.0 and round(wilson(0, 10)[1], 3) == 0.278
+    assert wilson(114, 120)[0] > wilson(19, 20)[0]  # same 95 %, six times the verdicts: a tighter lower bound
+    assert wilson(0, 0) == (0.0, 1.0)
+
+
+def test_a_wiping_line_rejects_a_wiping_circle_placed_anywhere(tmp_path: Path, task_demos, kb) -> None:
+    """The hand wipes with nothing to relate to and the wipe's placement varies by ±3 cm:
+    world-frame regions alone accepted the circle as a line. The learned velocities (the
+    path's shape, wherever it is placed) reject it; the line's own held-out is accepted."""
+    demos = {task: [read_recording(p) for p in task_demos.make_set(task, [600 + 10 * t + k for k in range(3)],
+                                                                   tmp_path, kb)]
+             for t, task in enumerate(("wipe_circle", "wipe_line"))}
+    verdicts = [v for v in evaluate(demos, kb, sizes=(2,), held_out=1) if v.task == "wipe_line"]
+    assert {v.against: v.accepted for v in verdicts} == {"wipe_line": True, "wipe_circle": False}, \
+        [v.reason for v in verdicts]
+    line = learn(demos["wipe_line"][1:], kb)
+    nodes = line.matched[0]
+    reversals = [arc for arc, a, b in zip(line.graph.arcs, nodes, nodes[1:])
+                 if "falls below" in a.cause and "reaches" in b.cause]
+    assert len(reversals) == 3  # four strokes back and forth
+    assert all(any(str(c.obj) == "H1.v" for c in arc.constraints) for arc in reversals)

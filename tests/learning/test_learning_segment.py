@@ -101,3 +101,24 @@ def test_dtw_path_is_monotone_and_matches_shifted_sequences() -> None:
     assert path[0] == (0, 0) and path[-1] == (len(a) - 1, len(b) - 1)
     assert all(i2 >= i1 and j2 >= j1 for (i1, j1), (i2, j2) in zip(path, path[1:]))
     assert (3, 2) in path or (3, 3) in path  # the peaks are matched
+
+
+def _strokes(seg: Segmentation) -> list[str]:
+    return [n.cause for n in seg.nodes if n.cause.startswith("stroke")]
+
+
+@pytest.mark.parametrize("seed", [21, 22])
+def test_a_free_hand_is_segmented_into_strokes_where_its_path_changes_character(tmp_path: Path, task_demos, kb,
+                                                                                seed: int) -> None:
+    """A circle is one stroke per motion; a line wiped back and forth stops to reverse: four
+    strokes while wiping. Each stroke is a node where it reaches half its top speed and one
+    where it falls below it; a subject that is not free gets no stroke nodes."""
+    counts = {}
+    for task in ("wipe_circle", "wipe_line"):
+        path = tmp_path / f"{task}.mcap"
+        task_demos.write(path, task_demos.demonstration(task, seed, kb), "ros2", "topics")
+        signals = resample(read_recording(path))
+        counts[task] = len(_strokes(segment(signals, free=("H1",))))
+        assert _strokes(segment(signals)) == []
+    # approach, wipe, retreat: 3 strokes of the circle; the line's wipe is 4 strokes
+    assert counts == {"wipe_circle": 2 * 3, "wipe_line": 2 * (1 + 4 + 1)}
