@@ -1,12 +1,12 @@
 """Row C for real, and the simulation's speed: the force grasp executed in MuJoCo under perturbation.
 
-    python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 2] [--sigma 20]
-                                  [--strategy force_grasp.sg] [--markdown docs/bench/simulate.md]
+    python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 2] [--perturb object=box,range=20mm]
+                                  [--strategy force_grasp.sg] [--judge] [--markdown docs/bench/simulate.md]
 
 Row C: the strategy is planned with ``--plans`` planner seeds (reporting seeds 100, 101,
 …; seeds 0-9 were the ones looked at while the executor was written), each plan executed
-``--trials`` times on the ur5-barrett with the box's position perturbed (Gaussian σ =
-``--sigma`` mm along x and y, trial seeds 1000, 1001, …). Reported: the executor's success
+``--trials`` times on the ur5-barrett with the box's position perturbed as ``--perturb``
+says (default: uniformly in ±20 mm along x and y; trial seeds 1000, 1001, …). Reported: the executor's success
 (the strategy's target reached within its time windows), how often the contact-triggered
 arc fired (and whether in every success), verify's verdicts of the recordings (the
 independent judge; ``--judge``), the failures' reasons.
@@ -44,7 +44,7 @@ def main() -> None:
     parser.add_argument("--plans", type=int, default=10)
     parser.add_argument("--trials", type=int, default=10, help="trials per plan")
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--sigma", type=float, default=20.0, help="mm")
+    parser.add_argument("--perturb", default="object=box,range=20mm", help="as stratgraph simulate --perturb")
     parser.add_argument("--strategy", default="force_grasp.sg")
     parser.add_argument("--judge", action="store_true", help="verify every trial's recording")
     parser.add_argument("--markdown", type=Path)
@@ -53,7 +53,7 @@ def main() -> None:
 
     strategy = resources.strategies_dir() / args.strategy
     task = Task.create(strategy, "ur5-barrett")
-    perturbation = parse_perturbation(f"object=box,sigma={args.sigma:g}mm")
+    perturbation = parse_perturbation(args.perturb)
     folder = Path(tempfile.mkdtemp(prefix="simulate-bench-"))
     jobs, unplanned = [], []
     planning_started = time.perf_counter()
@@ -78,9 +78,9 @@ def main() -> None:
     for job, result in zip(jobs, results):
         per_plan.setdefault(Path(job.trajectory).name, []).append(result.success)
     lines = [
-        f"# Row C in simulation: {task.tdcsp.strategy} on ur5-barrett, box perturbed (σ = {args.sigma:g} mm in x, y)",
+        f"# Row C in simulation: {task.tdcsp.strategy} on ur5-barrett, perturbed: {perturbation.describe()}",
         "",
-        f"`python benchmarks/simulate.py --plans {args.plans} --trials {args.trials} --sigma {args.sigma:g}"
+        f"`python benchmarks/simulate.py --plans {args.plans} --trials {args.trials} --perturb {args.perturb}"
         f"{' --judge' if args.judge else ''}` on {platform.machine()} ({platform.python_version()}), "
         f"{args.jobs} worker(s); plan seeds {PLAN_SEEDS}-{PLAN_SEEDS + args.plans - 1}, "
         f"trial seeds from {TRIAL_SEEDS}.",
