@@ -39,6 +39,10 @@ class ObstacleTree:
     def __len__(self) -> int:
         return len(self.names)
 
+    def __reduce__(self):
+        """Pickled as its shapes; the tree is built again (coal's objects do not pickle)."""
+        return ObstacleTree, (list(self.names), list(self.geometries), list(self.placements))
+
     def collides_with(self, movers: coal.DynamicAABBTreeCollisionManager) -> bool:
         """True if any object of ``movers`` (updated to its current placements) collides
         with an obstacle; stops at the first such pair."""

@@ -189,3 +189,17 @@ def test_scene_check_names_the_obstacle_in_the_way_among_thousands(tmp_path, pan
                     f"size: [0.05, 0.05, 0.05], pose: {{xyz: [{hand[0]:.4f}, {hand[1]:.4f}, {hand[2]:.4f}]}}}}\n", 1))
     problems = check_scene(load_scene(path, panda))
     assert problems and all("in_the_way" in p for p in problems)
+
+
+def test_an_obstacle_tree_pickles_as_its_shapes(tmp_path, panda):
+    import pickle
+
+    tree = load_scene(_scene_file(tmp_path, 50, seed=11, sides=(0.1, 0.3)), panda).obstacle_tree()
+    copy = pickle.loads(pickle.dumps(tree))
+    assert copy.names == tree.names and len(copy) == 50
+    probe, hit = coal.Sphere(0.4), 0
+    for centre in np.random.default_rng(12).uniform(-1.0, 1.0, (20, 3)):
+        placement = pin.SE3(np.eye(3), centre)
+        assert copy.hits(probe, placement) == tree.hits(probe, placement)
+        hit += bool(tree.hits(probe, placement))
+    assert 0 < hit < 20
