@@ -19,7 +19,7 @@ from stratgraph_cli.model.constraints import (
     RegionKind, RegionSpec, is_hand, is_manipulator)
 from stratgraph_cli.model.units import Dimension
 from stratgraph_cli.pose import IDENTITY, Pose
-from stratgraph_cli.regions.spec import validate_params
+from stratgraph_cli.regions.rules import validate_params
 
 #: Dimension of each quantity's values (θ: the number of selected joints).
 QUANTITY_DIMENSION = {Quantity.POSITION: 3, Quantity.ORIENTATION: 3, Quantity.VELOCITY: 3,

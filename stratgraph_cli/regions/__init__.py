@@ -1,55 +1,39 @@
 """Constrained regions of Table I (Sphere, Cube, Cone, Cylinder) in Rⁿ.
 
 Each region lives in its local frame; :mod:`stratgraph_cli.regions.frames` moves
-world values into it. See ``docs/readme/regions.md`` for the semantics on positions,
+world values into it. See ``docs/regions.md`` for the semantics on positions,
 orientations and directions.
+
+The names below load on first use (PEP 562): the geometry needs numpy, the parameter
+rules (:mod:`stratgraph_cli.regions.rules`, which the compiler uses) do not.
 """
 
-from stratgraph_cli.regions.base import CONTAINS_TOL, Region
-from stratgraph_cli.regions.cone import Cone, DirectionCone
-from stratgraph_cli.regions.cube import Cube
-from stratgraph_cli.regions.cylinder import Cylinder
-from stratgraph_cli.regions.fit import InfeasibleFit, fit, fit_volume
-from stratgraph_cli.regions.frames import (
-    axis_direction,
-    from_region_frame,
-    orientation_from_direction,
-    orientation_from_region_frame,
-    orientation_to_region_frame,
-    orientation_to_rotvec,
-    orientation_to_rotvec_one,
-    rotvec_to_orientation,
-    to_region_frame,
-    vector_from_region_frame,
-    vector_to_region_frame,
-)
-from stratgraph_cli.regions.spec import MIN_DIMENSION, PARAMETERS, region_from_spec, validate_params
-from stratgraph_cli.regions.sphere import Sphere
+from importlib import import_module
 
-__all__ = [
-    "CONTAINS_TOL",
-    "MIN_DIMENSION",
-    "PARAMETERS",
-    "Cone",
-    "Cube",
-    "Cylinder",
-    "DirectionCone",
-    "InfeasibleFit",
-    "Region",
-    "Sphere",
-    "axis_direction",
-    "fit",
-    "fit_volume",
-    "from_region_frame",
-    "orientation_from_direction",
-    "orientation_from_region_frame",
-    "orientation_to_region_frame",
-    "orientation_to_rotvec",
-    "orientation_to_rotvec_one",
-    "region_from_spec",
-    "rotvec_to_orientation",
-    "to_region_frame",
-    "validate_params",
-    "vector_from_region_frame",
-    "vector_to_region_frame",
-]
+#: Where each public name lives.
+_HOME = {
+    "CONTAINS_TOL": "base", "Region": "base",
+    "Cone": "cone", "DirectionCone": "cone",
+    "Cube": "cube", "Cylinder": "cylinder", "Sphere": "sphere",
+    "InfeasibleFit": "enclosing", "fit": "enclosing", "fit_volume": "enclosing",
+    "axis_direction": "frames", "from_region_frame": "frames", "orientation_from_direction": "frames",
+    "orientation_from_region_frame": "frames", "orientation_to_region_frame": "frames",
+    "orientation_to_rotvec": "frames", "orientation_to_rotvec_one": "frames",
+    "rotvec_to_orientation": "frames", "to_region_frame": "frames",
+    "vector_from_region_frame": "frames", "vector_to_region_frame": "frames",
+    "region_from_spec": "spec", "validate_params": "rules",
+}
+
+__all__ = sorted(_HOME)
+
+
+def __getattr__(name: str):
+    if name not in _HOME:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f"{__name__}.{_HOME[name]}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return __all__

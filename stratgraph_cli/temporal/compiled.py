@@ -15,7 +15,7 @@ time origin. An edge ``(u, v, w)`` is ``x_v − x_u ≤ w`` (units).
 from __future__ import annotations
 
 import math
-import numpy as np
+from functools import cached_property
 
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.temporal.problem import MAX_BOUND_SECONDS, TemporalProblem
@@ -39,7 +39,7 @@ def to_units(seconds: float, scale: int = NS) -> int | float:
 
 
 class CompiledProblem:
-    """A problem in integer units (``scale`` per second) as lists and numpy arrays."""
+    """A problem in integer units (``scale`` per second) as lists (and numpy arrays on first use)."""
 
     def __init__(self, problem: TemporalProblem, scale: int = NS) -> None:
         n = len(problem.variables)
@@ -62,12 +62,7 @@ class CompiledProblem:
             self.disjuncts_of.append(ids)
         self.source_list, self.target_list, self.lo_list, self.hi_list = source, target, lo, hi
         self.owner_list = owner
-        self.source = np.array(source, dtype=np.int64)
-        self.target = np.array(target, dtype=np.int64)
-        self.lo = np.array(lo, dtype=float)
-        self.hi = np.array(hi, dtype=float)
-        self.owner = np.array(owner, dtype=np.int64)
-        self.starts = np.array(starts, dtype=np.int64)
+        self.starts_list = starts
         self.edges: list[list[Edge]] = []  # per literal
         for s_, t_, a_, b_ in zip(source, target, lo, hi):
             self.edges.append(interval_edges(s_, t_, a_, b_))
@@ -79,6 +74,44 @@ class CompiledProblem:
                 self.edges.append([])
         self.base_edges: list[Edge] = [(v, n, 0) for v in range(n)]  # x_v ≥ 0
         self._flat: tuple | None = None
+
+    # The searches' arrays, made on first use: a problem decided as a plain STP
+    # (:func:`~stratgraph_cli.temporal.decision.decide`) loads no numpy.
+    @cached_property
+    def source(self):
+        import numpy as np
+
+        return np.array(self.source_list, dtype=np.int64)
+
+    @cached_property
+    def target(self):
+        import numpy as np
+
+        return np.array(self.target_list, dtype=np.int64)
+
+    @cached_property
+    def lo(self):
+        import numpy as np
+
+        return np.array(self.lo_list, dtype=float)
+
+    @cached_property
+    def hi(self):
+        import numpy as np
+
+        return np.array(self.hi_list, dtype=float)
+
+    @cached_property
+    def owner(self):
+        import numpy as np
+
+        return np.array(self.owner_list, dtype=np.int64)
+
+    @cached_property
+    def starts(self):
+        import numpy as np
+
+        return np.array(self.starts_list, dtype=np.int64)
 
     def holds(self, g: int, values: list[int]) -> bool:
         """Whether integer values (node-indexed, origin last) satisfy disjunct g exactly."""
@@ -99,6 +132,8 @@ class CompiledProblem:
         """Arrays of the compiled search: constraint bounds (n_c + 1) and per literal its
         edge count (≤ 2) and edges (lit_u → lit_v, lit_w)."""
         if self._flat is None:
+            import numpy as np
+
             n_l = len(self.edges)
             count = np.zeros(n_l, dtype=np.int64)
             lit_u = np.zeros((n_l, 2), dtype=np.int64)

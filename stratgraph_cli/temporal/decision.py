@@ -28,10 +28,14 @@ from dataclasses import dataclass
 
 from stratgraph_cli.temporal.compiled import CompiledProblem, compiled
 from stratgraph_cli.temporal.intervals import IntervalUnion
-from stratgraph_cli.temporal.potentials import distances
+from typing import TYPE_CHECKING
+
+from stratgraph_cli.temporal.potentials import IncrementalPotentials, distances
 from stratgraph_cli.temporal.problem import TemporalProblem
 from stratgraph_cli.temporal.search_state import TRUE, SearchTimeout, collector_paused
-from stratgraph_cli.temporal.sparse_search import SparseSearch
+
+if TYPE_CHECKING:
+    from stratgraph_cli.temporal.sparse_search import SparseSearch
 
 #: Conflicts the Python search may spend under ``engine="auto"`` before the compiled
 #: search takes over: about the 1–2 s that loading the compiled search costs a fresh
@@ -96,6 +100,19 @@ def python_earliest(search: SparseSearch) -> list[int]:
     return [max(0, -int(d)) for d in to_origin[: c.n]]
 
 
+def stp_earliest(c: CompiledProblem) -> list[int] | None:
+    """Earliest times (units) of a problem without disjunctions (one Bellman–Ford over
+    its edges, pure Python); None when its edges close a negative cycle."""
+    edges = list(c.base_edges)
+    for g in range(len(c.source_list)):
+        edges += c.edges[2 * g]  # literal 2g is disjunct g itself, 2g + 1 its negation
+    potentials = IncrementalPotentials(c.nodes)
+    if potentials.add_edges([(u, v, w, -1) for u, v, w in edges]) is not None:
+        return None
+    to_origin = distances(c.nodes, edges, potentials.x, c.origin, reverse=True)
+    return [max(0, -int(d)) for d in to_origin[: c.n]]
+
+
 def compiled_loaded() -> bool:
     """Whether this process has loaded the compiled search already."""
     return "stratgraph_cli.temporal.dense_driver" in sys.modules
@@ -122,6 +139,13 @@ def _run_compiled(c: CompiledProblem, deadline: float | None, stats: dict) -> tu
 def _search(problem: TemporalProblem, deadline: float | None, engine: str) -> tuple[str, object, dict]:
     """(status, earliest times in units | core indices | None, stats)."""
     c = compiled(problem)
+    if engine == "auto" and not problem.disjunctive:
+        earliest = stp_earliest(c)
+        if earliest is not None:
+            return "consistent", earliest, {"engine": "stp"}
+        # inconsistent: the search below names the constraints of a core
+    from stratgraph_cli.temporal.sparse_search import SparseSearch
+
     stats: dict = {}
     loaded = compiled_loaded()
     try:

@@ -14,7 +14,6 @@ from typing import TYPE_CHECKING
 
 from stratgraph_cli.temporal.decision import Solution, decide
 from stratgraph_cli.temporal.problem import TemporalProblem
-from stratgraph_cli.temporal.tightening import feasible_domains
 
 if TYPE_CHECKING:
     from stratgraph_cli.model.tdcsp import TDCSP
@@ -34,6 +33,8 @@ def solve(problem: TemporalProblem, timeout: float | None = None, *, domains: bo
     solution = decide(problem, timeout, minimise_core=minimise_core, engine=_ENGINES[sparse])
     if not domains or solution.status != "consistent":
         return solution
+    from stratgraph_cli.temporal.tightening import feasible_domains
+
     doms, exact = feasible_domains(problem, deadline=deadline)
     return replace(solution, domains=doms, domains_exact=exact)
 

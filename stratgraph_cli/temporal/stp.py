@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 INF = math.inf
 
@@ -37,6 +39,8 @@ def interval_edges(i: int, j: int, lo: float, hi: float) -> list[Edge]:
 
 def weight_matrix(n: int, edges: Iterable[Edge]) -> np.ndarray:
     """Dense n×n weights: 0 on the diagonal, ``inf`` without an edge, min over parallel edges."""
+    import numpy as np
+
     w = np.full((n, n), INF)
     np.fill_diagonal(w, 0.0)
     for u, v, c in edges:
@@ -47,6 +51,8 @@ def weight_matrix(n: int, edges: Iterable[Edge]) -> np.ndarray:
 
 def floyd_warshall(weights: np.ndarray) -> np.ndarray | None:
     """All-pairs shortest paths (vectorised, one numpy pass per pivot); None on a negative cycle."""
+    import numpy as np
+
     d = np.array(weights, dtype=float)
     for k in range(d.shape[0]):
         np.minimum(d, d[:, k, None] + d[None, k, :], out=d)

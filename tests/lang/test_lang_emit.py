@@ -14,7 +14,7 @@ from stratgraph_cli.model.constraints import (
     ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec)
 from stratgraph_cli.model.graph import Arc, ConditionalArc, Node, NodeKind, Parameter, StrategyGraph
 from stratgraph_cli.pose import Pose
-from stratgraph_cli.regions.spec import validate_params
+from stratgraph_cli.regions.rules import validate_params
 from stratgraph_cli.resources import strategies_dir
 
 LIBRARY_FILES = sorted(strategies_dir().glob("*.sg"))

@@ -100,9 +100,9 @@ def test_solve_with_domains_agrees_with_tighten_and_without_never_tightens(monke
     with_domains = solve(problem)
     assert with_domains.domains_exact
     assert list(with_domains.domains.values()) == list(tighten(problem).variables)
-    from stratgraph_cli.temporal import solver
+    from stratgraph_cli.temporal import tightening
 
-    monkeypatch.setattr(solver, "feasible_domains", lambda *a, **k: pytest.fail("domains computed"))
+    monkeypatch.setattr(tightening, "feasible_domains", lambda *a, **k: pytest.fail("domains computed"))
     assert solve(problem, domains=False).domains is None
 
 
