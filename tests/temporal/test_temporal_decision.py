@@ -254,3 +254,36 @@ def test_a_bound_past_the_engines_limit_is_a_clean_input_error():
     problem = TemporalProblem.build(["a"], [[("a", 0, 1e300)]])
     with pytest.raises(InputError, match="outside ±1e\\+09 s"):
         decide(problem)
+
+
+def random_stp(rng: np.random.Generator, n: int, m: int) -> TemporalProblem:
+    """Problems without disjunctions: windows and one interval per relative constraint."""
+    names = [f"v{i}" for i in range(n)]
+    cons = []
+    for _ in range(m):
+        lo = float(rng.integers(-6, 7))
+        hi = lo + float(rng.integers(0, 4))
+        if rng.random() < 0.2:
+            cons.append([(names[int(rng.integers(n))], max(lo, 0.0), max(hi, 0.0))])
+        else:
+            i, j = (names[int(x)] for x in rng.choice(n, size=2, replace=False))
+            cons.append([(i, j, lo, hi)])
+    return TemporalProblem.build(names, cons)
+
+
+def test_a_problem_without_disjunctions_is_decided_by_one_bellman_ford_like_the_search():
+    """engine="auto" decides an STP without the search (stats engine "stp"), with the
+    same verdict and the same earliest times as the Python search; an inconsistent one
+    still gets its core from the search."""
+    rng = np.random.default_rng(21)
+    verdicts = set()
+    for _ in range(60):
+        problem = random_stp(rng, int(rng.integers(2, 8)), int(rng.integers(1, 14)))
+        assert not problem.disjunctive
+        fast, search = decide(problem), decide(problem, engine="python")
+        assert fast.status == search.status == ("consistent" if z3_consistent(problem) else "inconsistent")
+        assert_valid(problem, fast)
+        if fast.consistent:
+            assert fast.stats["engine"] == "stp" and fast.assignment == search.assignment
+        verdicts.add(fast.status)
+    assert verdicts == {"consistent", "inconsistent"}
