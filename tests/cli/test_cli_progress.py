@@ -30,19 +30,26 @@ def at_once(monkeypatch):
     monkeypatch.setattr(progress, "PLAIN_AFTER", 0.0)
 
 
-def test_a_quick_job_prints_only_its_result():
+def test_a_job_done_within_plain_after_prints_only_its_result(monkeypatch):
+    monkeypatch.setattr(progress, "PLAIN_AFTER", 600.0)  # however loaded the machine, tcsp is done by then
     result = runner.invoke(app, ["tcsp", str(PROBLEM)])
     assert result.exit_code == 0 and result.stderr == "" and '"status": "consistent"' in result.stdout
 
 
 def test_a_status_shows_its_latest_text_once_the_job_has_run_a_while(monkeypatch, capsys):
     monkeypatch.setattr(progress, "PLAIN_AFTER", 0.05)
+    shown = ""
     with progress.Status("job") as status:
         status.update("job: step 1 of 2")
-        time.sleep(1.0)
+        waited = time.monotonic()
+        while not shown and time.monotonic() - waited < 60:  # the job runs on until its line is shown
+            time.sleep(0.02)
+            shown += capsys.readouterr().err
+    monkeypatch.setattr(progress, "PLAIN_AFTER", 600.0)
     with progress.Status("quick job") as status:
         status.update("quick job: done")
-    assert capsys.readouterr().err.splitlines() == ["job: step 1 of 2"]
+    shown += capsys.readouterr().err
+    assert shown.splitlines() == ["job: step 1 of 2"]
 
 
 def test_tcsp_says_what_it_decides_on_one_unwrapped_line_and_nothing_with_q(at_once, tmp_path):
