@@ -10,7 +10,7 @@ README = ROOT / "README.md"
 PREREQUISITES = "sudo apt-get install -y python3-venv graphviz"
 MAIN_JOB = ("python3 -m venv .venv && .venv/bin/pip install . && "
             ".venv/bin/stratgraph plan library/strategies/pour_in.sg --robot kuka-schunk && "
-            ".venv/bin/stratgraph verify PourIn.traj.json --strategy library/strategies/pour_in.sg")
+            ".venv/bin/stratgraph verify PourIn.traj.json library/strategies/pour_in.sg")
 TESTS = "python3 -m venv .venv && .venv/bin/pip install -e '.[test]' && .venv/bin/python -m pytest"
 LOCKED = ".venv/bin/pip install -r requirements.lock && .venv/bin/pip install --no-deps ."
 WALK_THROUGH = "## Five minutes with stratgraph"
