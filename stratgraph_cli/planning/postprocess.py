@@ -18,6 +18,10 @@ projected onto that one set, and a phase may get shorter but keeps its C(t).
   and a phase that cannot fit is reported (None).
 * ``sample``: positions at a fixed step (s) plus every node time, linearly
   interpolated; an interpolated point that leaves C(t) is projected back onto it.
+* ``candidates``: the sampled path shortcut and compressed, compressed only, and as the
+  search timed it, each checked at the judge's resolution
+  (:mod:`~stratgraph_cli.planning.path_check`): the first valid one is used, so a step
+  that fails leaves the less processed path.
 """
 
 from __future__ import annotations
@@ -214,21 +218,21 @@ class PathTools:
         return out
 
     def sample(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
-               step: float = SAMPLE_STEP) -> tuple[np.ndarray, np.ndarray, int]:
-        """(sample times, configurations, number of faulty samples).
+               step: float = SAMPLE_STEP) -> tuple[np.ndarray, np.ndarray, list[float]]:
+        """(sample times, configurations, times of the faulty samples).
 
         Samples are every waypoint, every ``step`` seconds and every node time. A sample is
         faulty when it leaves C(t) and cannot be projected back, or when the motion from
         the previous sample exceeds the velocity limits. Collisions, at the samples and
-        between them, are judged by the final gate (verify), whose 5 ms grid includes
-        every sample time.
+        between them, and constraints between samples are checked by :meth:`candidates`
+        (:class:`~stratgraph_cli.planning.path_check.PathCheck`).
         """
         t0, t1 = float(times[0]), float(times[-1])
         grid = np.arange(t0, t1, step) if t1 > t0 else np.array([t0])
         stamps = np.unique(np.concatenate((grid, times, [v for v in assignment.values() if t0 <= v <= t1])))
         stamps = stamps[np.concatenate(([True], np.diff(stamps) > 1e-9))]  # times equal up to rounding once
         out = np.empty((len(stamps), configs.shape[1]))
-        faulty = 0
+        faulty: list[float] = []
         for n, t in enumerate(stamps):
             k = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)) if len(times) > 1 else 0
             if len(times) == 1:
@@ -249,7 +253,8 @@ class PathTools:
                 limits = self._limits(assignment, 0.5 * float(stamps[n - 1] + t))
                 if self.motion_time(out[n - 1], q, limits, slack=1.0) > (t - stamps[n - 1]) * (1.0 + 1e-6) + 1e-9:
                     ok = False  # a (projected) sample moves faster than the velocity limits allow
-            faulty += 0 if ok else 1
+            if not ok:
+                faulty.append(float(t))
             out[n] = q
         return stamps, out, faulty
 
@@ -277,10 +282,11 @@ class PathTools:
                 continue
             stamps, samples, faulty = self.sample(retimed, path_configs, nodes)
             if faulty:
-                yield stamps, samples, nodes, f"{faulty} samples off their constraints or too fast", None
-                continue
-            found = self.check.path_fault(stamps, samples,
-                                          lambda t, nodes=nodes: self._evaluators(self.active(nodes, t)))
+                found = (f"{len(faulty)} samples off their constraints or too fast (the first at {faulty[0]:.3f} s)",
+                         faulty[0])
+            else:
+                found = self.check.path_fault(stamps, samples,
+                                              lambda t, nodes=nodes: self._evaluators(self.active(nodes, t)))
             if found is None:
                 yield stamps, samples, nodes, None, None
                 continue
