@@ -1,15 +1,18 @@
 """Evaluation of learning: leave-one-out over six scripted tasks, acceptance and rejection.
 
-Usage: ``python benchmarks/learning_eval.py [--seeds report|tune] [--count 7]
-[--tasks pour_in,...] [--sizes 1,2,3,6] [--segmentation changepoint|threshold] [--out FILE]``
+Usage: ``python benchmarks/learning_eval.py [--seeds heldout|report|tune] [--count 7]
+[--tasks pour_in,...] [--sizes 1,2,3,6] [--held-out N] [--segmentation changepoint|threshold]
+[--out FILE]``
 
 Generates ``count`` demonstrations of every task of the scripted demonstrator
 (``examples/demos/demonstrator.py``) with demonstrator seeds from the *tuning* range
-(100 + 10·t + k: used while choosing the learner's margins and the segmentation
-penalty) or the *reporting* range (10 000 + 100·t + k: never looked at while tuning),
-then runs :func:`stratgraph_cli.learning.evaluate.evaluate` (learn from the others,
-the verifier must accept the held-out demonstration and reject one of every other
-task) and prints the Markdown tables and every wrong verdict. ``--out`` also writes them.
+(100 + 10·t + k: used while choosing the learner's rules, margins and segmentation
+penalty), the earlier *reporting* range (10 000 + 100·t + k: reported once, then looked
+at, so tuning data now) or the *held-out* range (50 000 + 1000·t + k: run once with the
+current learner, never tuned on), then runs :func:`stratgraph_cli.learning.evaluate.evaluate`
+(learn from the others, the verifier must accept the held-out demonstration and reject
+one of every other task) and prints the Markdown tables, with 95 % Wilson intervals, and
+every wrong verdict. ``--out`` also writes them.
 """
 
 from __future__ import annotations
@@ -52,7 +55,7 @@ SEED_TEXT = {"tune": "100 + 10·task + k", "report": "10 000 + 100·task + k", "
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", choices=sorted(SEEDS), default="report")
+    parser.add_argument("--seeds", choices=sorted(SEEDS), default="heldout")
     parser.add_argument("--count", type=int, default=7)
     parser.add_argument("--tasks", default=",".join(TASKS))
     parser.add_argument("--sizes", default="1,2,3,6")

@@ -151,9 +151,11 @@ class Candidates(Demonstrations):
                         named.append((geometry.volume(), spec, obj))
                 # a learned region is expressed in the frame of the other object nearest to the
                 # point (any of its frames gives the same region in the world; the nearest
-                # carries over best to objects of other sizes), if the point stays near it
+                # carries over best to objects of other sizes), if the point stays near it; only
+                # its origin and the frames of its regions (an opening, a surface), which objects
+                # of kindred types have too (a glass has no handle)
                 reach, frame = min(((float(np.linalg.norm(piece.values(obj, FrameRef(other, f)), axis=1).max()), f)
-                                    for f in [None, *self.types[other].frames]), key=lambda rf: rf[0])
+                                    for f in self._region_frames(other)), key=lambda rf: rf[0])
                 if reach <= self.options.proximity:
                     learned.append((obj, FrameRef(other, frame)))
                     near = True
