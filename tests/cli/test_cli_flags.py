@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import enum
 import json
+import types
+import typing
 from pathlib import Path
 
 import pytest
@@ -81,6 +83,33 @@ def _commands(command=None, path: tuple[str, ...] = ()) -> dict[str, object]:
 COMMANDS = _commands()
 
 
+def _callbacks(typer_app: typer.Typer, path: tuple[str, ...] = ()) -> dict[str, object]:
+    """Every leaf command's own function by the command's name, as registered on the app."""
+    found = {}
+    for info in typer_app.registered_commands:
+        found[" ".join((*path, info.name or info.callback.__name__.replace("_", "-")))] = info.callback
+    for group in typer_app.registered_groups:
+        found.update(_callbacks(group.typer_instance, (*path, group.name)))
+    return found
+
+
+def _annotations() -> dict[int, object]:
+    """The value type each option is declared with (``X | None`` read as X), by option."""
+    found = {}
+    callbacks = _callbacks(app)
+    for name, command in COMMANDS.items():
+        hints = typing.get_type_hints(callbacks[name])
+        for param in command.params:
+            hint = hints.get(param.name)
+            if isinstance(hint, types.UnionType) or typing.get_origin(hint) is typing.Union:
+                hint = next(a for a in typing.get_args(hint) if a is not type(None))
+            found[id(param)] = hint
+    return found
+
+
+ANNOTATIONS = _annotations()
+
+
 def _options(name: str, hidden: bool = False) -> list:
     return [p for p in COMMANDS[name].params
             if p.param_type_name == "option" and p.name != "help" and bool(p.hidden) == hidden]
@@ -95,7 +124,7 @@ def _shorts(option) -> set[str]:
 
 
 def _value_type(option):
-    return option.type_descriptor.annotation
+    return ANNOTATIONS[id(option)]
 
 
 def _choices(option) -> set[str]:

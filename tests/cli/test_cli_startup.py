@@ -1,7 +1,9 @@
 """Start-up: the light commands never import the heavy parts they do not use.
 
 Each command runs in a fresh interpreter (as the console script would) and reports
-which of numba, pinocchio and coal ended up in ``sys.modules``.
+which of numba, pinocchio and coal ended up in ``sys.modules``; ``check`` (held to
+0.5 s for the pour-in: docs/bench/startup.md) loads no numpy, scipy, lark, networkx or
+pydantic either.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ import pytest
 from stratgraph_cli.resources import objects_dir
 
 HEAVY = ("numba", "pinocchio", "coal")
+#: What else ``check`` of a file that parses never needs.
+NOT_FOR_CHECK = ("numpy", "scipy", "lark", "networkx", "pydantic")
 
 _PROBE = """
 import json, sys
@@ -27,7 +31,7 @@ except SystemExit:
     pass
 heavy = sorted({m.split(".")[0] for m in sys.modules} & set(%r))
 print("HEAVY=" + json.dumps(heavy), file=sys.stderr)
-""" % (list(HEAVY),)
+""" % (list(HEAVY + NOT_FOR_CHECK),)
 
 SIMPLE = """use Box from "objects"
 
@@ -63,15 +67,20 @@ def simple_strategy(tmp_path: Path) -> Path:
 
 
 def test_help_imports_no_heavy_part(tmp_path: Path) -> None:
-    assert heavy_modules_after(["--help"], tmp_path) == []
+    assert set(heavy_modules_after(["--help"], tmp_path)).isdisjoint(HEAVY)
 
 
 def test_fmt_imports_no_heavy_part(simple_strategy: Path) -> None:
-    assert heavy_modules_after(["fmt", "--check", str(simple_strategy)], simple_strategy.parent) == []
+    assert set(heavy_modules_after(["fmt", "--check", str(simple_strategy)], simple_strategy.parent)).isdisjoint(HEAVY)
 
 
 def test_check_without_disjunctions_imports_no_heavy_part(simple_strategy: Path) -> None:
     assert heavy_modules_after(["check", str(simple_strategy)], simple_strategy.parent) == []
+
+
+def test_check_of_the_bundled_pour_in_imports_nothing_it_does_not_need(tmp_path: Path) -> None:
+    pour_in = objects_dir().parent / "strategies" / "pour_in.sg"
+    assert heavy_modules_after(["check", str(pour_in)], tmp_path) == []
 
 
 def test_the_probe_sees_heavy_imports(tmp_path: Path) -> None:
