@@ -38,8 +38,6 @@ from stratgraph_cli.files import write_atomic
 
 OURS = "tdcsp-rrt"
 VARIANTS = ("projected", "atlas")
-CLASSES = ("no-start-projection", "no-goal-projection", "tree-stalled", "connect-timeout", "time-window-infeasible",
-           "path-refuted", "iteration-budget")
 _TEXT_CLASSES = (  # the planner's reason text -> class, for planners that give no failure kind
     ("violates the constraints of the arcs leaving", "no-start-projection"),
     ("no collision-free configuration satisfying", "no-goal-projection"),
@@ -69,7 +67,7 @@ def failure_class(run: dict) -> str | None:
     if run["success"]:
         return None
     if run["solved"] and run["time"] > run["timeout"]:
-        return "connect-timeout"
+        return "past-time-limit"  # a path, returned after the limit
     if run["solved"]:
         return "path-refuted"  # solved, refuted by the judge
     if run.get("failure"):
