@@ -69,7 +69,7 @@ def cpu_timed(fn) -> tuple[float, object]:
 
 def chain_report(sizes: list[int]) -> None:
     """Each phase of checking a chain, per size, and the whole ``stratgraph check`` process."""
-    from stratgraph_cli.temporal.search_state import collector_paused
+    from stratgraph_cli.collector import collector_paused
     from stratgraph_cli.temporal.solver import check_tdcsp
 
     kb = compiler_module._shipped_kb()

@@ -6,6 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 
+from stratgraph_cli.collector import collector_paused
 from stratgraph_cli.errors import InputError
 
 
@@ -113,7 +114,8 @@ def compose_yaml(text: str, where: str = "<string>", duplicate_keys: bool = Fals
         raise YamlError(where, 1, 1, f"YAML document of {size} bytes is over the limit of {MAX_YAML_BYTES} bytes")
     loader_type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
     try:
-        return _Composer(where, duplicate_keys).compose(yaml.parse(text, Loader=loader_type))
+        with collector_paused():
+            return _Composer(where, duplicate_keys).compose(yaml.parse(text, Loader=loader_type))
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         cause = " ".join(p for p in (exc.context, exc.problem) if p) or "invalid YAML"
@@ -133,13 +135,16 @@ class _Composer:
     """Builds ``yaml.nodes`` from parser events with an explicit stack, checking the limits."""
 
     def __init__(self, where: str, duplicate_keys: bool) -> None:
+        from yaml import events, nodes
         from yaml.resolver import Resolver
 
+        self.ev, self.nodes = events, nodes  # looked up once: a scene may hold 10^5 events
         self.where = where
         self.duplicate_keys = duplicate_keys
         self.resolver = Resolver()
         self.anchors: dict = {}
-        self.sizes: dict[int, int] = {}  # id(node) -> values in it, aliases expanded
+        self.sizes: dict[int, int] = {}  # id(anchored node) -> values in it, aliases expanded
+        self.values = 0  # values so far, aliases expanded
         self.alias_values = 0
 
     def fail(self, mark, cause: str):
@@ -147,32 +152,47 @@ class _Composer:
         return YamlError(self.where, line, col, cause)
 
     def compose(self, events):
-        from yaml import events as ev
-
+        ev = self.ev
+        ends = (ev.SequenceEndEvent, ev.MappingEndEvent)
+        opens = (ev.SequenceStartEvent, ev.MappingStartEvent)
+        skipped = (ev.StreamStartEvent, ev.StreamEndEvent, ev.DocumentEndEvent)
+        scalar_event, scalar_node, resolve = ev.ScalarEvent, self.nodes.ScalarNode, self.resolver.resolve
         root = None
         documents = 0
-        stack: list = []  # [node, items] of the open collections
+        stack: list = []  # (node, items, values before it if anchored) of the open collections
         for event in events:
+            if type(event) is scalar_event and event.anchor is None:  # most events: inline
+                tag = event.tag
+                if tag is None or tag == "!":
+                    tag = resolve(scalar_node, event.value, event.implicit)
+                node = scalar_node(tag, event.value, event.start_mark, event.end_mark, style=event.style or None)
+                self.values += 1
+                if stack:
+                    stack[-1][1].append(node)
+                else:
+                    root = node
+                continue
             if isinstance(event, ev.DocumentStartEvent):
                 documents += 1
                 if documents > 1:
                     raise self.fail(event.start_mark, "expected one YAML document, found more")
                 continue
-            if isinstance(event, (ev.StreamStartEvent, ev.StreamEndEvent, ev.DocumentEndEvent)):
+            if isinstance(event, skipped):
                 continue
-            if isinstance(event, (ev.SequenceEndEvent, ev.MappingEndEvent)):
-                node, items = stack.pop()
+            if isinstance(event, ends):
+                node, items, before = stack.pop()
                 node.end_mark = event.end_mark
                 node.value = items if isinstance(event, ev.SequenceEndEvent) else self.pairs(node, items)
-                self.sizes[id(node)] = 1 + sum(self.sizes[id(n)] for n in items)
+                if before is not None:
+                    self.sizes[id(node)] = self.values - before
                 self.attach(stack, node)
                 root = node if not stack else root
                 continue
             node = self.start(event, stack)
-            if isinstance(event, (ev.SequenceStartEvent, ev.MappingStartEvent)):
+            if isinstance(event, opens):
                 if len(stack) >= MAX_YAML_DEPTH:
                     raise self.fail(event.start_mark, _too_deep())
-                stack.append((node, []))
+                stack.append((node, [], None if event.anchor is None else self.values - 1))
                 continue
             self.attach(stack, node)
             root = node if not stack else root
@@ -180,8 +200,8 @@ class _Composer:
 
     def start(self, event, stack):
         """The node an event opens (a scalar, an alias's target, or an empty collection)."""
-        from yaml import events as ev
-        from yaml.nodes import MappingNode, ScalarNode, SequenceNode
+        ev, nodes = self.ev, self.nodes
+        MappingNode, ScalarNode, SequenceNode = nodes.MappingNode, nodes.ScalarNode, nodes.SequenceNode
 
         if isinstance(event, ev.AliasEvent):
             if event.anchor not in self.anchors:
@@ -189,6 +209,7 @@ class _Composer:
             node = self.anchors[event.anchor]
             if id(node) not in self.sizes:
                 raise self.fail(event.start_mark, f"alias *{event.anchor} refers to a value that contains it")
+            self.values += self.sizes[id(node)]
             self.alias_values += self.sizes[id(node)]
             if self.alias_values > MAX_YAML_ALIAS_VALUES:
                 raise self.fail(event.start_mark, f"YAML aliases expand to more than {MAX_YAML_ALIAS_VALUES} "
@@ -199,13 +220,15 @@ class _Composer:
             if tag is None or tag == "!":
                 tag = self.resolver.resolve(ScalarNode, event.value, event.implicit)
             node = ScalarNode(tag, event.value, event.start_mark, event.end_mark, style=event.style or None)
-            self.sizes[id(node)] = 1
+            if event.anchor is not None:
+                self.sizes[id(node)] = 1
         else:
             kind = SequenceNode if isinstance(event, ev.SequenceStartEvent) else MappingNode
             tag = event.tag
             if tag is None or tag == "!":
                 tag = self.resolver.resolve(kind, None, event.implicit)
             node = kind(tag, [], event.start_mark, event.end_mark, flow_style=event.flow_style)
+        self.values += 1
         if event.anchor is not None:
             self.anchors[event.anchor] = node
         return node
@@ -216,7 +239,7 @@ class _Composer:
 
     def pairs(self, mapping, items: list) -> list:
         """(key, value) pairs of a mapping's items; a repeated scalar key is an error."""
-        from yaml.nodes import ScalarNode
+        ScalarNode = self.nodes.ScalarNode
 
         pairs = list(zip(items[0::2], items[1::2]))
         if not self.duplicate_keys:
@@ -246,7 +269,8 @@ def load_yaml(text: str, where: str = "<string>") -> object:
     if root is None:
         return None
     try:
-        return yaml.constructor.SafeConstructor().construct_document(root)
+        with collector_paused():
+            return yaml.constructor.SafeConstructor().construct_document(root)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)

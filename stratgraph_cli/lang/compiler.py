@@ -28,7 +28,7 @@ from stratgraph_cli.model.graph import StrategyGraph
 from stratgraph_cli.model.lower import lower
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.resources import strategies_dir
-from stratgraph_cli.temporal.search_state import collector_paused
+from stratgraph_cli.collector import collector_paused
 from stratgraph_cli.temporal.solver import check_tdcsp
 
 KB_SOURCE = "objects"

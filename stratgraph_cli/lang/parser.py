@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from stratgraph_cli.diagnostics import Diagnostic
 from stratgraph_cli.lang import syntax
 from stratgraph_cli.lang.fast_parse import parse_fast
-from stratgraph_cli.temporal.search_state import collector_paused
+from stratgraph_cli.collector import collector_paused
 
 
 @dataclass

@@ -23,7 +23,7 @@ from stratgraph_cli.lang.lark_builder import SyntaxBuilder
 from stratgraph_cli.lang.lexer import StrategyLexer, scan
 from stratgraph_cli.lang.syntax_errors import syntax_diagnostic
 from stratgraph_cli.resources import grammar_path
-from stratgraph_cli.temporal.search_state import collector_paused
+from stratgraph_cli.collector import collector_paused
 
 _BUILDER = SyntaxBuilder()
 _TOP_LEVEL = re.compile(r"(use|strategy)\b")

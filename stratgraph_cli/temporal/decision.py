@@ -32,7 +32,8 @@ from typing import TYPE_CHECKING
 
 from stratgraph_cli.temporal.potentials import IncrementalPotentials, distances
 from stratgraph_cli.temporal.problem import TemporalProblem
-from stratgraph_cli.temporal.search_state import TRUE, SearchTimeout, collector_paused
+from stratgraph_cli.collector import collector_paused
+from stratgraph_cli.temporal.search_state import TRUE, SearchTimeout
 
 if TYPE_CHECKING:
     from stratgraph_cli.temporal.sparse_search import SparseSearch

@@ -3,9 +3,6 @@ forgetting schedules, the Luby sequence."""
 
 from __future__ import annotations
 
-import gc
-from collections.abc import Iterator
-from contextlib import contextmanager
 
 #: Conflicts before the first restart; later restarts follow the Luby sequence.
 RESTART_BASE = 64
@@ -41,18 +38,3 @@ def mask_bits(mask: int) -> int:
     """A constraint mask as a bit set: a negative ``mask`` is the single constraint ~mask
     (kept unexpanded so that 50,000 unit constraints do not hold 50,000 big integers)."""
     return 1 << ~mask if mask < 0 else mask
-
-
-@contextmanager
-def collector_paused() -> Iterator[None]:
-    """Pause Python's cyclic garbage collector: a search allocates millions of small,
-    acyclic objects (reference counting frees them), and the collector's passes over
-    them cost more than the search itself on large problems (a 10,000-arc chain:
-    3.8 s with, 1.5 s without, under load)."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()

@@ -38,7 +38,8 @@ from stratgraph_cli.temporal.decision import decide
 from stratgraph_cli.temporal.intervals import NONNEGATIVE, IntervalUnion
 from stratgraph_cli.temporal.potentials import distances
 from stratgraph_cli.temporal.problem import TemporalProblem
-from stratgraph_cli.temporal.search_state import SearchTimeout, collector_paused
+from stratgraph_cli.collector import collector_paused
+from stratgraph_cli.temporal.search_state import SearchTimeout
 from stratgraph_cli.temporal.sparse_search import SparseSearch
 from stratgraph_cli.temporal.stp import interval_edges
 
