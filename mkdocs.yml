@@ -62,6 +62,8 @@ nav:
       - Start-up: bench/startup.md
       - Generated problem families: bench/families.md
       - Row C in MuJoCo: bench/simulate.md
+      - Scenes with many obstacles: bench/obstacles.md
+      - Where the planner's time goes: bench/profile.md
       - Clusters, resume and library CI: cluster.md
   - Development:
       - Architecture: architecture.md
