@@ -62,7 +62,8 @@ def test_tcsp_says_what_it_decides_on_one_unwrapped_line_and_nothing_with_q(at_o
     assert quiet.exit_code == 0 and quiet.stderr == "" and quiet.stdout == result.stdout
 
 
-def test_learn_reports_its_progress_as_plain_lines(at_once, tmp_path):
+def test_learn_reports_its_progress_as_plain_lines(at_once, monkeypatch, tmp_path):
+    monkeypatch.setattr(progress, "PLAIN_EVERY", 0.0)  # every update a line, however fast the learner
     demo = ROOT / "examples" / "demos" / "pour_in_1.mcap"
     result = runner.invoke(app, ["learn", str(demo), "-o", str(tmp_path / "learned.sg")])
     assert result.exit_code == 0, result.output
