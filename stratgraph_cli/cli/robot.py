@@ -8,9 +8,9 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.cli.options import TextOrJson, emit, format_option, hidden_option, output_option, report_format, \
-    rich_report
-from stratgraph_cli.errors import JobFailed
+from stratgraph_cli.cli.options import Format, TextOrJson, emit, format_option, hidden_option, output_option, \
+    report_format, rich_report
+from stratgraph_cli.cli.validation import report_problems
 
 robot_app = typer.Typer(help="Describe and validate robots (robots/<name>/robot.yaml).", no_args_is_help=True)
 app.add_typer(robot_app, name="robot")
@@ -79,14 +79,13 @@ def info(robot: str = ROBOT_ARGUMENT,
 
 
 @robot_app.command("check")
-def check(robot: str = ROBOT_ARGUMENT) -> None:
+def check(robot: str = ROBOT_ARGUMENT,
+          output_format: Format | None = format_option(),
+          output: Path | None = output_option("Write the report to this file instead of stdout.")) -> None:
     """Load and validate a robot: named configurations within limits and collision-free."""
     from stratgraph_cli.pipeline import load_robot, robot_problems
+    chosen = report_format(output_format, output)
     loaded = load_robot(robot)
-    problems = robot_problems(loaded)
-    for problem in problems:
-        typer.echo(f"{loaded.path}: {problem}", err=True)
-    if problems:
-        raise JobFailed(f"robot {loaded.name}: {len(problems)} problem(s)")
-    typer.echo(f"robot {loaded.name}: ok ({loaded.nq} joint(s), {len(loaded.manipulators)} manipulator(s), "
+    summary = (f"robot {loaded.name}: ok ({loaded.nq} joint(s), {len(loaded.manipulators)} manipulator(s), "
                f"{len(loaded.configurations)} configuration(s), {loaded.active_collision_pairs} collision pair(s))")
+    report_problems("robot", loaded.path, robot_problems(loaded), summary, chosen, output)

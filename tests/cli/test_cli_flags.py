@@ -43,8 +43,8 @@ ROLES = {
     "linearise": {"reports", "notes"},
     "tcsp": {"reports", "notes"},
     "robot info": {"reports"},
-    "robot check": set(),
-    "scene check": set(),
+    "robot check": {"reports"},
+    "scene check": {"reports"},
     "view": {"writes"},  # -q meant --config here: --quiet comes when that spelling has gone
     "plan": {"writes", "notes", "details"},
     "verify": {"reports", "notes"},
