@@ -5,6 +5,7 @@ same commands show rich's live display, cli/progress.py.)"""
 
 from __future__ import annotations
 
+import json
 import shutil
 import time
 from pathlib import Path
@@ -30,9 +31,14 @@ def at_once(monkeypatch):
     monkeypatch.setattr(progress, "PLAIN_AFTER", 0.0)
 
 
-def test_a_job_done_within_plain_after_prints_only_its_result(monkeypatch):
+def test_a_job_done_within_plain_after_prints_only_its_result(monkeypatch, tmp_path):
     monkeypatch.setattr(progress, "PLAIN_AFTER", 600.0)  # however loaded the machine, tcsp is done by then
-    result = runner.invoke(app, ["tcsp", str(PROBLEM)])
+    quick = tmp_path / "quick.json"  # no disjunction: decided without the compiled search, whatever its cache
+    quick.write_text(json.dumps({"variables": ["s", "a", "t"], "constraints": [
+        {"disjuncts": [{"var": "s", "lo": 0, "hi": 0}]},
+        {"disjuncts": [{"from": "s", "to": "a", "lo": 1, "hi": 2}]},
+        {"disjuncts": [{"from": "a", "to": "t", "lo": 1, "hi": 3}]}]}))
+    result = runner.invoke(app, ["tcsp", str(quick)])
     assert result.exit_code == 0 and result.stderr == "" and '"status": "consistent"' in result.stdout
 
 
