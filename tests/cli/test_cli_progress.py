@@ -6,7 +6,6 @@ same commands show rich's live display, cli/progress.py.)"""
 from __future__ import annotations
 
 import json
-import shutil
 import time
 from pathlib import Path
 
@@ -18,7 +17,6 @@ from stratgraph_cli.cli.main import app
 
 runner = CliRunner()
 ROOT = Path(__file__).resolve().parents[2]
-PROBLEM = ROOT / "tests" / "data" / "temporal" / "dtp-n20-r5.json"
 
 
 def _plain(lines: list[str]) -> bool:
@@ -31,14 +29,19 @@ def at_once(monkeypatch):
     monkeypatch.setattr(progress, "PLAIN_AFTER", 0.0)
 
 
-def test_a_job_done_within_plain_after_prints_only_its_result(monkeypatch, tmp_path):
-    monkeypatch.setattr(progress, "PLAIN_AFTER", 600.0)  # however loaded the machine, tcsp is done by then
-    quick = tmp_path / "quick.json"  # no disjunction: decided without the compiled search, whatever its cache
-    quick.write_text(json.dumps({"variables": ["s", "a", "t"], "constraints": [
+def _quick_problem(path: Path) -> Path:
+    """A problem without disjunctions: decided without the compiled search, whatever the
+    state of numba's cache (an earlier test may have loaded that search in this process)."""
+    path.write_text(json.dumps({"variables": ["s", "a", "t"], "constraints": [
         {"disjuncts": [{"var": "s", "lo": 0, "hi": 0}]},
         {"disjuncts": [{"from": "s", "to": "a", "lo": 1, "hi": 2}]},
         {"disjuncts": [{"from": "a", "to": "t", "lo": 1, "hi": 3}]}]}))
-    result = runner.invoke(app, ["tcsp", str(quick)])
+    return path
+
+
+def test_a_job_done_within_plain_after_prints_only_its_result(monkeypatch, tmp_path):
+    monkeypatch.setattr(progress, "PLAIN_AFTER", 600.0)  # however loaded the machine, tcsp is done by then
+    result = runner.invoke(app, ["tcsp", str(_quick_problem(tmp_path / "quick.json"))])
     assert result.exit_code == 0 and result.stderr == "" and '"status": "consistent"' in result.stdout
 
 
@@ -59,11 +62,11 @@ def test_a_status_shows_its_latest_text_once_the_job_has_run_a_while(monkeypatch
 
 
 def test_tcsp_says_what_it_decides_on_one_unwrapped_line_and_nothing_with_q(at_once, tmp_path):
-    problem = tmp_path / ("a_temporal_problem_with_a_name_long_enough_to_pass_eighty_columns_" * 2 + ".json")
-    shutil.copy(PROBLEM, problem)
+    problem = _quick_problem(tmp_path / ("a_temporal_problem_with_a_name_long_enough_to_pass_eighty_columns_" * 2
+                                         + ".json"))
     result = runner.invoke(app, ["tcsp", str(problem)])
     assert result.exit_code == 0, result.output
-    assert result.stderr.splitlines() == [f"tcsp: deciding {problem.name} (20 variables, 100 constraints, timeout 5 s)"]
+    assert result.stderr.splitlines() == [f"tcsp: deciding {problem.name} (3 variables, 3 constraints, timeout 5 s)"]
     quiet = runner.invoke(app, ["tcsp", str(problem), "-q"])
     assert quiet.exit_code == 0 and quiet.stderr == "" and quiet.stdout == result.stdout
 
