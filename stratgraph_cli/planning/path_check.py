@@ -103,7 +103,10 @@ class PathCheck:
     close in by ``d_a + d_b`` over the segment (:func:`pair_levers`: only the joints that
     move one body and not the other count), nothing collides in between; otherwise the
     segment is halved, and one too close to an obstacle to be certified in a few
-    halvings is checked at every step."""
+    halvings is checked at every step. Along a path, a pair's distance at the next
+    sample is bounded below by its distance here minus how much it can close in, so only
+    the pairs whose bound has run down to their closing are measured again (a scene's
+    obstacle tree counts as one pair: the least distance of every moving geometry to it)."""
 
     def __init__(self, space: PlanningSpace) -> None:
         self.space = space
@@ -119,9 +122,13 @@ class PathCheck:
             # pairs rigid to each other while the active joints move (fingers of a hand
             # at rest) keep their distance: only the others bound the clearance
             self._moving = world.moving(self.space.active_q)
-            self._pair_levers = pair_levers(self.space, self._moving.geometry, self._levers)
-            self._data = world.model.createData()
-            self._geometry_data = pin.GeometryData(self._moving.geometry)
+            rows = pair_levers(self.space, self._moving.geometry, self._levers)
+            self._tree = self._moving.obstacles is not None and bool(self._moving.movers)
+            if self._tree:  # a static obstacle comes no closer than any moving point moves
+                rows = np.vstack((rows, self._levers))
+            self._pair_levers = rows
+            self._results = list(self._moving.geometry_data.distanceResults)
+            self._every_pair = np.arange(len(rows))
 
     @property
     def levers(self) -> np.ndarray:
@@ -135,31 +142,66 @@ class PathCheck:
         need = max(float(dq @ self.levers) / MOTION_STEP, float(dq.sum()) / ANGLE_STEP)
         return max(1, math.ceil(need))
 
-    def clearance(self, q: np.ndarray) -> np.ndarray:
-        """Distance (m) of every checked pair of bodies whose relative pose the active
-        joints change, at active joints ``q``."""
-        self._use_world()
+    def _pair_distances(self, q: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+        """Distance (m) at active joints ``q`` of the checked pairs ``pairs`` (indices of
+        the moving world's pairs; the one past them is the obstacle tree)."""
         world = self._moving
-        if not world.geometry.collisionPairs:
-            return np.zeros(0)
-        pin.computeDistances(world.model, self._data, world.geometry, self._geometry_data, self.space.kin.full(q))
-        return np.array([r.min_distance for r in self._geometry_data.distanceResults])
+        full = self.space.kin.full(q)
+        own = pairs[pairs < len(self._results)]
+        if 2 * len(own) > len(self._results):  # most pairs: coal's loop over all of them
+            pin.computeDistances(world.model, world.data, world.geometry, world.geometry_data, full)
+            found = [self._results[p].min_distance for p in own]
+        else:
+            pin.forwardKinematics(world.model, world.data, full)
+            pin.updateGeometryPlacements(world.model, world.data, world.geometry, world.geometry_data)
+            found = [pin.computeDistance(world.geometry, world.geometry_data, int(p)).min_distance for p in own]
+        if len(own) < len(pairs):
+            found.append(world.obstacle_clearance())
+        return np.array(found, dtype=float)
 
-    def _collision_free(self, a: np.ndarray, b: np.ndarray, da: np.ndarray, db: np.ndarray, depth: int = 0) -> bool:
-        """No collision strictly between a and b (free ends at pair clearances da and db, m)."""
+    def _collisions_between(self, a: np.ndarray, b: np.ndarray,
+                            known: tuple[np.ndarray, np.ndarray] | None) -> tuple[bool, tuple[np.ndarray, np.ndarray]]:
+        """(no collision strictly between the free ends a and b, what is known at b) where
+        ``known`` is, at a, (a lower bound (m) of every pair's distance, which of them are
+        measured) — None: all measured here."""
+        self._use_world()
+        if known is None:
+            known = (self._pair_distances(a, self._every_pair), np.ones(len(self._every_pair), dtype=bool))
+        lower, measured = known
         closing = self._pair_levers @ np.abs(b - a)
+        after = lower - closing  # a distance falls by at most its closing
+        near = np.flatnonzero(lower <= closing)  # the others cannot close in by their bound at a
+        measured_after = np.zeros_like(measured)
+        if near.size == 0:
+            return True, (after, measured_after)
+        da = lower[near]
+        stale = ~measured[near]
+        if stale.any():
+            da[stale] = self._pair_distances(a, near[stale])
+        db = self._pair_distances(b, near)
+        after[near] = db
+        measured_after[near] = True
+        return self._collision_free(a, b, near, da, db, closing[near]), (after, measured_after)
+
+    def _collision_free(self, a: np.ndarray, b: np.ndarray, pairs: np.ndarray, da: np.ndarray, db: np.ndarray,
+                        closing: np.ndarray, depth: int = 0) -> bool:
+        """No collision strictly between a and b of the ``pairs`` with distances da and db
+        (m) at the ends, which close in by at most ``closing`` (m) over the segment."""
         short = closing >= da + db
-        if not short.any() or float(closing.max(initial=0.0)) <= MOTION_STEP:
+        if not short.any() or float(closing.max()) <= MOTION_STEP:
             return True
-        if depth >= 4 or bool((da + db < closing / 16.0)[short].any()):  # near contact: every step, as the judge does
+        pairs, da, db, closing = pairs[short], da[short], db[short], closing[short]
+        if depth >= 4 or bool((da + db < closing / 16.0).any()):  # near contact: every step, as the judge does
             n = self.steps(a, b)
             return not any(self.space.in_collision(a + (b - a) * (s / n)) for s in range(1, n))
         middle = 0.5 * (a + b)
         self.checks += 1
         if self.space.in_collision(middle):
             return False
-        dm = self.clearance(middle)
-        return self._collision_free(a, middle, da, dm, depth + 1) and self._collision_free(middle, b, dm, db, depth + 1)
+        dm = self._pair_distances(middle, pairs)
+        half = 0.5 * closing  # the closing bound is linear in the joint change
+        return (self._collision_free(a, middle, pairs, da, dm, half, depth + 1)
+                and self._collision_free(middle, b, pairs, dm, db, half, depth + 1))
 
     def _constraint_fault(self, q: np.ndarray, evaluators) -> str | None:
         kin = self.space.kin
@@ -169,7 +211,7 @@ class PathCheck:
                 return f"`{e.constraint}` left"
         return None
 
-    def _distances(self, q: np.ndarray, evaluators) -> list[float]:
+    def _constraint_distances(self, q: np.ndarray, evaluators) -> list[float]:
         kin = self.space.kin
         kin.update(q)
         return [e.distance(kin) for e in evaluators]
@@ -202,27 +244,29 @@ class PathCheck:
                     return fault
             return None
         middle = 0.5 * (a + b)
-        dm = self._distances(middle, evaluators)
+        dm = self._constraint_distances(middle, evaluators)
         for e, d in zip(evaluators, dm):
             if d > e.tolerance:
                 return f"`{e.constraint}` left"
         return (self._constraints_hold(a, middle, evaluators, da, dm, depth + 1)
                 or self._constraints_hold(middle, b, evaluators, dm, db, depth + 1))
 
-    def segment_fault(self, a: np.ndarray, b: np.ndarray, evaluators, da: np.ndarray | None = None,
-                      db: np.ndarray | None = None) -> str | None:
+    def segment_fault(self, a: np.ndarray, b: np.ndarray, evaluators) -> str | None:
         """Why the straight segment a → b is not valid strictly between its (collision-free)
-        ends — a collision, a constraint left — or None; ``da``/``db`` are the ends'
-        clearances when known."""
+        ends — a collision, a constraint left — or None."""
+        return self._segment_fault(a, b, evaluators, None)[0]
+
+    def _segment_fault(self, a: np.ndarray, b: np.ndarray, evaluators, known) -> tuple[str | None, tuple | None]:
+        """(:meth:`segment_fault`, what is known of the pairs' distances at b) given what is
+        known at a (see :meth:`_collisions_between`)."""
         if evaluators:
             self._use_world()
-            fault = self._constraints_hold(a, b, evaluators, self._distances(a, evaluators),
-                                           self._distances(b, evaluators))
+            fault = self._constraints_hold(a, b, evaluators, self._constraint_distances(a, evaluators),
+                                           self._constraint_distances(b, evaluators))
             if fault is not None:
-                return fault
-        da = self.clearance(a) if da is None else da
-        db = self.clearance(b) if db is None else db
-        return None if self._collision_free(a, b, da, db) else "a collision"
+                return fault, None
+        free, after = self._collisions_between(a, b, known)
+        return (None if free else "a collision"), after
 
     def point_fault(self, q: np.ndarray, evaluators) -> str | None:
         """Why configuration ``q`` is not valid under ``evaluators``, or None."""
@@ -236,18 +280,16 @@ class PathCheck:
         """(why, when: s) of the first fault of the sampled path (times s, active-joint
         rows, linear in between), or None when it is valid. A segment between two samples
         is checked under the constraints active inside it (at its middle)."""
-        clearance = None
+        known = None  # the pairs' distances at sample k: lower bounds (m), which are measured
         for k in range(len(times)):
             fault = self.point_fault(configs[k], evaluators_at(float(times[k])))
             if fault is not None:
                 return f"{fault} at {times[k]:.3f} s", float(times[k])
-            here = self.clearance(configs[k]) if clearance is None else clearance
             if k + 1 < len(times):
                 if self.space.in_collision(configs[k + 1]):
                     return f"a collision at {times[k + 1]:.3f} s", float(times[k + 1])
-                clearance = self.clearance(configs[k + 1])
                 mid = 0.5 * float(times[k] + times[k + 1])
-                fault = self.segment_fault(configs[k], configs[k + 1], evaluators_at(mid), here, clearance)
+                fault, known = self._segment_fault(configs[k], configs[k + 1], evaluators_at(mid), known)
                 if fault is not None:
                     return f"{fault} between {times[k]:.3f} s and {times[k + 1]:.3f} s", mid
         return None

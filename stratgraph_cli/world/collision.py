@@ -12,6 +12,8 @@ so that building a world is linear in their number, not quadratic.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
@@ -227,6 +229,15 @@ class CollisionWorld:
         pin.updateGeometryPlacements(self.model, self.data, self._movers, self._movers_data)
         self._movers_manager.update(False)
         return self.obstacles.collides_with(self._movers_tree)
+
+    def obstacle_clearance(self) -> float:
+        """Least distance (m) between a mover, placed by the forward kinematics in
+        :attr:`data`, and the obstacles of the tree (inf without a tree)."""
+        if not self.movers:
+            return math.inf
+        pin.updateGeometryPlacements(self.model, self.data, self._movers, self._movers_data)
+        self._movers_manager.update(False)
+        return self.obstacles.distance_to(self._movers_tree)
 
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
         """Every colliding pair at ``q`` as (name, name): robot link names or scene object

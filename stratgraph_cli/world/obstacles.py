@@ -35,6 +35,7 @@ class ObstacleTree:
         self._callback = coal.CollisionCallBackDefault()
         self._callback.data.request.enable_contact = False  # a yes/no answer: no contact points
         self._result = self._callback.data.result
+        self._distance = coal.DistanceCallBackDefault()
 
     def __len__(self) -> int:
         return len(self.names)
@@ -48,6 +49,13 @@ class ObstacleTree:
         with an obstacle; stops at the first such pair."""
         self.manager.collide(movers, self._callback)  # the manager initialises the callback
         return self._result.isCollision()
+
+    def distance_to(self, movers: coal.DynamicAABBTreeCollisionManager) -> float:
+        """Least distance (m) between an object of ``movers`` (updated to its current
+        placements) and an obstacle; 0 or less when they touch."""
+        self._distance.data.clear()
+        self.manager.distance(movers, self._distance)
+        return float(self._distance.data.result.min_distance)
 
     def hits(self, geometry: coal.CollisionGeometry, placement: pin.SE3) -> list[int]:
         """Indices of the obstacles that ``geometry`` at world ``placement`` collides with,

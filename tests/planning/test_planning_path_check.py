@@ -51,21 +51,44 @@ def test_levers_bound_how_far_every_collision_geometry_moves(check):
     assert check.steps(a, b) >= float(np.abs(b - a) @ check.levers) / MOTION_STEP
 
 
-def test_a_collision_between_two_collision_free_samples_is_found(check):
-    space = check.space
+def _colliding_segment(space: PlanningSpace, only: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Two free ends about 0.2 rad apart whose straight motion collides in between (with
+    the shape named ``only`` and nothing else, when given)."""
     rng = np.random.default_rng(0)
-    for _ in range(20000):  # two free ends 0.2 rad apart whose straight motion collides in between
+    for _ in range(20000):
         a = space.random_configuration(rng)
         b = np.clip(a + rng.normal(0.0, 0.1, a.shape), space.lower, space.upper)
         if space.in_collision(a) or space.in_collision(b):
             continue
-        if any(space.in_collision(a + (b - a) * s) for s in np.linspace(0.0, 1.0, 400)[1:-1]):
-            break
-    else:
-        pytest.fail("no such pair found")
+        between = (a + (b - a) * s for s in np.linspace(0.0, 1.0, 400)[1:-1])
+        hits = [space.world.collisions(space.kin.full(q)) for q in between if space.in_collision(q)]
+        if hits and (only is None or all(only in pair for found in hits for pair in found)):
+            return a, b
+    pytest.fail("no such pair found")
+
+
+def test_a_collision_between_two_collision_free_samples_is_found(check):
+    a, b = _colliding_segment(check.space)
     assert check.segment_fault(a, b, ()) == "a collision"
     fault, when = check.path_fault(np.array([0.0, 1.0]), np.array([a, b]), lambda t: ())
     assert fault.startswith("a collision between") and 0.0 < when < 1.0
+
+
+def test_a_collision_with_an_obstacle_of_the_tree_between_two_samples_is_found(tmp_path):
+    # past 16 obstacles the scene's obstacles are one coal tree, not pairs of the geometry model
+    far = "".join(f"  - {{name: pebble{k}, shape: box, size: [0.01, 0.01, 0.01], pose: {{xyz: [3.0, {k * 0.1}, 0.0]}}}}\n"
+                  for k in range(20))
+    scene = tmp_path / "crowded.yaml"
+    scene.write_text(DATA.joinpath("slab_wall.yaml").read_text().replace("obstacles:\n", "obstacles:\n" + far))
+    task = Task.create(Strategy.load(DATA / "slab_wall.sg", "SlabWall", check_time=True), None, scene)
+    space = PlanningSpace(task.tdcsp, task.robot, task.scene)
+    assert space.world.obstacles is not None and len(space.world.obstacles) == 21
+    check = PathCheck(space)
+    a, b = _colliding_segment(space, only="wall")
+    assert check.segment_fault(a, b, ()) == "a collision"
+    times = np.linspace(0.0, 1.0, 5)
+    fault, when = check.path_fault(times, a + np.outer(times, b - a), lambda t: ())
+    assert fault.startswith("a collision") and 0.0 < when < 1.0
 
 
 def test_a_path_leaving_the_slab_between_samples_is_refused(check, slab_wall):
