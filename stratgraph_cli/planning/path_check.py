@@ -10,12 +10,13 @@ no frame turns more than :data:`ANGLE_STEP` (rad), and checks collisions and the
 constraints C(t) at every step.
 
 The bound on point motion is the planner's own (planning does not import the verifier):
-per active joint j, ``lever_j`` is the length of the kinematic chain from j's origin to
-the farthest collision geometry it carries (joint placements plus the geometry's
-bounding ball), so a joint change Δq moves any point by at most Σ_j |Δq_j| · lever_j.
+per active joint j, ``lever_j`` (:func:`~stratgraph_cli.planning.levers.joint_levers`)
+is the length of the kinematic chain from j's origin to the farthest collision geometry
+it carries, so a joint change Δq moves any point by at most Σ_j |Δq_j| · lever_j.
 Constraints and collisions are certified with bounds instead of being evaluated at every
-such step (:meth:`PathCheck.segment_fault`): far fewer evaluations away from region
-boundaries and obstacles, the same judgement.
+such step (:meth:`PathCheck.segment_fault`; the constraints' bounds are
+:class:`~stratgraph_cli.planning.levers.ChangeBound`): far fewer evaluations away from
+region boundaries and obstacles, the same judgement.
 """
 
 from __future__ import annotations
@@ -26,73 +27,13 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 
-from stratgraph_cli.planning.evaluation import DirectionConeEvaluator, JointEvaluator, PositionEvaluator
+from stratgraph_cli.planning.levers import ChangeBound, joint_levers, pair_levers
 from stratgraph_cli.planning.space import PlanningSpace
 
 #: Largest motion (m) of any robot or held-object point between two checks.
 MOTION_STEP = 0.002
 #: Largest rotation (rad) of any frame between two checks.
 ANGLE_STEP = 0.01
-
-
-def joint_columns(space: PlanningSpace) -> dict[int, tuple[int, float]]:
-    """pinocchio joint → (active column that moves it, |multiplier|): the active joints
-    themselves, and the mimic joints that follow one of them."""
-    model = space.robot.model
-    column = {int(q): c for c, q in enumerate(space.active_q)}
-    out = {j: (column[int(model.joints[j].idx_q)], 1.0) for j in range(1, model.njoints)
-           if model.joints[j].nq == 1 and int(model.joints[j].idx_q) in column}
-    for mimicking, mimicked in zip(model.mimicking_joints, model.mimicked_joints):
-        if int(mimicked) in out:
-            out[int(mimicking)] = (out[int(mimicked)][0], abs(float(model.joints[mimicking].extract().scaling)))
-    return out
-
-
-def joint_levers(space: PlanningSpace) -> np.ndarray:
-    """Per active joint (column): an upper bound (m/rad; 1 for a prismatic joint) on how
-    far a unit change of the joint moves any collision geometry or frame it carries (a
-    mimic joint's lever, times its multiplier, adds to the joint it follows)."""
-    model = space.robot.model
-    geometry = space.world.geometry
-    chain = np.zeros(model.njoints)  # root → joint origin, summed placement lengths (m)
-    for j in range(1, model.njoints):
-        chain[j] = chain[model.parents[j]] + float(np.linalg.norm(model.jointPlacements[j].translation))
-    reach = np.zeros(model.njoints)
-    carried = [(int(f.parentJoint), float(np.linalg.norm(f.placement.translation))) for f in model.frames]
-    for obj in geometry.geometryObjects:
-        shape = obj.geometry
-        shape.computeLocalAABB()
-        far = float(np.linalg.norm(obj.placement.act(np.asarray(shape.aabb_center, dtype=float))))
-        carried.append((int(obj.parentJoint), far + float(shape.aabb_radius)))
-    for joint, far in carried:
-        for j in model.supports[joint]:
-            if j > 0:
-                reach[j] = max(reach[j], chain[joint] - chain[j] + far)
-    levers = np.zeros(len(space.active_q))
-    for j, (c, scale) in joint_columns(space).items():
-        joint = model.joints[j] if model.joints[j].nq == 1 else model.joints[j].extract()
-        if joint.shortname().startswith("JointModelP"):
-            levers[c] += scale * (1.0 + max(abs(float(space.lower[c])), abs(float(space.upper[c]))))
-        else:
-            levers[c] += scale * reach[j]
-    return levers
-
-
-def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel, levers: np.ndarray) -> np.ndarray:
-    """Per collision pair of ``geometry`` and active joint: the joint's lever when it moves
-    one body of the pair but not the other, else 0 — so ``pair_levers @ |Δq|`` bounds how
-    much the pair's distance can change (in the frame of their common support, the joints
-    both hang from move them together)."""
-    model = space.robot.model
-    columns = joint_columns(space)
-    moved_by = []  # per geometry: the set of active columns that move it
-    for obj in geometry.geometryObjects:
-        moved_by.append({columns[j][0] for j in model.supports[int(obj.parentJoint)] if j in columns})
-    out = np.zeros((len(geometry.collisionPairs), len(levers)))
-    for p, cp in enumerate(geometry.collisionPairs):
-        for c in moved_by[cp.first] ^ moved_by[cp.second]:
-            out[p, c] = levers[c]
-    return out
 
 
 class PathCheck:
@@ -112,6 +53,7 @@ class PathCheck:
         self.space = space
         self.checks = 0
         self._world = None
+        self._bounds: dict[object, ChangeBound] = {}
 
     def _use_world(self) -> None:
         """Levers and distance buffers of the space's current world (objects may be held)."""
@@ -211,30 +153,27 @@ class PathCheck:
                 return f"`{e.constraint}` left"
         return None
 
-    def _constraint_distances(self, q: np.ndarray, evaluators) -> list[float]:
+    def _constraint_state(self, q: np.ndarray, evaluators) -> tuple[list[float], list[float]]:
+        """(distances, :meth:`ChangeBound.spread` of each evaluator) at active joints ``q``."""
         kin = self.space.kin
         kin.update(q)
-        return [e.distance(kin) for e in evaluators]
+        return [e.distance(kin) for e in evaluators], [self._bound(e).spread(kin) for e in evaluators]
 
-    def _change_bound(self, e, dq: np.ndarray) -> float:
-        """How much the distance of ``e`` can change (m or rad) over a joint change ``dq``
-        (absolute values): distances to a region are 1-Lipschitz in its value, a point moves
-        by at most the lever bound, a direction turns by at most Σ|Δq|, joints by their own
-        change; inf when the region's frame moves or the value is a rotation vector."""
-        if isinstance(e, JointEvaluator):
-            return float(dq[e.columns].sum())
-        if isinstance(e, (PositionEvaluator, DirectionConeEvaluator)) and not e.region_frame.moves:
-            return float(dq @ self._levers) if isinstance(e, PositionEvaluator) else float(dq.sum())
-        return math.inf
+    def _bound(self, e) -> ChangeBound:
+        bound = self._bounds.get(e)
+        if bound is None:
+            bound = self._bounds[e] = ChangeBound(self.space, e)
+        return bound
 
-    def _constraints_hold(self, a: np.ndarray, b: np.ndarray, evaluators, da: list[float], db: list[float],
-                          depth: int = 0) -> str | None:
-        """Why a constraint fails strictly between a and b (distances da, db at the ends), or
-        None: certified when no distance can rise above its tolerance in between (it is at
-        most (d_a + d_b + change) / 2), else halved, and checked at every step when that
-        does not certify it in a few halvings."""
+    def _constraints_hold(self, a: np.ndarray, b: np.ndarray, evaluators, at_a: tuple[list, list],
+                          at_b: tuple[list, list], depth: int = 0) -> str | None:
+        """Why a constraint fails strictly between a and b (:meth:`_constraint_state` at the
+        ends), or None: certified when no distance can rise above its tolerance in between
+        (it is at most (d_a + d_b + change) / 2, :class:`ChangeBound`), else halved, and
+        checked at every step when that does not certify it in a few halvings."""
         dq = np.abs(b - a)
-        if all((x + y + self._change_bound(e, dq)) / 2.0 <= e.tolerance for e, x, y in zip(evaluators, da, db)):
+        if all((x + y + self._bound(e)(dq, sa, sb)) / 2.0 <= e.tolerance
+               for e, x, y, sa, sb in zip(evaluators, at_a[0], at_b[0], at_a[1], at_b[1])):
             return None
         n = self.steps(a, b)
         if depth >= 5 or n <= 4:
@@ -244,12 +183,12 @@ class PathCheck:
                     return fault
             return None
         middle = 0.5 * (a + b)
-        dm = self._constraint_distances(middle, evaluators)
-        for e, d in zip(evaluators, dm):
+        at_m = self._constraint_state(middle, evaluators)
+        for e, d in zip(evaluators, at_m[0]):
             if d > e.tolerance:
                 return f"`{e.constraint}` left"
-        return (self._constraints_hold(a, middle, evaluators, da, dm, depth + 1)
-                or self._constraints_hold(middle, b, evaluators, dm, db, depth + 1))
+        return (self._constraints_hold(a, middle, evaluators, at_a, at_m, depth + 1)
+                or self._constraints_hold(middle, b, evaluators, at_m, at_b, depth + 1))
 
     def segment_fault(self, a: np.ndarray, b: np.ndarray, evaluators) -> str | None:
         """Why the straight segment a → b is not valid strictly between its (collision-free)
@@ -261,8 +200,8 @@ class PathCheck:
         known at a (see :meth:`_collisions_between`)."""
         if evaluators:
             self._use_world()
-            fault = self._constraints_hold(a, b, evaluators, self._constraint_distances(a, evaluators),
-                                           self._constraint_distances(b, evaluators))
+            fault = self._constraints_hold(a, b, evaluators, self._constraint_state(a, evaluators),
+                                           self._constraint_state(b, evaluators))
             if fault is not None:
                 return fault, None
         free, after = self._collisions_between(a, b, known)

@@ -1,0 +1,191 @@
+"""Bounds on how far things move when the active joints change: the planner's own (planning
+does not import the verifier), used by its path check at judge resolution.
+
+A joint's *lever* for a point it carries is the length of the kinematic chain from the
+joint's origin to the point (joint placements, prismatic joints at their farthest, the
+frame's and the point's offsets), so a change Δq_j moves the point by at most
+|Δq_j| · lever (1 per metre for a prismatic joint). Summed over the joints of a straight
+joint-space segment this bounds the motion at every point of the segment, not only at
+its ends.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from stratgraph_cli.planning.evaluation import DirectionConeEvaluator, JointEvaluator, PositionEvaluator
+from stratgraph_cli.planning.kinematics import Attachment, Kinematics
+from stratgraph_cli.planning.space import PlanningSpace
+
+
+def joint_columns(space: PlanningSpace) -> dict[int, tuple[int, float]]:
+    """pinocchio joint → (active column that moves it, |multiplier|): the active joints
+    themselves, and the mimic joints that follow one of them."""
+    model = space.robot.model
+    column = {int(q): c for c, q in enumerate(space.active_q)}
+    out = {j: (column[int(model.joints[j].idx_q)], 1.0) for j in range(1, model.njoints)
+           if model.joints[j].nq == 1 and int(model.joints[j].idx_q) in column}
+    for mimicking, mimicked in zip(model.mimicking_joints, model.mimicked_joints):
+        if int(mimicked) in out:
+            out[int(mimicking)] = (out[int(mimicked)][0], abs(float(model.joints[mimicking].extract().scaling)))
+    return out
+
+
+def _prismatic(model: pin.Model, j: int) -> bool:
+    joint = model.joints[j] if model.joints[j].nq == 1 else model.joints[j].extract()
+    return joint.shortname().startswith("JointModelP")
+
+
+def extents(space: PlanningSpace) -> np.ndarray:
+    """Per joint: how far (m) a prismatic joint can move its own frame during planning —
+    the larger magnitude of its planning limits when it is active, of its fixed value
+    otherwise; 0 for every other joint."""
+    model = space.robot.model
+    active = {int(q): c for c, q in enumerate(space.active_q)}
+    out = np.zeros(model.njoints)
+    for j in range(1, model.njoints):
+        if model.joints[j].nq == 1 and _prismatic(model, j):
+            q = int(model.joints[j].idx_q)
+            c = active.get(q)
+            out[j] = (abs(float(space.kin.q_full[q])) if c is None
+                      else max(abs(float(space.lower[c])), abs(float(space.upper[c]))))
+    return out
+
+
+def chain_lengths(model: pin.Model, extent: np.ndarray) -> np.ndarray:
+    """Per joint: the length (m) of the chain from the root to the joint's frame, with every
+    prismatic joint above it at its farthest (``extent``, per joint)."""
+    chain = np.zeros(model.njoints)
+    for j in range(1, model.njoints):
+        parent = model.parents[j]
+        chain[j] = chain[parent] + float(np.linalg.norm(model.jointPlacements[j].translation)) + extent[parent]
+    return chain
+
+
+def joint_levers(space: PlanningSpace) -> np.ndarray:
+    """Per active joint (column): an upper bound (m/rad; 1 for a prismatic joint) on how
+    far a unit change of the joint moves any collision geometry or frame it carries (a
+    mimic joint's lever, times its multiplier, adds to the joint it follows)."""
+    model = space.robot.model
+    extent = extents(space)
+    chain = chain_lengths(model, extent)
+    reach = np.zeros(model.njoints)
+    carried = [(int(f.parentJoint), float(np.linalg.norm(f.placement.translation))) for f in model.frames]
+    for obj in space.world.geometry.geometryObjects:
+        shape = obj.geometry
+        shape.computeLocalAABB()
+        far = float(np.linalg.norm(obj.placement.act(np.asarray(shape.aabb_center, dtype=float))))
+        carried.append((int(obj.parentJoint), far + float(shape.aabb_radius)))
+    for joint, far in carried:
+        for j in model.supports[joint]:
+            if j > 0:
+                reach[j] = max(reach[j], chain[joint] - chain[j] + extent[joint] + far)
+    levers = np.zeros(len(space.active_q))
+    for j, (c, scale) in joint_columns(space).items():
+        levers[c] += scale * (1.0 if _prismatic(model, j) else reach[j])
+    return levers
+
+
+def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel, levers: np.ndarray) -> np.ndarray:
+    """Per collision pair of ``geometry`` and active joint: the joint's lever when it moves
+    one body of the pair but not the other, else 0 — so ``pair_levers @ |Δq|`` bounds how
+    much the pair's distance can change (in the frame of their common support, the joints
+    both hang from move them together)."""
+    model = space.robot.model
+    columns = joint_columns(space)
+    moved_by = []  # per geometry: the set of active columns that move it
+    for obj in geometry.geometryObjects:
+        moved_by.append({columns[j][0] for j in model.supports[int(obj.parentJoint)] if j in columns})
+    out = np.zeros((len(geometry.collisionPairs), len(levers)))
+    for p, cp in enumerate(geometry.collisionPairs):
+        for c in moved_by[cp.first] ^ moved_by[cp.second]:
+            out[p, c] = levers[c]
+    return out
+
+
+class ChangeBound:
+    """How much a constraint's distance can change (m or rad) over a straight joint-space
+    segment, for the evaluators whose distance is 1-Lipschitz in what they look at.
+
+    * a joint region: the joints' own change;
+    * a point in a region (both may move): the point's motion in the region's frame. A
+      joint that moves the point and not the frame moves it by at most its lever for the
+      point; one that moves the frame and not the point turns the frame about an axis at
+      most (lever for the frame's origin + |point − origin|) from the point; joints that
+      move both move them together. |point − origin| is bounded along the segment by its
+      values at the ends (:meth:`spread`) and how fast it can change;
+    * an axis in a direction cone: the relative rotation, at most Σ|Δq| over the revolute
+      joints that turn one of the two frames and not the other.
+
+    Other evaluators have no bound (``None``): they are checked at every judge step.
+    """
+
+    def __init__(self, space: PlanningSpace, evaluator) -> None:
+        self.evaluator = evaluator
+        self._joints = evaluator.columns if isinstance(evaluator, JointEvaluator) else None
+        self.bounded = isinstance(evaluator, (JointEvaluator, PositionEvaluator, DirectionConeEvaluator))
+        self.uses_spread = isinstance(evaluator, PositionEvaluator) and evaluator.region_frame.moves
+        if not self.bounded or self._joints is not None:
+            return
+        model = space.robot.model
+        extent = extents(space)
+        chain = chain_lengths(model, extent)
+        columns = joint_columns(space)
+        n = len(space.active_q)
+
+        def carried(att: Attachment) -> tuple[set[int], dict[int, float]]:
+            """The joints that move the attachment's origin and their levers for it."""
+            if att.frame is None:
+                return set(), {}
+            frame = model.frames[att.frame]
+            joint = int(frame.parentJoint)
+            offset = float(np.linalg.norm(frame.placement.translation)) + float(np.linalg.norm(att.local.translation))
+            joints = {j for j in model.supports[joint] if j > 0}
+            return joints, {j: chain[joint] - chain[j] + extent[joint] + offset for j in joints}
+
+        obj = evaluator.obj
+        point_joints, point_levers = carried(obj)
+        frame_joints, frame_levers = carried(evaluator.region_frame)
+        self._point_only = np.zeros(n)  # joints that move the point alone (m/rad)
+        self._frame_only = np.zeros(n)  # joints that move the frame alone: its origin (m/rad)
+        self._frame_turns = np.zeros(n)  # ... and how much they turn it (rad/rad)
+        self._absolute = np.zeros(n)  # how fast |point − origin| can change (m/rad)
+        rotating = isinstance(evaluator, DirectionConeEvaluator)
+        for j, (c, scale) in columns.items():
+            prismatic = _prismatic(model, j)
+            if j in point_joints and j not in frame_joints:
+                self._point_only[c] += scale * (0.0 if prismatic else 1.0) if rotating else scale * (
+                    1.0 if prismatic else point_levers[j])
+            if j in frame_joints and j not in point_joints:
+                if rotating:
+                    self._frame_only[c] += 0.0 if prismatic else scale
+                else:
+                    self._frame_only[c] += scale * (1.0 if prismatic else frame_levers[j])
+                    self._frame_turns[c] += 0.0 if prismatic else scale
+            for levers, joints, other in ((point_levers, point_joints, frame_joints),
+                                          (frame_levers, frame_joints, point_joints)):
+                if j in joints and j not in other:  # joints moving both keep |point − origin|
+                    self._absolute[c] += scale * (1.0 if prismatic else levers[j])
+
+    def spread(self, kin: Kinematics) -> float:
+        """|point − region frame origin| (m) at the last update of ``kin`` (0 when unused)."""
+        if not self.uses_spread:
+            return 0.0
+        e = self.evaluator
+        return float(np.linalg.norm(kin.placement(e.obj).translation - kin.placement(e.region_frame).translation))
+
+    def __call__(self, dq: np.ndarray, spread_a: float = 0.0, spread_b: float = 0.0) -> float:
+        """The bound for a joint change of magnitudes ``dq`` (inf without one), given
+        :meth:`spread` at the two ends."""
+        if not self.bounded:
+            return math.inf
+        if self._joints is not None:
+            return float(dq[self._joints].sum())
+        change = float(dq @ self._point_only) + float(dq @ self._frame_only)
+        if self.uses_spread:
+            farthest = 0.5 * (spread_a + spread_b + float(dq @ self._absolute))
+            change += float(dq @ self._frame_turns) * farthest
+        return change

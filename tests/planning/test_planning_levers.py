@@ -1,0 +1,87 @@
+"""The planner's motion bounds hold: a constraint's distance changes along a straight
+joint segment by no more than its ChangeBound — for a point in a region carried by the
+other arm (both frames move), a direction in a cone, a point in a fixed region — and the
+bound is finite for those, so the path check certifies them instead of stepping."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from stratgraph_cli import resources
+from stratgraph_cli.pipeline import Task
+from stratgraph_cli.planning.evaluation import DirectionConeEvaluator, PositionEvaluator
+from stratgraph_cli.planning.levers import ChangeBound
+from stratgraph_cli.planning.space import PlanningSpace
+
+
+@pytest.fixture(scope="module")
+def pour_in():
+    task = Task.create(resources.strategies_dir() / "pour_in.sg", "kuka-schunk")
+    return PlanningSpace(task.tdcsp, task.robot, task.scene), task
+
+
+def _evaluators(space, task):
+    return [e for s in space.compile_arcs(task.tdcsp).values() for e in s.evaluators]
+
+
+def test_the_pour_in_has_bounded_constraints_on_moving_frames(pour_in):
+    space, task = pour_in
+    kinds = {(type(e).__name__, e.region_frame.moves) for e in _evaluators(space, task)
+             if isinstance(e, (PositionEvaluator, DirectionConeEvaluator))}
+    assert ("PositionEvaluator", True) in kinds  # the bottle over the cup the other hand holds
+    for e in _evaluators(space, task):
+        if isinstance(e, (PositionEvaluator, DirectionConeEvaluator)):
+            assert math.isfinite(ChangeBound(space, e)(np.full(len(space.active_q), 0.01), 0.3, 0.3))
+
+
+def test_no_distance_changes_more_than_its_bound_along_a_segment(pour_in):
+    space, task = pour_in
+    kin = space.kin
+    rng = np.random.default_rng(7)
+    bounds = [(e, ChangeBound(space, e)) for e in _evaluators(space, task)]
+    checked = 0
+    for _ in range(60):
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, 0.15, a.shape), space.lower, space.upper)
+        kin.update(a)
+        start = [(e.distance(kin), bound.spread(kin)) for e, bound in bounds]
+        kin.update(b)
+        end = [bound.spread(kin) for _, bound in bounds]
+        for s in np.linspace(0.0, 1.0, 41)[1:]:
+            kin.update(a + (b - a) * s)
+            for (e, bound), (d_a, spread_a), spread_b in zip(bounds, start, end):
+                if bound.bounded:
+                    assert abs(e.distance(kin) - d_a) <= bound(np.abs(b - a), spread_a, spread_b) + 1e-9, e
+                    checked += 1
+    assert checked > 1000
+
+
+def test_a_point_moves_in_its_moving_region_frame_by_no_more_than_the_bound(pour_in):
+    space, task = pour_in
+    kin = space.kin
+    rng = np.random.default_rng(11)
+    moving = [e for e in _evaluators(space, task) if isinstance(e, PositionEvaluator) and e.region_frame.moves]
+
+    def local(e):  # the constrained point in the region's frame (m)
+        return kin.placement(e.region_frame).actInv(kin.placement(e.obj).translation)
+
+    worst = 0.0
+    for _ in range(60):
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, 0.15, a.shape), space.lower, space.upper)
+        for e in moving:
+            bound = ChangeBound(space, e)
+            kin.update(b)
+            spread_b = bound.spread(kin)
+            kin.update(a)
+            start, spread_a = local(e), bound.spread(kin)
+            limit = bound(np.abs(b - a), spread_a, spread_b)
+            for s in np.linspace(0.0, 1.0, 21)[1:]:
+                kin.update(a + (b - a) * s)
+                moved = float(np.linalg.norm(local(e) - start))
+                assert moved <= limit + 1e-9, e
+                worst = max(worst, moved / limit)
+    assert worst > 0.2  # the bound is not vacuous: some segment moves the point a good part of it
