@@ -16,7 +16,8 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from stratgraph_cli.planning.evaluation import DirectionConeEvaluator, JointEvaluator, PositionEvaluator
+from stratgraph_cli.planning.evaluation import (DirectionConeEvaluator, JointEvaluator, PositionEvaluator,
+                                                RotationCubeEvaluator)
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
 from stratgraph_cli.planning.space import PlanningSpace
 
@@ -118,7 +119,11 @@ class ChangeBound:
       move both move them together. |point − origin| is bounded along the segment by its
       values at the ends (:meth:`spread`) and how fast it can change;
     * an axis in a direction cone: the relative rotation, at most Σ|Δq| over the revolute
-      joints that turn one of the two frames and not the other.
+      joints that turn one of the two frames and not the other;
+    * a rotation vector in a cube: that relative rotation θ times the largest norm of
+      log3's derivative along the segment, (φ/2)/sin(φ/2) at the largest angle φ the
+      relative rotation can reach (bounded from its angles at the ends, :meth:`spread`);
+      none when φ could reach π, where the rotation vector jumps.
 
     Other evaluators have no bound (``None``): they are checked at every judge step.
     """
@@ -126,8 +131,10 @@ class ChangeBound:
     def __init__(self, space: PlanningSpace, evaluator) -> None:
         self.evaluator = evaluator
         self._joints = evaluator.columns if isinstance(evaluator, JointEvaluator) else None
-        self.bounded = isinstance(evaluator, (JointEvaluator, PositionEvaluator, DirectionConeEvaluator))
-        self.uses_spread = isinstance(evaluator, PositionEvaluator) and evaluator.region_frame.moves
+        self.bounded = isinstance(evaluator, (JointEvaluator, PositionEvaluator, DirectionConeEvaluator,
+                                              RotationCubeEvaluator))
+        self._log = isinstance(evaluator, RotationCubeEvaluator)
+        self.uses_spread = self._log or (isinstance(evaluator, PositionEvaluator) and evaluator.region_frame.moves)
         if not self.bounded or self._joints is not None:
             return
         model = space.robot.model
@@ -153,7 +160,7 @@ class ChangeBound:
         self._frame_only = np.zeros(n)  # joints that move the frame alone: its origin (m/rad)
         self._frame_turns = np.zeros(n)  # ... and how much they turn it (rad/rad)
         self._absolute = np.zeros(n)  # how fast |point − origin| can change (m/rad)
-        rotating = isinstance(evaluator, DirectionConeEvaluator)
+        rotating = isinstance(evaluator, (DirectionConeEvaluator, RotationCubeEvaluator))
         for j, (c, scale) in columns.items():
             prismatic = _prismatic(model, j)
             if j in point_joints and j not in frame_joints:
@@ -171,11 +178,15 @@ class ChangeBound:
                     self._absolute[c] += scale * (1.0 if prismatic else levers[j])
 
     def spread(self, kin: Kinematics) -> float:
-        """|point − region frame origin| (m) at the last update of ``kin`` (0 when unused)."""
+        """At the last update of ``kin``: |point − region frame origin| (m) of a point, the
+        relative rotation's angle (rad) of a rotation vector; 0 when unused."""
         if not self.uses_spread:
             return 0.0
         e = self.evaluator
-        return float(np.linalg.norm(kin.placement(e.obj).translation - kin.placement(e.region_frame).translation))
+        a, b = kin.placement(e.obj), kin.placement(e.region_frame)
+        if self._log:
+            return float(np.linalg.norm(pin.log3(b.rotation.T @ a.rotation)))
+        return float(np.linalg.norm(a.translation - b.translation))
 
     def __call__(self, dq: np.ndarray, spread_a: float = 0.0, spread_b: float = 0.0) -> float:
         """The bound for a joint change of magnitudes ``dq`` (inf without one), given
@@ -185,6 +196,11 @@ class ChangeBound:
         if self._joints is not None:
             return float(dq[self._joints].sum())
         change = float(dq @ self._point_only) + float(dq @ self._frame_only)
+        if self._log:
+            widest = 0.5 * (spread_a + spread_b + change)  # the angle along the segment at most
+            if widest >= math.pi - 1e-6:
+                return math.inf
+            return change if widest < 1e-9 else change * (0.5 * widest) / math.sin(0.5 * widest)
         if self.uses_spread:
             farthest = 0.5 * (spread_a + spread_b + float(dq @ self._absolute))
             change += float(dq @ self._frame_turns) * farthest

@@ -22,6 +22,7 @@ region boundaries and obstacles, the same judgement.
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Callable
 
 import numpy as np
@@ -34,6 +35,42 @@ from stratgraph_cli.planning.space import PlanningSpace
 MOTION_STEP = 0.002
 #: Largest rotation (rad) of any frame between two checks.
 ANGLE_STEP = 0.01
+#: Per collision world, per active joints (and the others' values and the limits): what
+#: the check derives from them, kept while the world lives (a scene builds its world once).
+_DERIVED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+class BoundingBalls:
+    """Per geometry of a collision world, a ball around it in its joint's frame: two balls'
+    gap bounds the distance of the pair from below at no narrow-phase cost."""
+
+    def __init__(self, world) -> None:
+        objects = world.geometry.geometryObjects
+        joints = sorted({int(o.parentJoint) for o in objects})
+        slot = {j: k for k, j in enumerate(joints)}
+        centres, radii = [], []
+        for o in objects:
+            shape = o.geometry
+            shape.computeLocalAABB()
+            centres.append(o.placement.act(np.asarray(shape.aabb_center, dtype=float)))
+            radii.append(float(shape.aabb_radius))
+        self._joints = joints
+        self._slot = np.array([slot[int(o.parentJoint)] for o in objects], dtype=int)
+        self._centres = np.array(centres, dtype=float).reshape(-1, 3)
+        self._radii = np.array(radii)
+        pairs = world.geometry.collisionPairs
+        self._first = np.array([cp.first for cp in pairs], dtype=int)
+        self._second = np.array([cp.second for cp in pairs], dtype=int)
+
+    def lower_bounds(self, data: pin.Data, pairs: np.ndarray) -> np.ndarray:
+        """Lower bounds (m) of the distances of ``pairs`` at the joint placements of ``data``."""
+        if not len(pairs):
+            return np.zeros(0)
+        placed = np.array([data.oMi[j].homogeneous for j in self._joints])[self._slot]
+        centres = np.einsum("gij,gj->gi", placed[:, :3, :3], self._centres) + placed[:, :3, 3]
+        first, second = self._first[pairs], self._second[pairs]
+        gap = np.linalg.norm(centres[first] - centres[second], axis=1)
+        return gap - self._radii[first] - self._radii[second]
 
 
 class PathCheck:
@@ -60,17 +97,29 @@ class PathCheck:
         world = self.space.world
         if world is not self._world:
             self._world = world
-            self._levers = joint_levers(self.space)
-            # pairs rigid to each other while the active joints move (fingers of a hand
-            # at rest) keep their distance: only the others bound the clearance
-            self._moving = world.moving(self.space.active_q)
-            rows = pair_levers(self.space, self._moving.geometry, self._levers)
-            self._tree = self._moving.obstacles is not None and bool(self._moving.movers)
-            if self._tree:  # a static obstacle comes no closer than any moving point moves
-                rows = np.vstack((rows, self._levers))
-            self._pair_levers = rows
+            space = self.space
+            inactive = np.delete(space.kin.q_full, space.active_q)
+            key = tuple(np.concatenate((space.active_q, inactive, space.lower, space.upper)).tolist())
+            known = _DERIVED.setdefault(world, {})
+            if key not in known:
+                known[key] = self._derive(world)
+            self._levers, self._moving, self._pair_levers, self._tree, self._balls = known[key]
             self._results = list(self._moving.geometry_data.distanceResults)
-            self._every_pair = np.arange(len(rows))
+            self._every_pair = np.arange(len(self._pair_levers))
+
+    def _derive(self, world) -> tuple:
+        """(levers, the world of the pairs the active joints move, their pair levers,
+        whether an obstacle tree is the last row, its bounding balls) — built once per
+        world and joints."""
+        levers = joint_levers(self.space)
+        # pairs rigid to each other while the active joints move (fingers of a hand
+        # at rest) keep their distance: only the others bound the clearance
+        moving = world.moving(self.space.active_q)
+        rows = pair_levers(self.space, moving.geometry, levers)
+        tree = moving.obstacles is not None and bool(moving.movers)
+        if tree:  # a static obstacle comes no closer than any moving point moves
+            rows = np.vstack((rows, levers))
+        return levers, moving, rows, tree, BoundingBalls(moving)
 
     @property
     def levers(self) -> np.ndarray:
@@ -84,31 +133,41 @@ class PathCheck:
         need = max(float(dq @ self.levers) / MOTION_STEP, float(dq.sum()) / ANGLE_STEP)
         return max(1, math.ceil(need))
 
-    def _pair_distances(self, q: np.ndarray, pairs: np.ndarray) -> np.ndarray:
-        """Distance (m) at active joints ``q`` of the checked pairs ``pairs`` (indices of
-        the moving world's pairs; the one past them is the obstacle tree)."""
+    def _pair_distances(self, q: np.ndarray, pairs: np.ndarray, need: np.ndarray | float = math.inf
+                        ) -> tuple[np.ndarray, np.ndarray]:
+        """(lower bounds (m) of the distances at active joints ``q`` of the checked pairs
+        ``pairs`` — indices of the moving world's pairs, the one past them the obstacle
+        tree —, which of them are measured): a pair whose bounding balls are farther apart
+        than ``need`` (per pair) keeps that bound, the others are measured."""
         world = self._moving
         full = self.space.kin.full(q)
-        own = pairs[pairs < len(self._results)]
-        if 2 * len(own) > len(self._results):  # most pairs: coal's loop over all of them
+        count = len(self._results)
+        own = pairs[pairs < count]
+        pin.forwardKinematics(world.model, world.data, full)
+        found = self._balls.lower_bounds(world.data, own)
+        exact = np.zeros(len(pairs), dtype=bool)
+        vague = np.flatnonzero(found <= (need if np.isscalar(need) else np.asarray(need)[:len(own)]))
+        if 2 * len(vague) > count:  # most pairs: coal's loop over all of them
             pin.computeDistances(world.model, world.data, world.geometry, world.geometry_data, full)
-            found = [self._results[p].min_distance for p in own]
-        else:
-            pin.forwardKinematics(world.model, world.data, full)
+            found[vague] = [self._results[p].min_distance for p in own[vague]]
+        elif len(vague):
             pin.updateGeometryPlacements(world.model, world.data, world.geometry, world.geometry_data)
-            found = [pin.computeDistance(world.geometry, world.geometry_data, int(p)).min_distance for p in own]
+            found[vague] = [pin.computeDistance(world.geometry, world.geometry_data, int(p)).min_distance
+                            for p in own[vague]]
+        exact[vague] = True
         if len(own) < len(pairs):
-            found.append(world.obstacle_clearance())
-        return np.array(found, dtype=float)
+            found = np.append(found, world.obstacle_clearance())
+            exact[-1] = True
+        return found, exact
 
     def _collisions_between(self, a: np.ndarray, b: np.ndarray,
                             known: tuple[np.ndarray, np.ndarray] | None) -> tuple[bool, tuple[np.ndarray, np.ndarray]]:
         """(no collision strictly between the free ends a and b, what is known at b) where
         ``known`` is, at a, (a lower bound (m) of every pair's distance, which of them are
-        measured) — None: all measured here."""
+        measured) — None: bounded here."""
         self._use_world()
         if known is None:
-            known = (self._pair_distances(a, self._every_pair), np.ones(len(self._every_pair), dtype=bool))
+            known = self._pair_distances(a, self._every_pair, -math.inf)
         lower, measured = known
         closing = self._pair_levers @ np.abs(b - a)
         after = lower - closing  # a distance falls by at most its closing
@@ -117,12 +176,12 @@ class PathCheck:
         if near.size == 0:
             return True, (after, measured_after)
         da = lower[near]
-        stale = ~measured[near]
+        db, exact = self._pair_distances(b, near, closing[near] - da)  # a ball bound where it is enough
+        stale = exact & ~measured[near]  # measured at b, only bounded at a: measured there too
         if stale.any():
-            da[stale] = self._pair_distances(a, near[stale])
-        db = self._pair_distances(b, near)
+            da[stale] = self._pair_distances(a, near[stale])[0]
         after[near] = db
-        measured_after[near] = True
+        measured_after[near] = exact
         return self._collision_free(a, b, near, da, db, closing[near]), (after, measured_after)
 
     def _collision_free(self, a: np.ndarray, b: np.ndarray, pairs: np.ndarray, da: np.ndarray, db: np.ndarray,
@@ -140,8 +199,8 @@ class PathCheck:
         self.checks += 1
         if self.space.in_collision(middle):
             return False
-        dm = self._pair_distances(middle, pairs)
         half = 0.5 * closing  # the closing bound is linear in the joint change
+        dm = self._pair_distances(middle, pairs, half - np.minimum(da, db))[0]
         return (self._collision_free(a, middle, pairs, da, dm, half, depth + 1)
                 and self._collision_free(middle, b, pairs, dm, db, half, depth + 1))
 
@@ -221,10 +280,14 @@ class PathCheck:
         is checked under the constraints active inside it (at its middle)."""
         known = None  # the pairs' distances at sample k: lower bounds (m), which are measured
         for k in range(len(times)):
-            fault = self.point_fault(configs[k], evaluators_at(float(times[k])))
+            evaluators = evaluators_at(float(times[k]))
+            # sample k's collision was checked before the segment that ends at it
+            fault = self.point_fault(configs[k], evaluators) if k == 0 else (
+                self._constraint_fault(configs[k], evaluators) if evaluators else None)
             if fault is not None:
                 return f"{fault} at {times[k]:.3f} s", float(times[k])
             if k + 1 < len(times):
+                self.checks += 1
                 if self.space.in_collision(configs[k + 1]):
                     return f"a collision at {times[k + 1]:.3f} s", float(times[k + 1])
                 mid = 0.5 * float(times[k] + times[k + 1])

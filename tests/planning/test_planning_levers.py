@@ -12,7 +12,8 @@ import pytest
 
 from stratgraph_cli import resources
 from stratgraph_cli.pipeline import Task
-from stratgraph_cli.planning.evaluation import DirectionConeEvaluator, PositionEvaluator
+from stratgraph_cli.pipeline import Strategy
+from stratgraph_cli.planning.evaluation import DirectionConeEvaluator, PositionEvaluator, RotationCubeEvaluator
 from stratgraph_cli.planning.levers import ChangeBound
 from stratgraph_cli.planning.space import PlanningSpace
 
@@ -20,6 +21,14 @@ from stratgraph_cli.planning.space import PlanningSpace
 @pytest.fixture(scope="module")
 def pour_in():
     task = Task.create(resources.strategies_dir() / "pour_in.sg", "kuka-schunk")
+    return PlanningSpace(task.tdcsp, task.robot, task.scene), task
+
+
+@pytest.fixture(scope="module")
+def parallel_to_the_axes():
+    """Row D2.1: the hand's rotation vector in a cube (orientation fixed) past a point."""
+    strategy = Strategy.load(resources.strategies_dir() / "d2_bypass.sg", "D2_1")
+    task = Task.create(strategy, "kuka-schunk", resources.scenes_dir() / "d2_table.yaml")
     return PlanningSpace(task.tdcsp, task.robot, task.scene), task
 
 
@@ -37,8 +46,9 @@ def test_the_pour_in_has_bounded_constraints_on_moving_frames(pour_in):
             assert math.isfinite(ChangeBound(space, e)(np.full(len(space.active_q), 0.01), 0.3, 0.3))
 
 
-def test_no_distance_changes_more_than_its_bound_along_a_segment(pour_in):
-    space, task = pour_in
+@pytest.mark.parametrize("problem", ["pour_in", "parallel_to_the_axes"])
+def test_no_distance_changes_more_than_its_bound_along_a_segment(problem, request):
+    space, task = request.getfixturevalue(problem)
     kin = space.kin
     rng = np.random.default_rng(7)
     bounds = [(e, ChangeBound(space, e)) for e in _evaluators(space, task)]
@@ -85,3 +95,13 @@ def test_a_point_moves_in_its_moving_region_frame_by_no_more_than_the_bound(pour
                 assert moved <= limit + 1e-9, e
                 worst = max(worst, moved / limit)
     assert worst > 0.2  # the bound is not vacuous: some segment moves the point a good part of it
+
+
+def test_a_rotation_vector_is_bounded_away_from_a_half_turn(parallel_to_the_axes):
+    space, task = parallel_to_the_axes
+    cube = next(e for e in _evaluators(space, task) if isinstance(e, RotationCubeEvaluator))
+    bound = ChangeBound(space, cube)
+    step = np.full(len(space.active_q), 0.01)
+    assert math.isfinite(bound(step, 0.1, 0.1))
+    assert bound(step, 0.1, 0.1) >= float(step @ bound._point_only)  # (φ/2)/sin(φ/2) ≥ 1
+    assert bound(step, 3.13, 3.14) == math.inf  # the rotation vector may jump at π

@@ -11,10 +11,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from stratgraph_cli import resources
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.pipeline import Strategy, Task
 from stratgraph_cli.planning import plan
-from stratgraph_cli.planning.path_check import MOTION_STEP, PathCheck
+from stratgraph_cli.planning.path_check import MOTION_STEP, BoundingBalls, PathCheck
 from stratgraph_cli.planning.protocol import FAILURES, failure_kind
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.verify import verify_trajectory
@@ -136,3 +137,19 @@ def test_every_failure_kind_is_explained():
     assert set(FAILURES) >= {"no-start-projection", "no-goal-projection", "tree-stalled", "connect-timeout",
                              "time-window-infeasible"}
     assert all(FAILURES.values())
+
+
+def test_bounding_balls_never_overstate_a_pairs_distance():
+    task = Task.create(resources.strategies_dir() / "pour_in.sg", "kuka-schunk")  # two arms, 3847 moving pairs
+    space = PlanningSpace(task.tdcsp, task.robot, task.scene)
+    world = space.world.moving(space.active_q)
+    balls = BoundingBalls(world)
+    pairs = np.arange(len(world.geometry.collisionPairs))
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        full = space.kin.full(space.random_configuration(rng))
+        pin.computeDistances(world.model, world.data, world.geometry, world.geometry_data, full)
+        exact = np.array([r.min_distance for r in world.geometry_data.distanceResults])
+        bound = balls.lower_bounds(world.data, pairs)
+        assert (bound <= exact + 1e-9).all()
+        assert (bound > 0.5 * exact).mean() > 0.3  # and are no vacuous bounds
