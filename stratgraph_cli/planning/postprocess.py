@@ -26,6 +26,8 @@ projected onto that one set, and a phase may get shorter but keeps its C(t).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from stratgraph_cli.planning.node_times import distinct_times, earliest_node_times
@@ -281,6 +283,10 @@ class PathTools:
                 yield None, None, nodes, "the path does not fit its phases at the velocity limits", None
                 continue
             stamps, samples, faulty = self.sample(retimed, path_configs, nodes)
+            if faulty:  # projected samples can lie off the straight motions they were cut from:
+                again = self.retime(stamps, samples, nodes)  # time the samples as they lie
+                if again is not None:
+                    stamps, samples, faulty = self.sample(again, samples, nodes, step=math.inf)
             if faulty:
                 found = (f"{len(faulty)} samples off their constraints or too fast (the first at {faulty[0]:.3f} s)",
                          faulty[0])

@@ -40,7 +40,7 @@ from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.timeline import Timeline
 from stratgraph_cli.planning.tree import Node, Statistics, Tree
-from stratgraph_cli.planning.velocity import SpeedLimit, speed_limits
+from stratgraph_cli.planning.velocity import SLACK, SpeedLimit, speed_limits
 from stratgraph_cli.temporal.problem import TemporalProblem
 
 ADVANCED, REACHED, TRAPPED = "advanced", "reached", "trapped"
@@ -211,10 +211,13 @@ class TDCSPRRT:
         motion = space.motion_time(node.q, q_new)
         if motion > 2.0 * opts.step_time or motion < 1e-6:
             return TRAPPED, index
+        # timed SLACK slower than the joint limits allow, as speed bounds are: the output's
+        # samples between two nodes are projected onto C(t) again and may lie off the line
+        least = motion * SLACK
         for k in arcs:  # speed bounds of the active arcs take more time (kin ends at q_new)
             for limit in self.limits.get(k, ()):
-                motion = max(motion, limit.shortest_time(space.kin, node.q, q_new))
-        t_new = node.time + max(dt, motion)
+                least = max(least, limit.shortest_time(space.kin, node.q, q_new))
+        t_new = node.time + max(dt, least)
         if space.in_collision(q_new) or self._motion_collides(node.q, q_new):
             stats.collisions += 1
             return TRAPPED, index
