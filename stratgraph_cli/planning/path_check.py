@@ -22,6 +22,7 @@ region boundaries and obstacles, the same judgement.
 from __future__ import annotations
 
 import math
+import time as wallclock
 import weakref
 from collections.abc import Callable
 
@@ -38,6 +39,10 @@ ANGLE_STEP = 0.01
 #: Per collision world, per active joints (and the others' values and the limits): what
 #: the check derives from them, kept while the world lives (a scene builds its world once).
 _DERIVED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+class CheckTimeout(Exception):
+    """The deadline passed while a path was being checked."""
 
 
 class BoundingBalls:
@@ -273,11 +278,12 @@ class PathCheck:
             return "a collision"
         return self._constraint_fault(q, evaluators) if evaluators else None
 
-    def path_fault(self, times: np.ndarray, configs: np.ndarray,
-                   evaluators_at: Callable[[float], tuple]) -> tuple[str, float] | None:
+    def path_fault(self, times: np.ndarray, configs: np.ndarray, evaluators_at: Callable[[float], tuple],
+                   deadline: float | None = None) -> tuple[str, float] | None:
         """(why, when: s) of the first fault of the sampled path (times s, active-joint
         rows, linear in between), or None when it is valid. A segment between two samples
-        is checked under the constraints active inside it (at its middle)."""
+        is checked under the constraints active inside it (at its middle). Raises
+        :class:`CheckTimeout` once ``time.monotonic()`` passes ``deadline``."""
         known = None  # the pairs' distances at sample k: lower bounds (m), which are measured
         for k in range(len(times)):
             evaluators = evaluators_at(float(times[k]))
@@ -286,6 +292,8 @@ class PathCheck:
                 self._constraint_fault(configs[k], evaluators) if evaluators else None)
             if fault is not None:
                 return f"{fault} at {times[k]:.3f} s", float(times[k])
+            if deadline is not None and wallclock.monotonic() > deadline:
+                raise CheckTimeout(f"the check of a {times[-1] - times[0]:.2f} s path was at {times[k]:.3f} s")
             if k + 1 < len(times):
                 self.checks += 1
                 if self.space.in_collision(configs[k + 1]):

@@ -29,7 +29,7 @@ from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.planning.acceptance import Gate
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.options import Options
-from stratgraph_cli.planning.path_check import PathCheck
+from stratgraph_cli.planning.path_check import CheckTimeout, PathCheck
 from stratgraph_cli.planning.protocol import SearchFailed
 from stratgraph_cli.planning.rrt import TDCSPRRT
 from stratgraph_cli.planning.space import PlanningSpace
@@ -138,16 +138,24 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
         tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits,
                           check)
         segment = None
-        for stamps, samples, nodes, fault, segment in tools.candidates(times, configs, assignment, search.problem,
-                                                                       piece.start, options.speed_share, rng):
-            if fault is None and gate is not None:
-                fault = gate(piece, space.robot, space.scene, stamps, _full(space, samples), _node_names(nodes))
-                if fault is not None:
-                    last_refutation = fault
-            if fault is None:
-                return PieceResult(piece, stamps, samples, nodes, iterations,
-                                   (len(search.trees[0]), len(search.trees[1])))
-            last_fault = fault
+        try:
+            for stamps, samples, nodes, fault, segment in tools.candidates(
+                    times, configs, assignment, search.problem, piece.start, options.speed_share, rng, deadline):
+                if fault is None and gate is not None:
+                    fault = gate(piece, space.robot, space.scene, stamps, _full(space, samples), _node_names(nodes))
+                    if fault is not None:
+                        last_refutation = fault
+                if fault is None:
+                    return PieceResult(piece, stamps, samples, nodes, iterations,
+                                       (len(search.trees[0]), len(search.trees[1])))
+                last_fault = fault
+        except CheckTimeout as late:
+            why = f"a path was found, but the timeout passed while it was checked ({late})"
+            if rejected:  # the paths before were refused: that is why the time ran out
+                why = (f"{rejected} paths found failed the check of their samples ({last_fault})"
+                       f"{f' (verify: {last_refutation})' if last_refutation else ''}; then {why}")
+            raise SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
+                               f"within the timeout: {why}", why, "path-refuted" if rejected else "check-timeout") from None
         rejected += 1
         # the searched path itself failed the check: drop the edge at fault and go on with
         # the same trees; otherwise (only the gate refuted it) search afresh

@@ -27,6 +27,7 @@ projected onto that one set, and a phase may get shorter but keeps its C(t).
 from __future__ import annotations
 
 import math
+import time as wallclock
 
 import numpy as np
 
@@ -99,18 +100,19 @@ class PathTools:
         return [(a, b) for a, b in zip(cuts, cuts[1:]) if b > a]
 
     def shortcut(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
-                 rng: np.random.Generator, attempts: int = 60, patience: int = 5, resolution: float = 0.08):
+                 rng: np.random.Generator, attempts: int = 60, patience: int = 5, resolution: float = 0.08,
+                 deadline: float | None = None):
         """Shortened path (times, configs) with the same node times; see the module doc.
 
         Random pairs of waypoints within a phase, at most ``attempts`` in all, stopping
-        after ``patience`` failures in a row.
+        after ``patience`` failures in a row or when ``time.monotonic()`` passes ``deadline``.
         """
         times = list(times)
         configs = list(configs)
         failures = 0
         for _ in range(attempts):
             phases = [(a, b) for a, b in self.phases(np.array(times), assignment) if b - a >= 2]
-            if not phases or failures >= patience:
+            if not phases or failures >= patience or (deadline is not None and wallclock.monotonic() > deadline):
                 break
             a, b = phases[int(rng.integers(len(phases)))]
             i = int(rng.integers(a, b - 1))
@@ -261,7 +263,8 @@ class PathTools:
         return stamps, out, faulty
 
     def candidates(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
-                   problem: TemporalProblem, start: str, share: float, rng: np.random.Generator):
+                   problem: TemporalProblem, start: str, share: float, rng: np.random.Generator,
+                   deadline: float | None = None):
         """Sampled versions of a searched path, most processed first: shortcut and
         compressed, compressed only, the search's own node times (each re-timed and
         sampled). Yields (sample times, configurations, node times, fault, segment):
@@ -270,8 +273,9 @@ class PathTools:
         last, unshortened candidate ``segment`` is the waypoint k of the searched path
         whose motion to waypoint k + 1 holds the fault (else None). A step that fails
         leaves the less processed path, so processing never turns a valid path into an
-        invalid one."""
-        short_times, short_configs = self.shortcut(times, configs, assignment, rng)
+        invalid one. Past ``deadline`` (``time.monotonic()``) the shortcut stops and the
+        check raises :class:`~stratgraph_cli.planning.path_check.CheckTimeout`."""
+        short_times, short_configs = self.shortcut(times, configs, assignment, rng, deadline=deadline)
         shortened = len(short_times) != len(times) or not np.array_equal(short_configs, configs)
         tried = [(short_times, short_configs, share)] if shortened else []
         tried += [(times, configs, share)] if share > 0.0 else []
@@ -292,7 +296,7 @@ class PathTools:
                          faulty[0])
             else:
                 found = self.check.path_fault(stamps, samples,
-                                              lambda t, nodes=nodes: self._evaluators(self.active(nodes, t)))
+                                              lambda t, nodes=nodes: self._evaluators(self.active(nodes, t)), deadline)
             if found is None:
                 yield stamps, samples, nodes, None, None
                 continue

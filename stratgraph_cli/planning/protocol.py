@@ -44,6 +44,8 @@ FAILURES = {
     "time-window-infeasible": "the start's time window is empty, or every path found had no node times "
                               "meeting the temporal constraints",
     "path-refuted": "paths were found, but none passed the check at the judge's resolution or the gate",
+    "check-timeout": "a path was found, but the timeout passed while it was shortcut and checked at the "
+                     "judge's resolution",
     "iteration-budget": "a piece after the first ran out of its iterations and backtracking did not help",
 }
 

@@ -5,6 +5,7 @@ valid path into an invalid one), and every failure names its kind."""
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ from stratgraph_cli import resources
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.pipeline import Strategy, Task
 from stratgraph_cli.planning import plan
-from stratgraph_cli.planning.path_check import MOTION_STEP, BoundingBalls, PathCheck
+from stratgraph_cli.planning.path_check import MOTION_STEP, BoundingBalls, CheckTimeout, PathCheck
 from stratgraph_cli.planning.protocol import FAILURES, failure_kind
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.verify import verify_trajectory
@@ -153,3 +154,29 @@ def test_bounding_balls_never_overstate_a_pairs_distance():
         bound = balls.lower_bounds(world.data, pairs)
         assert (bound <= exact + 1e-9).all()
         assert (bound > 0.5 * exact).mean() > 0.3  # and are no vacuous bounds
+
+
+def test_the_check_stops_at_its_deadline(check):
+    space = check.space
+    q = space.start.copy()
+    bent = q.copy()
+    bent[3] += 0.3
+    times = np.linspace(0.0, 1.0, 50)
+    path = q + np.outer(np.sin(np.pi * times), bent - q)
+    with pytest.raises(CheckTimeout):
+        check.path_fault(times, path, lambda t: (), deadline=time.monotonic() - 1.0)
+    assert check.path_fault(times, path, lambda t: (), deadline=time.monotonic() + 60.0) is None
+
+
+def test_a_plan_whose_check_outlasts_the_timeout_fails_as_check_timeout(slab_wall, monkeypatch):
+    # the search is quick here; the check then finds the clock past the deadline
+    started = time.monotonic()
+    real = PathCheck.path_fault
+
+    def late(self, times, configs, evaluators_at, deadline=None):
+        return real(self, times, configs, evaluators_at, deadline=started)  # as if the deadline had passed
+    monkeypatch.setattr(PathCheck, "path_fault", late)
+    with pytest.raises(PlanningFailed) as failed:
+        plan(slab_wall.tdcsp, slab_wall.robot, slab_wall.scene, seed=1, timeout=60, pieces=slab_wall.pieces)
+    assert failure_kind(failed.value) == "check-timeout"
+    assert "timeout passed while it was checked" in str(failed.value)
