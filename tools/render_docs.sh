@@ -4,4 +4,4 @@
 set -eu
 cd "$(dirname "$0")/.."
 PYTHON="${PYTHON:-python3}"
-"$PYTHON" -m stratgraph_cli render library/strategies/pour_in.sg --strategy PourIn --layout tb -o docs/pour_in.svg
+"$PYTHON" -m stratgraph_cli render library/strategies/pour_in.sg -n PourIn --layout tb -o docs/pour_in.svg

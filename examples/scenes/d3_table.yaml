@@ -1,11 +1,13 @@
 # §VIII-D3 on the kuka-schunk: motions on a table. A box held by the right hand H1
 # just above the table top moves to a target parallel to a coordinate axis, bypassing
-# an area; a book stack and a vase stand on the table; the left arm rests at home.
+# an area; the area is an obstacle (a stack of coasters 8 cm high, inside x 0.68-0.87 m,
+# y -0.28 to -0.13 m), a book stack and a vase stand on the table; the left arm rests at home.
 robot: kuka-schunk
 objects:
   table: {type: Table, pose: {xyz: [0.85, 0.0, 0.0], rpy: [0.0, 0.0, 1.5707963267948966]}}
   box: {type: Box, held_by: H1, grasp: {xyz: [0.0, -0.04, 0.0], rpy: [-1.5707963267948966, 0.0, 0.0]}}
 obstacles:
+  - {name: area, shape: box, size: [0.08, 0.07, 0.08], pose: {xyz: [0.775, -0.225, 0.79]}}
   - {name: books, shape: box, size: [0.2, 0.15, 0.12], pose: {xyz: [0.95, -0.35, 0.81]}}
   - {name: vase, shape: cylinder, size: [0.05, 0.3], pose: {xyz: [1.1, 0.1, 0.9]}}
 start:   # the box upright 4 cm above the table top; G1 closed around it, H2 and G2 at home
