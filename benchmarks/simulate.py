@@ -1,12 +1,17 @@
 """Row C for real, and the simulation's speed: the force grasp executed in MuJoCo under perturbation.
 
-    python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 2] [--perturb object=box,range=20mm]
-                                  [--strategy force_grasp.sg] [--judge] [--markdown docs/bench/simulate.md]
+    python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 1] [--perturb object=box,range=20mm]
+                                  [--strategy force_grasp_barrett.sg] [--plan-seed 100] [--trial-seed 1000]
+                                  [--margin 3] [--judge] [--markdown docs/bench/simulate.md]
 
-Row C: the strategy is planned with ``--plans`` planner seeds (reporting seeds 100, 101,
-…; seeds 0-9 were the ones looked at while the executor was written), each plan executed
-``--trials`` times on the ur5-barrett with the box's position perturbed as ``--perturb``
-says (default: uniformly in ±20 mm along x and y; trial seeds 1000, 1001, …). Reported: the executor's success
+Row C: the strategy is planned with ``--plans`` planner seeds (from ``--plan-seed``) on
+the ur5-barrett's scene, its regions drawn in by ``--margin`` mm and degrees
+(:func:`stratgraph_cli.execute.margin.inset`: room for the arm's tracking error), each plan
+executed ``--trials`` times with the box's position perturbed as ``--perturb`` says
+(default: uniformly in ±20 mm along x and y; trial seeds from ``--trial-seed``) in the
+same scene with the hand allowed to touch the table (what the force condition feels;
+:func:`stratgraph_cli.execute.contact.touchable`), monitored and judged on the strategy as
+written. Reported: the executor's success
 (the strategy's target reached within its time windows), how often the contact-triggered
 arc fired (and whether in every success), verify's verdicts of the recordings (the
 independent judge; ``--judge``), the failures' reasons.
@@ -21,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import platform
 import tempfile
 import time
@@ -30,6 +36,8 @@ from stratgraph_cli import resources
 from stratgraph_cli.bench import LocalExecutor
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.execute import TrialJob, parse_perturbation, run_trials, summarise
+from stratgraph_cli.execute.contact import touchable
+from stratgraph_cli.execute.margin import inset
 from stratgraph_cli.files import write_atomic
 from stratgraph_cli.formats.trajectory import save_trajectory
 from stratgraph_cli.pipeline import Task
@@ -39,13 +47,30 @@ PLAN_SEEDS = 100
 TRIAL_SEEDS = 1000
 
 
+def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval (95 %) of a success rate."""
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
+def _percent(interval: tuple[float, float]) -> str:
+    return f"[{100 * interval[0]:.1f}, {100 * interval[1]:.1f}] %"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--plans", type=int, default=10)
     parser.add_argument("--trials", type=int, default=10, help="trials per plan")
-    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--plan-seed", type=int, default=PLAN_SEEDS)
+    parser.add_argument("--trial-seed", type=int, default=TRIAL_SEEDS)
+    parser.add_argument("--margin", type=float, default=3.0, help="planning margin, mm and degrees")
     parser.add_argument("--perturb", default="object=box,range=20mm", help="as stratgraph simulate --perturb")
-    parser.add_argument("--strategy", default="force_grasp.sg")
+    parser.add_argument("--strategy", default="force_grasp_barrett.sg")
     parser.add_argument("--judge", action="store_true", help="verify every trial's recording")
     parser.add_argument("--markdown", type=Path)
     parser.add_argument("--json", type=Path)
@@ -55,19 +80,22 @@ def main() -> None:
     task = Task.create(strategy, "ur5-barrett")
     perturbation = parse_perturbation(args.perturb)
     folder = Path(tempfile.mkdtemp(prefix="simulate-bench-"))
+    scene = touchable(task.scene.path, {"table": ["G1"]}, folder / "force_grasp_contact.yaml")
+    margin, angle = args.margin / 1000.0, math.radians(args.margin)
+    planned_tdcsp, pieces = inset(task.tdcsp, margin, angle), [inset(p, margin, angle) for p in task.pieces]
     jobs, unplanned = [], []
     planning_started = time.perf_counter()
     for k in range(args.plans):
-        seed = PLAN_SEEDS + k
+        seed = args.plan_seed + k
         try:
-            trajectory = plan(task.tdcsp, task.robot, task.scene, seed=seed, timeout=120.0, pieces=task.pieces)
+            trajectory = plan(planned_tdcsp, task.robot, task.scene, seed=seed, timeout=120.0, pieces=pieces)
         except PlanningFailed as exc:
             unplanned.append((seed, str(exc)))
             continue
         path = folder / f"plan_{seed}.traj.json"
         save_trajectory(trajectory, path)
-        jobs += [TrialJob(str(strategy), None, "ur5-barrett", str(task.scene.path), str(path), (perturbation,),
-                          TRIAL_SEEDS + k * args.trials + j, None, 600.0, args.judge)
+        jobs += [TrialJob(str(strategy), None, "ur5-barrett", str(scene), str(path), (perturbation,),
+                          args.trial_seed + k * args.trials + j, None, 600.0, args.judge)
                  for j in range(args.trials)]
     planning_time = time.perf_counter() - planning_started
     started = time.perf_counter()
@@ -81,25 +109,39 @@ def main() -> None:
         f"# Row C in simulation: {task.tdcsp.strategy} on ur5-barrett, perturbed: {perturbation.describe()}",
         "",
         f"`python benchmarks/simulate.py --plans {args.plans} --trials {args.trials} --perturb {args.perturb}"
-        f"{' --judge' if args.judge else ''}` on {platform.machine()} ({platform.python_version()}), "
-        f"{args.jobs} worker(s); plan seeds {PLAN_SEEDS}-{PLAN_SEEDS + args.plans - 1}, "
-        f"trial seeds from {TRIAL_SEEDS}.",
+        f" --strategy {args.strategy} --plan-seed {args.plan_seed} --trial-seed {args.trial_seed}"
+        f" --margin {args.margin:g}{' --judge' if args.judge else ''} --jobs {args.jobs}` on {platform.machine()} "
+        f"(Python {platform.python_version()}); plan seeds {args.plan_seed}-{args.plan_seed + args.plans - 1}, "
+        f"trial seeds {args.trial_seed}-{args.trial_seed + args.plans * args.trials - 1}.",
         "",
         "| measure | value |",
         "|---|---|",
         f"| trials | {summary.trials} ({len(per_plan)} plans; {len(unplanned)} planner seed(s) found no plan) |",
         f"| success (target reached in time) | {summary.successes}/{summary.trials} "
-        f"({100 * summary.success_rate:.1f} %) |",
+        f"({100 * summary.success_rate:.1f} %; Wilson 95 % {_percent(wilson(summary.successes, summary.trials))}) |",
     ]
+    if summary.verdicts:
+        both = sum(1 for r in results if r.success and r.verdict == "consistent")
+        agree = sum(1 for r in results if r.success == (r.verdict == "consistent"))
+        lines.append(f"| success and verify consistent | {both}/{summary.trials} ({100 * both / summary.trials:.1f} %; "
+                     f"Wilson 95 % {_percent(wilson(both, summary.trials))}) |")
+        lines.append(f"| verify's verdict = the executor's | {agree}/{summary.trials} |")
     for arc, count in sorted(summary.firings.items()):
         lines.append(f"| `{arc}` fired | {count} trial(s); in every success: "
                      f"{'yes' if summary.fired_in_every_success[arc] else 'no'} |")
     successes_fired = sum(1 for r in results if r.success and r.firings)
+    refuted: dict[str, int] = {}
+    for r in results:
+        if r.refuted_by:
+            kind = r.refuted_by.split(":")[0] + ": " + r.refuted_by.split(":")[1].split(" at ")[0].strip()
+            refuted[kind] = refuted.get(kind, 0) + 1
     lines.append(f"| successes in which a conditional arc fired | {successes_fired}/{summary.successes} |")
     for reason, count in sorted(summary.failures.items(), key=lambda item: -item[1]):
         lines.append(f"| failed: {reason} | {count} |")
     for verdict, count in sorted(summary.verdicts.items()):
         lines.append(f"| verify: {verdict} | {count} |")
+    for kind, count in sorted(refuted.items(), key=lambda item: -item[1]):
+        lines.append(f"| verify's first issue: {kind} | {count} |")
     lines += [
         f"| simulated | {summary.sim_time:.1f} s |",
         f"| control loop, wall | {summary.wall_time:.1f} s ({summary.real_time_factor:.1f}x real time) |",

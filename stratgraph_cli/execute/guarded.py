@@ -2,7 +2,9 @@
 took it, slowly, until a condition of a conditional arc holds.
 
 The direction is the tip's displacement over the arc (world frame, from its position at
-the arc's start to its planned end) of the arm whose tip moved most; the tip moves along
+the arc's start to its planned end) of the arm whose tip moved most — or, when the arc
+holds that tip in a cylinder (``guide``: the cylinder's axis, world frame), along that
+axis the way the displacement went, so that the move stays inside it; the tip moves along
 it at :data:`GUARDED_TIP_SPEED` with its orientation held (joint velocities by damped
 least squares on the arm's Jacobian, re-linearised every control step). An arc along
 which no tip moved goes on in joint space: the arc's last joint velocity, its fastest
@@ -23,7 +25,7 @@ class GuardedMove:
     """Joint targets (full configuration) of a guarded move that starts from ``q_end``, the
     planned end of the arc that ``path`` follows from ``t_start`` to ``t_end`` (s)."""
 
-    def __init__(self, robot, path, t_start: float, t_end: float) -> None:
+    def __init__(self, robot, path, t_start: float, t_end: float, guide: np.ndarray | None = None) -> None:
         self.robot = robot
         self.target = np.array(path.reference(t_end), dtype=float)
         start = path.reference(t_start)
@@ -34,6 +36,8 @@ class GuardedMove:
             moved = robot.frame_position(m.tip_id, self.target) - robot.frame_position(m.tip_id, start)
             if np.linalg.norm(moved) > best:
                 best, self.arm, self.direction = float(np.linalg.norm(moved)), m, moved / np.linalg.norm(moved)
+        if self.direction is not None and guide is not None and abs(float(self.direction @ guide)) > 0.5:
+            self.direction = np.sign(float(self.direction @ guide)) * np.asarray(guide, dtype=float)
         velocity = path.velocity_before(t_end)
         self.joint_velocity = velocity * min(1.0, GUARDED_JOINT_SPEED / max(float(np.max(np.abs(velocity))), 1e-9))
 

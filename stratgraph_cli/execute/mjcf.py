@@ -9,12 +9,14 @@ name tables a controller and a monitor need (:class:`SimModel`):
   as capsules (the planner's collision shapes), extra robot.yaml frames as sites; mimic
   joints (coupled fingers) follow their joint through an equality constraint;
 - one position actuator per non-mimic joint, its force bounded by the URDF's effort
-  limit and its target by the joint's position limits (velocity limits are the
+  limit and its target by the joint's position limits; a hand's joints damped as geared
+  drives (the effort limit over the velocity limit: at full effort a finger moves at its
+  velocity limit at most, so one slipping off an object does not snap shut) (velocity limits are the
   controller's: it never commands a reference faster than the URDF allows); robot
   links are gravity-compensated (as a real arm controller does);
 - a force/torque sensor at the site of every ``wrench`` sensor of the robot.yaml;
 - every scene object with its knowledge-base primitives: an object the strategy may move
-  (bound to a parameter, held, or with ``allow_contact``) is a free body with its mass
+  (bound to a parameter, or held) is a free body with its mass
   (``properties.mass``, kg) and friction (``properties.friction``), held in a hand only by
   contact and friction; the others and the obstacles are static.
 
@@ -40,7 +42,17 @@ DEFAULT_FRICTION = (1.0, 0.005, 0.0001)
 #: Density (kg/m³) of an object whose type gives no mass.
 DEFAULT_DENSITY = 500.0
 #: Position error (rad or m) at which an actuator reaches its effort limit: kp = effort / this.
-FULL_EFFORT_ERROR = 0.05
+FULL_EFFORT_ERROR = 0.01
+#: rad (or m): a joint's limit constraint acts from this far inside the limit (MuJoCo's
+#: limits are soft: one acting only at the limit is overrun by a few µrad)
+LIMIT_MARGIN = 0.002
+#: Iterations of MuJoCo's noslip solver per step (no creep of a held object)
+NOSLIP_ITERATIONS = 4
+#: Fraction of its effort limit a hand's joint exerts at most (a grip that holds a light
+#: object without squeezing it out of the hand)
+HAND_EFFORT = 0.4
+#: Joint damping (N·m·s/rad) at least; a joint's damping is its effort limit over its velocity limit.
+MIN_DAMPING = 0.5
 #: Collision bits: robot geoms collide with the world, not with each other.
 ROBOT_CONTYPE, ROBOT_CONAFFINITY = 1, 2
 WORLD_CONTYPE, WORLD_CONAFFINITY = 2, 3
@@ -120,15 +132,22 @@ def _add_robot(mujoco, spec, robot, mimics) -> None:
             geom.condim = 4
             if body.name in capsules and geom.type == mujoco.mjtGeom.mjGEOM_CYLINDER:
                 geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+    efforts = _efforts(robot)
+    hands = {robot.joint_names[k] for m in robot.manipulators.values() if not m.is_arm for k in m.q_indices}
+    speeds = {name: float(v) for name, v in zip(robot.joint_names, robot.velocity_limits) if name in hands}
     for joint in spec.joints:
         joint.armature = 0.01
-        joint.damping = np.array([0.5, 0.0, 0.0])
+        joint.margin = LIMIT_MARGIN  # the soft limit pushes back from just inside it, not past it
+        # a hand's joint is geared: at its effort limit it moves no faster than its velocity limit
+        speed = speeds.get(joint.name, float("inf"))
+        effort = efforts.get(joint.name) or 10.0
+        damping = max(MIN_DAMPING, effort / speed) if np.isfinite(speed) and speed > 0 else MIN_DAMPING
+        joint.damping = np.array([damping, 0.0, 0.0])
     for name, (followed, multiplier, offset) in mimics.items():
         eq = spec.add_equality()
         eq.type = mujoco.mjtEq.mjEQ_JOINT
         eq.name1, eq.name2 = name, followed
         eq.data[:5] = [offset, multiplier, 0.0, 0.0, 0.0]
-    efforts = _efforts(robot)
     for k, name in enumerate(robot.joint_names):
         effort = efforts.get(name) or 10.0
         kp = effort / FULL_EFFORT_ERROR
@@ -138,7 +157,8 @@ def _add_robot(mujoco, spec, robot, mimics) -> None:
         act.trntype = mujoco.mjtTrn.mjTRN_JOINT
         act.set_to_position(kp=kp, dampratio=1.0)
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        act.forcerange = [-effort, effort]
+        grip = HAND_EFFORT if name in hands else 1.0
+        act.forcerange = [-grip * effort, grip * effort]
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.ctrlrange = [float(robot.lower[k]), float(robot.upper[k])] if np.isfinite(robot.lower[k]) else [-1e3, 1e3]
 
@@ -203,9 +223,10 @@ def _add_geom(mujoco, body, name: str, shape: str, size, pose: Pose, friction, s
 
 
 def movable_objects(scene, bound: set[str]) -> set[str]:
-    """The scene objects that are free bodies: bound to a strategy parameter, held, or
-    touchable by a manipulator."""
-    return {name for name, obj in scene.objects.items() if name in bound or obj.held_by or obj.allow_contact}
+    """The scene objects that are free bodies: bound to a strategy parameter or held. An
+    object a manipulator may only touch (``allow_contact``, e.g. the table a hand presses
+    on) stays where it is."""
+    return {name for name, obj in scene.objects.items() if name in bound or obj.held_by}
 
 
 def _add_objects(mujoco, spec, robot, scene, bound: set[str], overrides: dict[str, ObjectOverride], q0) -> None:
@@ -279,6 +300,9 @@ def build_model(robot, scene, bound: set[str] = frozenset(), overrides: dict[str
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
+    # MuJoCo's soft contacts let a held object creep in the fingers; the noslip
+    # post-solver removes that drift (its documented use: grasping)
+    spec.option.noslip_iterations = NOSLIP_ITERATIONS
     _add_robot(mujoco, spec, robot, mimics)
     _add_frames(spec, robot)
     _add_objects(mujoco, spec, robot, scene, set(bound), overrides or {}, scene.start if q0 is None else q0)

@@ -146,8 +146,9 @@ class Monitor:
         self._arcs: dict[str, list[_Check]] = {}
         self._nodes: dict[str, list[_Check]] = {}
         for arc in tdcsp.arcs:
-            if arc.node is not None:
+            if arc.node is not None:  # a node's constraints: they hold at its instant, not along an arc
                 self._nodes[arc.node] = [_Check(d, robot, scene, bindings) for d in arc.constraints]
+                continue
             node = arc.source[:-len(SPLIT_SUFFIX)] if arc.source.endswith(SPLIT_SUFFIX) else arc.source
             self._arcs.setdefault(node, []).extend(_Check(d, robot, scene, bindings) for d in arc.constraints)
 
@@ -167,6 +168,24 @@ class Monitor:
     def conditions_from(self, node: str) -> list[Condition]:
         """The conditional arcs leaving ``node``, highest priority first."""
         return [w.condition for w in self._ranked(node)]
+
+    def condition_targets(self, node: str) -> set[str]:
+        """The nodes that conditional arcs leaving ``node`` enter: the executor enters them when
+        a condition holds, never by reaching their constraints along the plan (the plan's
+        unconditional arc to such a node is the planner's model of the sensed event)."""
+        return {w.condition.target for w in self._conditional.get(node, [])}
+
+    def guide(self, node: str, state: SensedState) -> np.ndarray | None:
+        """The world direction of the axis of a cylinder in which an arc leaving ``node`` holds
+        an arm's tip (the way a guarded move from ``node`` keeps inside it), or None."""
+        for check in self._arcs.get(node, []):
+            c = check.constraint
+            subject = c.obj.subject
+            if (c.obj.quantity is Quantity.POSITION and c.obj.frame is None and c.region.kind is RegionKind.CYLINDER
+                    and is_manipulator(subject) and subject in self.robot.manipulators
+                    and self.robot.manipulators[subject].is_arm):
+                return check._region_frame(state)[:3, 2]
+        return None
 
     def _ranked(self, node: str) -> list[_Conditional]:
         return sorted(self._conditional.get(node, []), key=lambda w: (-w.condition.priority, w.order))

@@ -51,8 +51,10 @@ def scene_as_simulated(scene, execution, path: str | os.PathLike) -> Path:
 
 
 def pick_ups(task, execution) -> list[PickUp]:
-    """Objects the execution lifted: the time each rose :data:`LIFTED` above its first sensed
-    height, by the hand whose tip was nearest, at its pose in that tip's frame then."""
+    """Objects the execution lifted: the first time each had risen :data:`LIFTED` above its
+    first sensed height and touched nothing but the robot (off its support: a box the
+    fingers tilt up at one side is not picked up yet), by the hand whose tip was nearest, at
+    its pose in that tip's frame then."""
     robot, samples = task.robot, execution.samples
     hands = [m for m in robot.manipulators.values() if m.fingertips and m.tip_id >= 0]
     out = []
@@ -60,7 +62,8 @@ def pick_ups(task, execution) -> list[PickUp]:
         if not hands or not poses or task.scene.objects[name].held_by is not None:
             continue
         heights = np.array([m[2, 3] for m in poses])
-        lifted = np.flatnonzero(heights > heights[0] + LIFTED)
+        free = np.logical_not(samples.supported.get(name, [False] * len(poses)))
+        lifted = np.flatnonzero((heights > heights[0] + LIFTED) & free)
         if len(lifted) == 0:
             continue
         k = int(lifted[0])

@@ -32,22 +32,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from stratgraph_cli.execute.anchor import anchored, displacement
 from stratgraph_cli.execute.guarded import GuardedMove
 from stratgraph_cli.execute.mjcf import TIMESTEP, ObjectOverride, build_model
 from stratgraph_cli.execute.monitor import Firing, Monitor
+from stratgraph_cli.execute.paths import Path, ahead, branch_path, full_path, retimed, squeezes, with_dwells
 from stratgraph_cli.execute.sensing import Senses
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
-from stratgraph_cli.world.phases import full_configurations
 
 CONTROL_PERIOD = 0.004  #: s (250 Hz): the controller's and the monitor's rate
 RECORD_PERIOD = 0.02  #: s (50 Hz)
-TRANSITION_SPEED = 0.5  #: fraction of each joint's velocity limit used to join a branch
-MIN_TRANSITION = 0.05  #: s
 SETTLE = 0.2  #: s of holding the start before the plan starts (objects come to rest)
 VELOCITY_MARGIN = 0.9  #: fraction of the URDF velocity limits the commanded targets move at, at most
-SQUEEZE = 0.4  #: rad (or m): how far past the planned closure a grasping hand's joints are commanded
-SQUEEZE_RAMP = 0.2  #: s: the squeeze builds up over this before the pick-up
-GRIP_DWELL = 0.3  #: s the hand holds still at a pick-up while its grip force builds up
+LIMIT_INSIDE = 5e-3  #: rad (or m): how far inside its limits a joint's target stays
 
 
 @dataclass(frozen=True)
@@ -73,8 +70,12 @@ class Samples:
     forces: dict[str, list[np.ndarray]] = field(default_factory=dict)
     torques: dict[str, list[np.ndarray]] = field(default_factory=dict)
     objects: dict[str, list[np.ndarray]] = field(default_factory=dict)
+    reference: list[np.ndarray] = field(default_factory=list)  #: the controller's joint targets then
+    supported: dict[str, list[bool]] = field(default_factory=dict)  #: object → touching anything but the robot
 
-    def add(self, state) -> None:
+    def add(self, state, reference: np.ndarray | None = None) -> None:
+        if reference is not None:
+            self.reference.append(reference.copy())
         self.times.append(state.t)
         self.q.append(state.q)
         for name, f in state.forces.items():
@@ -82,6 +83,7 @@ class Samples:
             self.torques.setdefault(name, []).append(state.torques[name])
         for name, m in state.objects.items():
             self.objects.setdefault(name, []).append(m)
+            self.supported.setdefault(name, []).append(state.supported.get(name, True))
 
 
 @dataclass
@@ -104,51 +106,6 @@ class Execution:
         return self.sim_time / self.wall_time if self.wall_time > 0 else float("inf")
 
 
-class _Path:
-    """A path to track: absolute times (s), full configurations, node schedule."""
-
-    def __init__(self, times, configs, node_times: dict[str, float], order: tuple[str, ...], label: str,
-                 squeezes: list[tuple[float, np.ndarray]] = ()) -> None:
-        self.times = np.asarray(times, dtype=float)
-        self.configs = np.asarray(configs, dtype=float)
-        rank = {v: k for k, v in enumerate(order)}
-        self.schedule = sorted(node_times.items(), key=lambda item: (item[1], rank.get(item[0], 0)))
-        self.label = label
-        self.squeezes = list(squeezes)
-
-    def reference(self, t: float) -> np.ndarray:
-        """The planned configuration at ``t``, grasping hands squeezed past their closure."""
-        out = self._planned(t)
-        for since, offset in self.squeezes:
-            if t > since:
-                out = out + offset * min(1.0, (t - since) / SQUEEZE_RAMP)
-        return out
-
-    def _planned(self, t: float) -> np.ndarray:
-        if t <= self.times[0]:
-            return self.configs[0]
-        if t >= self.times[-1]:
-            return self.configs[-1]
-        k = int(np.searchsorted(self.times, t)) - 1
-        w = (t - self.times[k]) / max(self.times[k + 1] - self.times[k], 1e-12)
-        return (1 - w) * self.configs[k] + w * self.configs[k + 1]
-
-    def velocity_before(self, t: float, span: float = 0.1) -> np.ndarray:
-        """Mean joint velocity (rad/s) of the path over ``span`` s before ``t``."""
-        a = max(t - span, float(self.times[0]))
-        return (self.reference(t) - self.reference(a)) / max(t - a, 1e-9)
-
-    def due(self, node: str) -> float | None:
-        for name, t in self.schedule:
-            if name == node:
-                return t
-        return None
-
-    def after(self, node: str) -> str | None:
-        names = [n for n, _ in self.schedule]
-        return names[names.index(node) + 1] if node in names and names.index(node) + 1 < len(names) else None
-
-
 def _windows(tdcsp) -> dict[str, float]:
     """Node → the longest time (s) it may be occupied: the largest upper bound of the
     intervals of the arcs leaving it (through its split exit)."""
@@ -160,65 +117,6 @@ def _windows(tdcsp) -> dict[str, float]:
         hi = max(h for _, h in arc.intervals)
         out[node] = max(out.get(node, 0.0), hi)
     return out
-
-
-def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: float) -> list[tuple[float, np.ndarray]]:
-    """For every pick-up (at its time + ``shift``, s): the hand's joints that closed in the
-    :data:`SQUEEZE_RAMP`·5 s before it, commanded :data:`SQUEEZE` further in the closing
-    direction, so that the fingers press on the object (a hand's grasp force) instead of
-    stopping where the plan's geometric grasp put them."""
-    out = []
-    for pick in pick_ups:
-        hand = robot.manipulators.get(pick.by)
-        if hand is None:
-            continue
-        at = np.array([np.interp(pick.time, times, configs[:, k]) for k in range(configs.shape[1])])
-        before = np.array([np.interp(pick.time - 5 * SQUEEZE_RAMP, times, configs[:, k]) for k in range(configs.shape[1])])
-        offset = np.zeros(configs.shape[1])
-        closing = at[hand.q_indices] - before[hand.q_indices]
-        offset[hand.q_indices] = np.where(np.abs(closing) > 0.05, np.sign(closing) * SQUEEZE, 0.0)
-        out.append((pick.time + shift - SQUEEZE_RAMP, offset))
-    return out
-
-
-def with_dwells(times: np.ndarray, configs: np.ndarray, node_times: dict[str, float], at: list[float]):
-    """The path held still for :data:`GRIP_DWELL` at each time of ``at`` (s): later samples and
-    node times move later by the dwells before them."""
-    times, configs, node_times = np.asarray(times, dtype=float), np.asarray(configs, dtype=float), dict(node_times)
-    for t in sorted(at, reverse=True):
-        k = int(np.searchsorted(times, t))
-        if k >= len(times):
-            continue
-        q = np.array([np.interp(t, times, configs[:, j]) for j in range(configs.shape[1])])
-        times = np.concatenate([times[:k], [t, t + GRIP_DWELL], times[k:] + GRIP_DWELL])
-        configs = np.vstack([configs[:k], q, q, configs[k:]])
-        node_times = {n: (v + GRIP_DWELL if v > t + 1e-9 else v) for n, v in node_times.items()}
-    return times, configs, node_times
-
-
-def _full_path(robot, scene, joint_names, times, positions) -> np.ndarray:
-    times = np.asarray(times, dtype=float)
-    return full_configurations(robot, scene.start, joint_names, times, np.asarray(positions, dtype=float), times,
-                               "trajectory")
-
-
-def _branch_path(robot, scene, trajectory, branch, firing: Firing, q_now: np.ndarray, order) -> _Path:
-    """The branch from its target node on, joined from ``q_now`` at the firing time."""
-    path = branch.path
-    configs = _full_path(robot, scene, trajectory.joint_names, path.times, path.positions)
-    t_target = path.node_times.get(branch.target, float(path.times[0]))
-    keep = np.asarray(path.times) >= t_target - 1e-9
-    first = configs[keep][0]
-    limits = np.where(np.isfinite(robot.velocity_limits) & (robot.velocity_limits > 0), robot.velocity_limits, 1.0)
-    transition = max(MIN_TRANSITION, float(np.max(np.abs(first - q_now) / (TRANSITION_SPEED * limits))))
-    shift = firing.t + transition - t_target
-    times = np.concatenate([[firing.t], np.asarray(path.times)[keep] + shift])
-    nodes = {name: t + shift for name, t in path.node_times.items() if t >= t_target - 1e-9}
-    nodes[branch.target] = firing.t
-    picks = [p for p in branch.pick_ups if p.time >= t_target - 1e-9]
-    timed = with_dwells(times, np.vstack([q_now, configs[keep]]), nodes, [p.time + shift for p in picks])
-    return _Path(*timed, order, f"branch {branch.source} -> {branch.target}",
-                 squeezes(robot, np.asarray(path.times), configs, picks, shift))
 
 
 def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None,
@@ -236,31 +134,44 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     goal = tdcsp.target[:-len(SPLIT_SUFFIX)] if tdcsp.target.endswith(SPLIT_SUFFIX) else tdcsp.target
     watched = monitor.frames()
     order = tdcsp.variables
-    planned = _full_path(robot, scene, trajectory.joint_names, trajectory.times, trajectory.positions)
-    timed = with_dwells(np.asarray(trajectory.times) + SETTLE, planned,
-                        {n: t + SETTLE for n, t in trajectory.node_times.items()},
-                        [p.time + SETTLE for p in trajectory.pick_ups])
-    nominal = _Path(*timed, order, "nominal",
-                    squeezes(robot, np.asarray(trajectory.times), planned, trajectory.pick_ups, SETTLE))
-    data.qpos[sim.qpos] = nominal.configs[0]
-    data.ctrl[sim.actuators] = nominal.configs[0]
+    planned = full_path(robot, scene, trajectory.joint_names, trajectory.times, trajectory.positions)
     mujoco.mj_forward(model, data)
+    perceived = displacement(scene, bindings, senses.read(data, ()).objects)  # the objects as perceived
+    delta = None if perceived is None else perceived[1]
+    if delta is not None:
+        later = [t for t in trajectory.node_times.values() if t > trajectory.times[0] + 1e-9]
+        planned = anchored(robot, trajectory.times, planned, delta, min(later) if later else None)
+    plan_times, node_times, pick_ups = retimed(robot, trajectory.times, planned, trajectory.node_times,
+                                                trajectory.pick_ups, windows, order)
+    timed = with_dwells(plan_times + SETTLE, planned, {n: t + SETTLE for n, t in node_times.items()},
+                        [p.time + SETTLE for p in pick_ups])
+    nominal = Path(*timed, order, "nominal", squeezes(robot, plan_times, planned, pick_ups, SETTLE))
     started, cpu_started = wallclock.perf_counter(), wallclock.process_time()  # the control loop's cost
     substeps = max(1, int(round(control_period / TIMESTEP)))
     limits = VELOCITY_MARGIN * np.where(np.isfinite(robot.velocity_limits) & (robot.velocity_limits > 0),
                                         robot.velocity_limits, 10.0)
-    lag = -model.actuator_biasprm[sim.actuators, 2] / model.actuator_gainprm[sim.actuators, 0]  # kv / kp, s
+    # targets a hair inside the joint limits: MuJoCo's limits are soft, a target on one is overrun
+    inner_lower, inner_upper = robot.lower + LIMIT_INSIDE, robot.upper - LIMIT_INSIDE
+    joints = model.actuator_trnid[sim.actuators, 0]
+    lag = (-model.actuator_biasprm[sim.actuators, 2] + model.dof_damping[model.jnt_dofadr[joints]]) \
+        / model.actuator_gainprm[sim.actuators, 0]  # (kv + joint damping) / kp, s
     events: list[Event] = []
     firings: list[Firing] = []
     samples = Samples()
     path = nominal
     node = tdcsp.start
     entered = SETTLE
+    if perceived is not None:
+        events.append(Event(0.0, "perceived", node, f"{perceived[0]} lies {1e3 * np.linalg.norm(delta[:3, 3]):.1f} mm "
+                            "from its model: the plan is re-anchored to it"))
     events.append(Event(entered, "enter", node, "start"))
     guarded_from: float | None = None  # time the guarded move began
     guard: GuardedMove | None = None
     hold_at: float | None = None  # path time frozen while waiting for a node's constraints
-    command = nominal.configs[0].copy()
+    command = np.clip(nominal.configs[0], inner_lower, inner_upper)
+    data.qpos[sim.qpos] = command  # the start, a joint on its limit a hair inside it
+    data.ctrl[sim.actuators] = command
+    mujoco.mj_forward(model, data)
     next_record = 0.0
     success, reason = False, ""
     horizon = SETTLE + float(nominal.times[-1]) + sum(windows.values()) + 1.0
@@ -269,23 +180,39 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
         recording = t >= next_record - 1e-9
         state = senses.read(data, None if recording else watched, fingers=recording)
         if recording:
-            samples.add(state)
+            samples.add(state, command)
             next_record += RECORD_PERIOD
         if t >= SETTLE:
-            verdict = monitor.step(node, state, check_arcs=False)
+            verdict = monitor.step(node, state)
+            if verdict.fired is None and verdict.violated and t > entered + 1e-9:
+                # the motion has left a region of the arc it is on: the strategy failed
+                what = "the guarded move left the arc's region before a condition held" if guarded_from is not None \
+                    else "a constraint of the arc it is on does not hold"
+                reason = f"node {node}: {what} ({verdict.violated[0]})"
+                events.append(Event(t, "failure", node, reason))
+                break
             if verdict.fired is not None:
                 firing = verdict.fired
                 firings.append(firing)
+                if not recording:  # the sensed state that fired it, in the recording too
+                    samples.add(senses.read(data), command)
                 lower = ", ".join(f"{target} (priority {p})" for target, p in firing.also_held)
                 events.append(Event(t, "fire", node, f"{firing.source} -> {firing.target} priority {firing.priority}"
                                     + (f"; also held: {lower}" if lower else "")))
                 branch = next((b for b in trajectory.branches if (b.source, b.target) == (firing.source, firing.target)),
                               None)
+                if firing.target in ahead(nominal, node) and path is nominal:
+                    # the plan goes on through the arc's target: resume it there (its planned
+                    # configuration lies on the guarded move's way back)
+                    path = nominal.resumed(firing.target, t, state.q, robot, order)
+                    node, entered, guarded_from, hold_at = firing.target, t, None, None
+                    events.append(Event(t, "enter", node, f"by {firing.source} -> {firing.target} (condition)"))
+                    continue
                 if branch is None:
                     reason = f"conditional arc {firing.source} -> {firing.target} fired but no branch was planned for it"
                     events.append(Event(t, "failure", node, reason))
                     break
-                path = _branch_path(robot, scene, trajectory, branch, firing, state.q, order)
+                path = branch_path(robot, scene, trajectory, branch, firing, state.q, order, windows, delta)
                 node, entered, guarded_from, hold_at = firing.target, t, None, None
                 events.append(Event(t, "enter", node, f"by {firing.source} -> {firing.target} (condition)"))
             following = path.after(node)
@@ -295,16 +222,18 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
                 events.append(Event(t, "success", node, "the strategy's target node was entered"))
                 break
             if due is not None and t >= due:
+                sensed = following in monitor.condition_targets(node)  # entered by its condition only
                 violated = monitor.node_violations(following, state)
-                if not violated:
+                if not violated and not sensed:
                     node, entered, guarded_from, hold_at = following, t, None, None
                     events.append(Event(t, "enter", node, path.label))
                     continue
                 if guarded_from is None and hold_at is None:
                     if monitor.conditions_from(node):
                         guarded_from = t
-                        events.append(Event(t, "guarded", node, f"{following} not reached ({violated[0]}): moving "
-                                            "on until a condition of the node's conditional arcs holds"))
+                        why = "entered by a sensed condition" if sensed else f"not reached ({violated[0]})"
+                        events.append(Event(t, "guarded", node, f"{following} {why}: moving on until a condition "
+                                            "of the node's conditional arcs holds"))
                     elif following == goal:
                         hold_at = t
                         events.append(Event(t, "violated", node, f"waiting for {following}: {violated[0]}"))
@@ -326,16 +255,17 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
             break
         if guarded_from is not None:
             if guard is None:
-                guard = GuardedMove(robot, path, path.due(node) or entered, path.due(path.after(node)) or t)
+                guard = GuardedMove(robot, path, path.due(node) or entered, path.due(path.after(node)) or t,
+                                    monitor.guide(node, state))
             target = guard.advance(control_period)
         else:
             guard = None
-            target = path.reference(hold_at if hold_at is not None else t)
+            target = path.smoothed(hold_at if hold_at is not None else t)
         step = np.clip(target - command, -limits * control_period, limits * control_period)
-        command = np.clip(command + step, robot.lower, robot.upper)
-        # position targets with the damping's lag taken out: kp (q_ref - q) + kv (qd_ref - qd)
+        command = np.clip(command + step, inner_lower, inner_upper)
+        # position targets with the damping's lag taken out: kp (q_ref - q) + kv (qd_ref - qd) - d qd_ref
         data.ctrl[sim.actuators] = command + lag * (step / control_period)
         mujoco.mj_step(model, data, substeps)
-    samples.add(senses.read(data))
+    samples.add(senses.read(data), command)
     return Execution(success, reason, events, firings, float(data.time), wallclock.perf_counter() - started,
                      wallclock.process_time() - cpu_started, samples, dict(overrides or {}))

@@ -8,7 +8,7 @@ the sensor origin, world axes) that the environment exerts on what the sensor ca
 (so a hand pressed down onto a table feels a force along +z); the weight and the inertia
 of the carried links are taken out (rotational inertia neglected in the torque).
 Finger contact forces (N, the magnitude of all contact forces on the finger link) are
-read per fingertip frame.
+read per fingertip frame, and per object whether anything but the robot touches it.
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ class SensedState:
     forces: dict[str, np.ndarray]  #: wrench sensor → force (N, world axes) on what it carries
     torques: dict[str, np.ndarray] = field(default_factory=dict)  #: wrench sensor → torque (N·m, world axes)
     finger_forces: dict[str, float] = field(default_factory=dict)  #: fingertip frame → contact force (N)
+    supported: dict[str, bool] = field(default_factory=dict)  #: object → touching anything but the robot
 
 
 _BOTTOM = np.array([0.0, 0.0, 0.0, 1.0])
@@ -57,6 +58,7 @@ class Senses:
         self._acc = {name: np.zeros((len(bodies), 6)) for name, bodies in sim.sensor_bodies.items()}
         self._body = mujoco.mjtObj.mjOBJ_BODY
         self._finger_of_body = {body: tip for tip, body in sim.fingers.items()}
+        self._object_of_body = {body: name for name, body in sim.objects.items()}
         self._force6 = np.zeros(6)
 
     def frame_pose(self, data, name: str) -> np.ndarray:
@@ -101,6 +103,20 @@ class Senses:
                     out[tip] += float(np.linalg.norm(self._force6[:3]))
         return out
 
+    def supported(self, data) -> dict[str, bool]:
+        """Per object: whether it touches anything other than the robot (the table it rests on,
+        an obstacle, another object) — an object the hand has picked up touches only the hand."""
+        out = {name: False for name in self.sim.objects}
+        body_of_geom = self.sim.model.geom_bodyid
+        world = set(self._object_of_body) | {0}
+        for k in range(data.ncon):
+            contact = data.contact[k]
+            a, b = int(body_of_geom[contact.geom1]), int(body_of_geom[contact.geom2])
+            for mine, other in ((a, b), (b, a)):
+                if mine in self._object_of_body and other in world:
+                    out[self._object_of_body[mine]] = True
+        return out
+
     def read(self, data, frames: tuple[str, ...] | None = None, fingers: bool = True) -> SensedState:
         """The state now; ``frames`` limits the robot frames read (default: all), ``fingers``
         False skips the finger contact forces."""
@@ -112,4 +128,5 @@ class Senses:
             t=float(data.time), q=data.qpos[self.sim.qpos].copy(),
             frames={name: self.frame_pose(data, name) for name in names},
             objects={name: _pose(data.xmat[body], data.xpos[body]) for name, body in self.sim.objects.items()},
-            forces=forces, torques=torques, finger_forces=self.finger_forces(data) if fingers else {})
+            forces=forces, torques=torques, finger_forces=self.finger_forces(data) if fingers else {},
+            supported=self.supported(data) if fingers else {})

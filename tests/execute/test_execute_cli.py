@@ -14,7 +14,7 @@ from stratgraph_cli.execute import parse_perturbation
 from stratgraph_cli.formats.trajectory import save_trajectory
 
 runner = CliRunner()
-FORCE_GRASP = str(resources.strategies_dir() / "force_grasp.sg")
+FORCE_GRASP = str(resources.strategies_dir() / "force_grasp_barrett.sg")
 
 
 @pytest.mark.parametrize("spec, says", [
@@ -41,12 +41,13 @@ def test_perturbations_read_as_si_units():
     assert p.describe() == "object=box,range=20mm,axes=xyz,yaw=90deg,mass=20%,friction=50%"
 
 
-def test_a_run_writes_its_recording_and_reports_as_json(force_grasp, tmp_path):
+def test_a_run_writes_its_recording_and_reports_as_json(force_grasp, contact_scene, tmp_path):
     task, trajectory = force_grasp
     plan_file = tmp_path / "plan.traj.json"
     save_trajectory(trajectory, plan_file)
     record, report = tmp_path / "run.mcap", tmp_path / "report.json"
-    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "--trajectory", str(plan_file),
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "-s", str(contact_scene),
+                                 "--trajectory", str(plan_file),
                                  "--perturb", "object=box,range=10mm", "--record", str(record), "-o", str(report),
                                  "--require", "0", "-q"])
     assert result.exit_code == 0, result.output
@@ -55,9 +56,12 @@ def test_a_run_writes_its_recording_and_reports_as_json(force_grasp, tmp_path):
     assert document["summary"]["trials"] == 1 and trial["recording"] == str(record)
     assert record.is_file() and record.with_suffix(".scene.yaml").is_file()
     assert max(abs(v) for v in trial["offsets"]["box"]) <= 0.01
-    assert trial["events"][0]["kind"] == "enter" and trial["events"][-1]["kind"] in ("success", "failure")
+    kinds = [e["kind"] for e in trial["events"]]
+    # the box perceived away from its model first (when it is), then the start entered
+    assert kinds[kinds[0] == "perceived"] == "enter" and kinds[-1] in ("success", "failure")
     # --require 1 (the default) exits 1 exactly when the trial failed
-    again = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "--trajectory", str(plan_file),
+    again = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "-s", str(contact_scene),
+                                "--trajectory", str(plan_file),
                                 "--perturb", "object=box,range=10mm", "--record", str(record), "-q"])
     assert again.exit_code == (0 if trial["success"] else 1)
 

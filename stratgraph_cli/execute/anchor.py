@@ -1,0 +1,85 @@
+"""The plan re-anchored to the objects as perceived: the arm's motion moved with the object.
+
+The plan is made on the modelled scene; the simulated object may lie elsewhere
+(``--perturb``). At the start of an execution the executor perceives the objects (their
+simulated poses, as a camera would see them; noise-free in this simulation) and, when
+exactly one object bound to a strategy parameter lies away from its model by more than
+:data:`MIN_OFFSET` (or turned by more than :data:`MIN_TURN`), moves the arms' motion with
+it: every sample's tip pose ``T`` becomes ``Δ(w) · T`` with ``Δ = T_real · T_model⁻¹``,
+``w`` rising from 0 at the path's start to 1 at ``full_from`` (the first node after the
+start), each arm's joints solved for it by damped least squares from the previous
+sample's solution. Hands' joints are unchanged. What the plan does *relative to the
+object* is what it did in the model, so the strategy's regions about the object hold as
+planned; world-fixed regions (the lift's target) see the motion moved by the offset.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+MIN_OFFSET = 1e-3  #: m: an object nearer its model is left as modelled
+MIN_TURN = np.radians(0.2)  #: rad
+ITERATIONS = 30  #: damped-least-squares steps per sample, at most
+TOLERANCE = 1e-5  #: m (and rad): a sample's tip pose solved to this
+DAMPING = 1e-3
+
+
+def displacement(scene, bindings: dict[str, str], sensed: dict[str, np.ndarray]) -> tuple[str, np.ndarray] | None:
+    """The one bound object that lies away from its model and ``Δ`` (4×4, world), or None."""
+    moved = []
+    for name in sorted(set(bindings.values())):
+        if name not in sensed or name not in scene.objects or scene.objects[name].held_by is not None:
+            continue
+        model = scene.objects[name].pose.matrix()
+        delta = sensed[name] @ np.linalg.inv(model)
+        turn = float(np.linalg.norm(Rotation.from_matrix(delta[:3, :3]).as_rotvec()))
+        if np.linalg.norm(sensed[name][:3, 3] - model[:3, 3]) > MIN_OFFSET or turn > MIN_TURN:
+            moved.append((name, delta))
+    return moved[0] if len(moved) == 1 else None
+
+
+def _partial(delta: np.ndarray, w: float) -> np.ndarray:
+    out = np.eye(4)
+    out[:3, :3] = Rotation.from_rotvec(w * Rotation.from_matrix(delta[:3, :3]).as_rotvec()).as_matrix()
+    out[:3, 3] = w * delta[:3, 3]
+    return out
+
+
+def _solve(robot, arm, q: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    q = q.copy()
+    for _ in range(ITERATIONS):
+        pose = robot.frame_pose(arm.tip_id, q)
+        linear = goal[:3, 3] - pose[:3, 3]
+        angular = Rotation.from_matrix(goal[:3, :3] @ pose[:3, :3].T).as_rotvec()
+        error = np.concatenate([linear, angular])
+        if np.max(np.abs(error)) < TOLERANCE:
+            break
+        jacobian = robot.frame_jacobian(arm.tip_id, q)[:, arm.v_indices]
+        step = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + DAMPING ** 2 * np.eye(6), error)
+        q[arm.q_indices] = np.clip(q[arm.q_indices] + step, robot.lower[arm.q_indices], robot.upper[arm.q_indices])
+    return q
+
+
+def anchored(robot, times, configs, delta: np.ndarray, full_from: float | None = None) -> np.ndarray:
+    """``configs`` (full configurations at ``times``, s) with every arm's tip moved by ``Δ``,
+    blended in from the first sample to ``full_from`` (None: ``Δ`` throughout)."""
+    times, configs = np.asarray(times, dtype=float), np.asarray(configs, dtype=float)
+    arms = [m for m in robot.manipulators.values() if m.is_arm and m.tip_id >= 0]
+    out = configs.copy()
+    for arm in arms:
+        previous = None
+        for k, q in enumerate(configs):
+            if full_from is None or full_from <= times[0]:
+                w = 1.0
+            else:
+                w = float(np.clip((times[k] - times[0]) / (full_from - times[0]), 0.0, 1.0))
+            if w == 0.0:
+                continue
+            goal = _partial(delta, w) @ robot.frame_pose(arm.tip_id, q)
+            start = q.copy()
+            if previous is not None:
+                start[arm.q_indices] = previous[arm.q_indices]
+            out[k][arm.q_indices] = _solve(robot, arm, start, goal)[arm.q_indices]
+            previous = out[k]
+    return out
