@@ -48,9 +48,6 @@ FULL_EFFORT_ERROR = 0.01
 LIMIT_MARGIN = 0.002
 #: Iterations of MuJoCo's noslip solver per step (no creep of a held object)
 NOSLIP_ITERATIONS = 4
-#: Fraction of its effort limit a hand's joint exerts at most (a grip that holds a light
-#: object without squeezing it out of the hand)
-HAND_EFFORT = 0.4
 #: Joint damping (N·m·s/rad) at least; a joint's damping is its effort limit over its velocity limit.
 MIN_DAMPING = 0.5
 #: Collision bits: robot geoms collide with the world, not with each other.
@@ -157,8 +154,7 @@ def _add_robot(mujoco, spec, robot, mimics) -> None:
         act.trntype = mujoco.mjtTrn.mjTRN_JOINT
         act.set_to_position(kp=kp, dampratio=1.0)
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        grip = HAND_EFFORT if name in hands else 1.0
-        act.forcerange = [-grip * effort, grip * effort]
+        act.forcerange = [-effort, effort]
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.ctrlrange = [float(robot.lower[k]), float(robot.upper[k])] if np.isfinite(robot.lower[k]) else [-1e3, 1e3]
 
