@@ -69,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     tasks = args.tasks.split(",")
     sizes = tuple(int(s) for s in args.sizes.split(","))
     options = LearnOptions(segmentation=SegmentationParams(method=args.segmentation))
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     with tempfile.TemporaryDirectory() as tmp:
         demos = {}
         for t, task in enumerate(tasks):
@@ -79,9 +79,11 @@ def main(argv: list[str] | None = None) -> int:
     seeds_text = SEED_TEXT[args.seeds]
     held = f"held out: the first {args.held_out} per task; " if args.held_out else ""
     lines = [f"Seeds: {args.seeds} ({seeds_text}, k = 0..{args.count - 1}); {held}segmentation {args.segmentation}; "
-             f"{len(verdicts)} verdicts in {time.perf_counter() - start:.0f} s.", "", *table(verdicts), "",
-             f"Wrong verdicts with {max(sizes)} training demonstrations:", ""]
-    lines += [f"- {c}" for c in confusions(verdicts, max(sizes))] or ["- none"]
+             f"{len(verdicts)} verdicts in {time.perf_counter() - start:.0f} s wall, "
+             f"{time.process_time() - cpu:.0f} s CPU.", "", *table(verdicts)]
+    for size in sorted(sizes, reverse=True):
+        lines += ["", f"Wrong verdicts with {size} training demonstration{'s' if size > 1 else ''}:", ""]
+        lines += [f"- {c}" for c in confusions(verdicts, size)] or ["- none"]
     print("\n".join(lines))
     if args.out:
         write_atomic(args.out, "\n".join(lines) + "\n")

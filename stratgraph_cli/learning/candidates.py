@@ -22,7 +22,7 @@ from stratgraph_cli.model.constraints import (
     RegionSpec,
     is_manipulator,
 )
-from stratgraph_cli.regions import region_from_spec
+from stratgraph_cli.regions import Sphere, region_from_spec
 from stratgraph_cli.regions import fit as region_fit
 
 #: A named region is kept if at most this share of all the demonstrations' samples lie in it.
@@ -33,6 +33,8 @@ NAMED_SHARE = 0.5
 LENGTH_KINDS = (RegionKind.SPHERE, RegionKind.CUBE, RegionKind.CYLINDER)
 #: Quantities fitted with :data:`LENGTH_KINDS` only.
 LENGTH_QUANTITIES = (Quantity.POSITION, Quantity.VELOCITY)
+#: Phases at which the demonstrations of a piece are compared (:meth:`Candidates._spread`).
+PHASES = 25
 #: Solid angle of all directions (sr): the reference volume of an orientation cone.
 FULL_SPHERE = 4.0 * math.pi
 
@@ -44,27 +46,33 @@ class Candidates(Demonstrations):
     """Fits the candidate constraints of pieces (arcs, nodes) of the demonstrations."""
 
     def _spread(self, piece: Piece, obj: ConstrainedObject, ref: FrameRef) -> float:
-        """Standard deviation (m, rad, N; ddof 1) of the demonstrations' centroids of the
-        piece's values: how much the demonstrations differ from one another (0 for one)."""
+        """How much the demonstrations differ from one another in the piece (m, rad, N;
+        0 for one): each demonstration's values at :data:`PHASES` evenly spaced phases of
+        the piece (the same share of its duration), at each phase the standard deviation
+        (ddof 1) of the demonstrations' distances from their mean, and the largest over
+        the phases. (The spread of whole-piece centroids hides where the demonstrations
+        differ most: a transit from where the scene put an object to a place related to
+        another agrees at its end and differs at its start.)"""
         if len(piece.parts) < 2:
             return 0.0
-        cents = np.array([obs.values(obj, ref)[idx].mean(axis=0) for obs, idx in piece.parts])
+        stack = _phased(piece, obj, ref)
         if obj.quantity is Quantity.ORIENTATION:
-            units = cents / np.maximum(np.linalg.norm(cents, axis=1, keepdims=True), 1e-12)
+            units = stack / np.maximum(np.linalg.norm(stack, axis=2, keepdims=True), 1e-12)
             mean = units.mean(axis=0)
-            mean /= max(float(np.linalg.norm(mean)), 1e-12)
-            dev = np.arccos(np.clip(units @ mean, -1.0, 1.0))
+            mean /= np.maximum(np.linalg.norm(mean, axis=1, keepdims=True), 1e-12)
+            dev = np.arccos(np.clip(np.einsum("kpn,pn->kp", units, mean), -1.0, 1.0))
         else:
-            dev = np.linalg.norm(cents - cents.mean(axis=0), axis=1)
-        return float(np.sqrt(np.sum(dev**2) / (len(dev) - 1)))
+            dev = np.linalg.norm(stack - stack.mean(axis=0), axis=2)
+        return float(np.max(np.sqrt(np.sum(dev**2, axis=0) / (len(dev) - 1))))
 
     def _fit_options(self, piece: Piece, obj: ConstrainedObject, ref: FrameRef) -> FitOptions:
         """Margins of a region: the stated base margin (``world_margin`` for a world-frame
         position: with nothing related, the placement of the motion varies) plus
-        ``spread_factor`` × the spread between the demonstrations (:meth:`_spread`)."""
+        ``options.factor(n)`` × the spread between the n demonstrations (:meth:`_spread`;
+        by default the 95 % prediction factor, :func:`~stratgraph_cli.learning.options.prediction_factor`)."""
         key = (piece.where, obj, ref.subject, ref.frame)
         if key not in self._margins:
-            fit, extra = self.options.fit, self.options.spread_factor * self._spread(piece, obj, ref)
+            fit, extra = self.options.fit, self.options.factor(len(piece.parts)) * self._spread(piece, obj, ref)
             if obj.quantity is Quantity.ORIENTATION:
                 fit = replace(fit, angle_margin=fit.angle_margin + extra)
             elif obj.quantity is Quantity.FORCE:
@@ -77,6 +85,28 @@ class Candidates(Demonstrations):
                 base = self.options.world_margin if obj.quantity is Quantity.POSITION and ref.subject is None else fit.margin
                 fit = replace(fit, margin=base + extra)
             self._margins[key] = fit
+        return self._margins[key]
+
+    def relation_frame(self, obj: ConstrainedObject, other: str) -> str | None:
+        """The frame of ``other`` every learned region of ``obj`` relative to it is in: of
+        its origin and the frames of its regions (an opening, a surface: frames that objects
+        of kindred types have too; a glass has no handle), the one nearest to the point where
+        the point comes closest to ``other`` (per demonstration, summed). Any frame gives the
+        same region in the world; one frame for all pieces keeps the regions of consecutive
+        nodes and arcs overlapping as they did in the demonstrations when ``other`` is an
+        object of another size (an arc's region in the cup's opening and its target's in the
+        cup's bottom would part on a taller glass), and the frame of the closest approach
+        (a pour's opening, a placement's bottom) carries the relation over best."""
+        key = ("relation", obj, other)
+        if key not in self._margins:
+            frames = self._region_frames(other)
+            total = dict.fromkeys(frames, 0.0)
+            for obs, idx in self.whole.parts:
+                dist = {f: np.linalg.norm(obs.values(obj, FrameRef(other, f))[idx], axis=1) for f in frames}
+                closest = int(np.argmin(np.min(np.stack(list(dist.values())), axis=0)))
+                for f in frames:
+                    total[f] += float(dist[f][closest])
+            self._margins[key] = min(frames, key=lambda f: total[f])
         return self._margins[key]
 
     def margin_text(self, piece: Piece, obj: ConstrainedObject, ref: FrameRef) -> str:
@@ -149,13 +179,10 @@ class Candidates(Demonstrations):
                     geometry = region_from_spec(spec, Quantity.POSITION)
                     if bool(np.all(geometry.contains(piece.values(obj, spec.frame)))):
                         named.append((geometry.volume(), spec, obj))
-                # a learned region is expressed in the frame of the other object nearest to the
-                # point (any of its frames gives the same region in the world; the nearest
-                # carries over best to objects of other sizes), if the point stays near it; only
-                # its origin and the frames of its regions (an opening, a surface), which objects
-                # of kindred types have too (a glass has no handle)
-                reach, frame = min(((float(np.linalg.norm(piece.values(obj, FrameRef(other, f)), axis=1).max()), f)
-                                    for f in self._region_frames(other)), key=lambda rf: rf[0])
+                # a learned region is expressed in the relation's frame of the other object
+                # (:meth:`relation_frame`), if the point stays near it
+                frame = self.relation_frame(obj, other)
+                reach = float(np.linalg.norm(piece.values(obj, FrameRef(other, frame)), axis=1).max())
                 if reach <= self.options.proximity:
                     learned.append((obj, FrameRef(other, frame)))
                     near = True
@@ -209,14 +236,61 @@ class Candidates(Demonstrations):
         return out
 
     def _simple(self, piece: Piece, obj: ConstrainedObject, note: str = "smallest region over frames") -> list[Learned]:
-        """The smallest region of a value in the world frame, kept if informative."""
+        """The smallest region of a value in the world frame, kept if informative; for a
+        velocity also its speed floor (:meth:`_speed_floor`)."""
         fitted = self._fit(piece, obj, WORLD)
         if fitted is None:
             return []
         ref = self._reference_volume(obj, WORLD)
         spec = self._spec(piece, obj, WORLD, fitted)
-        return [Learned(piece.where, DomainConstraint(obj, spec), fitted.volume, ref,
-                        fitted.volume <= self.options.keep_ratio * ref, f"{note}, {self.margin_text(piece, obj, WORLD)}")]
+        out = [Learned(piece.where, DomainConstraint(obj, spec), fitted.volume, ref,
+                       fitted.volume <= self.options.keep_ratio * ref, f"{note}, {self.margin_text(piece, obj, WORLD)}")]
+        if obj.quantity is Quantity.VELOCITY:
+            out += self._speed_floor(piece, obj, spec)
+        return out
+
+    def _speed_floor(self, piece: Piece, obj: ConstrainedObject, best: RegionSpec) -> list[Learned]:
+        """A motion that never stops: the speed shell (a Sphere about the origin) when its
+        inner radius is > 0. The smallest region of one kind is a box or a cylinder about the
+        plane of motion, which holds speed 0: a path that stops on the way (a line wiped back
+        and forth) would fit a circle's. Kept beside the smallest region: the constraint is
+        their intersection. Its bounds are the slowest and fastest speed of every sample at
+        every admitted tempo (× 1/(1 ± ``time_margin``)), each widened by the base speed
+        margin + ``options.factor(n)`` × the spread (ddof 1) of that bound over the
+        demonstrations: of their slowest speeds for r0, of their fastest for r1."""
+        if best.kind is RegionKind.SPHERE and dict(best.params).get("r0", 0.0) > 0.0:
+            return []  # the smallest region is this shell already
+        m = self.options.time_margin
+        slow, fast = [], []
+        for obs, idx in piece.parts:
+            speed = np.linalg.norm(obs.values(obj, WORLD)[idx], axis=1)
+            slow.append(float(speed.min()) / (1.0 + m))
+            fast.append(float(speed.max()) / max(1.0 - m, 0.1))
+        spread = (lambda v: float(np.std(v, ddof=1)) if len(v) > 1 else 0.0)  # noqa: E731
+        base, factor = self.options.fit.speed_margin, self.options.factor(len(piece.parts))
+        low, high = base + factor * spread(slow), base + factor * spread(fast)
+        r0, r1 = min(slow) - low, max(fast) + high
+        if r0 <= 0.0:
+            return []
+        params = rounded_params(Sphere(r0, r1), obj.quantity)
+        if dict(params)["r0"] <= 0.0:
+            return []
+        spec = RegionSpec(RegionKind.SPHERE, params, WORLD)
+        shell = region_from_spec(spec, obj.quantity)
+        return [Learned(piece.where, DomainConstraint(obj, spec), shell.volume(), self._reference_volume(obj, WORLD),
+                        True, f"speed floor (the motion never stops in it: every sample at least "
+                        f"{dict(params)['r0'] * 1000:.0f} mm/s), margins {low * 1000:.0f} mm/s below the slowest "
+                        f"(spread of the demonstrations' slowest {spread(slow) * 1000:.0f} mm/s), {high * 1000:.0f} mm/s "
+                        f"above the fastest, tempo × 1/(1 ± {m:g})")]
+
+def _phased(piece: Piece, obj: ConstrainedObject, ref: FrameRef) -> np.ndarray:
+    """(demonstrations, :data:`PHASES`, n): each demonstration's values at evenly spaced
+    phases of the piece (nearest samples)."""
+    phased = []
+    for obs, idx in piece.parts:
+        vals = obs.values(obj, ref)[idx]
+        phased.append(vals[np.rint(np.linspace(0, len(vals) - 1, PHASES)).astype(int)])
+    return np.stack(phased)
 
 
 def _vector_margin(obj: ConstrainedObject, opts: FitOptions) -> float | None:

@@ -93,7 +93,9 @@ def learn(recordings: list[Recording], kb: KnowledgeBase, name: str | None = Non
                 f"force changes ≥ {sp.force_jump:g} N",
                 f"regions: {fo.method} over frames, base margins {fo.margin * 1000:g} mm (world frame "
                 f"{options.world_margin * 1000:g} mm), {math.degrees(fo.angle_margin):g}°, {fo.force_margin:g} N, "
-                f"each + {options.spread_factor:g} × the spread between demonstrations; keep if volume ≤ "
+                f"each + {options.factor(len(recordings)):.2f} × the spread between demonstrations at the same phase"
+                f"{' (the 95 % prediction factor for ' + str(len(recordings)) + ')' if options.spread_factor is None else ''}"
+                f"; keep if volume ≤ "
                 f"{options.keep_ratio:g} × reference; relative positions within {options.proximity * 1000:g} mm"]
     left_out = sorted({str(p.path) for p in skipped})
     result = LearnResult(graph, [], segs, matched, notes=settings + learner.notes + notes, skipped=skipped,

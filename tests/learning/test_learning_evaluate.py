@@ -55,3 +55,21 @@ def test_a_wiping_line_rejects_a_wiping_circle_placed_anywhere(tmp_path: Path, t
                  if "falls below" in a.cause and "reaches" in b.cause]
     assert len(reversals) == 3  # four strokes back and forth
     assert all(any(str(c.obj) == "H1.v" for c in arc.constraints) for arc in reversals)
+
+
+def test_a_wiping_circle_rejects_a_line_by_its_speed_floor(tmp_path: Path, task_demos, kb) -> None:
+    """The line is the circle's projection on one axis: its positions and velocities lie in
+    the circle's smallest regions (a box about the origin of velocity space). The circle's
+    stroke never stops, so it carries a speed floor (a Sphere shell, r0 > 0) that the line,
+    which stops to reverse, breaks; the circle's own held-out keeps above it."""
+    demos = {task: [read_recording(p) for p in task_demos.make_set(task, [700 + 10 * t + k for k in range(4)],
+                                                                   tmp_path, kb)]
+             for t, task in enumerate(("wipe_circle", "wipe_line"))}
+    verdicts = [v for v in evaluate(demos, kb, sizes=(3,), held_out=1) if v.task == "wipe_circle"]
+    assert {v.against: v.accepted for v in verdicts} == {"wipe_circle": True, "wipe_line": False}, \
+        [v.reason for v in verdicts]
+    line_verdict = next(v for v in verdicts if v.against == "wipe_line")
+    assert "H1.v in Sphere(r0 = " in line_verdict.reason  # broken by the speed floor
+    circle = learn(demos["wipe_circle"][1:], kb)
+    floors = [c for c in circle.candidates if c.kept and "speed floor" in c.note]
+    assert floors and max(dict(c.constraint.region.params)["r0"] for c in floors) > 0.05  # m/s: the stroke's

@@ -177,3 +177,32 @@ def test_without_a_named_region_the_learned_region_is_bound_to_the_other_object(
         assert c.obj.subject == "bottle" and c.region.frame.subject == "cup" and c.region.named is None
     assert check_demonstration(result.graph, recordings[HELD_OUT], bare).accepted
     assert not check_demonstration(result.graph, recordings[OTHER_TASK], bare).accepted
+
+
+def test_margins_grow_by_the_prediction_factor_of_the_number_of_demonstrations() -> None:
+    from stratgraph_cli.learning.options import prediction_factor
+
+    # t(0.975, n - 1) * sqrt(1 + 1/n): Student's t quantiles 12.706, 4.303, 2.571
+    assert prediction_factor(1) == 0.0
+    assert prediction_factor(2) == pytest.approx(12.706 * math.sqrt(1.5), rel=1e-3)
+    assert prediction_factor(3) == pytest.approx(4.303 * math.sqrt(4 / 3), rel=1e-3)
+    assert prediction_factor(6) == pytest.approx(2.571 * math.sqrt(7 / 6), rel=1e-3)
+    assert LearnOptions(spread_factor=2.0).factor(3) == 2.0
+
+
+def test_every_region_relative_to_an_object_is_in_one_frame_of_it(learned, recordings, kb) -> None:
+    """One frame per relation (subject point, other object) for every node and arc, so that
+    consecutive regions keep overlapping on an object of another size (a glass is 2 cm
+    taller than the demonstrated cup; an arc in the cup's opening and its target in the
+    cup's bottom would part on it), and it is the frame nearest at the closest approach."""
+    for result in (learned, learn([recordings[OTHER_TASK]], kb)):
+        frames: dict[tuple, set] = {}
+        constraints = [c for arc in result.graph.arcs for c in arc.constraints]
+        constraints += [c for node in result.graph.nodes.values() for c in node.constraints]
+        for c in constraints:
+            if c.obj.quantity is Quantity.POSITION and c.region.frame.subject is not None:
+                frames.setdefault((c.obj.subject, c.obj.frame, c.region.frame.subject), set()).add(c.region.frame.frame)
+        assert frames and all(len(f) == 1 for f in frames.values()), frames
+    place = learn([recordings[OTHER_TASK]], kb)  # put down beside the cup: related to its bottom (origin)
+    assert {c.region.frame.frame for node in place.graph.nodes.values() for c in node.constraints
+            if c.obj.quantity is Quantity.POSITION and c.region.frame.subject == "cup"} == {None}
