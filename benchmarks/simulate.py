@@ -2,10 +2,10 @@
 
     python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 1] [--perturb object=box,range=20mm]
                                   [--strategy force_grasp_barrett.sg] [--plan-seed 100] [--trial-seed 1000]
-                                  [--margin 3] [--judge] [--markdown docs/bench/simulate.md]
+                                  [--margin 3] [--angle 8] [--judge] [--markdown docs/bench/simulate.md]
 
 Row C: the strategy is planned with ``--plans`` planner seeds (from ``--plan-seed``) on
-the ur5-barrett's scene, its regions drawn in by ``--margin`` mm and degrees
+the ur5-barrett's scene, its regions drawn in by ``--margin`` mm and ``--angle`` degrees
 (:func:`stratgraph_cli.execute.margin.inset`: room for the arm's tracking error), each plan
 executed ``--trials`` times with the box's position perturbed as ``--perturb`` says
 (default: uniformly in ±20 mm along x and y; trial seeds from ``--trial-seed``) in the
@@ -68,7 +68,8 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--plan-seed", type=int, default=PLAN_SEEDS)
     parser.add_argument("--trial-seed", type=int, default=TRIAL_SEEDS)
-    parser.add_argument("--margin", type=float, default=3.0, help="planning margin, mm and degrees")
+    parser.add_argument("--margin", type=float, default=3.0, help="planning margin of positions, mm")
+    parser.add_argument("--angle", type=float, default=8.0, help="planning margin of orientations, degrees")
     parser.add_argument("--perturb", default="object=box,range=20mm", help="as stratgraph simulate --perturb")
     parser.add_argument("--strategy", default="force_grasp_barrett.sg")
     parser.add_argument("--judge", action="store_true", help="verify every trial's recording")
@@ -81,7 +82,7 @@ def main() -> None:
     perturbation = parse_perturbation(args.perturb)
     folder = Path(tempfile.mkdtemp(prefix="simulate-bench-"))
     scene = touchable(task.scene.path, {"table": ["G1"]}, folder / "force_grasp_contact.yaml")
-    margin, angle = args.margin / 1000.0, math.radians(args.margin)
+    margin, angle = args.margin / 1000.0, math.radians(args.angle)
     planned_tdcsp, pieces = inset(task.tdcsp, margin, angle), [inset(p, margin, angle) for p in task.pieces]
     jobs, unplanned = [], []
     planning_started = time.perf_counter()
@@ -110,7 +111,8 @@ def main() -> None:
         "",
         f"`python benchmarks/simulate.py --plans {args.plans} --trials {args.trials} --perturb {args.perturb}"
         f" --strategy {args.strategy} --plan-seed {args.plan_seed} --trial-seed {args.trial_seed}"
-        f" --margin {args.margin:g}{' --judge' if args.judge else ''} --jobs {args.jobs}` on {platform.machine()} "
+        f" --margin {args.margin:g} --angle {args.angle:g}{' --judge' if args.judge else ''} --jobs {args.jobs}` on "
+        f"{platform.machine()} "
         f"(Python {platform.python_version()}); plan seeds {args.plan_seed}-{args.plan_seed + args.plans - 1}, "
         f"trial seeds {args.trial_seed}-{args.trial_seed + args.plans * args.trials - 1}.",
         "",

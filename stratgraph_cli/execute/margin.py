@@ -20,7 +20,7 @@ from stratgraph_cli.model.constraints import DomainConstraint, Quantity, RegionK
 from stratgraph_cli.pose import Pose
 
 MARGIN = 0.003  #: m, the default margin of a planned position
-ANGLE = math.radians(2.0)  #: rad, of a planned orientation
+ANGLE = math.radians(8.0)  #: rad, of a planned orientation (a grip tilts a box by ~5° as it closes)
 
 
 def _inset_params(kind: RegionKind, params: dict, margin: float, angle: float, orientation: bool):
