@@ -6,6 +6,11 @@ its own seed; the report gives the success rate, how often each conditional arc 
 (and whether it fired in every success), the failures' reasons and the simulation's
 speed. One trial writes its recording (MCAP) to ``--record`` (default
 ``<Strategy>.sim.mcap``); with several, ``--record DIR`` writes ``trial_<seed>.mcap``.
+The plan is made with the strategy's position and orientation regions drawn in by
+``--margin`` and ``--angle-margin`` (room for the arm's tracking error; the execution is
+monitored and judged on the regions as written), and ``--touch OBJECT=MANIPULATOR`` lets
+a hand touch an object (e.g. the table its force condition is felt on) in the execution
+and the judge.
 
 Exit 0 when the success rate reaches ``--require`` (default: every trial), 1 when it
 does not (or planning failed), 2 bad input.
@@ -14,6 +19,7 @@ does not (or planning failed), 2 bad input.
 from __future__ import annotations
 
 import json
+import tempfile
 from pathlib import Path
 
 import typer
@@ -24,20 +30,34 @@ from stratgraph_cli.cli.options import Format, emit, format_option, name_option,
 from stratgraph_cli.errors import InputError
 
 
-def _plan(task, seed: int, timeout: float, out: Path):
-    """Plan the task (TDCSP-RRT, judged by verify as ``plan`` does) and save it to ``out``."""
+def _plan(task, seed: int, timeout: float, out: Path, margin: float, angle: float):
+    """Plan the task with its regions drawn in by ``margin`` (m) and ``angle`` (rad)
+    (TDCSP-RRT, judged by verify as ``plan`` does) and save it to ``out``."""
     from stratgraph_cli.bench import refutation
     from stratgraph_cli.cli.progress import Status, say
+    from stratgraph_cli.execute import inset
     from stratgraph_cli.formats.trajectory import save_trajectory
     from stratgraph_cli.planning import plan
 
+    tdcsp, pieces = inset(task.tdcsp, margin, angle), [inset(p, margin, angle) for p in task.pieces]
     with Status(f"planning {task.tdcsp.strategy}"):
-        trajectory = plan(task.tdcsp, task.robot, task.scene, seed=seed, timeout=timeout, pieces=task.pieces,
+        trajectory = plan(tdcsp, task.robot, task.scene, seed=seed, timeout=timeout, pieces=pieces,
                           gate=refutation, warn=lambda m: say(f"warning: {m}"))
     save_trajectory(trajectory, out)
     say(f"planned {task.tdcsp.strategy} (seed {seed}): {trajectory.duration:.2f} s, "
         f"{len(trajectory.branches)} branch(es); wrote {out}")
     return out
+
+
+def _contacts(specs: list[str]) -> dict[str, list[str]]:
+    """``--touch OBJECT=MANIPULATOR`` options → {object: [manipulators]}; InputError for a bad one."""
+    contacts: dict[str, list[str]] = {}
+    for spec in specs:
+        obj, sep, manipulator = spec.partition("=")
+        if not sep or not obj.strip() or not manipulator.strip():
+            raise InputError(f"--touch {spec!r}: expected OBJECT=MANIPULATOR, e.g. table=G1")
+        contacts.setdefault(obj.strip(), []).append(manipulator.strip())
+    return contacts
 
 
 def _text(summary, results, perturbations, trajectory: Path) -> str:
@@ -87,6 +107,13 @@ def simulate(
                                             "for trial_<seed>.mcap (several)."),
     require: float = typer.Option(1.0, "--require", help="Success rate (0-1) for exit 0."),
     judge: bool = typer.Option(False, "--judge", help="Verify every trial's recording (verify's verdict per trial)."),
+    margin: str = typer.Option("3 mm", "--margin", metavar="LENGTH",
+                               help="Position regions drawn in by this for planning (0: as written)."),
+    angle_margin: str = typer.Option("8 deg", "--angle-margin", metavar="ANGLE",
+                                     help="Orientation regions drawn in by this for planning (0: as written)."),
+    touch: list[str] = typer.Option([], "--touch", metavar="OBJECT=MANIPULATOR",
+                                    help="Let MANIPULATOR touch OBJECT in the execution and the judge, "
+                                         "e.g. table=G1 (repeatable)."),
     output_format: Format | None = format_option(),
     output: Path | None = output_option("Write the report to this file instead of stdout."),
     quiet: bool = quiet_option(),
@@ -99,7 +126,7 @@ def simulate(
     from stratgraph_cli.bench import make_executor
     from stratgraph_cli.cli.progress import set_verbosity, say
     from stratgraph_cli.execute import TrialJob, check_executable, parse_perturbation, run_trials, summarise
-    from stratgraph_cli.pipeline import Strategy, Task
+    from stratgraph_cli.pipeline import Strategy, Task, quantity
 
     set_verbosity(quiet, verbose)
     if trials < 1:
@@ -110,7 +137,16 @@ def simulate(
         raise InputError(f"--require: expected a success rate between 0 and 1, got {require}")
     chosen = report_format(output_format, output)
     perturbations = tuple(parse_perturbation(p) for p in perturb)
+    planning_margin = quantity(margin, "length", "--margin")
+    planning_angle = quantity(angle_margin, "angle", "--angle-margin")
+    contacts = _contacts(touch)
     task = Task.create(Strategy.load(file, name, check_time=True), robot, scene)
+    if contacts:
+        from stratgraph_cli.execute import touchable
+
+        touched = Path(tempfile.mkdtemp(prefix="stratgraph-simulate-")) / f"{task.scene.path.stem}.touch.yaml"
+        task = Task.create(Strategy.load(file, name, check_time=True), robot,
+                           touchable(task.scene.path, contacts, touched))
     for p in perturbations:
         if p.object not in task.scene.objects:
             raise InputError(f"--perturb: no object {p.object!r} in {task.scene.path} "
@@ -118,7 +154,7 @@ def simulate(
     check_executable(task)
     strategy = task.tdcsp.strategy
     if trajectory is None:
-        trajectory = _plan(task, seed, timeout, Path.cwd() / f"{strategy}.traj.json")
+        trajectory = _plan(task, seed, timeout, Path.cwd() / f"{strategy}.traj.json", planning_margin, planning_angle)
     elif not trajectory.is_file():
         raise InputError(f"--trajectory: {trajectory} not found")
     if trials == 1:

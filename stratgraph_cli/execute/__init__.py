@@ -9,6 +9,8 @@ runs perturbed trials through an executor. MuJoCo is imported on first use (the 
 extra). See docs/execute.md.
 """
 
+from stratgraph_cli.execute.contact import touchable
+from stratgraph_cli.execute.margin import ANGLE, MARGIN, inset
 from stratgraph_cli.execute.mjcf import ObjectOverride
 from stratgraph_cli.execute.perturb import Perturbation, draw, parse_perturbation
 from stratgraph_cli.execute.record import write_recording
@@ -17,6 +19,6 @@ from stratgraph_cli.execute.trials import (Summary, TrialJob, TrialResult, check
                                            summarise)
 
 # The commands (stratgraph_cli.cli) import execution through this package only.
-__all__ = ["Event", "Execution", "ObjectOverride", "Perturbation", "Summary", "TrialJob", "TrialResult",
-           "check_executable", "draw",
-           "execute", "parse_perturbation", "run_trial", "run_trials", "summarise", "write_recording"]
+__all__ = ["ANGLE", "MARGIN", "Event", "Execution", "ObjectOverride", "Perturbation", "Summary", "TrialJob",
+           "TrialResult", "check_executable", "draw", "execute", "inset", "parse_perturbation", "run_trial",
+           "run_trials", "summarise", "touchable", "write_recording"]

@@ -73,3 +73,32 @@ def test_a_force_condition_on_a_robot_without_the_sensor_is_refused_before_plann
     assert result.exit_code == 2
     assert "robot panda has no wrench sensor F1" in result.output and "Traceback" not in result.output
     assert not (tmp_path / "run.mcap").exists()
+
+
+@pytest.mark.parametrize("option, value, says", [
+    ("--touch", "nope=G1", "no object 'nope'"),
+    ("--touch", "table", "expected OBJECT=MANIPULATOR"),
+    ("--margin", "5", "give the length's unit"),
+    ("--angle-margin", "3 mm", "expected a angle"),
+])
+def test_a_bad_margin_or_contact_is_one_line_and_exit_2(option, value, says):
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", option, value])
+    assert result.exit_code == 2
+    assert says in result.output and "Traceback" not in result.output
+
+
+def test_touch_lets_the_hand_touch_the_table_in_the_execution_and_the_judge(force_grasp, tmp_path):
+    _, trajectory = force_grasp
+    plan_file = tmp_path / "plan.traj.json"
+    save_trajectory(trajectory, plan_file)
+    report = tmp_path / "report.json"
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "--trajectory", str(plan_file),
+                                 "--touch", "table=G1", "--judge", "--record", str(tmp_path / "run.mcap"),
+                                 "-o", str(report), "--require", "0", "-q"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(report.read_text())
+    assert document["scene"].endswith("force_grasp.touch.yaml")
+    trial = document["trials"][0]
+    # unperturbed, the stored plan grasps the box; its fingertips pressed on the table
+    # to feel the force, which the judge now does not count as a collision
+    assert trial["success"] and trial["verdict"] == "consistent", trial
