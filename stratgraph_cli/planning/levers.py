@@ -66,6 +66,13 @@ def chain_lengths(model: pin.Model, extent: np.ndarray) -> np.ndarray:
     return chain
 
 
+def geometry_ball(obj: pin.GeometryObject) -> tuple[np.ndarray, float]:
+    """(centre in its joint's frame, radius) (m) of a ball that holds a collision geometry."""
+    shape = obj.geometry
+    shape.computeLocalAABB()
+    return obj.placement.act(np.asarray(shape.aabb_center, dtype=float)), float(shape.aabb_radius)
+
+
 def joint_levers(space: PlanningSpace) -> np.ndarray:
     """Per active joint (column): an upper bound (m/rad; 1 for a prismatic joint) on how
     far a unit change of the joint moves any collision geometry or frame it carries (a
@@ -76,10 +83,8 @@ def joint_levers(space: PlanningSpace) -> np.ndarray:
     reach = np.zeros(model.njoints)
     carried = [(int(f.parentJoint), float(np.linalg.norm(f.placement.translation))) for f in model.frames]
     for obj in space.world.geometry.geometryObjects:
-        shape = obj.geometry
-        shape.computeLocalAABB()
-        far = float(np.linalg.norm(obj.placement.act(np.asarray(shape.aabb_center, dtype=float))))
-        carried.append((int(obj.parentJoint), far + float(shape.aabb_radius)))
+        centre, radius = geometry_ball(obj)
+        carried.append((int(obj.parentJoint), float(np.linalg.norm(centre)) + radius))
     for joint, far in carried:
         for j in model.supports[joint]:
             if j > 0:
@@ -159,23 +164,21 @@ class ChangeBound:
         self._point_only = np.zeros(n)  # joints that move the point alone (m/rad)
         self._frame_only = np.zeros(n)  # joints that move the frame alone: its origin (m/rad)
         self._frame_turns = np.zeros(n)  # ... and how much they turn it (rad/rad)
-        self._absolute = np.zeros(n)  # how fast |point − origin| can change (m/rad)
         rotating = isinstance(evaluator, (DirectionConeEvaluator, RotationCubeEvaluator))
         for j, (c, scale) in columns.items():
+            moves_point, moves_frame = j in point_joints, j in frame_joints
+            if moves_point == moves_frame:
+                continue  # a joint moving both moves them together
             prismatic = _prismatic(model, j)
-            if j in point_joints and j not in frame_joints:
-                self._point_only[c] += scale * (0.0 if prismatic else 1.0) if rotating else scale * (
-                    1.0 if prismatic else point_levers[j])
-            if j in frame_joints and j not in point_joints:
-                if rotating:
-                    self._frame_only[c] += 0.0 if prismatic else scale
-                else:
-                    self._frame_only[c] += scale * (1.0 if prismatic else frame_levers[j])
-                    self._frame_turns[c] += 0.0 if prismatic else scale
-            for levers, joints, other in ((point_levers, point_joints, frame_joints),
-                                          (frame_levers, frame_joints, point_joints)):
-                if j in joints and j not in other:  # joints moving both keep |point − origin|
-                    self._absolute[c] += scale * (1.0 if prismatic else levers[j])
+            turn = 0.0 if prismatic else scale
+            lever = scale * (1.0 if prismatic else (point_levers if moves_point else frame_levers)[j])
+            if rotating:
+                (self._point_only if moves_point else self._frame_only)[c] += turn
+            elif moves_point:
+                self._point_only[c] += lever
+            else:
+                self._frame_only[c] += lever
+                self._frame_turns[c] += turn
 
     def spread(self, kin: Kinematics) -> float:
         """At the last update of ``kin``: |point − region frame origin| (m) of a point, the
@@ -202,6 +205,6 @@ class ChangeBound:
                 return math.inf
             return change if widest < 1e-9 else change * (0.5 * widest) / math.sin(0.5 * widest)
         if self.uses_spread:
-            farthest = 0.5 * (spread_a + spread_b + float(dq @ self._absolute))
+            farthest = 0.5 * (spread_a + spread_b + change)  # |point − origin| changes by at most change
             change += float(dq @ self._frame_turns) * farthest
         return change

@@ -29,7 +29,7 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 
-from stratgraph_cli.planning.levers import ChangeBound, joint_levers, pair_levers
+from stratgraph_cli.planning.levers import ChangeBound, geometry_ball, joint_levers, pair_levers
 from stratgraph_cli.planning.space import PlanningSpace
 
 #: Largest motion (m) of any robot or held-object point between two checks.
@@ -53,16 +53,11 @@ class BoundingBalls:
         objects = world.geometry.geometryObjects
         joints = sorted({int(o.parentJoint) for o in objects})
         slot = {j: k for k, j in enumerate(joints)}
-        centres, radii = [], []
-        for o in objects:
-            shape = o.geometry
-            shape.computeLocalAABB()
-            centres.append(o.placement.act(np.asarray(shape.aabb_center, dtype=float)))
-            radii.append(float(shape.aabb_radius))
+        balls = [geometry_ball(o) for o in objects]
         self._joints = joints
         self._slot = np.array([slot[int(o.parentJoint)] for o in objects], dtype=int)
-        self._centres = np.array(centres, dtype=float).reshape(-1, 3)
-        self._radii = np.array(radii)
+        self._centres = np.array([centre for centre, _ in balls], dtype=float).reshape(-1, 3)
+        self._radii = np.array([radius for _, radius in balls])
         pairs = world.geometry.collisionPairs
         self._first = np.array([cp.first for cp in pairs], dtype=int)
         self._second = np.array([cp.second for cp in pairs], dtype=int)

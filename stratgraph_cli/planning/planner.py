@@ -97,6 +97,12 @@ def _per_arc(by_set: Counter) -> Counter:
     return out
 
 
+def _refused(rejected: int, fault: str | None, refutation: str | None) -> str:
+    """Why the paths a piece's search found were not kept."""
+    return (f"{rejected} paths found failed the check of their samples ({fault})"
+            f"{f' (verify: {refutation})' if refutation else ''}")
+
+
 def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng: np.random.Generator,
                 deadline: float, options: Options, baseline: bool, progress, gate: Gate | None,
                 max_iterations: int | None = None) -> PieceResult:
@@ -127,8 +133,7 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
         if found is None:
             why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
             if rejected:
-                why = (f"{rejected} paths found failed the check of their samples ({last_fault})"
-                       f"{f' (verify: {last_refutation})' if last_refutation else ''}; {why}")
+                why = f"{_refused(rejected, last_fault, last_refutation)}; {why}"
             kind = _kind(search, rejected, why)
             raise SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
                                f"within the {'iteration budget' if left is not None else 'timeout'}: {why}",
@@ -152,8 +157,7 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
         except CheckTimeout as late:
             why = f"a path was found, but the timeout passed while it was checked ({late})"
             if rejected:  # the paths before were refused: that is why the time ran out
-                why = (f"{rejected} paths found failed the check of their samples ({last_fault})"
-                       f"{f' (verify: {last_refutation})' if last_refutation else ''}; then {why}")
+                why = f"{_refused(rejected, last_fault, last_refutation)}; then {why}"
             raise SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
                                f"within the timeout: {why}", why, "path-refuted" if rejected else "check-timeout") from None
         rejected += 1
