@@ -140,13 +140,19 @@ def simulate(
     planning_margin = quantity(margin, "length", "--margin")
     planning_angle = quantity(angle_margin, "angle", "--angle-margin")
     contacts = _contacts(touch)
-    task = Task.create(Strategy.load(file, name, check_time=True), robot, scene)
+    loaded = Strategy.load(file, name, check_time=True)
+    task = Task.create(loaded, robot, scene)
     if contacts:
         from stratgraph_cli.execute import touchable
 
+        hands = task.robot.manipulators
+        for obj, manipulators in contacts.items():
+            for m in manipulators:
+                if m not in hands:
+                    raise InputError(f"--touch {obj}={m}: robot {task.robot.name} has no manipulator {m!r} "
+                                     f"(has {', '.join(hands)})")
         touched = Path(tempfile.mkdtemp(prefix="stratgraph-simulate-")) / f"{task.scene.path.stem}.touch.yaml"
-        task = Task.create(Strategy.load(file, name, check_time=True), robot,
-                           touchable(task.scene.path, contacts, touched))
+        task = Task.create(loaded, robot, touchable(task.scene.path, contacts, touched))
     for p in perturbations:
         if p.object not in task.scene.objects:
             raise InputError(f"--perturb: no object {p.object!r} in {task.scene.path} "

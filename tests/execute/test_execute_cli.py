@@ -78,6 +78,7 @@ def test_a_force_condition_on_a_robot_without_the_sensor_is_refused_before_plann
 @pytest.mark.parametrize("option, value, says", [
     ("--touch", "nope=G1", "no object 'nope'"),
     ("--touch", "table", "expected OBJECT=MANIPULATOR"),
+    ("--touch", "table=G9", "--touch table=G9: robot ur5-barrett has no manipulator 'G9'"),
     ("--margin", "5", "give the length's unit"),
     ("--angle-margin", "3 mm", "expected a angle"),
 ])
