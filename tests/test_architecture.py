@@ -1,5 +1,5 @@
 """The import structure: layers point down only, planning and verify are independent,
-commands reach the other parts only through the pipeline and the parts' facades, and no module imports itself
+commands import only the pipeline, formats, diagnostics and errors, and no module imports itself
 back through others (docs/architecture.md). Checked with import-linter's ``lint-imports``
 on the contract in pyproject.toml, and shown to fail on a copy of the package with a
 back edge put in."""
@@ -58,11 +58,13 @@ def test_the_contract_fails_when_planning_reaches_the_verifier(copy_of_the_packa
     assert done.returncode != 0 and "the planner and its judge are independent BROKEN" in done.stdout
 
 
-CLI_CONTRACT = "commands reach the parts through the pipeline and the facades"
+CLI_CONTRACT = "commands import only the pipeline, formats, diagnostics and errors"
 
 
 @pytest.mark.parametrize("module", ["stratgraph_cli.model.lower", "stratgraph_cli.lang.compiler",
-                                    "stratgraph_cli.world.scene", "stratgraph_cli.planning.planner"])
+                                    "stratgraph_cli.world.scene", "stratgraph_cli.planning.planner",
+                                    "stratgraph_cli.planning", "stratgraph_cli.verify", "stratgraph_cli.bench",
+                                    "stratgraph_cli.files"])
 def test_the_contract_fails_when_a_command_goes_past_the_pipeline(copy_of_the_package, module):
     plan = copy_of_the_package / "stratgraph_cli" / "cli" / "plan.py"
     plan.write_text(plan.read_text() + f"\n\ndef _by_hand():\n    import {module}  # noqa\n")
@@ -71,11 +73,38 @@ def test_the_contract_fails_when_a_command_goes_past_the_pipeline(copy_of_the_pa
     assert f"{CLI_CONTRACT} BROKEN" in done.stdout and f"stratgraph_cli.cli.plan -> {module}" in done.stdout
 
 
-def test_a_command_may_import_the_facade_of_the_part_it_drives(copy_of_the_package):
+def test_a_command_may_import_the_pipeline_its_jobs_formats_diagnostics_and_errors(copy_of_the_package):
     plan = copy_of_the_package / "stratgraph_cli" / "cli" / "plan.py"
-    plan.write_text(plan.read_text() + "\n\ndef _facades():\n    from stratgraph_cli.verify import render  # noqa\n"
-                    "    from stratgraph_cli.formats.trajectory import load_trajectory  # noqa\n")
+    plan.write_text(plan.read_text() + "\n\ndef _allowed():\n"
+                    "    from stratgraph_cli.pipeline.jobs.verify import render  # noqa\n"
+                    "    from stratgraph_cli.pipeline import Strategy  # noqa\n"
+                    "    from stratgraph_cli.formats.trajectory import load_trajectory  # noqa\n"
+                    "    from stratgraph_cli.diagnostics import Diagnostic  # noqa\n"
+                    "    from stratgraph_cli.errors import InputError  # noqa\n")
     assert lint_imports(copy_of_the_package).returncode == 0
+
+
+def test_the_parts_below_cannot_reach_the_pipelines_jobs(copy_of_the_package):
+    runs = copy_of_the_package / "stratgraph_cli" / "bench" / "runs.py"
+    runs.write_text(runs.read_text() + "\n\ndef _up():\n    from stratgraph_cli.pipeline.jobs.plan import plan_task  # noqa\n")
+    done = lint_imports(copy_of_the_package)
+    assert done.returncode != 0 and "stratgraph_cli.bench.runs -> stratgraph_cli.pipeline.jobs.plan" in done.stdout
+
+
+def test_every_pipeline_module_has_a_layer_and_the_package_leaves_its_jobs_alone():
+    """The layer contract names the pipeline's lower modules one by one (its jobs sit above
+    the parts): a new module must be given a layer, and the package itself, which the parts
+    import, must not import the jobs (that would be an import cycle at run time)."""
+    import tomllib
+
+    layers = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"][0]["layers"]
+    named = {m.strip("() ") for layer in layers for part in layer.split("|") for m in part.split(":")}
+    modules = {p.stem for p in (ROOT / "stratgraph_cli" / "pipeline").glob("*.py") if p.stem != "__init__"}
+    assert {f"pipeline.{m}" for m in modules} <= named
+    assert "pipeline.jobs" in named
+    graph = grimp.build_graph("stratgraph_cli", exclude_type_checking_imports=True)
+    assert not any(m.startswith("stratgraph_cli.pipeline.jobs")
+                   for m in graph.find_modules_directly_imported_by("stratgraph_cli.pipeline"))
 
 
 def test_no_module_imports_itself_back_through_others():

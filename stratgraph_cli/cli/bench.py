@@ -81,7 +81,7 @@ def bench(
     if plot is not None:
         _require_matplotlib(plot)
 
-    from stratgraph_cli.bench import BenchProgress, Interrupted, make_executor, make_jobs, plan_runs, \
+    from stratgraph_cli.pipeline.jobs.bench import BenchProgress, Interrupted, make_executor, make_jobs, plan_runs, \
         resolve_experiments, run_sitting
 
     selectors = [str(Path(e).resolve()) if Path(e).suffix in (".yaml", ".yml") else e for e in experiments or []]
@@ -144,14 +144,14 @@ def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
         if name not in PEERS:
             raise InputError(f"--peer: expected one of {', '.join(PEERS)}, got {name!r}")
     if "ompl" in peer:
-        from stratgraph_cli.bench import require_ompl
+        from stratgraph_cli.pipeline.jobs.bench import require_ompl
 
         require_ompl()
 
 
 def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
     """The options of the sitting recorded in ``resume``, where the command line gives none."""
-    from stratgraph_cli.bench import read_results
+    from stratgraph_cli.pipeline.jobs.bench import read_results
 
     stored = read_results(resume).settings
     if "selectors" not in stored:
@@ -164,7 +164,7 @@ def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
 def _already_done(resume: Path | None, planned) -> int:
     if resume is None:
         return 0
-    from stratgraph_cli.bench import read_results
+    from stratgraph_cli.pipeline.jobs.bench import read_results
 
     held = read_results(resume).runs
     return sum(1 for p in planned if p.key in held)
@@ -176,10 +176,10 @@ def _report(results_path: Path, output: Path | None, report_as: str, markdown: P
     ``-o``, the JSON document), ``-o``'s file in the format chosen, the Markdown and the plot."""
     import json
 
-    from stratgraph_cli.bench import document, markdown_report, plot_times, report_of, results_table
+    from stratgraph_cli.pipeline.jobs.bench import document, markdown_report, plot_times, report_of, results_table
     from stratgraph_cli.cli.options import emit, rich_report
     from stratgraph_cli.cli.progress import say
-    from stratgraph_cli.files import write_atomic
+    from stratgraph_cli.formats import write_atomic
 
     experiments, results, settings, done, planned = report_of(results_path)
     complete = done >= planned

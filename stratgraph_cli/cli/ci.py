@@ -28,7 +28,7 @@ def ci(
     quiet: bool = quiet_option(),
 ) -> None:
     """Check a library's strategies and plan each on the robots and scenes of a manifest."""
-    from stratgraph_cli.bench import BenchProgress, load_manifest, make_executor, make_jobs, plan_runs, run_all
+    from stratgraph_cli.pipeline.jobs.bench import BenchProgress, load_manifest, make_executor, make_jobs, plan_runs, run_all
     from stratgraph_cli.cli.check import render_diagnostics
     from stratgraph_cli.cli.options import Report
     from stratgraph_cli.cli.progress import bench_progress_options, say, set_verbosity

@@ -39,7 +39,7 @@ def fmt(
 ) -> None:
     """Format strategy files in place in the one canonical layout, keeping comments."""
     from stratgraph_cli.cli.progress import say, set_verbosity
-    from stratgraph_cli.files import write_atomic
+    from stratgraph_cli.formats import write_atomic
     from stratgraph_cli.pipeline import collect_files
 
     set_verbosity(quiet)

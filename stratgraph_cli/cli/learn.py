@@ -49,10 +49,11 @@ def learn(
 ) -> None:
     """Learn a strategy from demonstrations: segment into nodes, fit regions (eq. 2), write .sg."""
     from stratgraph_cli.cli.progress import Status, say, set_verbosity
-    from stratgraph_cli.files import write_atomic
+    from stratgraph_cli.formats import write_atomic
     from stratgraph_cli.formats.mcap_reader import read_recording
     from stratgraph_cli.formats.subjects import parse_mapping
-    from stratgraph_cli.learning import OPTIMIZERS, FitOptions, LearnOptions, SegmentationParams, learn as learn_strategy
+    from stratgraph_cli.pipeline.jobs.learn import OPTIMIZERS, FitOptions, LearnOptions, SegmentationParams
+    from stratgraph_cli.pipeline.jobs.learn import learn as learn_strategy
     from stratgraph_cli.pipeline import check_strategy_name, knowledge_base, quantity, strategy_source
 
     set_verbosity(quiet)
@@ -85,7 +86,7 @@ def learn(
         world_positions=world_positions, velocities=velocities, forces=forces, joints=joints,
     )
     if evaluate:
-        from stratgraph_cli.learning import evaluate_demonstrations, evaluation_table, group_by_task
+        from stratgraph_cli.pipeline.jobs.learn import evaluate_demonstrations, evaluation_table, group_by_task
 
         groups = {task: [read_recording(p, mapping) for p in paths] for task, paths in group_by_task(list(demos)).items()}
         for line in evaluation_table(evaluate_demonstrations(groups, kb, options)):

@@ -12,7 +12,7 @@ from stratgraph_cli.errors import InputError
 @app.command()
 def lsp() -> None:
     """Serve the Language Server Protocol over stdio (diagnostics, hover, definitions, outline, fmt, completion)."""
-    from stratgraph_cli.lsp import load_server
+    from stratgraph_cli.pipeline.jobs.lsp import load_server
 
     try:
         serve = load_server()

@@ -134,7 +134,7 @@ class Report:
         if self.output is None:
             return
         from stratgraph_cli.cli.progress import say
-        from stratgraph_cli.files import write_atomic
+        from stratgraph_cli.formats import write_atomic
 
         text = "\n".join(self._lines)
         write_atomic(self.output, text if text.endswith("\n") else text + "\n")

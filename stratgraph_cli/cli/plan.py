@@ -58,12 +58,10 @@ def plan(
     from rich.console import Console
     from rich.table import Table
 
-    from stratgraph_cli.bench import refutation
     from stratgraph_cli.cli.progress import Status, say, set_verbosity, warn
     from stratgraph_cli.formats.trajectory import save_trajectory
     from stratgraph_cli.pipeline import Strategy, Task
-    from stratgraph_cli.planning import PLANNERS
-    from stratgraph_cli.planning import plan as run_plan
+    from stratgraph_cli.pipeline.jobs.plan import PLANNERS, plan_task
 
     set_verbosity(quiet, verbose)
     name = deprecated(name, old_strategy, "--strategy", "-n/--name")
@@ -77,8 +75,8 @@ def plan(
     say(f"planning {tdcsp.strategy} on {task.robot.name} in {task.scene.path.name} "
         f"({len(pieces)} piece{'s' if len(pieces) != 1 else ''}, {planner}, seed {seed})")
     with Status(f"planning {tdcsp.strategy}") as status:  # PlanningFailed → exit 1 with the reason
-        trajectory = run_plan(tdcsp, task.robot, task.scene, seed=seed, timeout=timeout, planner=planner,
-                              pieces=pieces, progress=_progress(status), gate=refutation, warn=warn)
+        trajectory = plan_task(task, seed=seed, timeout=timeout, planner=planner, progress=_progress(status),
+                               warn=warn)
     out = output if output is not None else Path.cwd() / f"{tdcsp.strategy}.traj.json"
     save_trajectory(trajectory, out)
     if quiet:

@@ -33,16 +33,14 @@ from stratgraph_cli.errors import InputError
 def _plan(task, seed: int, timeout: float, out: Path, margin: float, angle: float):
     """Plan the task with its regions drawn in by ``margin`` (m) and ``angle`` (rad)
     (TDCSP-RRT, judged by verify as ``plan`` does) and save it to ``out``."""
-    from stratgraph_cli.bench import refutation
     from stratgraph_cli.cli.progress import Status, say
-    from stratgraph_cli.execute import inset
     from stratgraph_cli.formats.trajectory import save_trajectory
-    from stratgraph_cli.planning import plan
+    from stratgraph_cli.pipeline.jobs.plan import plan_task
+    from stratgraph_cli.pipeline.jobs.simulate import inset
 
-    tdcsp, pieces = inset(task.tdcsp, margin, angle), [inset(p, margin, angle) for p in task.pieces]
     with Status(f"planning {task.tdcsp.strategy}"):
-        trajectory = plan(tdcsp, task.robot, task.scene, seed=seed, timeout=timeout, pieces=pieces,
-                          gate=refutation, warn=lambda m: say(f"warning: {m}"))
+        trajectory = plan_task(task, seed=seed, timeout=timeout, draw_in=lambda t: inset(t, margin, angle),
+                               warn=lambda m: say(f"warning: {m}"))
     save_trajectory(trajectory, out)
     say(f"planned {task.tdcsp.strategy} (seed {seed}): {trajectory.duration:.2f} s, "
         f"{len(trajectory.branches)} branch(es); wrote {out}")
@@ -123,10 +121,10 @@ def simulate(
 
     Exit 0 when the success rate reaches --require, 1 when not (or no plan), 2 bad input.
     """
-    from stratgraph_cli.bench import make_executor
     from stratgraph_cli.cli.progress import set_verbosity, say
-    from stratgraph_cli.execute import TrialJob, check_executable, parse_perturbation, run_trials, summarise
     from stratgraph_cli.pipeline import Strategy, Task, quantity
+    from stratgraph_cli.pipeline.jobs.simulate import TrialJob, check_executable, make_executor, parse_perturbation, \
+        run_trials, summarise
 
     set_verbosity(quiet, verbose)
     if trials < 1:
@@ -143,7 +141,7 @@ def simulate(
     loaded = Strategy.load(file, name, check_time=True)
     task = Task.create(loaded, robot, scene)
     if contacts:
-        from stratgraph_cli.execute import touchable
+        from stratgraph_cli.pipeline.jobs.simulate import touchable
 
         hands = task.robot.manipulators
         for obj, manipulators in contacts.items():

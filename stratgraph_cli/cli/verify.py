@@ -44,9 +44,7 @@ def verify(
     """
     from stratgraph_cli.cli.options import rich_report
     from stratgraph_cli.cli.progress import set_verbosity
-    from stratgraph_cli.pipeline import RecordedTask, Task
-    from stratgraph_cli.verify import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata, render, \
-        verify_branches, verify_recording, verify_trajectory
+    from stratgraph_cli.pipeline.jobs.verify import judge_recording, judge_trajectory, render
 
     set_verbosity(quiet)
     strategy = deprecated(strategy, old_strategy, "--strategy FILE", "the STRATEGY argument (verify SOURCE FILE.sg)")
@@ -57,24 +55,15 @@ def verify(
         raise InputError(f"--resolution: expected a positive number of seconds, got {resolution}")
     suffix = source.suffix.lower()
     if suffix == ".json":
-        from stratgraph_cli.formats.trajectory import load_trajectory
-
-        trajectory = load_trajectory(source)
-        task = Task.for_trajectory(trajectory, strategy, name=name, robot=robot, scene=scene, source=source)
-        report = verify_trajectory(trajectory, task.tdcsp, task.robot, task.scene, resolution, str(source))
-        branches = verify_branches(trajectory, task.strategy.graph, task.robot, task.scene, resolution, str(source))
+        judgement = judge_trajectory(source, strategy, name=name, robot=robot, scene=scene, resolution=resolution)
     elif suffix == ".mcap":
         from stratgraph_cli.formats.subjects import parse_mapping
 
-        mapping = parse_mapping(maps, map_file)
-        mapping.setdefault(JOINT_STATES_TOPIC, JOINT_STATES_SUBJECT)
-        run = RecordedTask.load(source, strategy, recording_metadata(source), mapping, name=name, robot=robot,
-                                scene=scene)
-        report = verify_recording(run.recording, run.tdcsp, run.kb, run.robot, run.scene, resolution, str(source),
-                                  run.bindings, run.pick_ups)
-        branches = []
+        judgement = judge_recording(source, strategy, parse_mapping(maps, map_file), name=name, robot=robot,
+                                    scene=scene, resolution=resolution)
     else:
         raise InputError(f"{source}: expected a trajectory (.json) or a recording (.mcap)")
+    report, branches = judgement.report, judgement.branches
     if chosen == "json":
         document = report.to_dict()
         if branches:
@@ -88,4 +77,4 @@ def verify(
                 render(branch_report, console)
 
         rich_report(output, draw)
-    raise typer.Exit(max([report.exit_code, *(r.exit_code for _, r in branches)]))
+    raise typer.Exit(judgement.exit_code)

@@ -21,7 +21,7 @@ def view(
 ) -> None:
     """Draw the robot's and the scene's collision primitives in 3-D (drag to orbit)."""
     from stratgraph_cli.cli.progress import say
-    from stratgraph_cli.files import write_atomic
+    from stratgraph_cli.formats import write_atomic
     from stratgraph_cli.pipeline import view_page
 
     config = deprecated(config, old_config, "-q NAME", "-c/--config NAME")

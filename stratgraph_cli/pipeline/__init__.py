@@ -5,9 +5,10 @@ sub-strategies (errors raise :class:`~stratgraph_cli.errors.LanguageError`, warn
 stay in ``.diagnostics``); ``.lower()`` is its TDCSP. ``Task.create(strategy, robot,
 scene)`` adds the robot and the scene (by shipped name or path; a scene defaults to
 the robot's, a robot to the scene's ``robot:`` key) with the parameters bound to
-scene objects. ``check_paths`` and ``format_file`` are ``check`` and ``fmt``. The
-commands (``stratgraph_cli.cli``) reach the lower layers only through this package.
-See docs/pipeline.md.
+scene objects. ``check_paths`` and ``format_file`` are ``check`` and ``fmt``. Planning,
+verification and the parts above take these; :mod:`stratgraph_cli.pipeline.jobs` (not
+imported here) runs the parts for the commands, which import only the pipeline,
+``formats``, ``diagnostics`` and ``errors``. See docs/pipeline.md.
 """
 
 from stratgraph_cli.pipeline.authoring import check_strategy_name, knowledge_base, quantity, strategy_source

@@ -1,0 +1,12 @@
+"""Executions of a plan in MuJoCo, perturbed, on an executor: what ``simulate`` runs.
+
+The parts are :mod:`stratgraph_cli.execute` (model, monitor, control loop, trials) and
+the bench's executors (a local pool or a Dask cluster); see docs/execute.md.
+"""
+
+from stratgraph_cli.bench import make_executor
+from stratgraph_cli.execute import (TrialJob, check_executable, inset, parse_perturbation, run_trials, summarise,
+                                    touchable)
+
+__all__ = ["TrialJob", "check_executable", "inset", "make_executor", "parse_perturbation", "run_trials", "summarise",
+           "touchable"]
