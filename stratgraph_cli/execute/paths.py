@@ -12,7 +12,7 @@ node, both joined from the current configuration by a joint-space motion
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -34,7 +34,7 @@ class Path:
     """A path to track: absolute times (s), full configurations, node schedule."""
 
     def __init__(self, times, configs, node_times: dict[str, float], order: tuple[str, ...], label: str,
-                 squeezes: list[tuple[float, np.ndarray]] = ()) -> None:
+                 squeezes: list = ()) -> None:
         self.times = np.asarray(times, dtype=float)
         self.configs = np.asarray(configs, dtype=float)
         rank = {v: k for k, v in enumerate(order)}
@@ -43,12 +43,9 @@ class Path:
         self.squeezes = list(squeezes)
 
     def reference(self, t: float) -> np.ndarray:
-        """The planned configuration at ``t``, grasping hands squeezed past their closure."""
-        out = self._planned(t)
-        for since, offset in self.squeezes:
-            if t > since:
-                out = out + offset * min(1.0, (t - since) / SQUEEZE_RAMP)
-        return out
+        """The planned configuration at ``t`` (a grasping hand's closing past it is the
+        :class:`~stratgraph_cli.execute.grip.Grip`'s)."""
+        return self._planned(t)
 
     def smoothed(self, t: float) -> np.ndarray:
         """The reference averaged over :data:`SMOOTHING` s about ``t``: a convex combination of
@@ -82,7 +79,18 @@ class Path:
         nodes = {name: t + shift for name, t in self.schedule if t >= t_node - 1e-9}
         nodes[node] = t_now
         return Path(times, configs, nodes, order, f"{self.label} (resumed at {node})",
-                     [(since + shift, offset) for since, offset in self.squeezes])
+                     [squeeze.shifted(shift) for squeeze in self.squeezes if squeeze.at >= t_node - 1e-9])
+
+    def delayed(self, since: float, by: float) -> "Path":
+        """This path held still at ``since`` for ``by`` s: everything after it later by ``by``."""
+        q = self._planned(since)
+        later = self.times > since
+        times = np.concatenate([self.times[~later], [since, since + by], self.times[later] + by])
+        configs = np.vstack([self.configs[~later], q, q, self.configs[later]])
+        nodes = {name: (t + by if t > since else t) for name, t in self.schedule}
+        out = Path(times, configs, nodes, (), self.label, self.squeezes)
+        out.schedule = [(name, nodes[name]) for name, _ in self.schedule]
+        return out
 
     def due(self, node: str) -> float | None:
         for name, t in self.schedule:
@@ -101,12 +109,31 @@ def ahead(path: Path, node: str) -> list[str]:
     return names[names.index(node) + 1:] if node in names else []
 
 
-def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: float) -> list[tuple[float, np.ndarray]]:
-    """For every pick-up (at its time + ``shift``, s): the hand's joints that closed in the
-    :data:`SQUEEZE_RAMP`·5 s before it, commanded :data:`SQUEEZE` further in the closing
-    direction (less near a joint limit: never past :data:`LIMIT_MARGIN` from it), so that
-    the fingers press on the object (a hand's grasp force) instead of stopping where the
-    plan's geometric grasp put them."""
+@dataclass(frozen=True)
+class Squeeze:
+    """A hand's grasp of ``object`` picked up at ``at`` (s): from ``since`` its flexion joints
+    (``closing``: +1 or -1, the closing direction, per joint of the full configuration; 0
+    for the others) close past the plan, by ``room`` at most; ``hand``: its joints' q
+    indices. :class:`~stratgraph_cli.execute.grip.Grip` executes it."""
+
+    since: float
+    at: float
+    closing: np.ndarray
+    room: np.ndarray
+    hand: tuple[int, ...]
+    object: str
+
+    def shifted(self, by: float) -> "Squeeze":
+        return replace(self, since=self.since + by, at=self.at + by)
+
+
+def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: float) -> list[Squeeze]:
+    """For every pick-up (at its time + ``shift``, s): the hand's flexion joints that closed in
+    the :data:`SQUEEZE_RAMP`·5 s before it, to be closed further from :data:`SQUEEZE_RAMP`
+    before the pick-up until their fingers press on the object (by :data:`SQUEEZE` at most,
+    never past :data:`LIMIT_MARGIN` from a joint limit), instead of stopping where the
+    plan's geometric grasp put them. A spread joint (turning the fingers about the palm,
+    :func:`_flexes`) is not squeezed."""
     out = []
     for pick in pick_ups:
         hand = robot.manipulators.get(pick.by)
@@ -114,13 +141,41 @@ def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: flo
             continue
         at = np.array([np.interp(pick.time, times, configs[:, k]) for k in range(configs.shape[1])])
         before = np.array([np.interp(pick.time - 5 * SQUEEZE_RAMP, times, configs[:, k]) for k in range(configs.shape[1])])
-        offset = np.zeros(configs.shape[1])
-        closing = at[hand.q_indices] - before[hand.q_indices]
-        room = np.where(closing > 0, robot.upper[hand.q_indices] - at[hand.q_indices],
-                        at[hand.q_indices] - robot.lower[hand.q_indices]) - LIMIT_MARGIN
-        amount = np.minimum(SQUEEZE, np.maximum(np.nan_to_num(room, posinf=SQUEEZE), 0.0))
-        offset[hand.q_indices] = np.where(np.abs(closing) > 0.05, np.sign(closing) * amount, 0.0)
-        out.append((pick.time + shift - SQUEEZE_RAMP, offset))
+        closing, room = np.zeros(configs.shape[1]), np.zeros(configs.shape[1])
+        moved = (at[hand.q_indices] - before[hand.q_indices]) * _flexes(robot, hand, at)
+        space = np.where(moved > 0, robot.upper[hand.q_indices] - at[hand.q_indices],
+                         at[hand.q_indices] - robot.lower[hand.q_indices]) - LIMIT_MARGIN
+        room[hand.q_indices] = np.minimum(SQUEEZE, np.maximum(np.nan_to_num(space, posinf=SQUEEZE), 0.0))
+        closing[hand.q_indices] = np.where(np.abs(moved) > 0.05, np.sign(moved), 0.0)
+        out.append(Squeeze(pick.time + shift - SQUEEZE_RAMP, pick.time + shift, closing, room,
+                           tuple(int(k) for k in hand.q_indices), pick.object))
+    return out
+
+
+def _flexes(robot, hand, q: np.ndarray) -> np.ndarray:
+    """Per joint of ``hand``: 1 when moving it moves the fingertips mostly towards or away
+    from the hand's approach axis (a finger's flexion: radially, in the plane across the
+    axis), 0 when mostly about it (a spread joint turns the fingers about the palm:
+    squeezing it would sweep the grasped object sideways). Without fingertips or a tip
+    frame every joint counts."""
+    if hand.tip_id < 0 or not hand.fingertips:
+        return np.ones(len(hand.q_indices))
+
+    def across(config) -> np.ndarray:  # the fingertips in the tip frame, the axis plane
+        tip = robot.frame_pose(hand.tip_id, config)
+        return np.array([(tip[:3, :3].T @ (robot.frame_position(name, config) - tip[:3, 3]))[:2]
+                         for name in hand.fingertips])
+
+    base = across(q)
+    outward = base / np.maximum(np.linalg.norm(base, axis=1, keepdims=True), 1e-9)
+    out = np.zeros(len(hand.q_indices))
+    for k, index in enumerate(hand.q_indices):
+        moved = q.copy()
+        moved[index] += 1e-3
+        motion = across(moved) - base
+        radial = np.abs(np.sum(motion * outward, axis=1))
+        about = np.abs(outward[:, 0] * motion[:, 1] - outward[:, 1] * motion[:, 0])
+        out[k] = float(radial.sum() > about.sum())
     return out
 
 

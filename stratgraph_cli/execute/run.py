@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from stratgraph_cli.execute.anchor import anchored, displacement
+from stratgraph_cli.execute.grip import Grip
 from stratgraph_cli.execute.guarded import GuardedMove
 from stratgraph_cli.execute.mjcf import TIMESTEP, ObjectOverride, build_model
 from stratgraph_cli.execute.monitor import Firing, Monitor
@@ -173,6 +174,8 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     data.ctrl[sim.actuators] = command
     mujoco.mj_forward(model, data)
     next_record = 0.0
+    grips: list[Grip] = []
+    gripping = None
     success, reason = False, ""
     horizon = SETTLE + float(nominal.times[-1]) + sum(windows.values()) + 1.0
     while True:
@@ -253,6 +256,8 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
             reason = f"node {node}: the execution ran past {horizon - SETTLE:.1f} s simulated or the wall-time limit"
             events.append(Event(t, "failure", node, reason))
             break
+        if gripping is not path:  # a new path (resumed, a branch): its grasps' grips
+            grips, gripping = [Grip(sim, squeeze) for squeeze in path.squeezes], path
         if guarded_from is not None:
             if guard is None:
                 guard = GuardedMove(robot, path, path.due(node) or entered, path.due(path.after(node)) or t,
@@ -260,7 +265,13 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
             target = guard.advance(control_period)
         else:
             guard = None
+            for grip in grips:
+                if grip.waiting(t):  # the plan held at its pick-up until the grip has formed
+                    path = gripping = path.delayed(t, control_period)
+                    grip.delay += control_period
             target = path.smoothed(hold_at if hold_at is not None else t)
+            for grip in grips:
+                target = grip.apply(t, target, state.q, data, control_period)
         step = np.clip(target - command, -limits * control_period, limits * control_period)
         command = np.clip(command + step, inner_lower, inner_upper)
         # position targets with the damping's lag taken out: kp (q_ref - q) + kv (qd_ref - qd) - d qd_ref
