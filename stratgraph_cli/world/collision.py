@@ -33,7 +33,9 @@ class WorldObject:
 
     ``placement`` is the pose of the shape in the frame of ``parent_joint`` (0 = world).
     ``ignore_joints`` are robot joints whose geometry is never checked against it (the
-    hand holding it, or a hand allowed to touch it).
+    hand holding it, or a hand allowed to touch it); ``ignore_geometries`` robot geometry
+    indices never checked against it (a hand's palm: fixed to the wrist, on an arm joint
+    whose other geometry is checked).
     """
 
     name: str
@@ -42,6 +44,7 @@ class WorldObject:
     parent_joint: int = 0
     parent_frame: int = 0
     ignore_joints: frozenset[int] = field(default_factory=frozenset)
+    ignore_geometries: frozenset[int] = field(default_factory=frozenset)
 
 
 def link_of_geometry(model: pin.Model, geom: pin.GeometryModel, index: int) -> str:
@@ -174,7 +177,8 @@ class CollisionWorld:
                                    obj.placement, obj.geometry))
             names.append(obj.name)
             for i in range(n_robot):
-                if robot_joints[i] != obj.parent_joint and robot_joints[i] not in obj.ignore_joints:
+                if (robot_joints[i] != obj.parent_joint and robot_joints[i] not in obj.ignore_joints
+                        and i not in obj.ignore_geometries):
                     geometry.addCollisionPair(pin.CollisionPair(i, index))
             for other_index, other in added:
                 if other.parent_joint != obj.parent_joint and other.name != obj.name:

@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Iterable, Mapping
 
 import numpy as np
+import pinocchio as pin
 
 from stratgraph_cli import resources
 from stratgraph_cli.errors import InputError, KnowledgeBaseError, RobotError, SceneError
@@ -195,13 +196,39 @@ class Scene:
                 ids.update(model.subtrees[mimicking])
         return ids
 
+    def _manipulator_geometries(self, name: str) -> set[int]:
+        """Robot geometry indices of a manipulator's links that its joints do not move: the
+        links its joints are mounted on (a hand's palm; the Barrett hand's knuckle of F3)
+        and those fixed below them — part of the hand, on the arm's last joint."""
+        model, geometry = self.robot.model, self.robot.geometry
+        moved = self._manipulator_joints(name)
+        mounts = set()
+        for joint in self.robot.manipulators[name].joints:
+            if model.parents[model.getJointId(joint)] not in moved:  # mounted on a link it does not move
+                mounts.add(model.frames[model.getFrameId(joint, pin.FrameType.JOINT)].parentFrame)
+
+        def mounted(frame_id: int) -> bool:
+            while frame_id != 0:
+                if frame_id in mounts:
+                    return True
+                frame = model.frames[frame_id]
+                if frame.type not in (pin.FrameType.BODY, pin.FrameType.FIXED_JOINT):
+                    return False
+                frame_id = frame.parentFrame
+            return False
+
+        return {i for i, g in enumerate(geometry.geometryObjects)
+                if g.parentJoint not in moved and mounted(g.parentFrame)}
+
     def _world_objects(self) -> list[WorldObject]:
         model = self.robot.model
         out: list[WorldObject] = []
         for obj in self.objects.values():
             ignore: set[int] = set()
+            geometries: set[int] = set()
             for manipulator in obj.allow_contact:
                 ignore |= self._manipulator_joints(manipulator)
+                geometries |= self._manipulator_geometries(manipulator)
             if obj.held_by is not None:
                 tip = model.frames[self.robot.manipulators[obj.held_by].tip_id]
                 ignore.update(model.subtrees[tip.parentJoint])  # the hand holding it, fingers included
@@ -211,7 +238,8 @@ class Scene:
                 base, joint, frame = se3(obj.pose), 0, 0
             for primitive in obj.type.geometry:
                 out.append(WorldObject(obj.name, coal_shape(primitive.shape, primitive.size),
-                                       base * se3(primitive.pose), joint, frame, frozenset(ignore)))
+                                       base * se3(primitive.pose), joint, frame, frozenset(ignore),
+                                       frozenset(geometries)))
         return out
 
     def __repr__(self) -> str:
