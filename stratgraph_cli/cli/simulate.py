@@ -138,6 +138,7 @@ def simulate(
     planning_margin = quantity(margin, "length", "--margin")
     planning_angle = quantity(angle_margin, "angle", "--angle-margin")
     contacts = _contacts(touch)
+    scratch = None
     loaded = Strategy.load(file, name, check_time=True)
     task = Task.create(loaded, robot, scene)
     if contacts:
@@ -149,7 +150,9 @@ def simulate(
                 if m not in hands:
                     raise InputError(f"--touch {obj}={m}: robot {task.robot.name} has no manipulator {m!r} "
                                      f"(has {', '.join(hands)})")
-        touched = Path(tempfile.mkdtemp(prefix="stratgraph-simulate-")) / f"{task.scene.path.stem}.touch.yaml"
+        # the scene copy lives as long as this command: removed at its end, however it ends
+        scratch = tempfile.TemporaryDirectory(prefix="stratgraph-simulate-")
+        touched = Path(scratch.name) / f"{task.scene.path.stem}.touch.yaml"
         task = Task.create(loaded, robot, touchable(task.scene.path, contacts, touched))
     for p in perturbations:
         if p.object not in task.scene.objects:
@@ -189,6 +192,8 @@ def simulate(
         close = getattr(executor, "close", None)
         if close is not None:
             close()
+        if scratch is not None:
+            scratch.cleanup()
     summary = summarise(results)
     if chosen == "json":
         document = {"strategy": strategy, "robot": task.robot.name, "scene": str(task.scene.path),

@@ -88,7 +88,12 @@ def test_a_bad_margin_or_contact_is_one_line_and_exit_2(option, value, says):
     assert says in result.output and "Traceback" not in result.output
 
 
-def test_touch_lets_the_hand_touch_the_table_in_the_execution_and_the_judge(force_grasp, tmp_path):
+def test_touch_lets_the_hand_touch_the_table_in_the_execution_and_the_judge(force_grasp, tmp_path, monkeypatch):
+    import tempfile
+
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))  # where the command's scene copy goes
     _, trajectory = force_grasp
     plan_file = tmp_path / "plan.traj.json"
     save_trajectory(trajectory, plan_file)
@@ -99,6 +104,12 @@ def test_touch_lets_the_hand_touch_the_table_in_the_execution_and_the_judge(forc
     assert result.exit_code == 0, result.output
     document = json.loads(report.read_text())
     assert document["scene"].endswith("force_grasp.touch.yaml")
+    assert not list(scratch.iterdir())  # the scene copy removed at the end of the command
+    # the recording names its own copy of the scene as simulated (the hand allowed to touch the table)
+    import yaml
+
+    simulated = yaml.safe_load((tmp_path / "run.scene.yaml").read_text())
+    assert "G1" in simulated["objects"]["table"]["allow_contact"]
     trial = document["trials"][0]
     # unperturbed, the stored plan grasps the box; its fingertips pressed on the table
     # to feel the force, which the judge now does not count as a collision
