@@ -183,10 +183,20 @@ def write(path: Path, data: dict, encoding: str, style: str) -> None:
 #               pressing on it, back up (no object to relate to)
 # wipe_line     the same, but strokes back and forth along a line of the same length
 # ========== ======================================================================
+#
+# One more task, not among the evaluation's six (Table II's row B-learned learns it):
+#
+# ============== ==================================================================
+# powerful_pour  §VIII-B, Fig. 9: the pour-in with its tilt replaced: the bottle above
+#                the cup is placed 18-22 cm from the cup opening on the side it came
+#                from, tilted there, moved very fast (0.2-0.3 s) and straight to the
+#                cup keeping its orientation, moved backwards 5-6 cm, erected, back
+# ============== ==================================================================
 
 
 
 TASKS = ("pour_in", "pour_out", "place_on", "place_beside", "wipe_circle", "wipe_line")
+EXTRA_TASKS = ("powerful_pour",)
 TABLE_TOP = 0.75  # m
 
 
@@ -265,6 +275,53 @@ def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) ->
                   water=water, nodes=lay.nodes)
 
 
+def powerful_pour(rng: np.random.Generator, kb, tempo: float = 1.0) -> Script:
+    """The pour-in with the powerful pouring of §VIII-B in place of its tilt (see above)."""
+    opening = np.array(kb.get("Bottle").frames["opening"].xyz)
+    cup_opening = np.array(kb.get("Cup").frames["opening"].xyz)
+    lay, u = _Layout(rng, tempo), rng.uniform
+    cup_pour = np.array([0.74, 0.04, 0.95]) + u(-0.02, 0.02, 3)
+    cup_rot1 = lay.cup_rot * Rotation.from_euler("x", u(0.03, 0.12))
+    yaw = lay.bottle_yaw
+    r_up = _tilt(0.0, yaw)
+    r_above, r_aimed, r_erect = (_tilt(math.radians(u(*a)), yaw) for a in ((25, 28), (96, 106), (25, 28)))
+    cup_open = cup_pour + cup_rot1.apply(cup_opening)
+    p0 = lay.bottle + r_up.apply(opening)
+    p_above = cup_open + np.array([u(-0.005, 0.005), u(-0.03, -0.022), u(0.13, 0.145)])
+    p_away = cup_open + np.array([u(-0.01, 0.01), -u(0.18, 0.22), u(0.05, 0.07)])  # the side it came from
+    p_struck = cup_open + np.array([u(-0.005, 0.005), u(-0.005, 0.005), u(0.04, 0.05)])
+    p_backed = p_struck + np.array([0.0, -u(0.05, 0.06), u(0.0, 0.01)])
+    p_erect = cup_open + np.array([u(-0.005, 0.005), u(-0.03, -0.022), u(0.13, 0.145)])
+    p_back = p0 + u(-0.03, 0.03, 3) * (1, 1, 0.3)
+    cup, bottle = [], []
+    lay.move(cup, 1.5, lay.cup, cup_pour, lay.cup_rot, cup_rot1, lift=0.03)
+    lay.pause()
+    lay.move(bottle, 1.9, p0, p_above, r_up, r_above, lift=0.05)
+    lay.pause()
+    lay.move(bottle, 1.0, p_above, p_away, r_above, r_above)  # placed at a greater distance
+    lay.pause()
+    lay.move(bottle, 1.1, p_away, p_away, r_above, r_aimed)  # tilted there
+    lay.pause()
+    t0 = lay.t
+    strike = u(0.2, 0.3) * tempo / lay.scale  # very fast: not slowed with the demonstration's tempo
+    lay.move(bottle, strike, p_away, p_struck, r_aimed, r_aimed)  # straight to the cup
+    t1 = lay.t + u(0.4, 0.6) * tempo
+    lay.t = t1
+    lay.move(bottle, 0.6, p_struck, p_backed, r_aimed, r_aimed)  # and backwards
+    lay.pause()
+    lay.move(bottle, 1.2, p_backed, p_erect, r_aimed, r_erect)
+    lay.pause()
+    lay.move(bottle, 1.8, p_erect, p_back, r_erect, r_up, lift=0.04)
+    lay.pause()
+    water = lambda t: np.clip(0.5 - 0.25 * (t - t0) / (t1 - t0), 0.25, 0.5)  # noqa: E731 - kg
+
+    start = {**lay.still(), "bottle": (p0 - r_up.apply(opening), r_up)}
+    bottle = [Move(m.t0, m.t1, m.p0 - m.r0.apply(opening), m.p1 - m.r1.apply(opening), m.r0, m.r1, m.lift,
+                   _origin_path(m, opening)) for m in bottle]
+    return Script(start, {"cup": cup, "bottle": bottle}, lay.t + 0.3, {"H1": "bottle", "H2": "cup"},
+                  water=water, nodes=lay.nodes)
+
+
 def _origin_path(move: Move, opening: np.ndarray):
     """Path offset of the bottle origin when its opening moves on a straight line while
     the bottle turns: the origin is the opening minus the rotated opening offset."""
@@ -335,10 +392,11 @@ def wipe(rng: np.random.Generator, kb, line: bool = False, tempo: float = 1.0) -
 
 
 def script(task: str, rng: np.random.Generator, kb, tempo: float = 1.0) -> Script:
-    """The script of one demonstration of ``task`` (one of :data:`TASKS`)."""
+    """The script of one demonstration of ``task`` (one of :data:`TASKS` or :data:`EXTRA_TASKS`)."""
     makers = {"pour_in": lambda: pour(rng, kb, False, tempo), "pour_out": lambda: pour(rng, kb, True, tempo),
               "place_on": lambda: place(rng, kb, False, tempo), "place_beside": lambda: place(rng, kb, True, tempo),
-              "wipe_circle": lambda: wipe(rng, kb, False, tempo), "wipe_line": lambda: wipe(rng, kb, True, tempo)}
+              "wipe_circle": lambda: wipe(rng, kb, False, tempo), "wipe_line": lambda: wipe(rng, kb, True, tempo),
+              "powerful_pour": lambda: powerful_pour(rng, kb, tempo)}
     if task not in makers:
-        raise ValueError(f"unknown task {task!r} (one of {', '.join(TASKS)})")
+        raise ValueError(f"unknown task {task!r} (one of {', '.join(TASKS + EXTRA_TASKS)})")
     return makers[task]()

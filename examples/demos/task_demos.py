@@ -1,4 +1,4 @@
-"""Generate seeded demonstrations of the six tasks of the scripted demonstrator as MCAP.
+"""Generate seeded demonstrations of the tasks of the scripted demonstrator as MCAP.
 
 Usage: ``python examples/demos/task_demos.py --task pour_out --count 7 --seed 1000 --out DIR``
 writes ``<task>_<k>.mcap`` for k = 1..count, demonstration k drawn from seed + k
@@ -33,6 +33,7 @@ def _demonstrator():
 
 _DEMONSTRATOR = _demonstrator()
 TASKS, script, simulate, write = _DEMONSTRATOR.TASKS, _DEMONSTRATOR.script, _DEMONSTRATOR.simulate, _DEMONSTRATOR.write
+EXTRA_TASKS = _DEMONSTRATOR.EXTRA_TASKS  # not among the evaluation's six: powerful_pour (row B-learned)
 
 ENCODINGS = (("ros2", "topics"), ("protobuf", "topics"), ("ros2", "tf"), ("json", "tf"))
 
@@ -58,7 +59,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--task", choices=TASKS, required=True)
+    parser.add_argument("--task", choices=TASKS + EXTRA_TASKS, required=True)
     parser.add_argument("--count", type=int, default=7)
     args = parser.parse_args(argv)
     kb = load_knowledge_base()
