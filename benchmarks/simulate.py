@@ -2,11 +2,14 @@
 
     python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 1] [--perturb object=box,range=20mm]
                                   [--strategy force_grasp_barrett.sg] [--plan-seed 100] [--trial-seed 1000]
-                                  [--margin 3] [--angle 8] [--judge] [--markdown docs/bench/simulate.md]
+                                  [--margin 3] [--angle 8] [--share 0.5] [--judge] [--replan]
+                                  [--markdown docs/bench/simulate.md]
 
 Row C: the strategy is planned with ``--plans`` planner seeds (from ``--plan-seed``) on
 the ur5-barrett's scene, its regions drawn in by ``--margin`` mm and ``--angle`` degrees
-(:func:`stratgraph_cli.execute.margin.inset`: room for the arm's tracking error), each plan
+(:func:`stratgraph_cli.execute.margin.inset`: room for the arm's tracking error; a tip's
+region about the box ``--share`` of its radius narrower: the box moves under the hand as
+the fingers close), each plan
 executed ``--trials`` times with the box's position perturbed as ``--perturb`` says
 (default: uniformly in ±20 mm along x and y; trial seeds from ``--trial-seed``) in the
 same scene with the hand allowed to touch the table (what the force condition feels;
@@ -70,9 +73,12 @@ def main() -> None:
     parser.add_argument("--trial-seed", type=int, default=TRIAL_SEEDS)
     parser.add_argument("--margin", type=float, default=3.0, help="planning margin of positions, mm")
     parser.add_argument("--angle", type=float, default=8.0, help="planning margin of orientations, degrees")
+    parser.add_argument("--share", type=float, default=0.5,
+                        help="a tip's region about an object planned this share of its radius narrower, at least")
     parser.add_argument("--perturb", default="object=box,range=20mm", help="as stratgraph simulate --perturb")
     parser.add_argument("--strategy", default="force_grasp_barrett.sg")
     parser.add_argument("--judge", action="store_true", help="verify every trial's recording")
+    parser.add_argument("--replan", action="store_true", help="plan the rest on the spot when the contact arc fires")
     parser.add_argument("--markdown", type=Path)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
@@ -80,10 +86,12 @@ def main() -> None:
     strategy = resources.strategies_dir() / args.strategy
     task = Task.create(strategy, "ur5-barrett")
     perturbation = parse_perturbation(args.perturb)
-    folder = Path(tempfile.mkdtemp(prefix="simulate-bench-"))
+    scratch = tempfile.TemporaryDirectory(prefix="simulate-bench-")  # plans and the scene copy, removed at the end
+    folder = Path(scratch.name)
     scene = touchable(task.scene.path, {"table": ["G1"]}, folder / "force_grasp_contact.yaml")
     margin, angle = args.margin / 1000.0, math.radians(args.angle)
-    planned_tdcsp, pieces = inset(task.tdcsp, margin, angle), [inset(p, margin, angle) for p in task.pieces]
+    planned_tdcsp = inset(task.tdcsp, margin, angle, args.share)
+    pieces = [inset(p, margin, angle, args.share) for p in task.pieces]
     jobs, unplanned = [], []
     planning_started = time.perf_counter()
     for k in range(args.plans):
@@ -96,12 +104,13 @@ def main() -> None:
         path = folder / f"plan_{seed}.traj.json"
         save_trajectory(trajectory, path)
         jobs += [TrialJob(str(strategy), None, "ur5-barrett", str(scene), str(path), (perturbation,),
-                          args.trial_seed + k * args.trials + j, None, 600.0, args.judge)
+                          args.trial_seed + k * args.trials + j, None, 600.0, args.judge, args.replan)
                  for j in range(args.trials)]
     planning_time = time.perf_counter() - planning_started
     started = time.perf_counter()
     results = run_trials(LocalExecutor(args.jobs), jobs)
     wall = time.perf_counter() - started
+    scratch.cleanup()
     summary = summarise(results)
     per_plan = {}
     for job, result in zip(jobs, results):
@@ -111,7 +120,8 @@ def main() -> None:
         "",
         f"`python benchmarks/simulate.py --plans {args.plans} --trials {args.trials} --perturb {args.perturb}"
         f" --strategy {args.strategy} --plan-seed {args.plan_seed} --trial-seed {args.trial_seed}"
-        f" --margin {args.margin:g} --angle {args.angle:g}{' --judge' if args.judge else ''} --jobs {args.jobs}` on "
+        f" --margin {args.margin:g} --angle {args.angle:g} --share {args.share:g}{' --judge' if args.judge else ''}"
+        f"{' --replan' if args.replan else ''} --jobs {args.jobs}` on "
         f"{platform.machine()} "
         f"(Python {platform.python_version()}); plan seeds {args.plan_seed}-{args.plan_seed + args.plans - 1}, "
         f"trial seeds {args.trial_seed}-{args.trial_seed + args.plans * args.trials - 1}.",

@@ -38,6 +38,7 @@ from stratgraph_cli.execute.guarded import GuardedMove
 from stratgraph_cli.execute.mjcf import TIMESTEP, ObjectOverride, build_model
 from stratgraph_cli.execute.monitor import Firing, Monitor
 from stratgraph_cli.execute.paths import Path, ahead, branch_path, full_path, retimed, squeezes, with_dwells
+from stratgraph_cli.execute.replan import replanned
 from stratgraph_cli.execute.sensing import Senses
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
 
@@ -121,8 +122,10 @@ def _windows(tdcsp) -> dict[str, float]:
 
 
 def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None,
-            wall_limit: float = 600.0, control_period: float = CONTROL_PERIOD) -> Execution:
-    """Execute ``trajectory`` (planned for ``task``) in MuJoCo; see the module documentation."""
+            wall_limit: float = 600.0, control_period: float = CONTROL_PERIOD, replan: bool = False) -> Execution:
+    """Execute ``trajectory`` (planned for ``task``) in MuJoCo; see the module documentation.
+    ``replan``: when a conditional arc fires, plan the rest from the sensed state
+    (:mod:`~stratgraph_cli.execute.replan`) rather than take the plan ahead."""
     import mujoco
 
     robot, scene, tdcsp = task.robot, task.scene, task.tdcsp
@@ -202,6 +205,14 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
                 lower = ", ".join(f"{target} (priority {p})" for target, p in firing.also_held)
                 events.append(Event(t, "fire", node, f"{firing.source} -> {firing.target} priority {firing.priority}"
                                     + (f"; also held: {lower}" if lower else "")))
+                if replan:
+                    fresh, what, _ = replanned(task, firing.target, state, t, windows, order)
+                    events.append(Event(t, "replanned" if fresh is not None else "replan-failed", firing.target, what))
+                    if fresh is not None:
+                        path = fresh
+                        node, entered, guarded_from, hold_at = firing.target, t, None, None
+                        events.append(Event(t, "enter", node, f"by {firing.source} -> {firing.target} (condition)"))
+                        continue
                 branch = next((b for b in trajectory.branches if (b.source, b.target) == (firing.source, firing.target)),
                               None)
                 if firing.target in ahead(nominal, node) and path is nominal:

@@ -34,6 +34,7 @@ class TrialJob:
     recording: str | None = None  #: MCAP path, or None
     wall_limit: float = 600.0  #: s
     judge: bool = False  #: verify the run's recording (the independent judge)
+    replan: bool = False  #: plan the rest on the spot when a conditional arc fires
 
 
 @dataclass
@@ -84,7 +85,7 @@ def _run_trial(job: TrialJob) -> TrialResult:
 
     task, trajectory = _task_and_plan(job.strategy_file, job.strategy_name, job.robot, job.scene, job.trajectory)
     overrides = draw(list(job.perturbations), task.scene, job.seed)
-    execution = execute(task, trajectory, overrides, wall_limit=job.wall_limit)
+    execution = execute(task, trajectory, overrides, wall_limit=job.wall_limit, replan=job.replan)
     verdict = refuted_by = None
     if job.recording is not None:
         write_recording(task, execution, job.recording)
