@@ -133,6 +133,13 @@ class _Conditional:
     order: int
 
 
+def _watched(c: DomainConstraint) -> bool:
+    """Whether the monitor evaluates ``c``: not a Clearance (it has no obstacle distances)
+    nor a region placed at a subject's start pose (it keeps no start pose); the judge
+    checks both on the recording."""
+    return c.region.kind is not RegionKind.CLEARANCE and not c.region.frame.start
+
+
 class Monitor:
     """Watches the arcs leaving the current node of ``tdcsp`` (see the module documentation)."""
 
@@ -141,16 +148,17 @@ class Monitor:
         self.robot = robot
         self._conditional: dict[str, list[_Conditional]] = {}
         for order, c in enumerate(tdcsp.conditions):
-            checks = [_Check(d, robot, scene, bindings) for d in c.condition]
+            checks = [_Check(d, robot, scene, bindings) for d in c.condition if _watched(d)]
             self._conditional.setdefault(c.source, []).append(_Conditional(c, checks, order))
         self._arcs: dict[str, list[_Check]] = {}
         self._nodes: dict[str, list[_Check]] = {}
         for arc in tdcsp.arcs:
             if arc.node is not None:  # a node's constraints: they hold at its instant, not along an arc
-                self._nodes[arc.node] = [_Check(d, robot, scene, bindings) for d in arc.constraints]
+                self._nodes[arc.node] = [_Check(d, robot, scene, bindings) for d in arc.constraints if _watched(d)]
                 continue
             node = arc.source[:-len(SPLIT_SUFFIX)] if arc.source.endswith(SPLIT_SUFFIX) else arc.source
-            self._arcs.setdefault(node, []).extend(_Check(d, robot, scene, bindings) for d in arc.constraints)
+            self._arcs.setdefault(node, []).extend(_Check(d, robot, scene, bindings) for d in arc.constraints
+                                                   if _watched(d))
 
     def frames(self) -> tuple[str, ...]:
         """The robot frames the monitor reads: tips, fingertips, sensor frames, named frames."""

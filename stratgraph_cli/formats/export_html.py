@@ -172,19 +172,26 @@ def _regions(trajectory, tdcsp, configs, frames, slices) -> list[dict]:
             if q is Quantity.ORIENTATION and c.region.kind is not RegionKind.CONE:
                 continue
             offset = c.region.frame.offset.matrix()
+            ref = c.region.frame
+            origin = slices[0][1]  # `at start(X)`: X's frame at the start configuration of the first scene
             poses = []
             for k in frames:
                 phase = next(s for part, s in slices if part.start <= k < part.stop)
+                if ref.start:
+                    phase, at_q = origin, np.asarray(origin.start, dtype=float)
+                else:
+                    at_q = configs[k]
                 if q is Quantity.ORIENTATION:  # the cone of directions drawn at the object
                     frame = np.eye(4) if c.region.frame.is_world else phase.frame_pose(
-                        c.region.frame.subject, c.region.frame.frame, configs[k]) @ offset
+                        c.region.frame.subject, c.region.frame.frame, at_q) @ offset
+                    phase = next(s for part, s in slices if part.start <= k < part.stop)
                     at = phase.frame_pose(c.obj.subject, c.obj.frame, configs[k])
                     frame = frame.copy()
                     frame[:3, 3] = at[:3, 3]
                 elif c.region.frame.is_world:
                     frame = offset
                 else:
-                    frame = phase.frame_pose(c.region.frame.subject, c.region.frame.frame, configs[k]) @ offset
+                    frame = phase.frame_pose(c.region.frame.subject, c.region.frame.frame, at_q) @ offset
                 poses.append(_placement(frame))
             regions.append({"label": constraint_text(c), "arc": arc.label or f"{arc.source} -> {arc.target}",
                             "from": start, "to": end,

@@ -43,7 +43,7 @@ def constant_keywords() -> tuple[str, ...]:
 
 
 def region_kinds() -> tuple[str, ...]:
-    """Region types of Table I (``Sphere``, ``Cube``, ``Cone``, ``Cylinder``)."""
+    """Region types: Table I's (``Sphere``, ``Cube``, ``Cone``, ``Cylinder``) and ``Clearance``."""
     return tuple(k.value for k in RegionKind)
 
 

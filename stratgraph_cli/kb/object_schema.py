@@ -16,7 +16,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from stratgraph_cli.diagnostics import error
 from stratgraph_cli.kb.types import PRIMITIVE_SIZES, KBRegion, ObjectType, Primitive
 from stratgraph_cli.kb.yaml_nodes import NodeReader, kind_of
-from stratgraph_cli.model.constraints import REGION_PARAMETERS, Quantity, RegionKind
+from stratgraph_cli.model.constraints import REGION_PARAMETERS, TABLE_I_KINDS, Quantity, RegionKind
 from stratgraph_cli.pose import Pose
 
 TOP_LEVEL_KEYS = ("name", "geometry", "frames", "regions", "axis", "properties")
@@ -93,7 +93,7 @@ class ObjectFileChecker(NodeReader):
             self.fail("K004", f"{what} is missing 'type' (Sphere, Cube, Cone or Cylinder)", node)
             return None
         type_node = keys["type"][1]
-        kinds = {k.value: k for k in RegionKind}
+        kinds = {k.value: k for k in TABLE_I_KINDS}
         kind = kinds.get(type_node.value) if isinstance(type_node, ScalarNode) else None
         if kind is None:
             shown = type_node.value if isinstance(type_node, ScalarNode) else kind_of(type_node)

@@ -58,6 +58,8 @@ PARAMETER_OUT_OF_RANGE = "E504"
 SPACE_MISMATCH = "E505"
 BAD_VALUE_SHAPE = "E506"
 PLACED_JOINT_REGION = "E507"
+CLEARANCE_SUBJECT = "E508"
+PLACED_CLEARANCE = "E509"
 # -- sub-strategy calls
 UNKNOWN_STRATEGY = "E601"
 MISSING_ARGUMENT = "E602"
@@ -86,7 +88,7 @@ TITLES: dict[str, str] = {
     UNKNOWN_SUBJECT: "a subject that is neither a parameter nor a manipulator (H1, G1, F1)",
     UNKNOWN_FRAME: "a frame the subject's object type does not have",
     UNKNOWN_NAMED_REGION: "a named region the subject's object type does not have",
-    BAD_CONSTRAINED_OBJECT: "not a constrained object (X.r, X.q, X.v, X.f, X.frame.r, H1.theta)",
+    BAD_CONSTRAINED_OBJECT: "not a constrained object (X.r, X.q, X.v, X.f, X.frame.r, H1.theta, or X for a Clearance)",
     DUPLICATE_IMPORT: "a name imported twice",
     BAD_SELECTION: "a bad index selection such as H1.theta[3..1]",
     IMPORT_CYCLE: "files that use each other in a cycle",
@@ -109,13 +111,15 @@ TITLES: dict[str, str] = {
     WRONG_DIMENSION: "a unit of the wrong kind (a length where an angle belongs)",
     MISSING_UNIT: "a dimensioned number without a unit",
     NUMBER_TOO_LARGE: "a number too large to represent (use inf for no bound)",
-    UNKNOWN_REGION_TYPE: "a region type other than Sphere, Cube, Cone, Cylinder",
+    UNKNOWN_REGION_TYPE: "a region type other than Sphere, Cube, Cone, Cylinder, Clearance",
     MISSING_REGION_PARAMETER: "a region parameter is missing",
     UNKNOWN_REGION_PARAMETER: "an unknown or repeated region or pose parameter",
     PARAMETER_OUT_OF_RANGE: "a region parameter outside Table I's range",
     SPACE_MISMATCH: "the region's space does not fit the constrained object",
     BAD_VALUE_SHAPE: "a vector where a number belongs or the other way round; a bad pose",
     PLACED_JOINT_REGION: "a joint-space region placed in a frame",
+    CLEARANCE_SUBJECT: "a Clearance on a value (cup.r), a whole subject (cup) in another region, a sensor's or a condition's clearance",
+    PLACED_CLEARANCE: "a Clearance placed in a frame (it is measured to the scene's obstacles)",
     UNKNOWN_STRATEGY: "a call of a strategy that is not defined or used",
     MISSING_ARGUMENT: "a call that does not bind every parameter",
     UNKNOWN_ARGUMENT: "a call that binds a parameter the strategy does not have",

@@ -1,5 +1,6 @@
 """Type checking of domain constraints: constrained objects, regions and frames against
-the knowledge base, region parameters against Table I, a region's space against its object.
+the knowledge base, region parameters against Table I, a region's space against its object,
+a Clearance on a whole subject (frames and poses: :mod:`stratgraph_cli.lang.frame_check`).
 
 The second layer of :class:`~stratgraph_cli.lang.resolve.StrategyResolver` (it
 needs the parameters' types, ``self.subjects``, and the file's imported types). The
@@ -13,17 +14,17 @@ import math
 
 from stratgraph_cli.diagnostics import Span
 from stratgraph_cli.lang import codes, syntax
-from stratgraph_cli.lang.quantities import Checker, suggest
+from stratgraph_cli.lang.frame_check import FrameChecker
+from stratgraph_cli.lang.quantities import suggest
 from stratgraph_cli.model.constraints import (
-    FINGERTIPS, MIN_DIMENSION, REGION_PARAMETERS, WORLD, ConstrainedObject, DomainConstraint, FrameRef, Quantity,
+    FINGERTIPS, MIN_DIMENSION, REGION_PARAMETERS, WORLD, ConstrainedObject, DomainConstraint, Quantity,
     RegionKind, RegionSpec, is_hand, is_manipulator)
 from stratgraph_cli.model.units import Dimension
-from stratgraph_cli.pose import IDENTITY, Pose
 from stratgraph_cli.regions.rules import validate_params
 
 #: Dimension of each quantity's values (θ: the number of selected joints).
 QUANTITY_DIMENSION = {Quantity.POSITION: 3, Quantity.ORIENTATION: 3, Quantity.VELOCITY: 3,
-                      Quantity.FORCE: 3, Quantity.JOINTS: None}
+                      Quantity.FORCE: 3, Quantity.JOINTS: None, Quantity.BODY: None}
 #: Units admissible for the values of each quantity.
 QUANTITY_UNITS = {
     Quantity.POSITION: (Dimension.LENGTH,),
@@ -31,18 +32,23 @@ QUANTITY_UNITS = {
     Quantity.VELOCITY: (Dimension.VELOCITY,),
     Quantity.FORCE: (Dimension.FORCE,),
     Quantity.JOINTS: (Dimension.ANGLE, Dimension.LENGTH),
+    Quantity.BODY: (Dimension.LENGTH,),
 }
 QUANTITY_WORDS = {Quantity.POSITION: "position", Quantity.ORIENTATION: "orientation",
-                  Quantity.VELOCITY: "velocity", Quantity.FORCE: "force", Quantity.JOINTS: "joint values"}
+                  Quantity.VELOCITY: "velocity", Quantity.FORCE: "force", Quantity.JOINTS: "joint values",
+                  Quantity.BODY: "body"}
 TWO_PI = 2.0 * math.pi
-#: Enum members by their written name (a dict lookup is much faster than Enum(value)).
-QUANTITIES = {q.value: q for q in Quantity}
+#: Enum members by their written name (a dict lookup is much faster than Enum(value)); a
+#: body is written as the bare subject (``cup``), never ``cup.body``.
+QUANTITIES = {q.value: q for q in Quantity if q is not Quantity.BODY}
 REGION_KINDS = {k.value: k for k in RegionKind}
 _ANGLE_TOLERANCE = 1e-9
 
 
 def param_dimensions(quantity: Quantity, kind: RegionKind, name: str) -> tuple[Dimension, ...]:
     """Admissible units of region parameter ``name`` on a constrained object of ``quantity``."""
+    if kind is RegionKind.CLEARANCE:
+        return (Dimension.LENGTH,)
     if kind is RegionKind.CONE and name in ("a0", "a1"):
         return (Dimension.ANGLE,)
     if kind is RegionKind.CONE and name == "h" and quantity is Quantity.ORIENTATION:
@@ -55,14 +61,19 @@ def _a(noun: str) -> str:
     return ("an " if noun[0] in "aeio" else "a ") + noun
 
 
-class ConstraintChecker(Checker):
+class ConstraintChecker(FrameChecker):
     """Checks and builds the domain constraints of one strategy block (``self.subjects``:
     parameter name -> type name, ``self.scope.types``: type name -> kb ObjectType)."""
 
     # -- domain constraints
-    def block(self, block: syntax.Block) -> tuple[DomainConstraint, ...]:
+    def block(self, block: syntax.Block, condition: bool = False) -> tuple[DomainConstraint, ...]:
+        """The constraints of ``block`` (a conditional arc's ``when`` block when ``condition``)."""
         out = []
         for c in block.constraints:
+            if condition and len(c.obj.parts) == 1:
+                self.err(codes.CLEARANCE_SUBJECT, "a Clearance is a domain constraint of arcs and nodes, not a "
+                         "condition of a conditional arc", c.span)
+                continue
             constraint = self.constraint(c)
             if constraint is not None:
                 out.append(constraint)
@@ -73,6 +84,11 @@ class ConstraintChecker(Checker):
         if obj is None:
             return None
         if isinstance(c.region, syntax.NamedRegion):
+            if obj.quantity is Quantity.BODY:
+                self.err(codes.CLEARANCE_SUBJECT, f"a whole subject ('{obj.subject}') is constrained by a Clearance "
+                         f"only, not by the region {c.region.subject.text}.{c.region.name.text}", c.region.span,
+                         f"a position: {obj.subject}.r in {c.region.subject.text}.{c.region.name.text}")
+                return None
             region = self.named_region(c.region)
         else:
             region = self.shaped_region(c.region, obj)
@@ -97,8 +113,10 @@ class ConstraintChecker(Checker):
         parts = ref.parts
         if len(parts) > 3:
             self.err(codes.BAD_CONSTRAINED_OBJECT, "a constrained object is SUBJECT.QUANTITY or "
-                     "SUBJECT.FRAME.QUANTITY", ref.span)
+                     "SUBJECT.FRAME.QUANTITY (or SUBJECT, its body, for a Clearance)", ref.span)
             return None
+        if len(parts) == 1:
+            return self.body(ref)
         subject, quantity_name = parts[0], parts[-1]
         frame = parts[1] if len(parts) == 3 else None
         obj_type = self.subject_type(subject)
@@ -135,6 +153,21 @@ class ConstraintChecker(Checker):
         if ref.selection is not None and indices is None:
             return None
         return ConstrainedObject(subject.text, quantity, frame.text if frame else None, indices)
+
+    def body(self, ref: syntax.ObjectRef) -> ConstrainedObject | None:
+        """A bare subject: the body of an object or of an arm or hand (for a Clearance)."""
+        subject = ref.parts[0]
+        obj_type = self.subject_type(subject)
+        if obj_type is False:
+            return None
+        if obj_type is None and subject.text[0] == "F":
+            self.err(codes.CLEARANCE_SUBJECT, f"'{subject.text}' is a sensor: it has no body to keep clear",
+                     subject.span, "an object (cup), an arm (H1) or a hand (G1) keeps a Clearance")
+            return None
+        if ref.selection is not None:
+            self.err(codes.BAD_SELECTION, f"the body '{subject.text}' has no components to select", ref.span)
+            return None
+        return ConstrainedObject(subject.text, Quantity.BODY)
 
     def fingertips_fit(self, subject: syntax.Name, quantity: Quantity, ref: syntax.ObjectRef) -> bool:
         """``H.fingertips.r`` needs a hand ``G1..`` and a position; reports otherwise."""
@@ -202,8 +235,22 @@ class ConstraintChecker(Checker):
         kind = REGION_KINDS.get(call.name.text)
         if kind is None:
             self.err(codes.UNKNOWN_REGION_TYPE, f"unknown region type '{call.name.text}'", call.name.span,
-                     "region types: Sphere, Cube, Cone, Cylinder",
+                     "region types: Sphere, Cube, Cone, Cylinder (Table I), Clearance",
                      *suggest(call.name.text, [k.value for k in RegionKind]))
+            return None
+        if (kind is RegionKind.CLEARANCE) != (obj.quantity is Quantity.BODY):
+            if kind is RegionKind.CLEARANCE:
+                self.err(codes.CLEARANCE_SUBJECT, f"a Clearance constrains a whole subject, not {_a(QUANTITY_WORDS[obj.quantity])} "
+                         f"({obj})", region.span, f"{obj.subject} in Clearance(d = ...): the body of "
+                         f"{obj.subject} keeps d from every obstacle")
+            else:
+                self.err(codes.CLEARANCE_SUBJECT, f"a whole subject ('{obj.subject}') is constrained by a Clearance "
+                         f"only, not by a {kind.value}", region.span,
+                         f"its position: {obj.subject}.r in {kind.value}(...), its orientation: {obj.subject}.q")
+            return None
+        if kind is RegionKind.CLEARANCE and region.placement is not None:
+            self.err(codes.PLACED_CLEARANCE, "a Clearance is measured to the scene's obstacles and takes no 'at'",
+                     region.placement.span)
             return None
         wanted = REGION_PARAMETERS[kind]
         given: dict[str, syntax.Value] = {}
@@ -297,72 +344,9 @@ class ConstraintChecker(Checker):
                 ok = False
         return ok
 
-    def placement(self, fe: syntax.FrameExpr, obj: ConstrainedObject) -> FrameRef | None:
-        if obj.quantity is Quantity.JOINTS:
-            self.err(codes.PLACED_JOINT_REGION, "a region on joint values lives in joint space and takes no 'at'",
-                     fe.span)
-            return None
-        subject = frame = None
-        if not fe.is_world:
-            subject_name = fe.parts[0]
-            obj_type = self.subject_type(subject_name)
-            if obj_type is False:
-                return None
-            subject = subject_name.text
-            if len(fe.parts) == 2:
-                frame_name = fe.parts[1]
-                if obj_type is None:
-                    message = (f"'{subject}.{FINGERTIPS}' are several frames; a region is placed in one frame "
-                               f"(e.g. at {'H' + subject[1:] if is_hand(subject) else subject})"
-                               if frame_name.text == FINGERTIPS else
-                               f"manipulator '{subject}' has no named frames in a strategy")
-                    self.err(codes.UNKNOWN_FRAME, message, frame_name.span)
-                    return None
-                if frame_name.text not in obj_type.frames:
-                    self.err(codes.UNKNOWN_FRAME, f"object type {obj_type.name} has no frame '{frame_name.text}'",
-                             frame_name.span, f"its frames: {', '.join(obj_type.frames) or 'none'}",
-                             *suggest(frame_name.text, obj_type.frames))
-                    return None
-                frame = frame_name.text
-        offset = IDENTITY
-        for call in fe.poses:
-            pose = self.pose(call)
-            if pose is None:
-                return None
-            offset = pose if offset.is_identity else offset.compose(pose)
-        return FrameRef(subject, frame, offset)
-
-    def pose(self, call: syntax.Call) -> Pose | None:
-        if call.name.text != "Pose":
-            self.err(codes.BAD_VALUE_SHAPE, f"a frame is composed with Pose(xyz = [...], rpy = [...]), "
-                     f"not {call.name.text}(...)", call.name.span)
-            return None
-        parts = {"xyz": (0.0, 0.0, 0.0), "rpy": (0.0, 0.0, 0.0)}
-        seen = set()
-        ok = True
-        for arg in call.arguments:
-            pname = arg.name.text
-            if pname not in parts or pname in seen:
-                self.err(codes.UNKNOWN_REGION_PARAMETER,
-                         f"Pose takes xyz and rpy once each, not '{pname}'" if pname not in parts
-                         else f"'{pname}' is given twice", arg.name.span)
-                ok = False
-                continue
-            seen.add(pname)
-            value = arg.value
-            if not isinstance(value, syntax.Vector) or len(value.items) != 3:
-                self.err(codes.BAD_VALUE_SHAPE, f"Pose {pname} is a list of three values", value.span)
-                ok = False
-                continue
-            dims = (Dimension.LENGTH,) if pname == "xyz" else (Dimension.ANGLE,)
-            items = [self.quantity(q, dims, f"Pose {pname}") for q in value.items]
-            if any(v is None for v in items):
-                ok = False
-                continue
-            parts[pname] = tuple(items)
-        return Pose(parts["xyz"], parts["rpy"]) if ok else None
-
     def space_fits(self, obj: ConstrainedObject, region: RegionSpec, span: Span) -> bool:
+        if region.kind is RegionKind.CLEARANCE:
+            return True
         dim = len(obj.indices) if obj.indices is not None else QUANTITY_DIMENSION[obj.quantity]
         need = MIN_DIMENSION[region.kind]
         what = f"{obj} ({dim} value{'s' if dim != 1 else ''})" if dim is not None else str(obj)

@@ -68,10 +68,10 @@ def region_text(region: RegionSpec, quantity: Quantity) -> str:
             text = format_quantity(value, dim)
         args.append(f"{pname} = {text}")
     text = f"{region.kind.value}({', '.join(args)})"
-    if quantity is Quantity.JOINTS:
+    if quantity is Quantity.JOINTS or region.kind is RegionKind.CLEARANCE:
         return text
     frame = region.frame
-    base = "world" if frame.is_world else ".".join(p for p in (frame.subject, frame.frame) if p)
+    base = frame.name
     text += f" at {base}"
     if not frame.offset.is_identity:
         text += " * " + _pose(frame.offset.xyz, frame.offset.rpy)
@@ -81,7 +81,8 @@ def region_text(region: RegionSpec, quantity: Quantity) -> str:
 def constraint_text(c: DomainConstraint) -> str:
     """``subject[.frame].quantity[selection] in REGION``."""
     obj = c.obj
-    text = ".".join(p for p in (obj.subject, obj.frame, obj.quantity.value) if p)
+    text = ".".join(p for p in (obj.subject, obj.frame, obj.quantity.value) if p) if obj.quantity is not Quantity.BODY \
+        else obj.subject
     if obj.indices is not None:
         text += _selection(obj.indices)
     return f"{text} in {region_text(c.region, obj.quantity)}"

@@ -251,9 +251,6 @@ class _Parser:
     def constrained_object(self) -> ObjectRef:
         first = last = self.expect("NAME")
         parts = [self.name(first)]
-        self.expect("_DOT")
-        last = self.expect("NAME")
-        parts.append(self.name(last))
         while self.peek() == "_DOT":
             self.i += 1
             last = self.expect("NAME")
@@ -295,9 +292,18 @@ class _Parser:
     def placement(self) -> FrameExpr:
         first = self.expect("_AT")
         t = self.tokens[self.i]
+        start = t[0] == "_START"
         if t[0] == "WORLD":
             self.i += 1
             parts, end = [], t
+        elif start:
+            self.i += 1
+            self.expect("_LPAR")
+            parts = [self.name(self.expect("NAME"))]
+            if self.peek() == "_DOT":
+                self.i += 1
+                parts.append(self.name(self.expect("NAME")))
+            end = self.expect("_RPAR")
         else:
             end = self.expect("NAME")
             parts = [self.name(end)]
@@ -310,7 +316,7 @@ class _Parser:
             self.i += 1
             poses.append(self.call())
         span = self.token_to(first, poses[-1]) if poses else self.token_span(first, end)
-        return FrameExpr(parts, poses, span)
+        return FrameExpr(parts, poses, span, start)
 
     def call(self) -> Call:
         first = self.expect("NAME")

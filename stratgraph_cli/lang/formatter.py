@@ -90,6 +90,8 @@ class _Printer:
         text = self.call(r.call)
         if r.placement is not None:
             frame = "world" if r.placement.is_world else ".".join(p.text for p in r.placement.parts)
+            if r.placement.start:
+                frame = f"start({frame})"
             text += " at " + " * ".join([frame] + [self.call(p) for p in r.placement.poses])
         return text
 

@@ -22,6 +22,7 @@ from stratgraph_cli.lang.syntax import (
 class _FrameName:
     parts: list[Name]
     end: Token
+    start: bool = False
 
 
 @dataclass(slots=True)
@@ -157,13 +158,16 @@ class SyntaxBuilder(Transformer):
     def placement(self, c):
         frame = c[1]
         poses = [x for x in c[2:] if isinstance(x, Call)]
-        return FrameExpr(frame.parts, poses, self.span(c[0], c[-1] if poses else frame.end))
+        return FrameExpr(frame.parts, poses, self.span(c[0], c[-1] if poses else frame.end), frame.start)
 
     def world_frame(self, c):
         return _FrameName([], c[0])
 
     def object_frame(self, c):
         return _FrameName([self.tok(t) for t in c if t.type == "NAME"], c[-1])
+
+    def start_frame(self, c):
+        return _FrameName([self.tok(t) for t in c if t.type == "NAME"], c[-1], True)
 
     def call(self, c):
         arguments = [x for x in c if isinstance(x, Argument)]

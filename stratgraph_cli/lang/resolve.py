@@ -161,7 +161,7 @@ class StrategyResolver(ConstraintChecker):
                          f"not {stmt.priority.number}", stmt.priority.span)
             else:
                 priority = int(digits)
-        condition = self.block(stmt.block)
+        condition = self.block(stmt.block, condition=True)
         if source is None or target is None:
             self.dropped_arcs = True
             return None

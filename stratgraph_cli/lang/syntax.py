@@ -94,11 +94,13 @@ class ObjectRef:
 
 @dataclass(slots=True)
 class FrameExpr:
-    """``world`` (parts empty) or ``subject[.frame]``, then ``* Pose(...)`` factors."""
+    """``world`` (parts empty) or ``subject[.frame]`` (``start(subject[.frame])`` when
+    ``start``: that frame where it was at the start), then ``* Pose(...)`` factors."""
 
     parts: list[Name]
     poses: list[Call]
     span: Span
+    start: bool = False
 
     @property
     def is_world(self) -> bool:

@@ -31,7 +31,7 @@ _AFTER_AT = re.compile(r"\bat\s+(\w*)$")
 _IN_USE = re.compile(r"^\s*use\s+[\w\s,]*$")
 _AFTER_CALL_COLON = re.compile(rf"->\s*{_NAME}[^:{{]*:\s*(\w*)$")
 _IN_PARAMETERS = re.compile(rf"\bstrategy\s+{_NAME}\s*\([^)]*:\s*(\w*)$")
-_IN_REGION = re.compile(r"\b(Sphere|Cube|Cone|Cylinder)\s*\(([^()]*)$")
+_IN_REGION = re.compile(r"\b(" + "|".join(REGION_KINDS) + r")\s*\(([^()]*)$")
 _HEADER = re.compile(rf"\bstrategy\s+({_NAME})\s*\(([^)]*)\)")
 _PARAM = re.compile(rf"({_NAME})\s*:\s*({_NAME})")
 #: A region kind's snippet: its parameters with the units they are usually written in.

@@ -14,7 +14,7 @@ from stratgraph_cli.lang.constraint_check import (
 from stratgraph_cli.model.units import UNITS, describe
 from stratgraph_cli.lsp.analysis import Analysis
 from stratgraph_cli.lsp.occurrences import Occurrence, Role
-from stratgraph_cli.model.constraints import FrameRef, Quantity, RegionSpec, is_manipulator
+from stratgraph_cli.model.constraints import FrameRef, Quantity, RegionKind, RegionSpec, is_manipulator
 from stratgraph_cli.model.graph import NodeKind, StrategyGraph
 from stratgraph_cli.model.render import format_constraint, format_frame, format_intervals, format_region
 
@@ -24,6 +24,7 @@ PARAMETER_MEANING = {
     ("Cube", "r"): "half-extents, one per dimension",
     ("Cone", "a0"): "inner opening angle", ("Cone", "a1"): "outer opening angle", ("Cone", "h"): "height",
     ("Cylinder", "r0"): "inner radius", ("Cylinder", "r1"): "outer radius", ("Cylinder", "h"): "height",
+    ("Clearance", "d"): "least distance of the body to every obstacle and lying object",
 }
 MANIPULATOR_WORDS = {"H": "an arm (its end effector)", "G": "a hand", "F": "a force sensor"}
 
@@ -104,10 +105,12 @@ def region_kind_text(constraint: syntax.Constraint) -> str:
     call = constraint.region.call
     kind = REGION_KINDS.get(call.name.text)
     if kind is None:
-        return f"`{call.name.text}` is not a region type (Sphere, Cube, Cone, Cylinder)"
-    quantity = QUANTITIES.get(constraint.obj.parts[-1].text)
-    on = ".".join(p.text for p in constraint.obj.parts)
-    head = f"**{kind.value}** region (Table I) on `{on}`" + (f" ({QUANTITY_WORDS[quantity]})" if quantity else "")
+        return f"`{call.name.text}` is not a region type (Sphere, Cube, Cone, Cylinder, Clearance)"
+    parts = constraint.obj.parts
+    quantity = Quantity.BODY if len(parts) == 1 else QUANTITIES.get(parts[-1].text)
+    on = ".".join(p.text for p in parts)
+    source = "not of Table I: coal distances to the scene's obstacles" if kind is RegionKind.CLEARANCE else "Table I"
+    head = f"**{kind.value}** region ({source}) on `{on}`" + (f" ({QUANTITY_WORDS[quantity]})" if quantity else "")
     lines = [head, "parameters:"]
     given = {a.name.text: a.value for a in call.arguments}
     for pname in REGION_PARAMETERS[kind]:
@@ -120,7 +123,8 @@ def region_kind_text(constraint: syntax.Constraint) -> str:
         lines.append(f"- `{pname}` = {written}: {PARAMETER_MEANING[(kind.value, pname)]}{units}")
     placement = constraint.region.placement
     if placement is not None:
-        lines.append("placed at " + ("world" if placement.is_world else ".".join(p.text for p in placement.parts))
+        frame = "world" if placement.is_world else ".".join(p.text for p in placement.parts)
+        lines.append("placed at " + (f"start({frame}) (where it was at the start)" if placement.start else frame)
                      + (" composed with " + ", ".join(f"{p.name.text}(...)" for p in placement.poses)
                         if placement.poses else ""))
     return "\n".join(lines)

@@ -15,13 +15,16 @@ from stratgraph_cli.pose import IDENTITY, Pose
 
 
 class Quantity(str, Enum):
-    """What of a subject is constrained: position, orientation, velocity, force, joints."""
+    """What of a subject is constrained: position, orientation, velocity, force, joints, or
+    (written as the bare subject, ``cup in Clearance(d = 100 mm)``) its body."""
 
     POSITION = "r"
     ORIENTATION = "q"
     VELOCITY = "v"
     FORCE = "f"
     JOINTS = "theta"
+    #: the whole subject (``cup``, ``G1``): its collision geometry, for a Clearance
+    BODY = "body"
 
 
 class RegionKind(str, Enum):
@@ -31,6 +34,13 @@ class RegionKind(str, Enum):
     CUBE = "Cube"
     CONE = "Cone"
     CYLINDER = "Cylinder"
+    #: not of Table I: the poses of a subject's body that keep ``d`` (m) from every
+    #: obstacle (docs/regions.md, "Clearance"); placed nowhere, the scene defines it
+    CLEARANCE = "Clearance"
+
+
+#: The region kinds of Table I (a knowledge base names only these).
+TABLE_I_KINDS = (RegionKind.SPHERE, RegionKind.CUBE, RegionKind.CONE, RegionKind.CYLINDER)
 
 
 #: Parameters of each region kind in their canonical order (Table I; SI: m, rad).
@@ -39,13 +49,15 @@ REGION_PARAMETERS: dict[RegionKind, tuple[str, ...]] = {
     RegionKind.CUBE: ("r",),
     RegionKind.CONE: ("a0", "a1", "h"),
     RegionKind.CYLINDER: ("r0", "r1", "h"),
+    RegionKind.CLEARANCE: ("d",),
 }
 #: Smallest dimension n of the space R^n each kind lives in (Table I).
 MIN_DIMENSION: dict[RegionKind, int] = {RegionKind.SPHERE: 2, RegionKind.CUBE: 1, RegionKind.CONE: 2,
-                                        RegionKind.CYLINDER: 3}
+                                        RegionKind.CYLINDER: 3, RegionKind.CLEARANCE: 0}
 
 #: Table I icons, used by the renderer.
-REGION_ICONS = {RegionKind.SPHERE: "○", RegionKind.CUBE: "□", RegionKind.CONE: "▽", RegionKind.CYLINDER: "◻"}
+REGION_ICONS = {RegionKind.SPHERE: "○", RegionKind.CUBE: "□", RegionKind.CONE: "▽", RegionKind.CYLINDER: "◻",
+                RegionKind.CLEARANCE: "◌"}
 
 #: Manipulator-like subjects bound by a robot.yaml: arms H1.., hands G1.., sensors F1..
 MANIPULATOR_PREFIXES = ("H", "G", "F")
@@ -81,6 +93,8 @@ class ConstrainedObject:
     indices: tuple[int, ...] | None = None
 
     def __str__(self) -> str:
+        if self.quantity is Quantity.BODY:
+            return self.subject
         parts = [self.subject] + ([self.frame] if self.frame else []) + [self.quantity.value]
         text = ".".join(parts)
         if self.indices is not None:
@@ -99,13 +113,22 @@ class FrameRef:
     subject: str | None = None
     frame: str | None = None
     offset: Pose = IDENTITY
+    #: the subject's frame where it was at the start of the run (the scene's start
+    #: configuration, also inside a sub-strategy): a fixed frame, ``start(bottle)``
+    start: bool = False
 
     @property
     def is_world(self) -> bool:
         return self.subject is None
 
-    def __str__(self) -> str:
+    @property
+    def name(self) -> str:
+        """``world``, ``cup.opening`` or ``start(bottle)``: the frame without its offset."""
         base = "world" if self.subject is None else ".".join(p for p in (self.subject, self.frame) if p)
+        return f"start({base})" if self.start else base
+
+    def __str__(self) -> str:
+        base = self.name
         return base if self.offset.is_identity else f"{base} * {self.offset}"
 
 
@@ -159,5 +182,7 @@ class DomainConstraint:
     span: Span | None = field(default=None, compare=False)
 
     def __str__(self) -> str:
+        if self.region.kind is RegionKind.CLEARANCE:
+            return f"{self.obj} in Clearance(d = {self.region.param('d') * 1000:g} mm)"
         where = self.region.named or f"{self.region.kind.value} at {self.region.frame}"
         return f"{self.obj} in {where}"

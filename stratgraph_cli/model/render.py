@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 from stratgraph_cli.errors import InputError, JobFailed
 from stratgraph_cli.files import write_atomic
-from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionSpec
+from stratgraph_cli.model.constraints import DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec
 from stratgraph_cli.model.expand import call_id_parent, call_id_strategy, expand as expand_graph
 from stratgraph_cli.model.graph import UNBOUNDED, Arc, Interval, Node, NodeKind, StrategyCall, StrategyGraph
 from stratgraph_cli.model.units import Dimension, format_reading
@@ -55,6 +55,7 @@ def format_intervals(intervals: tuple[Interval, ...]) -> str:
 #: The dimension of a region parameter's values, by constrained quantity (angles a0, a1 always).
 _PARAMETER_DIMENSIONS = {
     Quantity.POSITION: {"*": Dimension.LENGTH},
+    Quantity.BODY: {"*": Dimension.LENGTH},  # a Clearance's d
     Quantity.FORCE: {"*": Dimension.FORCE},
     Quantity.VELOCITY: {"*": Dimension.VELOCITY},
     Quantity.JOINTS: {"r0": Dimension.ANGLE, "r1": Dimension.ANGLE, "r": Dimension.ANGLE},
@@ -72,7 +73,7 @@ def _value(v: float, quantity: Quantity, name: str) -> str:
 
 def format_frame(frame: FrameRef) -> str:
     """``world``, ``cup.opening``, ``box.top * Pose(xyz = [0 mm, 0 mm, 150 mm])``."""
-    base = "world" if frame.is_world else ".".join(p for p in (frame.subject, frame.frame) if p)
+    base = frame.name
     if frame.offset.is_identity:
         return base
     parts = []
@@ -92,6 +93,8 @@ def format_region(region: RegionSpec, quantity: Quantity) -> str:
         shown = "[" + ", ".join(_value(v, quantity, name) for v in value) + "]" if isinstance(value, tuple) \
             else _value(value, quantity, name)
         parts.append(f"{name} = {shown}")
+    if region.kind is RegionKind.CLEARANCE:  # measured to the scene's obstacles, placed nowhere
+        return f"{region.kind.value}({', '.join(parts)})"
     return f"{region.kind.value}({', '.join(parts)}) at {format_frame(region.frame)}"
 
 

@@ -131,7 +131,7 @@ def domain_constraint_to_dict(c: DomainConstraint) -> dict:
         "region": {
             "type": c.region.kind.value,
             "params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in c.region.params},
-            "frame": "world" if frame.is_world else ".".join(p for p in (frame.subject, frame.frame) if p),
+            "frame": frame.name,
             "offset": {"xyz": list(frame.offset.xyz), "rpy": list(frame.offset.rpy)},
         },
     }

@@ -71,7 +71,8 @@ class RecordedTask:
         if robot_name is not None:
             loaded_robot, loaded_scene = load_world(robot_name, scene or metadata.get("scene"), source)
         if scene is not None:  # a scene given for a demonstration binds parameters to recorded subjects
-            bindings = (loaded_scene or load_world(scene=scene)[1]).bindings
+            loaded_scene = loaded_scene or load_world(scene=scene)[1]  # and holds a Clearance's obstacles
+            bindings = loaded_scene.bindings
         return cls(recording, tdcsp, load_knowledge_base(), loaded_robot, loaded_scene, bindings,
                    pick_ups_from(metadata, Path(source)))
 

@@ -13,7 +13,9 @@ direction (a DirectionCone: distance = angle to the cone, rad); ``X.q`` with a `
 the rotation vector of the object frame relative to the region frame;
 ``H1.theta[..]`` joint values; ``G1.fingertips.r`` every fingertip point of a hand
 (:class:`FingertipsEvaluator`: the worst fingertip's distance; in a
-:class:`ConstraintSet`, one row per fingertip). Velocity and force constraints are not
+:class:`ConstraintSet`, one row per fingertip); ``X in Clearance(d)`` the body's least coal
+distance to the obstacles (:mod:`stratgraph_cli.planning.clearance`). A region placed
+``at start(X)`` sits where X was at the scene's start configuration, fixed. Velocity and force constraints are not
 planned (force is a condition, velocity is honoured by the time parameterisation):
 their evaluators report "satisfied".
 """
@@ -54,12 +56,17 @@ class SubjectFrames(Protocol):
     def fingertips(self, hand: str, where: str) -> tuple[Attachment, ...]:
         """The fingertip frames of ``hand`` (``G1``), as its robot lists them."""
 
+    def start_placement(self, subject: str, frame: str | None, where: str) -> pin.SE3:
+        """The world placement of ``subject``'s frame at the start of the run."""
+
 
 def region_attachment(frames: SubjectFrames, ref: FrameRef, where: str) -> Attachment:
     """The placement of a region frame (``world`` or a subject frame, then the offset)."""
     offset = pin.SE3(ref.offset.rotation(), np.array(ref.offset.xyz, dtype=float))
     if ref.is_world:
         return Attachment(None, offset)
+    if ref.start:  # where the subject's frame was at the start: fixed
+        return Attachment(None, frames.start_placement(ref.subject, ref.frame, where) * offset)
     base = frames.attachment(ref.subject, ref.frame, where)
     return Attachment(base.frame, base.local * offset)
 
@@ -336,6 +343,8 @@ def compile_constraint(constraint: DomainConstraint, frames: SubjectFrames) -> C
     obj = constraint.obj
     where = str(constraint)
     kind = constraint.region.kind
+    if kind is RegionKind.CLEARANCE:
+        raise ValueError("a Clearance is compiled by planning.clearance.ClearanceEvaluator (PlanningSpace.compile)")
     if obj.quantity in (Quantity.VELOCITY, Quantity.FORCE):
         return UnplannedEvaluator(constraint)
     if obj.quantity is Quantity.JOINTS:

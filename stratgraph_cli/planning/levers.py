@@ -16,6 +16,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from stratgraph_cli.planning.clearance import ClearanceEvaluator
 from stratgraph_cli.planning.evaluation import (DirectionConeEvaluator, JointEvaluator, PositionEvaluator,
                                                 RotationCubeEvaluator)
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
@@ -112,6 +113,29 @@ def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel, levers: np.nd
     return out
 
 
+def clearance_levers(space: PlanningSpace, evaluator: ClearanceEvaluator) -> np.ndarray:
+    """Per active joint: the largest lever (m/rad; 1 for a prismatic joint) of the joint for
+    a ball round any shape of the clearance's body (0 for a joint that moves none)."""
+    model = space.robot.model
+    extent = extents(space)
+    chain = chain_lengths(model, extent)
+    out = np.zeros(len(space.active_q))
+    columns = joint_columns(space)
+    for att, _, centre, radius in evaluator.body:
+        if att.frame is None:
+            continue
+        frame = model.frames[att.frame]
+        joint = int(frame.parentJoint)
+        far = float(np.linalg.norm(frame.placement.act(att.local.act(centre)))) + radius
+        shape_levers = np.zeros(len(out))  # a mimic joint adds to the column it follows
+        for j in model.supports[joint]:
+            if j in columns:
+                c, scale = columns[j]
+                shape_levers[c] += scale * (1.0 if _prismatic(model, j) else chain[joint] - chain[j] + extent[joint] + far)
+        out = np.maximum(out, shape_levers)
+    return out
+
+
 class ChangeBound:
     """How much a constraint's distance can change (m or rad) over a straight joint-space
     segment, for the evaluators whose distance is 1-Lipschitz in what they look at.
@@ -130,11 +154,22 @@ class ChangeBound:
       relative rotation can reach (bounded from its angles at the ends, :meth:`spread`);
       none when φ could reach π, where the rotation vector jumps.
 
+    * a clearance (:class:`~stratgraph_cli.planning.clearance.ClearanceEvaluator`): the
+      obstacles stand still, so the least distance changes by at most the motion of the
+      body's points — per joint, its largest lever for a ball round a body shape (read
+      again when the body changes with the scene, a pick-up).
+
     Other evaluators have no bound (``None``): they are checked at every judge step.
     """
 
     def __init__(self, space: PlanningSpace, evaluator) -> None:
         self.evaluator = evaluator
+        self._space = space
+        self._clearance = isinstance(evaluator, ClearanceEvaluator)
+        if self._clearance:
+            self.bounded, self.uses_spread, self._joints, self._log = True, False, None, False
+            self._body_scene, self._point_only = None, np.zeros(len(space.active_q))
+            return
         self._joints = evaluator.columns if isinstance(evaluator, JointEvaluator) else None
         self.bounded = isinstance(evaluator, (JointEvaluator, PositionEvaluator, DirectionConeEvaluator,
                                               RotationCubeEvaluator))
@@ -196,6 +231,10 @@ class ChangeBound:
         :meth:`spread` at the two ends."""
         if not self.bounded:
             return math.inf
+        if self._clearance:
+            if self._body_scene is not self.evaluator._scene:
+                self._body_scene, self._point_only = self.evaluator._scene, clearance_levers(self._space, self.evaluator)
+            return float(dq @ self._point_only)
         if self._joints is not None:
             return float(dq[self._joints].sum())
         change = float(dq @ self._point_only) + float(dq @ self._frame_only)

@@ -17,14 +17,15 @@ import pinocchio as pin
 
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.world.scene import Scene
-from stratgraph_cli.model.constraints import FINGERTIPS, DomainConstraint, Quantity, is_manipulator
+from stratgraph_cli.model.constraints import FINGERTIPS, DomainConstraint, Quantity, RegionKind, is_manipulator
 from stratgraph_cli.model.tdcsp import TDCSP
+from stratgraph_cli.planning.clearance import ClearanceEvaluator
 from stratgraph_cli.planning.evaluation import ConstraintEvaluator, ConstraintSet, compile_constraint
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
 from stratgraph_cli.pose import Pose
 from stratgraph_cli.world.model import Robot
 from stratgraph_cli.world.phases import held_scene
-from stratgraph_cli.world.shapes import se3
+from stratgraph_cli.world.shapes import coal_shape, se3
 
 #: Velocity limit (rad/s or m/s) assumed for joints whose URDF gives none.
 DEFAULT_VELOCITY = 1.0
@@ -43,6 +44,7 @@ class PlanningSpace:
     def __init__(self, tdcsp: TDCSP, robot: Robot, scene: Scene, extra: list[DomainConstraint] = ()) -> None:
         self.robot = robot
         self.scene = scene
+        self.initial_scene = scene
         self.bindings = scene.bind_for(tdcsp.parameters) if tdcsp.parameters else {}
         constraints = constraints_of(tdcsp) + list(extra)
         names = self._manipulators_of(constraints)
@@ -88,6 +90,9 @@ class PlanningSpace:
                     continue
                 if holder is not None and holder not in found:
                     fingertips = subject == c.obj.subject and c.obj.frame == FINGERTIPS
+                    if c.obj.quantity is Quantity.BODY and holder.startswith("G"):  # a hand's body: its arm moves it
+                        found += [arm for arm in self._arms_carrying(holder) if arm not in found]
+                        continue
                     if holder.startswith("G") and c.obj.quantity is not Quantity.JOINTS and not fingertips:
                         continue
                     found.append(holder)
@@ -123,6 +128,21 @@ class PlanningSpace:
             return Attachment(tip, se3(obj.grasp) * offset)
         return Attachment(None, se3(obj.pose) * offset)
 
+    def start_placement(self, subject: str, frame: str | None, where: str) -> pin.SE3:
+        """Where ``subject``'s frame was at the scene's start configuration (the scene the
+        space was made with: an object picked up later lay then)."""
+        current = self.scene
+        self.scene = self.initial_scene
+        try:
+            att = self.attachment(subject, frame, where)
+        finally:
+            self.scene = current
+        if att.frame is None:
+            return att.local
+        data = self.robot.model.createData()
+        pin.framesForwardKinematics(self.robot.model, data, self.start_full)
+        return data.oMf[att.frame] * att.local
+
     def axis(self, subject: str) -> tuple[float, float, float]:
         if is_manipulator(subject):
             return (0.0, 0.0, 1.0)
@@ -147,6 +167,45 @@ class PlanningSpace:
             raise PlanningFailed(f"{where}: {hand} of robot {self.robot.name} lists no fingertips (robot.yaml "
                                  f"manipulators.{hand}.fingertips)", reason=f"{hand} has no fingertips")
         return tuple(Attachment(self.robot.frame_id(tip), pin.SE3.Identity()) for tip in m.fingertips)
+
+    # ---- clearance: bodies and obstacles (planning.clearance) --------------------------
+    def body(self, subject: str, where: str) -> list[tuple[Attachment, object]]:
+        """(attachment, coal shape) of every shape of ``subject``'s body in the current
+        scene: an object's knowledge-base geometry (held: on its holder's tip), or the robot
+        geometry carried by the joint a manipulator's tip frame hangs on and below it."""
+        model = self.robot.model
+        if is_manipulator(subject):
+            tip = self.robot.manipulators[subject].tip_id
+            if tip < 0:
+                raise PlanningFailed(f"{where}: manipulator {subject} has no tip frame", reason=f"{subject} has no tip")
+            carried = set(model.subtrees[model.frames[tip].parentJoint])
+            out = []
+            for obj in self.robot.geometry.geometryObjects:
+                if int(obj.parentJoint) in carried:
+                    frame = model.frames[obj.parentFrame]
+                    out.append((Attachment(int(obj.parentFrame), frame.placement.inverse() * obj.placement), obj.geometry))
+            return out
+        obj = self.scene.object(self.bindings.get(subject, subject))
+        if obj.held_by is not None:
+            base = Attachment(self.robot.manipulators[obj.held_by].tip_id, se3(obj.grasp))
+        else:
+            base = Attachment(None, se3(obj.pose))
+        return [(Attachment(base.frame, base.local * se3(p.pose)), coal_shape(p.shape, p.size)) for p in obj.type.geometry]
+
+    def obstacles(self, subject: str) -> list[tuple[object, pin.SE3]]:
+        """(coal shape, world placement) of every obstacle of a Clearance of ``subject`` in
+        the current scene: the scene's obstacles and its objects that are not held (not
+        ``subject`` itself); never the robot's links or held objects."""
+        own = None if is_manipulator(subject) else self.bindings.get(subject, subject)
+        groups = [[(coal_shape(o.primitive.shape, o.primitive.size), se3(o.primitive.pose))] for o in self.scene.obstacles]
+        for name, obj in self.scene.objects.items():
+            if obj.held_by is None and name != own:
+                groups.append([(coal_shape(p.shape, p.size), se3(obj.pose) * se3(p.pose)) for p in obj.type.geometry])
+        lying = own is not None and self.scene.object(own).held_by is None
+        if lying:  # what a lying subject rests on is its support, not an obstacle to keep clear of
+            body = [(shape, att.local) for att, shape in self.body(subject, subject)]
+            groups = [g for g in groups if not _touches(body, g)]
+        return [shape for group in groups for shape in group]
 
     # ---- picking objects up ------------------------------------------------------------
     def use_scene(self, scene: Scene) -> None:
@@ -188,6 +247,8 @@ class PlanningSpace:
     # ---- compiled constraints, collisions, metric -------------------------------------
     def compile(self, constraint: DomainConstraint) -> ConstraintEvaluator:
         try:
+            if constraint.region.kind is RegionKind.CLEARANCE:
+                return ClearanceEvaluator(constraint, self)
             return compile_constraint(constraint, self)
         except ValueError as exc:
             raise PlanningFailed(f"{constraint}: {exc}", reason=str(constraint)) from None
@@ -212,3 +273,21 @@ class PlanningSpace:
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.lower, self.upper)
+
+
+#: A lying subject of a Clearance rests on what is this close (m) to its body: its support.
+SUPPORT_GAP = 0.002
+
+
+def _touches(a: list, b: list) -> bool:
+    """Whether two groups of (coal shape, world placement) come within :data:`SUPPORT_GAP`."""
+    import coal
+
+    for shape, pose in a:
+        for other, other_pose in b:
+            result = coal.DistanceResult()
+            if coal.distance(shape, coal.Transform3s(pose.rotation, pose.translation), other,
+                             coal.Transform3s(other_pose.rotation, other_pose.translation),
+                             coal.DistanceRequest(), result) <= SUPPORT_GAP:
+                return True
+    return False

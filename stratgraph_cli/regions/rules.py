@@ -67,6 +67,8 @@ def validate_params(kind: RegionKind, params, dim: int | None = None, quantity: 
             problems.append(
                 f"Cone angle a0 must be < 180° (an angle from the axis is at most 180°), got {math.degrees(a0):g}°"
             )
+    if kind is RegionKind.CLEARANCE:  # a distance to the scene's obstacles, in no space of values
+        return problems
     if dim is not None and dim < MIN_DIMENSION[kind]:
         problems.append(f"{kind.value} needs a space of n ≥ {MIN_DIMENSION[kind]} dimensions, got {dim}")
     if quantity is Quantity.ORIENTATION and dim is not None and dim != 3:

@@ -25,6 +25,9 @@ def region_from_spec(spec: RegionSpec, quantity: Quantity = Quantity.POSITION, d
     half-extents). ValueError with every Table I problem in one message otherwise.
     """
     kind = RegionKind(spec.kind)
+    if kind is RegionKind.CLEARANCE:
+        raise ValueError("a Clearance is no region of values: it is a distance to the scene's obstacles, "
+                         "evaluated on the subject's collision geometry")
     params = spec.param_dict
     if kind is RegionKind.CUBE:
         cube_dim = len(params["r"]) if isinstance(params.get("r"), (tuple, list)) else None

@@ -21,6 +21,8 @@ from stratgraph_cli.model.constraints import FrameRef, Quantity, RegionKind
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.verify.limits import check_grid_size
 from stratgraph_cli.world.phases import interpolate
+from stratgraph_cli.verify.clearance import clearance_values, obstacles_of
+from stratgraph_cli.world.shapes import coal_shape
 from stratgraph_cli.verify.values import (Attachment, ConstraintTrace, axis_values, in_frame, keyed_constraints,
                                            point_values, rotation_values, signed_distance, velocity_values)
 
@@ -48,8 +50,10 @@ class RecordedSubjects:
     """The placement tracks, joint values and forces of a recording on ``grid``, with the
     knowledge-base frames and axes of the strategy's typed subjects."""
 
-    def __init__(self, recording, grid: np.ndarray, types: dict[str, str], kb) -> None:
+    def __init__(self, recording, grid: np.ndarray, types: dict[str, str], kb, scene=None) -> None:
         self.source = str(recording.path)
+        #: where a Clearance finds its obstacles (the scene the demonstration was made in)
+        self.scene = scene
         self.grid = grid
         self.tracks: dict[str, np.ndarray] = {}
         self.joints: dict[str, np.ndarray] = {}
@@ -86,6 +90,9 @@ class RecordedSubjects:
     def region_frame(self, ref: FrameRef) -> Attachment:
         if ref.is_world:
             return Attachment(None, ref.offset.matrix())
+        if ref.start:  # the frame where the subject was at the recording's first grid time
+            first = self.attachment(ref.subject, ref.frame).placements(self.tracks, len(self.grid))[0]
+            return Attachment(None, first @ ref.offset.matrix())
         return self.attachment(ref.subject, ref.frame).then(ref.offset.matrix())
 
     def axis(self, subject: str) -> np.ndarray:
@@ -95,6 +102,8 @@ class RecordedSubjects:
     def values(self, c) -> np.ndarray:
         """The values (n, k) of constraint ``c`` (subjects already bound) on the grid."""
         obj, n, q = c.obj, len(self.grid), c.obj.quantity
+        if c.region.kind is RegionKind.CLEARANCE:
+            return self.clearance(c)
         if q is Quantity.POSITION:
             return point_values(self.attachment(obj.subject, obj.frame), self.region_frame(c.region.frame),
                                 self.tracks, n)
@@ -122,6 +131,22 @@ class RecordedSubjects:
         return in_frame(raw, self.region_frame(c.region.frame).placements(self.tracks, n))
 
 
+    def clearance(self, c) -> np.ndarray:
+        """D − the least distance of the recorded subject's knowledge-base shapes (on its pose
+        track) to the scene's obstacles and lying objects that are not recorded subjects,
+        as (n, 1); InputError without a scene (a demonstration records no obstacles)."""
+        subject = c.obj.subject
+        if self.scene is None:
+            raise InputError(f"{self.source}: a Clearance needs the scene's obstacles, which a demonstration does "
+                             "not record (give the scene it was made in)")
+        kind = self.types.get(subject)
+        if kind is None or subject not in self.tracks:
+            raise InputError(f"{self.source}: no pose and shape recorded for {subject}")
+        body = [(Attachment(subject, p.pose.matrix()), coal_shape(p.shape, p.size)) for p in kind.geometry]
+        obstacles = obstacles_of(self.scene, set(self.tracks))
+        return clearance_values(float(c.region.param("d")), body, obstacles, self.tracks, len(self.grid))[:, None]
+
+
 def _bound(c, bindings: dict[str, str]):
     obj = replace(c.obj, subject=bindings.get(c.obj.subject, c.obj.subject))
     frame = c.region.frame
@@ -142,5 +167,6 @@ def recording_traces(tdcsp: TDCSP, subjects: RecordedSubjects, bindings: dict[st
         except InputError as exc:
             traces.append(ConstraintTrace(key, c, None, str(exc).split(": ", 1)[-1]))
             continue
-        traces.append(ConstraintTrace(key, c, signed_distance(c, values)))
+        distance = values[:, 0] if c.region.kind is RegionKind.CLEARANCE else signed_distance(c, values)
+        traces.append(ConstraintTrace(key, c, distance))
     return traces

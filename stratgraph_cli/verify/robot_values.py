@@ -9,7 +9,9 @@ Where a subject is (the judge's reading of the world, nothing of the planner):
 * a region frame: the world, or a subject's frame, then the region's offset;
 * ``G1.fingertips``: the fingertip frames robot.yaml lists for the hand;
 * ``H1.theta[i, ..]``: the manipulator's joints (robot.yaml order), in the full
-  configuration.
+  configuration;
+* ``X in Clearance(d)``: :mod:`stratgraph_cli.verify.clearance`; a region ``at start(X)``:
+  X's frame at the start configuration of the scene the run began in (fixed).
 
 Placement tracks are keyed by pinocchio frame id, computed by forward kinematics at
 every grid configuration (:func:`stratgraph_cli.verify.robot_checks.collision_sweep`
@@ -23,6 +25,7 @@ import numpy as np
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.model.constraints import FINGERTIPS, DomainConstraint, FrameRef, Quantity, RegionKind, is_hand
 from stratgraph_cli.model.tdcsp import TDCSP
+from stratgraph_cli.verify.clearance import body_of, clearance_values, obstacles_of
 from stratgraph_cli.verify.values import (Attachment, ConstraintTrace, axis_values, keyed_constraints, point_values,
                                            rotation_values, signed_distance, velocity_values)
 
@@ -37,9 +40,11 @@ def is_manipulator(robot, subject: str) -> bool:
 class SubjectFrames:
     """Attachments of subjects of ``scene`` (objects held as the scene says) on ``robot``."""
 
-    def __init__(self, tdcsp: TDCSP, robot, scene) -> None:
+    def __init__(self, tdcsp: TDCSP, robot, scene, origin=None) -> None:
         self.robot = robot
         self.scene = scene
+        #: the scene the run started in (before any pick-up): where ``start(X)`` frames are
+        self.origin = origin if origin is not None else scene
         self.bindings = scene.bind_for(tdcsp.parameters) if tdcsp.parameters else {}
 
     def object_name(self, subject: str) -> str:
@@ -51,8 +56,9 @@ class SubjectFrames:
             raise InputError(f"{where}: robot {self.robot.name} has no manipulator {subject} (has {have})")
         return self.robot.manipulators[subject]
 
-    def attachment(self, subject: str, frame: str | None, where: str) -> Attachment:
-        """The rigid frame of a manipulator (its tip, or a robot frame) or of a scene object."""
+    def attachment(self, subject: str, frame: str | None, where: str, scene=None) -> Attachment:
+        """The rigid frame of a manipulator (its tip, or a robot frame) or of a scene object
+        (as ``scene`` holds it, default the one checked)."""
         if is_manipulator(self.robot, subject):
             m = self._manipulator(subject, where)
             if frame is not None:
@@ -60,7 +66,7 @@ class SubjectFrames:
             if m.tip_id < 0:
                 raise InputError(f"{where}: manipulator {subject} has no tip frame")
             return Attachment(int(m.tip_id), np.eye(4))
-        obj = self.scene.object(self.object_name(subject))
+        obj = (scene or self.scene).object(self.object_name(subject))
         try:
             offset = obj.type.frame(frame).matrix()
         except KeyError as exc:
@@ -74,7 +80,16 @@ class SubjectFrames:
         offset = ref.offset.matrix()
         if ref.is_world:
             return Attachment(None, offset)
+        if ref.start:  # where the frame was at the start of the run: the origin scene's start
+            return Attachment(None, self.start_placement(ref.subject, ref.frame, where) @ offset)
         return self.attachment(ref.subject, ref.frame, where).then(offset)
+
+    def start_placement(self, subject: str, frame: str | None, where: str) -> np.ndarray:
+        """World pose (4×4) of ``subject``'s frame at the origin scene's start configuration."""
+        att = self.attachment(subject, frame, where, self.origin)
+        if att.key is None:
+            return att.local
+        return self.robot.frame_pose(att.key, np.asarray(self.origin.start, dtype=float)) @ att.local
 
     def axis(self, subject: str) -> np.ndarray:
         if is_manipulator(self.robot, subject):
@@ -106,6 +121,16 @@ class _Compiled:
         self.frame: Attachment | None = None
         self.columns = None
         self.axis = None
+        self.body: list = []
+        if c.region.kind is RegionKind.CLEARANCE:
+            name = None if is_manipulator(frames.robot, obj.subject) else frames.object_name(obj.subject)
+            if name is None:
+                frames._manipulator(obj.subject, where)
+            self.body = body_of(frames.robot, frames.scene, obj.subject, name, where)
+            lying = [(shape, a.local) for a, shape in self.body if a.key is None] if name is not None else []
+            self.obstacles = obstacles_of(frames.scene, {name}, lying)
+            self.points = tuple(a for a, _ in self.body)
+            return
         if q is Quantity.FORCE:
             return
         if q is Quantity.JOINTS:
@@ -130,6 +155,9 @@ class _Compiled:
               forces: dict[str, np.ndarray]) -> ConstraintTrace:
         c, n = self.constraint, len(grid)
         q = c.obj.quantity
+        if c.region.kind is RegionKind.CLEARANCE:
+            return ConstraintTrace(self.key, c, clearance_values(float(c.region.param("d")), self.body, self.obstacles,
+                                                                 tracks, n))
         if q is Quantity.FORCE:
             if c.obj.subject not in forces:
                 return ConstraintTrace(self.key, c, None, NO_FORCE_MODEL)
@@ -155,8 +183,8 @@ class RobotConstraints:
     evaluated along full robot configurations by :meth:`traces`; InputError for a
     constraint the robot and scene cannot place (a missing manipulator, frame, object)."""
 
-    def __init__(self, tdcsp: TDCSP, robot, scene) -> None:
-        frames = SubjectFrames(tdcsp, robot, scene)
+    def __init__(self, tdcsp: TDCSP, robot, scene, origin=None) -> None:
+        frames = SubjectFrames(tdcsp, robot, scene, origin)
         self.entries = [_Compiled(key, c, frames) for key, c in keyed_constraints(tdcsp)]
         #: the pinocchio frames whose placements the constraints read
         self.frames: set[int] = {a.key for e in self.entries for a in e.attachments if a.key is not None}

@@ -39,9 +39,10 @@ TOLERANCES = {
     Quantity.JOINTS: 1e-3,         # rad (m for prismatic joints)
     Quantity.VELOCITY: 1e-3,       # m/s
     Quantity.FORCE: 1e-3,          # N
+    Quantity.BODY: 1e-4,           # m: a Clearance's distance to the obstacles
 }
 UNITS = {Quantity.POSITION: "m", Quantity.ORIENTATION: "rad", Quantity.JOINTS: "rad",
-         Quantity.VELOCITY: "m/s", Quantity.FORCE: "N"}
+         Quantity.VELOCITY: "m/s", Quantity.FORCE: "N", Quantity.BODY: "m"}
 
 
 @dataclass(frozen=True)

@@ -58,11 +58,13 @@ def _scene_stamp(scene) -> tuple:
     return tuple(scene.objects.items()), tuple(scene.bindings.items())
 
 
-def robot_constraints(tdcsp: TDCSP, robot, scene) -> RobotConstraints:
-    """The TDCSP's constraints resolved on ``robot`` in ``scene`` (reused while the three
-    objects are the same and unchanged)."""
-    return _CONSTRAINTS.get((tdcsp, robot, scene), (_tdcsp_stamp(tdcsp), _scene_stamp(scene)),
-                            lambda: RobotConstraints(tdcsp, robot, scene))
+def robot_constraints(tdcsp: TDCSP, robot, scene, origin=None) -> RobotConstraints:
+    """The TDCSP's constraints resolved on ``robot`` in ``scene`` (a phase of a run that
+    began in ``origin``, default ``scene``; reused while the objects are the same and
+    unchanged)."""
+    origin = scene if origin is None else origin
+    return _CONSTRAINTS.get((tdcsp, robot, scene, origin), (_tdcsp_stamp(tdcsp), _scene_stamp(scene)),
+                            lambda: RobotConstraints(tdcsp, robot, scene, origin))
 
 
 def _scene_phases(scene, pick_ups) -> list:
@@ -146,7 +148,7 @@ def _phased_traces(report: Report, tdcsp: TDCSP, phases, grid: np.ndarray, confi
     merged: list[ConstraintTrace] | None = None
     for part, scene in phase_slices(grid, phases):
         sliced = {k: v[part] for k, v in (forces or {}).items()}
-        compiled = robot_constraints(tdcsp, scene.robot, scene)
+        compiled = robot_constraints(tdcsp, scene.robot, scene, phases[0][1])
         colliding, tracks = collision_sweep(scene.collision_world(), configs[part], compiled.frames)
         traces = compiled.traces(grid[part], configs[part], tracks, sliced)
         report.issues += collision_issues(scene, grid[part], configs[part], colliding)
@@ -214,7 +216,7 @@ def verify_recording(recording, tdcsp: TDCSP, kb, robot=None, scene=None, resolu
         if unknown:
             report.notes.append(f"recorded joints that {robot.name} does not have were ignored: {', '.join(unknown)}")
         return report
-    return _verify_subject_recording(recording, tdcsp, kb, dict(bindings or {}), resolution, source)
+    return _verify_subject_recording(recording, tdcsp, kb, dict(bindings or {}), resolution, source, scene)
 
 
 def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, source, pick_ups) -> Report:
@@ -247,7 +249,7 @@ def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, 
     return report
 
 
-def _verify_subject_recording(recording, tdcsp, kb, bindings, resolution, source) -> Report:
+def _verify_subject_recording(recording, tdcsp, kb, bindings, resolution, source, scene=None) -> Report:
     types = {bindings.get(p, p): t for p, t in tdcsp.parameters.items()}
     for subject in types:
         if subject not in recording.tracks:
@@ -255,7 +257,7 @@ def _verify_subject_recording(recording, tdcsp, kb, bindings, resolution, source
                              f"(recorded: {', '.join(recording.tracks) or 'nothing'}; map a topic with --map TOPIC={subject})")
     grid = recording_grid(recording, resolution)
     step = float(np.median(np.diff(grid))) if len(grid) > 1 else (resolution or DEFAULT_RESOLUTION)
-    traces = recording_traces(tdcsp, RecordedSubjects(recording, grid, types, kb), bindings)
+    traces = recording_traces(tdcsp, RecordedSubjects(recording, grid, types, kb, scene), bindings)
     report = Report(source, tdcsp.strategy, "subject recording", None, None,
                     resolution if resolution is not None else step, len(grid), float(grid[0]), float(grid[-1]))
     _finish(report, judge(report, tdcsp, grid, traces, None) is not None)

@@ -24,6 +24,9 @@ CONSTRAINTS = [
     "H1.r in Cube(r = [10 mm, 10 mm, 5 mm]) at world * Pose(xyz = [0 m, 0.1 m, 0 m], rpy = [0 deg, 0 deg, 90 deg])",
     "H1.theta[0..2] in Sphere(r0 = 0 deg, r1 = 10 deg)",
     "G1.fingertips.r in Sphere(r0 = 0 mm, r1 = 50 mm) at bottle",
+    "cup in Clearance(d = 150 mm)",
+    "bottle.r in Sphere(r0 = 0 mm, r1 = 20 mm) at start(bottle)",
+    "bottle.q in Cone(a0 = 0 deg, a1 = 10 deg, h = 1) at start(bottle.opening) * Pose(xyz = [0 mm, 0 mm, 5 mm], rpy = [0 deg, 0 deg, 0 deg])",
 ]
 UNITS = ["ms", "s"]
 COMMENTS = ["# a comment", "#", "# -> { } [ ] not code", '# "quoted"', "# ünïcode ✓"]

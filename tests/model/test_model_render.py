@@ -20,6 +20,7 @@ PARAMS = {
     RegionKind.CUBE: (("r", (0.1, 0.2, 0.3)),),
     RegionKind.CONE: (("a0", 0.0), ("a1", 0.5235987755982988), ("h", 1.0)),
     RegionKind.CYLINDER: (("r0", 0.0), ("r1", 0.035), ("h", 0.15)),
+    RegionKind.CLEARANCE: (("d", 0.15),),
 }
 
 
@@ -33,6 +34,7 @@ def pour():
     g.arcs[1] = dataclasses.replace(g.arcs[1], intervals=((0.5, 1.0), (2.0, 3.0)),
                                     constraints=(constraint(RegionKind.CONE, "bottle", Quantity.ORIENTATION),))
     g.arcs[2] = dataclasses.replace(g.arcs[2], constraints=(constraint(RegionKind.CYLINDER),))
+    g.arcs[3] = dataclasses.replace(g.arcs[3], constraints=(constraint(RegionKind.CLEARANCE, "cup", Quantity.BODY),))
     g.nodes["above"].constraints = (constraint(RegionKind.CUBE, "H1", Quantity.FORCE),)
     g.nodes["above"].window = ((1.0, 8.0),)
     g.conditional_arcs = [ConditionalArc("tilted", "above", (constraint(RegionKind.CUBE, "H1", Quantity.FORCE),), 3)]
