@@ -228,14 +228,15 @@ def test_a_reporter_writes_its_report_with_o_and_says_so(tmp_path):
     assert json.loads(out.read_text())["format"] == "stratgraph.tdcsp/1"  # a .json file gets JSON
     text = tmp_path / "pieces.txt"
     assert _run("linearise", POUR_IN, "-o", text).exit_code == 0
-    assert text.read_text().startswith("PourIn: 4 piece(s)")
+    assert text.read_text().startswith("PourIn: 5 piece(s)")
     quiet = _run("check", POUR_IN, "--format", "json", "-o", tmp_path / "d.json", "-q")
     assert quiet.exit_code == 0 and quiet.stderr == "" and json.loads((tmp_path / "d.json").read_text()) == []
 
 
 def test_verify_writes_its_report_with_o(tmp_path):
     demo = Path(__file__).resolve().parents[2] / "examples" / "demos" / "pour_in_4.mcap"
-    result = _run("verify", demo, POUR_IN, "-o", tmp_path / "report.json")
+    kitchen = resources.scenes_dir() / "kitchen_pour.yaml"  # where the demonstration was made: the Clearance's obstacles
+    result = _run("verify", demo, POUR_IN, "--scene", kitchen, "--map", "cup=mug", "-o", tmp_path / "report.json")
     assert result.exit_code == 0 and result.stdout == "", result.output
     report = json.loads((tmp_path / "report.json").read_text())
     assert report["format"] == "stratgraph.verify/1" and report["strategy"] == "PourIn"

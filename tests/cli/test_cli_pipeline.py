@@ -26,7 +26,7 @@ def test_plan_takes_the_robot_the_scene_names(tmp_path):
     result = run("plan", POUR_IN, "-n", "PourIn", "--scene", PANDA_POUR, "--timeout", "0.05",
                  "-o", tmp_path / "t.json")
     assert result.exit_code in (0, 1), result.output  # solved, or not within 50 ms: never bad usage
-    assert "planning PourIn on panda in panda_pour.yaml (4 pieces, tdcsp-rrt, seed 0)" in result.output
+    assert "planning PourIn on panda in panda_pour.yaml (5 pieces, tdcsp-rrt, seed 0)" in result.output
 
 
 def test_plan_without_a_robot_names_what_to_give(tmp_path):
@@ -40,7 +40,7 @@ def test_plan_without_a_robot_names_what_to_give(tmp_path):
 
 def test_plan_and_linearise_count_the_same_pieces():
     listed = run("linearise", POUR_IN, "-n", "PourIn")
-    assert listed.exit_code == 0 and listed.output.startswith("PourIn: 4 piece(s)")
+    assert listed.exit_code == 0 and listed.output.startswith("PourIn: 5 piece(s)")
 
 
 def test_view_of_a_robot_draws_its_default_scene(tmp_path):
@@ -60,5 +60,5 @@ def test_the_plan_header_off_a_terminal_is_one_unwrapped_line(tmp_path):
                            "--scene", str(scene), "--timeout", "0.05", "-o", str(tmp_path / "t.json")],
                           capture_output=True, text=True, timeout=300, cwd=tmp_path)
     header = [line for line in done.stderr.splitlines() if line.startswith("planning PourIn on panda")]
-    assert header == [f"planning PourIn on panda in {scene.name} (4 pieces, tdcsp-rrt, seed 0)"], done.stderr
+    assert header == [f"planning PourIn on panda in {scene.name} (5 pieces, tdcsp-rrt, seed 0)"], done.stderr
     assert "\x1b" not in done.stderr  # no terminal control sequences in a log

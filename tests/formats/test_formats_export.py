@@ -92,7 +92,7 @@ def test_html_is_self_contained_and_embeds_the_animation(trajectory, robot, scen
     assert all(len(frame) == len(anim["local"]) for frame in anim["placements"])
     labels = {r["label"] for r in anim["regions"]}
     assert "bottle.opening.r in cup.opening" in labels
-    assert "cup.r in Sphere(r0 = 300 mm, r1 = 2000 mm) at world" in labels
+    assert "bottle.r in Sphere(r0 = 0 mm, r1 = 20 mm) at start(bottle)" in labels  # motion 5: back to the start
     spans = {(r["from"], r["to"]) for r in anim["regions"] if r["label"] == "bottle.opening.r in cup.opening"}
     assert spans == {(0.5, 0.5), (0.5, 1.0), (1.0, 1.5)}  # node above, the tilt, the erection (node times)
 

@@ -122,9 +122,9 @@ async def test_diagnostics_follow_the_edits(client, tmp_path):
     assert first
     fixed = (STRATEGIES / "pour_in.sg").read_text(encoding="utf-8")
     assert await change_document(client, path, fixed.replace("pour_in", "x"), version=2) == []
-    edited = fixed.replace("r1 = 2000 mm", "r1 = 2000 mx", 1)
+    edited = fixed.replace("d = 150 mm", "d = 150 mx", 1)
     again = await change_document(client, path, edited, version=3)
-    assert len(again) == edited.count("2000 mx") == 1
+    assert len(again) == edited.count("150 mx") == 1
     line = edited.splitlines()[again[0].range.start.line]
     assert line[again[0].range.start.character:again[0].range.end.character] == "mx"
     assert "mx" in again[0].message

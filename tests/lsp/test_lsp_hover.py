@@ -23,10 +23,16 @@ async def hover(client, needle: str, offset: int = 0, occurrence: int = 0) -> st
 
 
 async def test_a_shaped_region_shows_its_parameters_with_units(client):
-    text = await hover(client, "Sphere(r0 = 300 mm", offset=2)
-    assert "**Sphere**" in text and "cup.r" in text and "position" in text
-    assert "`r0` = 300 mm: inner radius" in text and "`r1` = 2000 mm: outer radius" in text
-    assert "mm, cm, m" in text and "placed at world" in text
+    text = await hover(client, "Sphere(r0 = 0 mm, r1 = 20 mm", offset=2)
+    assert "**Sphere**" in text and "bottle.r" in text and "position" in text
+    assert "`r0` = 0 mm: inner radius" in text and "`r1` = 20 mm: outer radius" in text
+    assert "mm, cm, m" in text and "placed at start(bottle) (where it was at the start)" in text
+
+
+async def test_a_clearance_shows_its_distance_on_the_body(client):
+    text = await hover(client, "Clearance(d = 150 mm", offset=2)
+    assert "**Clearance**" in text and "not of Table I" in text and "`cup`" in text and "(body)" in text
+    assert "`d` = 150 mm: least distance of the body to every obstacle" in text and "mm, cm, m" in text
 
 
 async def test_a_cone_on_an_orientation_takes_angles_and_a_plain_height(client):

@@ -9,6 +9,7 @@ from lsp_session import OBJECTS, STRATEGIES, open_document, position_of, uri_of
 pytestmark = pytest.mark.asyncio(loop_scope="module")
 POUR_IN = STRATEGIES / "pour_in.sg"
 POWERFUL = STRATEGIES / "powerful_pouring.sg"
+FIG1 = STRATEGIES / "fig1_example.sg"
 
 
 async def definition_of(client, path, needle: str, offset: int = 0, occurrence: int = 0):
@@ -57,10 +58,10 @@ async def test_a_named_region_goes_to_its_entry_in_the_type(client):
 
 
 async def test_a_frame_goes_to_its_entry_in_the_type(client):
-    found = await definition_of(client, POUR_IN, "at cup.opening", offset=len("at cup."))
-    cup = OBJECTS / "cup.yaml"
-    assert text_at(found, cup) == "opening"
-    assert cup.read_text().splitlines()[found.range.start.line].lstrip().startswith("opening: {xyz")
+    found = await definition_of(client, FIG1, "at box.top", offset=len("at box."))
+    box = OBJECTS / "box.yaml"
+    assert text_at(found, box) == "top"
+    assert box.read_text().splitlines()[found.range.start.line].lstrip().startswith("top: {xyz")
 
 
 async def test_a_subject_goes_to_its_parameter_and_a_node_to_its_declaration(client):

@@ -15,6 +15,6 @@ def test_the_python_example_of_the_pipeline_page_runs(tmp_path, monkeypatch, cap
     for block in blocks:
         exec(compile(block, str(DOC), "exec"), {"__name__": "docs_pipeline"})
     out = capsys.readouterr().out
-    assert "PourIn: 4 pieces" in out
+    assert "PourIn: 5 pieces" in out
     assert "on panda in panda_pour.yaml" in out
     assert "verify: consistent = True" in out

@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 from stratgraph_cli.cli.main import app
 from stratgraph_cli.formats.trajectory import save_trajectory
 
-from verify_data import DEMOS, POUR_IN
+from verify_data import DEMOS, KITCHEN, POUR_IN
 
 runner = CliRunner()
 
@@ -42,9 +42,15 @@ def test_a_broken_trajectory_exits_1_with_the_issue_in_the_json(trajectory, tmp_
     assert _verify(str(source)).exit_code == 1
 
 def test_demonstrations_verify_on_their_subject_poses():
-    ok = _verify(str(DEMOS / "pour_in_4.mcap"), "--format", "json")
+    # the demonstrations were made in the kitchen scene, whose obstacles the cup's Clearance needs
+    scene = ("--scene", str(KITCHEN), "--map", "cup=mug")
+    ok = _verify(str(DEMOS / "pour_in_4.mcap"), "--format", "json", *scene)
     assert ok.exit_code == 0, ok.output
     assert json.loads(ok.output)["mode"] == "subject recording"
+    blind = _verify(str(DEMOS / "pour_in_4.mcap"), "--format", "json")  # no scene: no obstacles to measure
+    assert blind.exit_code == 1
+    report = json.loads(blind.output)
+    assert not report["consistent"] and len(report["unchecked"]) == 1 and "Clearance" in report["unchecked"][0]
     other = _verify(str(DEMOS / "place_1.mcap"))
     assert other.exit_code == 1 and "bottle.opening.r in cup.opening" in other.output
 

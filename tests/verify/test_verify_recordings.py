@@ -54,8 +54,9 @@ def test_a_broken_run_is_rejected_from_mcap_as_from_json(trajectory, tdcsp, robo
 
 
 @pytest.mark.parametrize("name", ["pour_in_1", "pour_in_4"])
-def test_pour_in_demonstrations_are_consistent_with_the_library_pour_in(name, tdcsp, kb):
-    report = verify_recording(read_recording(DEMOS / f"{name}.mcap"), tdcsp, kb)
+def test_pour_in_demonstrations_are_consistent_with_the_library_pour_in(name, tdcsp, kb, scene):
+    # in the kitchen they were made in: the cup's Clearance is measured to its obstacles
+    report = verify_recording(read_recording(DEMOS / f"{name}.mcap"), tdcsp, kb, scene=scene)
     assert report.mode == "subject recording" and report.robot is None
     assert report.consistent, report.to_dict()["issues"]
     times = report.node_times

@@ -1,6 +1,7 @@
 """The judge's constraint values on the robot agree with the world's own kinematics
 (Scene.frame_pose on the robot model) and the region definitions: a position in a moving
-region frame (the bottle's opening in the held cup's opening) and an axis in a cone."""
+region frame (the bottle's opening in the held cup's opening), a position in the bottle's
+frame where it was at the start, and an axis in a cone."""
 
 from __future__ import annotations
 
@@ -17,8 +18,9 @@ def _expected(scene, c, q: np.ndarray) -> float:
     """The signed distance of constraint ``c`` at ``q``, from the scene's frame poses."""
     subject = scene.bindings.get(c.obj.subject, c.obj.subject)
     ref = c.region.frame
+    at = scene.start if ref.start else q  # `at start(X)`: X's frame at the scene's start configuration
     frame = (ref.offset.matrix() if ref.is_world else
-             scene.frame_pose(scene.bindings.get(ref.subject, ref.subject), ref.frame, q) @ ref.offset.matrix())
+             scene.frame_pose(scene.bindings.get(ref.subject, ref.subject), ref.frame, at) @ ref.offset.matrix())
     obj = scene.frame_pose(subject, c.obj.frame, q)
     if c.obj.quantity is Quantity.POSITION:
         value = frame[:3, :3].T @ (obj[:3, 3] - frame[:3, 3])
@@ -39,8 +41,11 @@ def test_positions_and_cone_axes_match_the_scenes_kinematics(planned, tdcsp, rob
         c = trace.constraint
         if c.obj.quantity is Quantity.POSITION or (c.obj.quantity is Quantity.ORIENTATION
                                                    and c.region.kind is RegionKind.CONE):
-            kinds.add((c.obj.quantity, c.region.frame.is_world))
+            ref = c.region.frame
+            kinds.add((c.obj.quantity, "world" if ref.is_world else "start" if ref.start else "moving"))
             expected = [_expected(scene, c, q) for q in configs]
             assert np.allclose(trace.distance, expected, atol=1e-9), str(c)
-    # a position in a moving frame, a position in the world, an axis in the world
-    assert {(Quantity.POSITION, False), (Quantity.POSITION, True), (Quantity.ORIENTATION, True)} <= kinds
+    # a position in a moving frame, a position and an axis at start(bottle) (motion 5's
+    # target), an axis in the world
+    assert {(Quantity.POSITION, "moving"), (Quantity.POSITION, "start"), (Quantity.ORIENTATION, "start"),
+            (Quantity.ORIENTATION, "world")} <= kinds

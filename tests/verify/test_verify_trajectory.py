@@ -61,8 +61,9 @@ def test_claimed_node_times_are_tried_but_not_trusted(trajectory, tdcsp, robot, 
 
 
 def test_a_tilt_out_of_the_bottles_cone_is_named_with_its_line_and_time(trajectory, tdcsp, robot, scene):
-    above = trajectory.node_times["above"]
-    start, end = 0.2 * above, 0.8 * above  # inside the arc cup_ready -> above (bottle upright within 30°)
+    ready, above = trajectory.node_times["BringOver/cup_ready"], trajectory.node_times["above"]
+    # inside the arc cup_ready -> above (bottle upright within 30°)
+    start, end = ready + 0.2 * (above - ready), ready + 0.8 * (above - ready)
     untouched = trajectory.positions.copy()
     for joint, amplitude in (("H1_a5", 1.2), ("H1_a6", -1.2), ("H1_a5", -1.2), ("H1_a6", 1.2)):
         trajectory.positions = untouched.copy()
