@@ -64,7 +64,7 @@ CLI_CONTRACT = "commands import only the pipeline, formats, diagnostics and erro
 @pytest.mark.parametrize("module", ["stratgraph_cli.model.lower", "stratgraph_cli.lang.compiler",
                                     "stratgraph_cli.world.scene", "stratgraph_cli.planning.planner",
                                     "stratgraph_cli.planning", "stratgraph_cli.verify", "stratgraph_cli.bench",
-                                    "stratgraph_cli.files"])
+                                    "stratgraph_cli.files", "stratgraph_cli.problem"])
 def test_the_contract_fails_when_a_command_goes_past_the_pipeline(copy_of_the_package, module):
     plan = copy_of_the_package / "stratgraph_cli" / "cli" / "plan.py"
     plan.write_text(plan.read_text() + f"\n\ndef _by_hand():\n    import {module}  # noqa\n")
@@ -91,20 +91,13 @@ def test_the_parts_below_cannot_reach_the_pipelines_jobs(copy_of_the_package):
     assert done.returncode != 0 and "stratgraph_cli.bench.runs -> stratgraph_cli.pipeline.jobs.plan" in done.stdout
 
 
-def test_every_pipeline_module_has_a_layer_and_the_package_leaves_its_jobs_alone():
-    """The layer contract names the pipeline's lower modules one by one (its jobs sit above
-    the parts): a new module must be given a layer, and the package itself, which the parts
-    import, must not import the jobs (that would be an import cycle at run time)."""
-    import tomllib
-
-    layers = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"][0]["layers"]
-    named = {m.strip("() ") for layer in layers for part in layer.split("|") for m in part.split(":")}
-    modules = {p.stem for p in (ROOT / "stratgraph_cli" / "pipeline").glob("*.py") if p.stem != "__init__"}
-    assert {f"pipeline.{m}" for m in modules} <= named
-    assert "pipeline.jobs" in named
-    graph = grimp.build_graph("stratgraph_cli", exclude_type_checking_imports=True)
-    assert not any(m.startswith("stratgraph_cli.pipeline.jobs")
-                   for m in graph.find_modules_directly_imported_by("stratgraph_cli.pipeline"))
+def test_the_parts_take_the_problem_not_the_pipeline(copy_of_the_package):
+    """Planning, verification and the rest stand on ``problem`` (Strategy, Task); the
+    pipeline, which runs them for the commands, lies above them."""
+    runs = copy_of_the_package / "stratgraph_cli" / "planning" / "protocol.py"
+    runs.write_text(runs.read_text() + "\n\ndef _up():\n    from stratgraph_cli.pipeline import Task  # noqa\n")
+    done = lint_imports(copy_of_the_package)
+    assert done.returncode != 0 and "stratgraph_cli.planning.protocol -> stratgraph_cli.pipeline" in done.stdout
 
 
 def test_no_module_imports_itself_back_through_others():

@@ -119,7 +119,7 @@ class _Draw:
     def space(self, text: str, q_start: np.ndarray, folder: Path):
         """The planner's space of a strategy text in the scene of ``q_start`` (no obstacles)
         and the evaluators of its arcs' constraints (node constraints left out)."""
-        from stratgraph_cli.pipeline import Strategy, Task
+        from stratgraph_cli.problem import Strategy, Task
         from stratgraph_cli.planning.space import PlanningSpace
 
         scene = folder / "draft.yaml"
@@ -208,7 +208,7 @@ def _obstacles(draw: _Draw, configs: list[np.ndarray], folder: Path) -> list | N
 
 def _check(problem: Problem) -> str | None:
     """Why the written problem is not valid as ``plan`` loads it (None: it is)."""
-    from stratgraph_cli.pipeline import Strategy, Task
+    from stratgraph_cli.problem import Strategy, Task
     from stratgraph_cli.planning.space import PlanningSpace
 
     task = Task.create(Strategy.load(problem.strategy_file, problem.name), problem.robot, problem.scene_file)

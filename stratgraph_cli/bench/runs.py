@@ -31,7 +31,7 @@ import numpy as np
 from stratgraph_cli.bench.judge import judge_file
 from stratgraph_cli.bench.results import BenchRun
 from stratgraph_cli.errors import InputError, PlanningFailed
-from stratgraph_cli.pipeline import Strategy, Task
+from stratgraph_cli.problem import Strategy, Task
 from stratgraph_cli.planning.protocol import Job, Planner, failure_kind
 
 #: Planners a job may name.

@@ -61,7 +61,7 @@ class TrialResult:
 @lru_cache(maxsize=4)
 def _task_and_plan(strategy_file: str, strategy_name: str | None, robot: str, scene: str | None, trajectory: str):
     from stratgraph_cli.formats.trajectory import load_trajectory
-    from stratgraph_cli.pipeline import Task
+    from stratgraph_cli.problem import Task
 
     return Task.create(strategy_file, robot, scene, name=strategy_name), load_trajectory(trajectory)
 
@@ -103,7 +103,7 @@ def _run_trial(job: TrialJob) -> TrialResult:
 
 def _judged(job: TrialJob, path) -> tuple[str, str | None]:
     """verify's verdict of a recording, and its first issue (the judge shares nothing with the executor)."""
-    from stratgraph_cli.pipeline import RecordedTask
+    from stratgraph_cli.problem import RecordedTask
     from stratgraph_cli.verify import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata, verify_recording
 
     loaded = RecordedTask.load(path, job.strategy_file, recording_metadata(path),

@@ -57,7 +57,7 @@ def group_by_task(paths: list[Path]) -> dict[str, list[Path]]:
 
 def judge(text: str, recording: Recording, kb: KnowledgeBase) -> tuple[bool | None, str]:
     """The verifier's verdict on ``recording`` against the strategy source ``text``."""
-    from stratgraph_cli.pipeline import Strategy
+    from stratgraph_cli.problem import Strategy
     from stratgraph_cli.verify import verify_recording
 
     try:

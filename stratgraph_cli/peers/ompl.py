@@ -40,7 +40,7 @@ import numpy as np
 from stratgraph_cli.errors import InputError, PlanningFailed
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.peers.ompl_formulation import formulate, ompl_constraint, onto_equalities
-from stratgraph_cli.pipeline import Task
+from stratgraph_cli.problem import Task
 from stratgraph_cli.planning.evaluation import ConstraintEvaluator
 from stratgraph_cli.planning.kinematics import Kinematics
 from stratgraph_cli.planning.projection import Projector

@@ -1,13 +1,15 @@
-"""The pipeline: the one sequence from a strategy file to what planning and verification need.
+"""The pipeline: what a user or a command calls, from a strategy file to a plan, a verdict,
+a drawing or a benchmark.
 
-``Strategy.load(path, name)`` compiles a ``.sg`` file and expands the strategy's
-sub-strategies (errors raise :class:`~stratgraph_cli.errors.LanguageError`, warnings
-stay in ``.diagnostics``); ``.lower()`` is its TDCSP. ``Task.create(strategy, robot,
-scene)`` adds the robot and the scene (by shipped name or path; a scene defaults to
-the robot's, a robot to the scene's ``robot:`` key) with the parameters bound to
-scene objects. ``check_paths`` and ``format_file`` are ``check`` and ``fmt``. Planning,
-verification and the parts above take these; :mod:`stratgraph_cli.pipeline.jobs` (not
-imported here) runs the parts for the commands, which import only the pipeline,
+``Strategy``, ``Task``, ``RecordedTask`` and ``load_world`` are the problem
+(:mod:`stratgraph_cli.problem`, the layer planning and verification stand on):
+``Strategy.load(path, name)`` compiles and expands, ``.lower()`` is its TDCSP,
+``Task.create(strategy, robot, scene)`` binds it to a robot and a scene.
+``check_paths`` and ``format_file`` are ``check`` and ``fmt``; ``draw``,
+``tdcsp_text``, ``Linearised``, ``view_page`` and the rest are the light jobs of the
+other commands. The jobs that run the heavy parts (planning, verify, bench, learning,
+MuJoCo, the language server) are the modules of :mod:`stratgraph_cli.pipeline.jobs`,
+not imported here. The commands (``stratgraph_cli.cli``) import only the pipeline,
 ``formats``, ``diagnostics`` and ``errors``. See docs/pipeline.md.
 """
 
@@ -17,9 +19,7 @@ from stratgraph_cli.pipeline.describe import Linearised, tdcsp_text
 from stratgraph_cli.pipeline.drawing import check_drawing, draw
 from stratgraph_cli.pipeline.inspect import (load_robot, load_scene_for, robot_description, robot_problems,
                                              scene_problems, view_page)
-from stratgraph_cli.pipeline.recorded import RecordedTask
-from stratgraph_cli.pipeline.strategy import Strategy
-from stratgraph_cli.pipeline.task import Task, load_world
+from stratgraph_cli.problem import RecordedTask, Strategy, Task, load_world
 
 __all__ = [
     "Linearised", "RecordedTask", "Strategy", "Task", "check_drawing", "check_paths", "check_strategy_name",

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from stratgraph_cli.model.graph import StrategyGraph
     from stratgraph_cli.model.tdcsp import TDCSP
-    from stratgraph_cli.pipeline.strategy import Strategy
+    from stratgraph_cli.problem.strategy import Strategy
 
 
 def tdcsp_text(tdcsp: "TDCSP") -> str:

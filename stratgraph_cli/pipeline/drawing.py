@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 from stratgraph_cli.errors import InputError
 
 if TYPE_CHECKING:
-    from stratgraph_cli.pipeline.strategy import Strategy
+    from stratgraph_cli.problem.strategy import Strategy
 
 
 def check_drawing(output: str | os.PathLike, layout: str) -> None:

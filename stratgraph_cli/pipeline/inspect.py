@@ -56,7 +56,7 @@ def view_page(robot: "str | os.PathLike | None", scene: "str | os.PathLike | Non
     Defaults: the robot's default scene (none drawn if it has none), a robot the scene
     names; the configuration the scene's start, else ``home``, else all zeros.
     """
-    from stratgraph_cli.pipeline.task import load_world
+    from stratgraph_cli.problem.task import load_world
     from stratgraph_cli.world.viewer import render_html
 
     if robot is None and scene is None:

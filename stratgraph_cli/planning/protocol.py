@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 from stratgraph_cli.errors import PlanningFailed
 
 if TYPE_CHECKING:
-    from stratgraph_cli.pipeline import Task
+    from stratgraph_cli.problem import Task
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,7 @@ def foreign_loaded() -> list[str]:
 def judge_file(request: dict) -> dict:
     """The verdict on one request (see the module documentation); InputError for a bad one."""
     from stratgraph_cli.formats.trajectory import load_trajectory
-    from stratgraph_cli.pipeline import Task
+    from stratgraph_cli.problem import Task
     from stratgraph_cli.verify.branches import verify_branches
     from stratgraph_cli.verify.verifier import verify_trajectory
 

@@ -7,7 +7,7 @@ from collections.abc import Callable
 from stratgraph_cli.bench import refutation
 from stratgraph_cli.formats.trajectory import Trajectory
 from stratgraph_cli.model.tdcsp import TDCSP
-from stratgraph_cli.pipeline.task import Task
+from stratgraph_cli.problem.task import Task
 from stratgraph_cli.planning import PLANNERS, plan
 
 __all__ = ["PLANNERS", "plan_task"]

@@ -6,8 +6,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from stratgraph_cli.pipeline.recorded import RecordedTask
-from stratgraph_cli.pipeline.task import Task
+from stratgraph_cli.problem.recorded import RecordedTask
+from stratgraph_cli.problem.task import Task
 from stratgraph_cli.verify import (JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, Report, recording_metadata, render,
                                    verify_branches, verify_recording, verify_trajectory)
 

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.pipeline.strategy import Strategy
+from stratgraph_cli.problem.strategy import Strategy
 
 if TYPE_CHECKING:
     from stratgraph_cli.formats.trajectory import Trajectory

@@ -1,5 +1,5 @@
 """A recorded run or demonstration (MCAP) with the strategy it is checked against: the
-recording's counterpart of :class:`~stratgraph_cli.pipeline.task.Task`, for ``verify``.
+recording's counterpart of :class:`~stratgraph_cli.problem.task.Task`, for ``verify``.
 
 The strategy name, robot and scene default to those an exported MCAP records in its
 ``stratgraph`` metadata; a scene given for a demonstration binds the strategy's
@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.pipeline.strategy import Strategy
-from stratgraph_cli.pipeline.task import load_world
+from stratgraph_cli.problem.strategy import Strategy
+from stratgraph_cli.problem.task import load_world
 
 if TYPE_CHECKING:
     from stratgraph_cli.formats.recording import Recording
