@@ -11,14 +11,19 @@ a generator seeded with both, on robot ``ROBOTS[seed % 3]``:
    constraints (Newton, :class:`~stratgraph_cli.planning.projection.Projector`) from
    random ones, the hand 0.25-0.6 m away from the previous one, in the workspace, free
    of collision; the node there constrains the hand to a 20 mm sphere;
-4. obstacles: a wall, shelf board or box across the straight line between the hand
+4. a witness per arc (:mod:`stratgraph_cli.bench.witness`): a projected walk on the
+   arc's constraints from its start through a random bend to its end, checked densely;
+   the two-arc window is drawn so the timed witness reaches the via within it;
+5. obstacles: a wall, shelf board or box across the straight line between the hand
    positions (one of them must cut it) and up to two more nearby, each shrunk until
-   start, via and goal configurations are free of it, else redrawn.
+   the witness (every sample and step midpoint, start, via and goal among them) is
+   free of it, else redrawn.
 
 The written files are loaded again as ``stratgraph plan`` loads them, and the problem
-is kept only if start, via and goal then meet their constraints and are collision
-free; else the draw starts over (bounded by :data:`ATTEMPTS`). The same seed gives the
-same files.
+is kept only if start, via, goal and the witness then meet their constraints and are
+collision free; else the draw starts over (bounded by :data:`ATTEMPTS`). So every kept
+problem is feasible: the witness (in ``problem.json``) solves it. No problem is kept or
+dropped by what a planner does. The same seed gives the same files.
 """
 
 from __future__ import annotations
@@ -31,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from stratgraph_cli.bench.families import FAMILIES, ROBOTS, Region, RobotSetup, box, path_regions, strategy_text
+from stratgraph_cli.bench.witness import arc_witness, dense_fault, timed
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
 from stratgraph_cli.files import write_atomic
@@ -53,6 +59,10 @@ class Problem:
     folder: Path
     joints: tuple[str, ...]
     configurations: tuple[tuple[float, ...], ...]  # start, (via,) goal
+    #: the witness path: its times (s), samples (H1's joints), and the sample of each node
+    witness_times: tuple[float, ...] = ()
+    witness: tuple[tuple[float, ...], ...] = ()
+    witness_nodes: tuple[int, ...] = ()
 
     @property
     def strategy_file(self) -> Path:
@@ -172,12 +182,14 @@ def _cuts(size: np.ndarray, xyz: np.ndarray, yaw: float, a: np.ndarray, b: np.nd
     return False
 
 
-def _obstacles(draw: _Draw, configs: list[np.ndarray], folder: Path) -> list | None:
-    """Obstacles between consecutive hand positions, clear of every configuration."""
+def _obstacles(draw: _Draw, configs: list[np.ndarray], walk: np.ndarray, folder: Path) -> list | None:
+    """Obstacles between consecutive hand positions of ``configs``, clear of the witness
+    ``walk`` (its samples and the midpoints of its steps)."""
     from stratgraph_cli.world.scene import load_scene
 
     rng = draw.rng
     hands = [draw.hand(q)[0] for q in configs]
+    dense = np.vstack([walk, 0.5 * (walk[1:] + walk[:-1])])
     chosen: list = []
     wanted = 1 + int(rng.integers(0, 3))
     for k in range(wanted * 6):
@@ -199,7 +211,7 @@ def _obstacles(draw: _Draw, configs: list[np.ndarray], folder: Path) -> list | N
             path = folder / "draft_obstacles.yaml"
             write_atomic(path, _scene_text(draw.robot, draw.full(configs[0]), candidate, "draft"))
             scene = load_scene(path, draw.robot)
-            if not any(scene.in_collision(draw.full(q)) for q in configs):
+            if not any(scene.in_collision(draw.full(q)) for q in dense):
                 chosen = candidate
                 break
             size = size * 0.7
@@ -229,6 +241,21 @@ def _check(problem: Problem) -> str | None:
                 space.kin.update(q)
                 if e.plannable and not e.satisfied(space.kin):
                     return f"{node} violates {c}"
+    return _witness_fault(problem, task, space, nodes)
+
+
+def _witness_fault(problem: Problem, task, space, nodes: list[str]) -> str | None:
+    """Why the witness is no path of the written problem (None: it is one)."""
+    walk, marks = np.array(problem.witness), list(problem.witness_nodes)
+    if len(marks) != len(nodes) or np.any(walk[marks] != np.array(problem.configurations)):
+        return "the witness does not pass through start, via and goal"
+    for a, b, i, j in zip(nodes, nodes[1:], marks, marks[1:]):
+        arcs = [arc for arc in task.tdcsp.arcs if arc.node is None
+                and (arc.source.removesuffix(SPLIT_SUFFIX), arc.target.removesuffix(SPLIT_SUFFIX)) == (a, b)]
+        evaluators = tuple(e for e in (space.compile(c) for arc in arcs for c in arc.constraints) if e.plannable)
+        fault = dense_fault(space, evaluators, walk[i:j + 1])
+        if fault is not None:
+            return f"witness {a} -> {b}: {fault}"
     return None
 
 
@@ -259,24 +286,31 @@ def _attempt(family: str, seed: int, setup: RobotSetup, rng, name: str, folder: 
     p_s, axis = draw.hand(q_s)
     first: list[Region] = path_regions(family, p_s, axis, rng)
     wide = (0.0, 30.0)
-    probe = [(first, wide)]
-    space, evaluators = draw.space(strategy_text(name, title, probe, [p_s]), q_s, folder)
+    space, evaluators = draw.space(strategy_text(name, title, [(first, wide)], [p_s]), q_s, folder)
     q_next = draw.next_point(space, evaluators, q_s)
     if q_next is None:
         return None
-    configs = [q_s, q_next]
-    arcs = [(first, wide)]
+    walk = arc_witness(draw, space, evaluators, q_s, q_next)
+    if walk is None:
+        return None
+    configs, legs, arcs = [q_s, q_next], [walk], [(first, wide)]
     if family == "two-arc":
         p_m = draw.hand(q_next)[0]
         lo = round(float(rng.uniform(0.3, 1.0)), 2)
-        shortest = float(space.motion_time(q_s, q_next))
-        arcs = [(first, (lo, round(lo + max(2.0, 3.0 * shortest), 2))), ([box(p_m, rng)], wide)]
+        reach = float(sum(space.motion_time(walk[i - 1], walk[i]) for i in range(1, len(walk))))
+        arcs = [(first, (lo, round(lo + max(2.0, 3.0 * reach), 2))), ([box(p_m, rng)], wide)]
         space2, evaluators2 = draw.space(strategy_text(name, title, [arcs[1]], [p_m]), q_next, folder)
         q_goal = draw.next_point(space2, evaluators2, q_next)
-        if q_goal is None:
+        walk2 = None if q_goal is None else arc_witness(draw, space2, evaluators2, q_next, q_goal)
+        if walk2 is None:
             return None
         configs.append(q_goal)
-    obstacles = _obstacles(draw, configs, folder)
+        legs.append(walk2)
+    witness = timed(space, legs, [window for _, window in arcs])
+    if witness is None:
+        return None
+    times, samples, marks = witness
+    obstacles = _obstacles(draw, configs, samples, folder)
     if obstacles is None:
         return None
     targets = [draw.hand(q)[0] for q in configs[1:]]
@@ -287,10 +321,13 @@ def _attempt(family: str, seed: int, setup: RobotSetup, rng, name: str, folder: 
         f"strategy: {{file: problem.sg, name: {name}}}\nrobot: {setup.name}\nscene: scene.yaml\n"
         f"timeout: {TIME_LIMIT:g}\nruns: 1\nplanners: [tdcsp-rrt]\n"))
     problem = Problem(family, seed, setup.name, name, folder, draw.joints,
-                      tuple(tuple(float(x) for x in q) for q in configs))
+                      tuple(tuple(float(x) for x in q) for q in configs), tuple(float(t) for t in times),
+                      tuple(tuple(float(x) for x in q) for q in samples), tuple(marks))
     write_atomic(folder / "problem.json", json.dumps({
         "family": family, "seed": seed, "robot": setup.name, "strategy": name, "joints": list(draw.joints),
-        "configurations": [list(c) for c in problem.configurations]}, indent=1) + "\n")
+        "configurations": [list(c) for c in problem.configurations],
+        "witness": {"nodes": list(marks), "times": list(problem.witness_times),
+                    "configurations": [list(c) for c in problem.witness]}}, indent=1) + "\n")
     return problem
 
 
@@ -308,8 +345,11 @@ def load_problem(folder: Path) -> Problem:
     from stratgraph_cli.files import read_text
 
     data = json.loads(read_text(Path(folder) / "problem.json"))
+    witness = data.get("witness", {})
     return Problem(data["family"], int(data["seed"]), data["robot"], data["strategy"], Path(folder),
-                   tuple(data["joints"]), tuple(tuple(c) for c in data["configurations"]))
+                   tuple(data["joints"]), tuple(tuple(c) for c in data["configurations"]),
+                   tuple(witness.get("times", ())), tuple(tuple(c) for c in witness.get("configurations", ())),
+                   tuple(witness.get("nodes", ())))
 
 
 def scratch_folder() -> Path:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import yaml
 
 from stratgraph_cli.bench.families import FAMILIES
 from stratgraph_cli.bench.generate import generate, generate_problem, load_problem
@@ -72,6 +73,87 @@ def test_start_via_and_goal_meet_their_constraints_free_of_collision_by_the_judg
         assert len(checks) == (3 if family == "two-arc" else 2)
         for pairs, violated in checks:
             assert pairs == [] and violated == [], (problem.folder, pairs, violated)
+
+
+def _judge_witness(problem):
+    """Verify's own checks along the witness path (its samples and the midpoints of its
+    steps): colliding samples, and per arc (node) the samples of its part of the path
+    (its sample) where one of its constraints fails."""
+    from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
+    from stratgraph_cli.pipeline import Strategy, Task
+    from stratgraph_cli.verify.robot_checks import collision_sweep
+    from stratgraph_cli.verify.robot_values import RobotConstraints
+
+    task = Task.create(Strategy.load(problem.strategy_file, problem.name), problem.robot, problem.scene_file)
+    robot, scene = task.robot, task.scene
+    walk = np.array(problem.witness)
+    dense = np.empty((2 * len(walk) - 1, walk.shape[1]))
+    dense[0::2], dense[1::2] = walk, 0.5 * (walk[1:] + walk[:-1])
+    times = np.array(problem.witness_times)
+    grid = np.empty(len(dense))
+    grid[0::2], grid[1::2] = times, 0.5 * (times[1:] + times[:-1])
+    configs = np.tile(scene.start, (len(dense), 1))
+    configs[:, [robot.q_index(j) for j in problem.joints]] = dense
+    constraints = RobotConstraints(task.tdcsp, robot, scene)
+    colliding, tracks = collision_sweep(scene.collision_world(), configs, sorted(constraints.frames))
+    names = ["s"] + [f"m{k}" for k in range(1, len(problem.witness_nodes) - 1)] + ["t"]
+    marks = dict(zip(names, (2 * i for i in problem.witness_nodes)))
+    by_index = {a.index: a for a in task.tdcsp.arcs}
+    violated = []
+    for trace in constraints.traces(grid, configs, tracks):
+        arc = by_index[trace.arc]
+        a, b = arc.source.removesuffix(SPLIT_SUFFIX), arc.target.removesuffix(SPLIT_SUFFIX)
+        part = slice(marks[a], marks[a] + 1) if arc.node is not None else slice(marks[a], marks[b] + 1)
+        bad = np.flatnonzero(~trace.holds(len(grid))[part])
+        if len(bad):
+            violated.append((str(trace.constraint), int(bad[0]) + part.start))
+    return np.flatnonzero(colliding).tolist(), violated, grid[[marks[n] for n in names]], robot
+
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_the_witness_is_a_path_the_judge_accepts(tmp_path, family):
+    """Feasible by construction: the witness passes start, via and goal, is free of
+    collision and meets every arc's constraints by verify's checks, reaches the via
+    within the window at the joint speed limits, and the first obstacle cuts the
+    straight line between two consecutive hand positions (the witness goes around)."""
+    from stratgraph_cli.bench.generate import _cuts
+    from stratgraph_cli.world.scene import load_scene
+
+    for seed in (7, 8):
+        problem = generate_problem(family, seed, tmp_path)
+        walk = np.array(problem.witness)
+        assert [tuple(walk[i]) for i in problem.witness_nodes] == list(problem.configurations)
+        colliding, violated, node_times, robot = _judge_witness(problem)
+        assert colliding == [] and violated == [], (problem.folder, colliding, violated)
+        times = np.array(problem.witness_times)
+        columns = [robot.q_index(j) for j in problem.joints]
+        speed = np.abs(np.diff(walk, axis=0)) / np.diff(times)[:, None]
+        assert np.all(speed <= robot.velocity_limits[columns] + 1e-9)
+        assert np.abs(np.diff(walk, axis=0)).max() <= 0.04 + 1e-12
+        if family == "two-arc":
+            window = problem.strategy_file.read_text().split("s -> m1 [")[1].split("]")[0]
+            lo, hi = (float(x.strip().removesuffix(" s")) for x in window.split(","))
+            assert lo <= node_times[1] - node_times[0] <= hi
+        first = yaml.safe_load(problem.scene_file.read_text())["obstacles"][0]
+        box = (np.array(first["size"]), np.array(first["pose"]["xyz"]), first["pose"]["rpy"][2])
+        start = load_scene(problem.scene_file, robot).start
+        hands = []
+        for q in problem.configurations:
+            full = start.copy()
+            full[columns] = q
+            hands.append(robot.frame_pose(robot.manipulators["H1"].tip_id, full)[:3, 3])
+        assert any(_cuts(*box, a, b) for a, b in zip(hands, hands[1:])), problem.folder
+
+
+def test_the_judge_sees_a_bent_witness_leave_the_slab(tmp_path):
+    problem = generate_problem("slab", 5, tmp_path)
+    walk = [list(q) for q in problem.witness]
+    walk[len(walk) // 2][1] += 0.2  # the shoulder, mid-path: the hand leaves the 2 mm slab
+    moved = type(problem)(*(getattr(problem, f) for f in ("family", "seed", "robot", "name", "folder", "joints",
+                                                          "configurations", "witness_times")),
+                          tuple(tuple(q) for q in walk), problem.witness_nodes)
+    _, violated, _, _ = _judge_witness(moved)
+    assert any("Cube" in c for c, _ in violated)
 
 
 def test_the_judge_sees_a_moved_goal_violate_the_slab(tmp_path):
