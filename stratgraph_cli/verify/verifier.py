@@ -34,7 +34,7 @@ from stratgraph_cli.verify.sampling import DEFAULT_RESOLUTION, check_times, fine
 from stratgraph_cli.world.phases import interpolate, robot_columns
 from stratgraph_cli.verify.values import ConstraintTrace
 from stratgraph_cli.verify.verdict import judge
-from stratgraph_cli.verify.slips import regrasps
+from stratgraph_cli.verify.slips import recorded_phases
 from stratgraph_cli.verify.world_checks import (pick_up_issues, pick_up_timing_issues, resting_issues,
                                                 start_issues)
 
@@ -233,8 +233,8 @@ def _verify_robot_recording(recording, tracks, tdcsp, robot, scene, resolution, 
     samples = np.tile(np.asarray(scene.start, dtype=float), (len(stamps), 1))
     for track in tracks:
         samples[:, robot_columns(robot, track.names, source)] = interpolate(track.times, track.positions, stamps)
-    # a held object where the recording saw it (slips and turns in the hand: new grasps)
-    phases = _scene_phases(scene, regrasps(recording, robot, pick_ups, stamps, samples))
+    # the objects where the recording saw them (pushed while lying, slipping or turning in the hand)
+    phases = recorded_phases(scene, recording, robot, pick_ups, stamps, samples)
     grid = fine_grid(stamps, resolution, (), check_times(stamps, samples, _bound(tdcsp, phases)), source)
     configs = interpolate(stamps, samples, grid)
     forces = {subject: interpolate(t.wrench.times, t.wrench.forces, grid)

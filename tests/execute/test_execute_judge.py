@@ -58,6 +58,44 @@ def _turned(run, pick_time: float, angle: float):
     return turned
 
 
+def _judge(task, run, path):
+    from stratgraph_cli.execute import write_recording
+    from stratgraph_cli.pipeline import RecordedTask
+    from stratgraph_cli.verify import JOINT_STATES_SUBJECT, JOINT_STATES_TOPIC, recording_metadata, verify_recording
+
+    path = write_recording(task, run, path)
+    loaded = RecordedTask.load(path, str(resources.strategies_dir() / "force_grasp_barrett.sg"),
+                               recording_metadata(path), {JOINT_STATES_TOPIC: JOINT_STATES_SUBJECT})
+    return verify_recording(loaded.recording, loaded.tdcsp, loaded.kb, loaded.robot, loaded.scene, 0.005,
+                            str(path), loaded.bindings, loaded.pick_ups).to_dict()
+
+
+def test_the_judge_sees_a_lying_box_pushed_away_from_under_the_hand(force_grasp, tmp_path):
+    """The same run recorded as executed (accepted) and with the box recorded 25 mm aside
+    while the fingers close, before its pick-up (refuted: the hand is then outside its
+    20 mm cylinder about the box). A judge that takes a lying box where the scene puts it
+    accepts both."""
+    import copy
+
+    from stratgraph_cli.execute import execute
+    from stratgraph_cli.execute.record import pick_ups
+
+    task, trajectory = force_grasp
+    run = execute(task, trajectory)
+    (pick,) = pick_ups(task, run)
+    touched = next(e.t for e in run.events if e.kind == "enter" and e.node == "touched")
+    pushed = copy.deepcopy(run)
+    for k, t in enumerate(pushed.samples.times):
+        if touched + 0.1 < t < pick.time - 0.05:
+            pushed.samples.objects["box"][k] = pushed.samples.objects["box"][k].copy()
+            pushed.samples.objects["box"][k][0, 3] += 0.025
+    assert _judge(task, run, tmp_path / "as_executed.mcap")["verdict"] == "consistent"
+    report = _judge(task, pushed, tmp_path / "pushed.mcap")
+    assert report["verdict"] == "inconsistent"
+    assert any("H1.r in Cylinder(r0 = 0 mm, r1 = 20 mm" in (i.get("what") or "") for i in report["issues"]), \
+        report["issues"][:3]
+
+
 def test_the_judge_sees_a_held_box_turn_in_the_hand(force_grasp, tmp_path):
     """The same run recorded twice: as executed (accepted), and with the box recorded turned
     by 25 deg in the hand after its pick-up (refuted: the lift's cone allows 15 deg). A judge
