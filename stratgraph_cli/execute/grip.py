@@ -36,7 +36,7 @@ LOST = 0.2  #: a touching finger pressing with less than this share of TOUCH_FOR
 PRESS = 0.004  #: rad (or m) past the touching position: a finger's press until the grip forms
 #: (the servos reach their full effort 0.01 past their target)
 HOLD = 0.03  #: rad (or m) past the touching position once every finger touches: the grip
-CLOSING_SPEED = 0.6  #: rad/s (or m/s) past the plan while a finger has not touched yet
+CLOSING_SPEED = 0.3  #: rad/s (or m/s) past the plan while a finger has not touched yet
 CLOSING_LOOKBACK = 1.0  #: s before the pick-up from which a finger stops on touching
 GRIP_TIMEOUT = 0.6  #: s the plan is held at its pick-up, at most, for the grip to form
 
@@ -116,9 +116,10 @@ class Grip:
         if self.touched and self.held is None:
             self.held = {k: float(target[k]) for k in self.others}
         for k in self.flexion:
-            if k in self._goal:
+            if k in self.touched or (self.formed and k in self._goal):  # stopped on the object
+                out[k] = self._goal[k]
+            elif k in self._goal:  # closing on past the plan, never less closed than it
                 sign = self.squeeze.closing[k]
-                # never less closed than the plan
                 out[k] = max(self._goal[k], target[k]) if sign > 0 else min(self._goal[k], target[k])
         for k, value in (self.held or {}).items():
             out[k] = value

@@ -128,54 +128,58 @@ class Squeeze:
 
 
 def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: float) -> list[Squeeze]:
-    """For every pick-up (at its time + ``shift``, s): the hand's flexion joints that closed in
-    the :data:`SQUEEZE_RAMP`·5 s before it, to be closed further from :data:`SQUEEZE_RAMP`
-    before the pick-up until their fingers press on the object (by :data:`SQUEEZE` at most,
-    never past :data:`LIMIT_MARGIN` from a joint limit), instead of stopping where the
-    plan's geometric grasp put them. A spread joint (turning the fingers about the palm,
-    :func:`_flexes`) is not squeezed."""
+    """For every pick-up (at its time + ``shift``, s): the hand's flexion joints (every
+    finger, :func:`_flexes`), to be closed further from :data:`SQUEEZE_RAMP` before the
+    pick-up until their fingers press on the object (by :data:`SQUEEZE` at most, never past
+    :data:`LIMIT_MARGIN` from a joint limit), instead of stopping where the plan's geometric
+    grasp put them. A spread joint (turning the fingers about the palm) is not squeezed."""
     out = []
     for pick in pick_ups:
         hand = robot.manipulators.get(pick.by)
         if hand is None:
             continue
         at = np.array([np.interp(pick.time, times, configs[:, k]) for k in range(configs.shape[1])])
-        before = np.array([np.interp(pick.time - 5 * SQUEEZE_RAMP, times, configs[:, k]) for k in range(configs.shape[1])])
         closing, room = np.zeros(configs.shape[1]), np.zeros(configs.shape[1])
-        moved = (at[hand.q_indices] - before[hand.q_indices]) * _flexes(robot, hand, at)
-        space = np.where(moved > 0, robot.upper[hand.q_indices] - at[hand.q_indices],
+        sign = _flexes(robot, hand, at)
+        space = np.where(sign > 0, robot.upper[hand.q_indices] - at[hand.q_indices],
                          at[hand.q_indices] - robot.lower[hand.q_indices]) - LIMIT_MARGIN
         room[hand.q_indices] = np.minimum(SQUEEZE, np.maximum(np.nan_to_num(space, posinf=SQUEEZE), 0.0))
-        closing[hand.q_indices] = np.where(np.abs(moved) > 0.05, np.sign(moved), 0.0)
+        closing[hand.q_indices] = sign
         out.append(Squeeze(pick.time + shift - SQUEEZE_RAMP, pick.time + shift, closing, room,
                            tuple(int(k) for k in hand.q_indices), pick.object))
     return out
 
 
 def _flexes(robot, hand, q: np.ndarray) -> np.ndarray:
-    """Per joint of ``hand``: 1 when moving it moves the fingertips mostly towards or away
-    from the hand's approach axis (a finger's flexion: radially, in the plane across the
-    axis), 0 when mostly about it (a spread joint turns the fingers about the palm:
-    squeezing it would sweep the grasped object sideways). Without fingertips or a tip
-    frame every joint counts."""
-    if hand.tip_id < 0 or not hand.fingertips:
-        return np.ones(len(hand.q_indices))
-
-    def across(config) -> np.ndarray:  # the fingertips in the tip frame, the axis plane
-        tip = robot.frame_pose(hand.tip_id, config)
-        return np.array([(tip[:3, :3].T @ (robot.frame_position(name, config) - tip[:3, 3]))[:2]
-                         for name in hand.fingertips])
-
-    base = across(q)
-    outward = base / np.maximum(np.linalg.norm(base, axis=1, keepdims=True), 1e-9)
+    """Per joint of ``hand``: its closing direction (+1 or -1) when it is a finger's flexion
+    — it turns its fingertips about an axis across the hand's approach axis (within 45° of
+    square to it), or slides them across it (a parallel gripper); +1 when increasing it
+    brings them closer to that axis — else 0: a spread
+    joint turns the fingers about the palm's normal, and squeezing it would sweep the
+    grasped object sideways. Without fingertips or a tip frame: 0."""
     out = np.zeros(len(hand.q_indices))
-    for k, index in enumerate(hand.q_indices):
-        moved = q.copy()
-        moved[index] += 1e-3
-        motion = across(moved) - base
-        radial = np.abs(np.sum(motion * outward, axis=1))
-        about = np.abs(outward[:, 0] * motion[:, 1] - outward[:, 1] * motion[:, 0])
-        out[k] = float(radial.sum() > about.sum())
+    if hand.tip_id < 0 or not hand.fingertips:
+        return out
+    tip = robot.frame_pose(hand.tip_id, q)
+    approach = tip[:3, 2]
+    for k, (qi, vi) in enumerate(zip(hand.q_indices, hand.v_indices)):
+        moved = [(robot.frame_jacobian(name, q)[:, vi], robot.frame_position(name, q)) for name in hand.fingertips]
+        moved = [(j, p) for j, p in moved if np.linalg.norm(j[:3]) > 1e-6]
+        if not moved:
+            continue
+        jacobian = max(moved, key=lambda item: np.linalg.norm(item[0][:3]))[0]
+        turn = jacobian[3:]
+        if np.linalg.norm(turn) < 1e-9:  # a sliding finger (a parallel gripper): along the approach axis is no flexion
+            if abs(float(jacobian[:3] @ approach)) > np.cos(np.pi / 4) * np.linalg.norm(jacobian[:3]):
+                continue
+        elif abs(float(turn @ approach)) / np.linalg.norm(turn) > np.cos(np.pi / 4):
+            continue
+        radial = 0.0
+        for jacobian, position in moved:
+            offset = position - tip[:3, 3]
+            across = offset - (offset @ approach) * approach
+            radial += float(jacobian[:3] @ across) / max(float(np.linalg.norm(across)), 1e-9)
+        out[k] = -1.0 if radial > 0 else 1.0
     return out
 
 
