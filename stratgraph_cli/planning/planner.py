@@ -64,6 +64,9 @@ def _reason(search: TDCSPRRT) -> str:
         parts.append(f"projection onto the constraints of `{labels[k]}` failed {n} times")
     if stats.collisions:
         parts.append(f"{stats.collisions} extensions collided")
+    if stats.late or stats.late_roots:
+        parts.append(f"{stats.late} extensions and {stats.late_roots} goal configurations were out of reach "
+                     f"in the time allowed")
     if not search.trees[1].roots:
         target = search.tdcsp.target.removesuffix(SPLIT_SUFFIX)
         parts.append(f"no collision-free configuration satisfying the constraints at `{target}` was found")

@@ -13,7 +13,12 @@ variables consistent with its path from the root. One iteration (RRT-Connect, §
    projected onto the constraints of ``Constraints(q)`` (Fig. 6); the new state and the
    motion to it are collision checked; Remove-Inconsistent-Values (Fig. 7/8) prunes the
    restrictions with every arc whose constraints fail at the new state; a node whose
-   restrictions empty is dropped.
+   restrictions empty is dropped, and so is a node later than its tree's far end may be
+   (the target's latest time for the forward tree, the start's for the backward one:
+   with no restriction emptied, such a node would otherwise stay and wander on, useless
+   to every path — on a piece with a window most of a tree was such nodes). A goal root
+   that even a straight motion at the velocity limits cannot reach from the start in
+   time is not kept.
 4. CONNECT: the other tree extends towards the new node until it reaches it or is
    trapped; two trees that meet form a path, accepted when the goal test (full
    consistency, :mod:`stratgraph_cli.planning.consistency`) finds node times for it.
@@ -218,6 +223,9 @@ class TDCSPRRT:
             for limit in self.limits.get(k, ()):
                 least = max(least, limit.shortest_time(space.kin, node.q, q_new))
         t_new = node.time + max(dt, least)
+        if not self.baseline and t_new > self._latest(tree, node.restrictions):
+            stats.late += 1
+            return TRAPPED, index
         if space.in_collision(q_new) or self._motion_collides(node.q, q_new):
             stats.collisions += 1
             return TRAPPED, index
@@ -237,6 +245,12 @@ class TDCSPRRT:
         stats.grown_at = stats.iterations
         close = reached and space.motion_time(q_new, target) < 1e-3
         return (REACHED if close else ADVANCED), new
+
+    def _latest(self, tree: Tree, restrictions) -> float:
+        """The latest time a node of ``tree`` may have: its far end's (the target's for the
+        forward tree, the start's in the backward tree's inverted time) latest time."""
+        far = self.tdcsp.start if tree.backward else self.tdcsp.target
+        return tree.timeline.value(restrictions, far).hi
 
     def _motion_collides(self, a: np.ndarray, b: np.ndarray) -> bool:
         steps = int(np.max(np.abs(b - a)) / self.options.edge_resolution)
@@ -326,6 +340,10 @@ class TDCSPRRT:
             if projected is None:
                 return
             if not self.space.in_collision(projected):
+                start = self.trees[0].nodes[0] if self.trees[0].nodes else None
+                if start is not None and self.space.motion_time(start.q, projected) > self._latest(tree, restrictions):
+                    self.stats.late_roots += 1  # not even a straight motion gets there in time
+                    return
                 self._root(tree, projected, 0.0, pin)
                 return
             # in collision: try again near it (the constrained set is often a thin shell)

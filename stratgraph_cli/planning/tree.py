@@ -37,6 +37,8 @@ class Statistics:
     goal_tests: int = 0
     joins: int = 0
     grown_at: int = 0  #: the iteration that added the latest node to either tree
+    late: int = 0  #: extensions dropped for arriving later than the tree's far end may be
+    late_roots: int = 0  #: goal roots dropped for being out of reach in time from the start
 
 
 class Tree:
