@@ -91,3 +91,17 @@ def test_a_plan_keeps_the_clearance_that_the_straight_move_breaks(world):
             row = trajectory.positions[k] + s * (trajectory.positions[k + 1] - trajectory.positions[k])
             space.kin.update(row[active])
             assert clear.distance(space.kin) <= clear.tolerance
+
+
+def test_a_lying_subject_keeps_clear_of_everything_but_what_it_rests_on():
+    from stratgraph_cli import resources
+
+    task = Task.create(Strategy.load(resources.strategies_dir() / "pour_in.sg", "PourIn"), "panda",
+                       resources.scenes_dir() / "panda_pour.yaml")  # the glass stands on the table
+    space = PlanningSpace(task.tdcsp, task.robot, task.scene)
+    ((_, wall),) = space.obstacles("cup")  # the wall; not the table under the glass
+    assert wall.translation.tolist() == pytest.approx([0.5, -0.65, 0.4])
+    (clear,) = [e for s in space.compile_arcs(task.tdcsp).values() for e in s.evaluators
+                if isinstance(e, ClearanceEvaluator)]
+    space.kin.update(space.start)
+    assert clear.distance(space.kin) < 0  # the glass stands more than 150 mm from the wall
