@@ -137,13 +137,13 @@ def _median(values: list[float]) -> float | None:
     return statistics.median(values) if values else None
 
 
-def _paired_ratio(runs: list[dict], family: str, peer: str | None) -> float | None:
-    """Median of TDCSP-RRT's times over the median of ``peer``'s, both on the problems
-    of ``family`` that both solved."""
+def _paired_ratio(runs: list[dict], family: str, peer: str | None, key: str = "cpu") -> float | None:
+    """Median of TDCSP-RRT's times (``key``: cpu or time, the wall time) over the median
+    of ``peer``'s, both on the problems of ``family`` that both solved."""
     times = defaultdict(dict)
     for r in runs:
-        if r["success"] and family in (r["family"], "all"):
-            times[r["problem"]][r["planner"]] = r["time"]
+        if r["success"] and family in (r["family"], "all") and r[key] is not None:
+            times[r["problem"]][r["planner"]] = r[key]
     both = [t for t in times.values() if OURS in t and peer in t]
     if not both:
         return None
@@ -162,7 +162,8 @@ def _unsolved(runs: list[dict], family: str) -> int:
 def summarise(runs: list[dict]) -> dict:
     """Per family and planner: runs, successes, median wall/CPU time of the successes,
     failure classes; per family the best OMPL variant (most successes, then lowest
-    median) and the ratio of TDCSP-RRT's median to its median."""
+    median CPU time) and the ratio of TDCSP-RRT's median CPU time to its median (the
+    machine is shared: CPU time is what each planner spent; the wall ratio is kept too)."""
     table: dict = {}
     by = defaultdict(list)
     for r in runs:
@@ -182,27 +183,30 @@ def summarise(runs: list[dict]) -> dict:
         peers = [p for p in VARIANTS if p in rows]
         if not rows:
             continue
-        best = min(peers, key=lambda p: (-rows[p]["successes"], rows[p]["median"] or float("inf")), default=None)
-        ours = rows.get(OURS, {}).get("median")
-        theirs = rows[best]["median"] if best else None
-        table[family] = {"planners": rows, "best_ompl": best,
-                         "ratio": ours / theirs if ours is not None and theirs else None,
-                         "paired_ratio": _paired_ratio(runs, family, best), "unsolved": _unsolved(runs, family)}
+        best = min(peers, key=lambda p: (-rows[p]["successes"], rows[p]["median_cpu"] or float("inf")), default=None)
+
+        def ratio(key: str) -> float | None:
+            ours, theirs = rows.get(OURS, {}).get(key), rows[best][key] if best else None
+            return ours / theirs if ours is not None and theirs else None
+
+        table[family] = {"planners": rows, "best_ompl": best, "ratio": ratio("median_cpu"),
+                         "ratio_wall": ratio("median"), "paired_ratio": _paired_ratio(runs, family, best),
+                         "unsolved": _unsolved(runs, family)}
     return table
 
 
 def markdown(table: dict) -> str:
-    lines = ["| family | runs | TDCSP-RRT % | median s (CPU) | OMPL projected % | median s (CPU) | "
-             "OMPL atlas % | median s (CPU) | best OMPL | ratio | ratio, both solved | solved by none | "
-             "TDCSP-RRT failures |",
+    lines = ["| family | runs | TDCSP-RRT % | median CPU s (wall) | OMPL projected % | median CPU s (wall) | "
+             "OMPL atlas % | median CPU s (wall) | best OMPL | ratio CPU (wall) | ratio CPU, both solved | "
+             "solved by none | TDCSP-RRT failures |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def cell(row: dict | None, cpu: bool = False) -> tuple[str, str]:
         if row is None:
             return "-", "-"
-        median = "-" if row["median"] is None else f"{row['median']:.2f}"
-        if cpu and row["median_cpu"] is not None:
-            median += f" ({row['median_cpu']:.2f})"
+        median = "-" if row["median_cpu"] is None else f"{row['median_cpu']:.2f}"
+        if cpu and row["median"] is not None:
+            median += f" ({row['median']:.2f})"
         return f"{row['success']:.0f} ({row['successes']}/{row['runs']})", median
 
     for family, entry in table.items():
@@ -210,6 +214,8 @@ def markdown(table: dict) -> str:
         ours, pj, at = (cell(rows.get(p), True) for p in (OURS, "projected", "atlas"))
         failures = ", ".join(f"{k} {n}" for k, n in sorted(rows.get(OURS, {}).get("failures", {}).items())) or "-"
         ratio = "-" if entry["ratio"] is None else f"{entry['ratio']:.2f}"
+        if entry.get("ratio_wall") is not None:
+            ratio += f" ({entry['ratio_wall']:.2f})"
         paired = "-" if entry["paired_ratio"] is None else f"{entry['paired_ratio']:.2f}"
         lines.append(f"| {family} | {rows.get(OURS, {}).get('runs', 0)} | {ours[0]} | {ours[1]} | {pj[0]} | {pj[1]} | "
                      f"{at[0]} | {at[1]} | {entry['best_ompl'] or '-'} | {ratio} | {paired} | {entry['unsolved']} | "
@@ -218,7 +224,7 @@ def markdown(table: dict) -> str:
 
 
 def plot(runs: list[dict], path: Path) -> None:
-    """Per family, the success rate and the wall times of the successes of each planner."""
+    """Per family, the success rate and the CPU times of the successes of each planner."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -233,7 +239,7 @@ def plot(runs: list[dict], path: Path) -> None:
         for family in FAMILIES:
             group = [r for r in runs if r["family"] == family and r["planner"] == planner]
             rates.append(100.0 * sum(r["success"] for r in group) / len(group) if group else 0.0)
-            times.append([r["time"] for r in group if r["success"]] or [float("nan")])
+            times.append([r["cpu"] for r in group if r["success"] and r["cpu"] is not None] or [float("nan")])
         top.bar(xs, rates, width, label=planner if planner == OURS else f"OMPL {planner}")
         parts = bottom.boxplot(times, positions=xs, widths=width * 0.9, patch_artist=True, manage_ticks=False)
         for box in parts["boxes"]:
@@ -242,7 +248,7 @@ def plot(runs: list[dict], path: Path) -> None:
     top.set_ylim(0, 105)
     top.legend(loc="upper center", bbox_to_anchor=(0.5, 1.18), ncol=3, fontsize=8)
     bottom.set_yscale("log")
-    bottom.set_ylabel("wall time of successes, s")
+    bottom.set_ylabel("CPU time of successes, s")
     bottom.set_xticks(range(len(FAMILIES)), FAMILIES)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
@@ -287,9 +293,9 @@ def main(argv: list[str] | None = None) -> int:
             scores = []
             for r in args.ranges:
                 group = [x for x in runs if x["planner"] == variant and x["range"] == _range(r)]
-                ok = [x["time"] for x in group if x["success"]]
+                ok = [x["cpu"] for x in group if x["success"]]  # CPU time: the machine is shared
                 scores.append((-len(ok), _median(ok) or float("inf"), r))
-                print(f"{variant} range {r}: {len(ok)}/{len(group)} solved, median {_median(ok)}")
+                print(f"{variant} range {r}: {len(ok)}/{len(group)} solved, median CPU {_median(ok)}")
             chosen[variant] = _range(min(scores)[2])
         write_atomic(args.chosen, json.dumps({"seeds": [args.seed, args.seed + args.count - 1],
                                               "timeout": args.timeout, "ranges": chosen}, indent=1) + "\n")
