@@ -46,6 +46,9 @@ FULL_EFFORT_ERROR = 0.01
 #: rad (or m): a joint's limit constraint acts from this far inside the limit (MuJoCo's
 #: limits are soft: one acting only at the limit is overrun by a few µrad)
 LIMIT_MARGIN = 0.002
+#: The joint limits' constraint time constant (s) and damping ratio: MuJoCo's default (0.02 s)
+#: lets a hand's spread joint sag past its stop by 15 µrad under the arm's first motion
+LIMIT_SOLREF = (2 * TIMESTEP, 1.0)
 #: Iterations of MuJoCo's noslip solver per step (no creep of a held object)
 NOSLIP_ITERATIONS = 4
 #: Joint damping (N·m·s/rad) at least; a joint's damping is its effort limit over its velocity limit.
@@ -135,6 +138,7 @@ def _add_robot(mujoco, spec, robot, mimics) -> None:
     for joint in spec.joints:
         joint.armature = 0.01
         joint.margin = LIMIT_MARGIN  # the soft limit pushes back from just inside it, not past it
+        joint.solref_limit = LIMIT_SOLREF  # and stiffly (a joint stop, not a spring)
         # a hand's joint is geared: at its effort limit it moves no faster than its velocity limit
         speed = speeds.get(joint.name, float("inf"))
         effort = efforts.get(joint.name) or 10.0
