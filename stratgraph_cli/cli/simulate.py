@@ -105,6 +105,9 @@ def simulate(
                                             "for trial_<seed>.mcap (several)."),
     require: float = typer.Option(1.0, "--require", help="Success rate (0-1) for exit 0."),
     judge: bool = typer.Option(False, "--judge", help="Verify every trial's recording (verify's verdict per trial)."),
+    replan: bool = typer.Option(False, "--replan",
+                                help="When a conditional arc fires, plan the rest from the sensed state on the spot "
+                                     "(default: the branch planned ahead)."),
     margin: str = typer.Option("3 mm", "--margin", metavar="LENGTH",
                                help="Position regions drawn in by this for planning (0: as written)."),
     angle_margin: str = typer.Option("8 deg", "--angle-margin", metavar="ANGLE",
@@ -172,7 +175,8 @@ def simulate(
     else:
         records = [None] * trials
     jobs_list = [TrialJob(str(file), name, str(robot) if robot is not None else task.robot.name,
-                          str(task.scene.path), str(trajectory), perturbations, seed + k, records[k], timeout, judge)
+                          str(task.scene.path), str(trajectory), perturbations, seed + k, records[k], timeout, judge,
+                          replan)
                  for k in range(trials)]
     executor = make_executor(jobs, scheduler, cluster)
     done = [0]

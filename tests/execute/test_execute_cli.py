@@ -114,3 +114,16 @@ def test_touch_lets_the_hand_touch_the_table_in_the_execution_and_the_judge(forc
     # unperturbed, the stored plan grasps the box; its fingertips pressed on the table
     # to feel the force, which the judge now does not count as a collision
     assert trial["success"] and trial["verdict"] == "consistent", trial
+
+
+def test_replan_plans_the_rest_on_the_spot_when_the_contact_arc_fires(force_grasp, contact_scene, tmp_path):
+    task, trajectory = force_grasp
+    plan_file, report = tmp_path / "plan.traj.json", tmp_path / "report.json"
+    save_trajectory(trajectory, plan_file)
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "-s", str(contact_scene),
+                                 "--trajectory", str(plan_file), "--replan", "--require", "0", "-q",
+                                 "-o", str(report)])
+    assert result.exit_code == 0, result.output
+    kinds = [(e["kind"], e["node"]) for e in json.loads(report.read_text())["trials"][0]["events"]]
+    fired = kinds.index(("fire", "descending"))
+    assert kinds[fired + 1] == ("replanned", "touched")
