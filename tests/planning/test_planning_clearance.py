@@ -105,3 +105,27 @@ def test_a_lying_subject_keeps_clear_of_everything_but_what_it_rests_on():
                 if isinstance(e, ClearanceEvaluator)]
     space.kin.update(space.start)
     assert clear.distance(space.kin) < 0  # the glass stands more than 150 mm from the wall
+
+
+@pytest.mark.parametrize("subject", ["cup", "G2", "H2"])
+def test_the_planner_and_the_judge_measure_the_same_clearance(world, tmp_path, subject):
+    # two evaluations written apart (planning/clearance.py, verify/clearance.py) agree
+    from stratgraph_cli.verify.robot_checks import collision_sweep
+    from stratgraph_cli.verify.robot_values import RobotConstraints
+
+    task, space, _, _, a, b = world
+    text = ('use Mug from "objects"\nstrategy S(cup: Mug) {\n    start s\n    target t\n'
+            f'    s -> t [1 s, 2 s] {{\n        {subject} in Clearance(d = 50 mm)\n    }}\n}}\n')
+    (tmp_path / "s.sg").write_text(text)
+    tdcsp = Strategy.load(tmp_path / "s.sg").tdcsp
+    other = PlanningSpace(tdcsp, task.robot, task.scene)
+    (clear,) = [e for s in other.compile_arcs(tdcsp).values() for e in s.evaluators]
+    full = np.tile(np.asarray(task.scene.start, dtype=float), (5, 1))  # 5 points far apart: all measured
+    for k, s in enumerate(np.linspace(0.0, 1.0, 5)):
+        full[k, space.active_q] = a + s * (b - a)
+    compiled = RobotConstraints(tdcsp, task.robot, task.scene)
+    _, tracks = collision_sweep(task.scene.collision_world(), full, compiled.frames)
+    (trace,) = compiled.traces(np.arange(5.0), full, tracks)
+    for k in range(5):
+        other.kin.update(full[k, other.active_q])
+        assert clear.distance(other.kin) == pytest.approx(float(trace.distance[k]), abs=1e-9)
