@@ -79,3 +79,9 @@ def test_a_lying_subject_keeps_clear_of_everything_but_what_it_rests_on():
     (wall,) = obstacles_of(scene, {"glass"}, body)  # not the table under it: only the wall counts
     assert wall[1][:3, 3].tolist() == pytest.approx([0.5, -0.65, 0.4])
     assert len(obstacles_of(scene, {"glass"})) == 1 + 5  # held or not, the table's five boxes otherwise
+
+
+def test_the_pour_ins_first_motion_is_not_met_at_the_start(tdcsp, robot, scene):
+    # cup_ready { cup in Clearance(d = 150 mm) }: the mug starts 90 mm above the table
+    start = np.asarray(scene.start, dtype=float)[None, :]
+    assert _clearance_trace(robot, scene, tdcsp, start)[0] == pytest.approx(0.150 - 0.090, abs=0.001)
