@@ -91,18 +91,23 @@ def observer_for(recording: Recording, kb: KnowledgeBase, types: dict[str, str],
 
 
 def check_demonstration(graph: StrategyGraph, recording: Recording, kb: KnowledgeBase,
-                        bindings: dict[str, str] | None = None, rate: float | None = None) -> Acceptance:
+                        bindings: dict[str, str] | None = None, rate: float | None = None,
+                        scene=None) -> Acceptance:
     """Accept or reject ``recording`` against the linear ``graph`` (module docstring):
     :func:`stratgraph_cli.verify.verify_recording` on the recorded subjects, at ``rate``
-    Hz (default: the recording's own)."""
+    Hz (default: the recording's own). ``scene``, the scene the demonstration was made in,
+    holds the obstacles a ``Clearance`` is measured against and binds parameters to its
+    objects (``bindings`` add to it); without it a Clearance leaves the verdict unverified,
+    which is not an acceptance."""
     from stratgraph_cli.model.lower import lower
     from stratgraph_cli.verify import verify_recording
 
     chain(graph)
-    report = verify_recording(recording, lower(graph), kb, resolution=None if rate is None else 1.0 / rate,
-                              bindings=dict(bindings or {}))
+    bound = {**(scene.bindings if scene is not None else {}), **(bindings or {})}
+    report = verify_recording(recording, lower(graph), kb, scene=scene,
+                              resolution=None if rate is None else 1.0 / rate, bindings=bound)
     if report.consistent:
         return Acceptance(True, "every constraint holds at the node times found",
                           {name: report.node_times[name] for name in graph.nodes})
     unplaced = report.first("unplaced")
-    return Acceptance(False, unplaced.detail if unplaced is not None else "no consistent node times")
+    return Acceptance(False, unplaced.detail if unplaced is not None else report.first_issue())
