@@ -265,14 +265,7 @@ def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) ->
     lay.pause()
     lay.move(bottle, 1.8, p_erect, p_back, r_erect, r_up, lift=0.04)
     lay.pause()
-    water = lambda t: np.clip(0.5 - 0.25 * (t - t0) / (t1 - t0), 0.25, 0.5)  # noqa: E731 - kg
-
-    # the opening is scripted; the bottle origin (what is tracked) follows it
-    start = {**lay.still(), "bottle": (p0 - r_up.apply(opening), r_up)}
-    bottle = [Move(m.t0, m.t1, m.p0 - m.r0.apply(opening), m.p1 - m.r1.apply(opening), m.r0, m.r1, m.lift,
-                   _origin_path(m, opening)) for m in bottle]
-    return Script(start, {"cup": cup, "bottle": bottle}, lay.t + 0.3, {"H1": "bottle", "H2": "cup"},
-                  water=water, nodes=lay.nodes)
+    return _pour_script(lay, opening, p0, r_up, cup, bottle, t0, t1)
 
 
 def powerful_pour(rng: np.random.Generator, kb, tempo: float = 1.0) -> Script:
@@ -313,14 +306,20 @@ def powerful_pour(rng: np.random.Generator, kb, tempo: float = 1.0) -> Script:
     lay.pause()
     lay.move(bottle, 1.8, p_erect, p_back, r_erect, r_up, lift=0.04)
     lay.pause()
+    return _pour_script(lay, opening, p0, r_up, cup, bottle, t0, t1)
+
+
+
+def _pour_script(lay: "_Layout", opening: np.ndarray, p0: np.ndarray, r_up: Rotation, cup: list, bottle: list,
+                 t0: float, t1: float) -> Script:
+    """A pour's script: the bottle's opening moves as ``bottle`` says (the bottle origin,
+    what is tracked, follows it), the water (kg) runs out between ``t0`` and ``t1`` s."""
     water = lambda t: np.clip(0.5 - 0.25 * (t - t0) / (t1 - t0), 0.25, 0.5)  # noqa: E731 - kg
-
     start = {**lay.still(), "bottle": (p0 - r_up.apply(opening), r_up)}
-    bottle = [Move(m.t0, m.t1, m.p0 - m.r0.apply(opening), m.p1 - m.r1.apply(opening), m.r0, m.r1, m.lift,
+    origin = [Move(m.t0, m.t1, m.p0 - m.r0.apply(opening), m.p1 - m.r1.apply(opening), m.r0, m.r1, m.lift,
                    _origin_path(m, opening)) for m in bottle]
-    return Script(start, {"cup": cup, "bottle": bottle}, lay.t + 0.3, {"H1": "bottle", "H2": "cup"},
+    return Script(start, {"cup": cup, "bottle": origin}, lay.t + 0.3, {"H1": "bottle", "H2": "cup"},
                   water=water, nodes=lay.nodes)
-
 
 def _origin_path(move: Move, opening: np.ndarray):
     """Path offset of the bottle origin when its opening moves on a straight line while
