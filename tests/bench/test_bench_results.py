@@ -148,9 +148,12 @@ def test_report_takes_no_experiments(tmp_path):
 
 def test_ctrl_c_writes_the_report_of_the_finished_runs_marked_incomplete(write_experiment, tmp_path):
     results, md = tmp_path / "r.jsonl", tmp_path / "b.md"
-    command = [sys.executable, "-m", "stratgraph_cli", "bench", str(write_experiment(GOOD)), "--runs", "1000", *CHEAP,  # a run takes 10-50 ms: room to interrupt it
+    command = [sys.executable, "-m", "stratgraph_cli", "bench", str(write_experiment(GOOD)), "--runs", "100", *CHEAP,
                "--results", str(results), "--markdown", str(md)]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+    # Ctrl-C as at a terminal: a shell starts background jobs with SIGINT ignored, which a
+    # child inherits (Python then never raises KeyboardInterrupt), so the bench gets it back
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_for_runs(results, 5, process)
         os.killpg(process.pid, signal.SIGINT)  # Ctrl-C at a terminal reaches the whole group
@@ -161,6 +164,6 @@ def test_ctrl_c_writes_the_report_of_the_finished_runs_marked_incomplete(write_e
             process.wait()
     assert process.returncode == 130, err.decode()
     done = len(read_results(results).runs)
-    assert 5 <= done < 1000
-    assert md.read_text().startswith(f"> **Incomplete:** {done} of 1000 runs")
+    assert 5 <= done < 100
+    assert md.read_text().startswith(f"> **Incomplete:** {done} of 100 runs")
     assert f"stratgraph bench --resume {results}" in err.decode()
