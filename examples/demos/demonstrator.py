@@ -234,8 +234,10 @@ class _Layout:
         return {"tray": self.tray, "cup": (self.cup, self.cup_rot)}
 
 
-def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) -> Script:
-    """Pour in (``out`` False) or pour out past the cup (see the module docstring)."""
+def _pour_start(rng: np.random.Generator, kb, tempo: float):
+    """What every pour draws first, in this order: the layout, where the cup is poured
+    into (position, rotation, its opening), the bottle upright, above the cup, turned
+    and erect (rotations about its yaw), its opening at the start and above the cup (m)."""
     opening = np.array(kb.get("Bottle").frames["opening"].xyz)
     cup_opening = np.array(kb.get("Cup").frames["opening"].xyz)
     lay, u = _Layout(rng, tempo), rng.uniform
@@ -243,10 +245,17 @@ def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) ->
     cup_rot1 = lay.cup_rot * Rotation.from_euler("x", u(0.03, 0.12))
     yaw = lay.bottle_yaw
     r_up = _tilt(0.0, yaw)
-    r_above, r_poured, r_erect = (_tilt(math.radians(u(*a)), yaw) for a in ((25, 28), (96, 106), (25, 28)))
+    turns = tuple(_tilt(math.radians(u(*a)), yaw) for a in ((25, 28), (96, 106), (25, 28)))
     cup_open = cup_pour + cup_rot1.apply(cup_opening)
     p0 = lay.bottle + r_up.apply(opening)  # the bottle's opening is scripted, the hand follows
     p_above = cup_open + np.array([u(-0.005, 0.005), u(-0.03, -0.022), u(0.13, 0.145)])
+    return opening, lay, u, cup_pour, cup_rot1, cup_open, r_up, turns, p0, p_above
+
+
+def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) -> Script:
+    """Pour in (``out`` False) or pour out past the cup (see the module docstring)."""
+    opening, lay, u, cup_pour, cup_rot1, cup_open, r_up, (r_above, r_poured, r_erect), p0, p_above = \
+        _pour_start(rng, kb, tempo)
     if out:
         p_poured = cup_open + np.array([u(0.12, 0.14), u(-0.01, 0.01), u(0.04, 0.06)])
     else:
@@ -270,17 +279,8 @@ def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) ->
 
 def powerful_pour(rng: np.random.Generator, kb, tempo: float = 1.0) -> Script:
     """The pour-in with the powerful pouring of §VIII-B in place of its tilt (see above)."""
-    opening = np.array(kb.get("Bottle").frames["opening"].xyz)
-    cup_opening = np.array(kb.get("Cup").frames["opening"].xyz)
-    lay, u = _Layout(rng, tempo), rng.uniform
-    cup_pour = np.array([0.74, 0.04, 0.95]) + u(-0.02, 0.02, 3)
-    cup_rot1 = lay.cup_rot * Rotation.from_euler("x", u(0.03, 0.12))
-    yaw = lay.bottle_yaw
-    r_up = _tilt(0.0, yaw)
-    r_above, r_aimed, r_erect = (_tilt(math.radians(u(*a)), yaw) for a in ((25, 28), (96, 106), (25, 28)))
-    cup_open = cup_pour + cup_rot1.apply(cup_opening)
-    p0 = lay.bottle + r_up.apply(opening)
-    p_above = cup_open + np.array([u(-0.005, 0.005), u(-0.03, -0.022), u(0.13, 0.145)])
+    opening, lay, u, cup_pour, cup_rot1, cup_open, r_up, (r_above, r_aimed, r_erect), p0, p_above = \
+        _pour_start(rng, kb, tempo)
     p_away = cup_open + np.array([u(-0.01, 0.01), -u(0.18, 0.22), u(0.05, 0.07)])  # the side it came from
     p_struck = cup_open + np.array([u(-0.005, 0.005), u(-0.005, 0.005), u(0.04, 0.05)])
     p_backed = p_struck + np.array([0.0, -u(0.05, 0.06), u(0.0, 0.01)])
