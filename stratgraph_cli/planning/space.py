@@ -13,6 +13,7 @@ for compiling constraints, and checks collisions of active-joint vectors.
 from __future__ import annotations
 
 import numpy as np
+import coal
 import pinocchio as pin
 
 from stratgraph_cli.errors import PlanningFailed
@@ -109,8 +110,9 @@ class PlanningSpace:
         return [name for name, m in self.robot.manipulators.items() if m.is_arm and supports & set(m.joints)]
 
     # ---- SubjectFrames ----------------------------------------------------------------
-    def attachment(self, subject: str, frame: str | None, where: str) -> Attachment:
-        """The rigid frame of a manipulator (its tip) or a scene object (or its named frame)."""
+    def attachment(self, subject: str, frame: str | None, where: str, scene: Scene | None = None) -> Attachment:
+        """The rigid frame of a manipulator (its tip) or a scene object (or its named frame),
+        the object as it is in ``scene`` (default: the scene planned in now)."""
         if is_manipulator(subject):
             m = self.robot.manipulators[subject]
             if frame is not None:
@@ -118,7 +120,7 @@ class PlanningSpace:
             if m.tip_id < 0:
                 raise PlanningFailed(f"{where}: manipulator {subject} has no tip frame", reason=f"{subject} has no tip")
             return Attachment(m.tip_id, pin.SE3.Identity())
-        obj = self.scene.object(self.bindings.get(subject, subject))
+        obj = (scene or self.scene).object(self.bindings.get(subject, subject))
         try:
             offset = se3(obj.type.frame(frame))
         except KeyError as exc:
@@ -131,12 +133,7 @@ class PlanningSpace:
     def start_placement(self, subject: str, frame: str | None, where: str) -> pin.SE3:
         """Where ``subject``'s frame was at the scene's start configuration (the scene the
         space was made with: an object picked up later lay then)."""
-        current = self.scene
-        self.scene = self.initial_scene
-        try:
-            att = self.attachment(subject, frame, where)
-        finally:
-            self.scene = current
+        att = self.attachment(subject, frame, where, self.initial_scene)
         if att.frame is None:
             return att.local
         data = self.robot.model.createData()
@@ -281,8 +278,6 @@ SUPPORT_GAP = 0.002
 
 def _touches(a: list, b: list) -> bool:
     """Whether two groups of (coal shape, world placement) come within :data:`SUPPORT_GAP`."""
-    import coal
-
     for shape, pose in a:
         for other, other_pose in b:
             result = coal.DistanceResult()
