@@ -252,6 +252,20 @@ def _pour_start(rng: np.random.Generator, kb, tempo: float):
     return opening, lay, u, cup_pour, cup_rot1, cup_open, r_up, turns, p0, p_above
 
 
+def _bring_over(lay: "_Layout", u, cup_open, cup_pour, cup_rot1, p0, p_above, r_up, r_above):
+    """Where the bottle is erected (above the cup) and put back (near its start), then the
+    first two motions: the cup to where it is poured into, the bottle over it. Returns
+    (erect position, back position, the cup's moves, the bottle's moves)."""
+    p_erect = cup_open + np.array([u(-0.005, 0.005), u(-0.03, -0.022), u(0.13, 0.145)])
+    p_back = p0 + u(-0.03, 0.03, 3) * (1, 1, 0.3)
+    cup, bottle = [], []
+    lay.move(cup, 1.5, lay.cup, cup_pour, lay.cup_rot, cup_rot1, lift=0.03)
+    lay.pause()
+    lay.move(bottle, 1.9, p0, p_above, r_up, r_above, lift=0.05)
+    lay.pause()
+    return p_erect, p_back, cup, bottle
+
+
 def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) -> Script:
     """Pour in (``out`` False) or pour out past the cup (see the module docstring)."""
     opening, lay, u, cup_pour, cup_rot1, cup_open, r_up, (r_above, r_poured, r_erect), p0, p_above = \
@@ -260,13 +274,7 @@ def pour(rng: np.random.Generator, kb, out: bool = False, tempo: float = 1.0) ->
         p_poured = cup_open + np.array([u(0.12, 0.14), u(-0.01, 0.01), u(0.04, 0.06)])
     else:
         p_poured = cup_open + np.array([0.0, u(0.0, 0.01), u(0.04, 0.05)])
-    p_erect = cup_open + np.array([u(-0.005, 0.005), u(-0.03, -0.022), u(0.13, 0.145)])
-    p_back = p0 + u(-0.03, 0.03, 3) * (1, 1, 0.3)
-    cup, bottle = [], []
-    lay.move(cup, 1.5, lay.cup, cup_pour, lay.cup_rot, cup_rot1, lift=0.03)
-    lay.pause()
-    lay.move(bottle, 1.9, p0, p_above, r_up, r_above, lift=0.05)
-    lay.pause()
+    p_erect, p_back, cup, bottle = _bring_over(lay, u, cup_open, cup_pour, cup_rot1, p0, p_above, r_up, r_above)
     lay.move(bottle, 1.4, p_above, p_poured, r_above, r_poured)
     t0, t1 = lay.t, lay.t + u(1.6, 2.4) * tempo
     lay.t = t1
@@ -284,13 +292,7 @@ def powerful_pour(rng: np.random.Generator, kb, tempo: float = 1.0) -> Script:
     p_away = cup_open + np.array([u(-0.01, 0.01), -u(0.18, 0.22), u(0.05, 0.07)])  # the side it came from
     p_struck = cup_open + np.array([u(-0.005, 0.005), u(-0.005, 0.005), u(0.04, 0.05)])
     p_backed = p_struck + np.array([0.0, -u(0.05, 0.06), u(0.0, 0.01)])
-    p_erect = cup_open + np.array([u(-0.005, 0.005), u(-0.03, -0.022), u(0.13, 0.145)])
-    p_back = p0 + u(-0.03, 0.03, 3) * (1, 1, 0.3)
-    cup, bottle = [], []
-    lay.move(cup, 1.5, lay.cup, cup_pour, lay.cup_rot, cup_rot1, lift=0.03)
-    lay.pause()
-    lay.move(bottle, 1.9, p0, p_above, r_up, r_above, lift=0.05)
-    lay.pause()
+    p_erect, p_back, cup, bottle = _bring_over(lay, u, cup_open, cup_pour, cup_rot1, p0, p_above, r_up, r_above)
     lay.move(bottle, 1.0, p_above, p_away, r_above, r_above)  # placed at a greater distance
     lay.pause()
     lay.move(bottle, 1.1, p_away, p_away, r_above, r_aimed)  # tilted there
