@@ -39,13 +39,19 @@ def test_rates_carry_wilson_intervals_that_shrink_with_the_number_of_verdicts() 
     assert wilson(0, 0) == (0.0, 1.0)
 
 
+def _wipes(task_demos, tmp_path: Path, kb, first_seed: int, count: int) -> dict:
+    """``count`` recorded demonstrations each of the wiping circle (seeds from
+    ``first_seed``) and the wiping line (from ``first_seed + 10``)."""
+    return {task: [read_recording(p) for p in task_demos.make_set(
+                task, [first_seed + 10 * t + k for k in range(count)], tmp_path, kb)]
+            for t, task in enumerate(("wipe_circle", "wipe_line"))}
+
+
 def test_a_wiping_line_rejects_a_wiping_circle_placed_anywhere(tmp_path: Path, task_demos, kb) -> None:
     """The hand wipes with nothing to relate to and the wipe's placement varies by ±3 cm:
     world-frame regions alone accepted the circle as a line. The learned velocities (the
     path's shape, wherever it is placed) reject it; the line's own held-out is accepted."""
-    demos = {task: [read_recording(p) for p in task_demos.make_set(task, [600 + 10 * t + k for k in range(3)],
-                                                                   tmp_path, kb)]
-             for t, task in enumerate(("wipe_circle", "wipe_line"))}
+    demos = _wipes(task_demos, tmp_path, kb, first_seed=600, count=3)
     verdicts = [v for v in evaluate(demos, kb, sizes=(2,), held_out=1) if v.task == "wipe_line"]
     assert {v.against: v.accepted for v in verdicts} == {"wipe_line": True, "wipe_circle": False}, \
         [v.reason for v in verdicts]
@@ -62,9 +68,7 @@ def test_a_wiping_circle_rejects_a_line_by_its_speed_floor(tmp_path: Path, task_
     the circle's smallest regions (a box about the origin of velocity space). The circle's
     stroke never stops, so it carries a speed floor (a Sphere shell, r0 > 0) that the line,
     which stops to reverse, breaks; the circle's own held-out keeps above it."""
-    demos = {task: [read_recording(p) for p in task_demos.make_set(task, [700 + 10 * t + k for k in range(4)],
-                                                                   tmp_path, kb)]
-             for t, task in enumerate(("wipe_circle", "wipe_line"))}
+    demos = _wipes(task_demos, tmp_path, kb, first_seed=700, count=4)
     verdicts = [v for v in evaluate(demos, kb, sizes=(3,), held_out=1) if v.task == "wipe_circle"]
     assert {v.against: v.accepted for v in verdicts} == {"wipe_circle": True, "wipe_line": False}, \
         [v.reason for v in verdicts]
