@@ -160,6 +160,9 @@ class ChangeBound:
       again when the body changes with the scene, a pick-up).
 
     Other evaluators have no bound (``None``): they are checked at every judge step.
+
+    :meth:`bow` is a second, second-order bound for a region in a fixed frame: how far the
+    distance can rise above the larger of its end values (see there).
     """
 
     def __init__(self, space: PlanningSpace, evaluator) -> None:
@@ -169,12 +172,14 @@ class ChangeBound:
         if self._clearance:
             self.bounded, self.uses_spread, self._joints, self._log = True, False, None, False
             self._body_scene, self._point_only = None, np.zeros(len(space.active_q))
+            self._point_turns = None
             return
         self._joints = evaluator.columns if isinstance(evaluator, JointEvaluator) else None
         self.bounded = isinstance(evaluator, (JointEvaluator, PositionEvaluator, DirectionConeEvaluator,
                                               RotationCubeEvaluator))
         self._log = isinstance(evaluator, RotationCubeEvaluator)
         self.uses_spread = self._log or (isinstance(evaluator, PositionEvaluator) and evaluator.region_frame.moves)
+        self._point_turns = None  # joints that turn the point's frame (rad/rad), where bow applies
         if not self.bounded or self._joints is not None:
             return
         model = space.robot.model
@@ -200,12 +205,20 @@ class ChangeBound:
         self._frame_only = np.zeros(n)  # joints that move the frame alone: its origin (m/rad)
         self._frame_turns = np.zeros(n)  # ... and how much they turn it (rad/rad)
         rotating = isinstance(evaluator, (DirectionConeEvaluator, RotationCubeEvaluator))
+        region = evaluator.region
+        fixed = not evaluator.region_frame.moves
+        if fixed and isinstance(evaluator, PositionEvaluator) and region.convex:
+            self._point_turns, self._bow_kind = np.zeros(n), "point"
+        elif fixed and isinstance(evaluator, DirectionConeEvaluator) and region.a0 == 0.0:
+            self._point_turns, self._bow_kind = np.zeros(n), "axis"
         for j, (c, scale) in columns.items():
             moves_point, moves_frame = j in point_joints, j in frame_joints
-            if moves_point == moves_frame:
-                continue  # a joint moving both moves them together
             prismatic = _prismatic(model, j)
             turn = 0.0 if prismatic else scale
+            if self._point_turns is not None and moves_point:
+                self._point_turns[c] += turn
+            if moves_point == moves_frame:
+                continue  # a joint moving both moves them together
             lever = scale * (1.0 if prismatic else (point_levers if moves_point else frame_levers)[j])
             if rotating:
                 (self._point_only if moves_point else self._frame_only)[c] += turn
@@ -225,6 +238,31 @@ class ChangeBound:
         if self._log:
             return float(np.linalg.norm(pin.log3(b.rotation.T @ a.rotation)))
         return float(np.linalg.norm(a.translation - b.translation))
+
+    def bow(self, dq: np.ndarray, worst_end: float) -> float:
+        """How far (m or rad) the distance can rise above ``worst_end``, the larger of its
+        values at the two ends, along a straight joint-space segment of magnitudes ``dq``
+        (inf where there is no such bound).
+
+        A point p(s), s ∈ [0, 1], moved by joints turning its frame by at most θ = Σ|Δq_j|
+        (revolute) and moving it by at most c = :meth:`__call__` (m), has |p''| ≤ 3θc
+        (each joint's axis turns with the joints before it, and its lever's end moves by at
+        most c), so it stays within 3θc/8 of the Cartesian chord between its ends, on which a
+        convex region's signed distance (1-Lipschitz) is at most its larger end value. An
+        axis a(s) (unit) turned by at most θ has |a''| ≤ 1.5θ², so it is within ε = 0.1875θ²
+        of its chord, an angle of at most asin(ε) off the chord's direction; a cone about
+        +z of opening ≤ 90° (a0 = 0) has convex sublevel cones, so along the chord the
+        angle to +z is at most its larger end value.
+        """
+        if self._point_turns is None:
+            return math.inf
+        turn = float(dq @ self._point_turns)
+        if self._bow_kind == "point":
+            return 0.375 * turn * float(dq @ self._point_only)
+        if worst_end + self.evaluator.region.a1 > 0.5 * math.pi:
+            return math.inf
+        off = 0.1875 * turn * turn
+        return math.asin(off) if off < 1.0 else math.inf
 
     def __call__(self, dq: np.ndarray, spread_a: float = 0.0, spread_b: float = 0.0) -> float:
         """The bound for a joint change of magnitudes ``dq`` (inf without one), given

@@ -192,9 +192,8 @@ class PathCheck:
         if not short.any() or float(closing.max()) <= MOTION_STEP:
             return True
         pairs, da, db, closing = pairs[short], da[short], db[short], closing[short]
-        if depth >= 4 or bool((da + db < closing / 16.0).any()):  # near contact: every step, as the judge does
-            n = self.steps(a, b)
-            return not any(self.space.in_collision(a + (b - a) * (s / n)) for s in range(1, n))
+        if depth >= 4 or bool((da + db < closing / 16.0).any()):  # near contact: the judge's steps
+            return self._steps_free(a, b, pairs, da, db, closing)
         middle = 0.5 * (a + b)
         self.checks += 1
         if self.space.in_collision(middle):
@@ -203,6 +202,41 @@ class PathCheck:
         dm = self._pair_distances(middle, pairs, half - np.minimum(da, db))[0]
         return (self._collision_free(a, middle, pairs, da, dm, half, depth + 1)
                 and self._collision_free(middle, b, pairs, dm, db, half, depth + 1))
+
+    def _steps_free(self, a: np.ndarray, b: np.ndarray, pairs: np.ndarray, da: np.ndarray, db: np.ndarray,
+                    closing: np.ndarray) -> bool:
+        """No collision at any of the judge's steps strictly between a and b of the ``pairs``
+        (distances da, db (m) at the ends, closing in by at most ``closing`` over the
+        segment). Conservative advancement: a pair is free at the steps its distance,
+        measured at a step before (or at an end), cannot close in by; only the pairs whose
+        bound runs out at the next such step are measured there."""
+        n = self.steps(a, b)
+        rate = np.maximum(closing, 1e-12) / n  # m per step
+        free_until = np.floor(da / rate)  # steps after a that the distance at a keeps free
+        free_from = np.ceil(n - db / rate)  # ... and from which on the distance at b does
+        while True:
+            open_pairs = np.flatnonzero(free_until + 1 < free_from)
+            if not open_pairs.size:
+                return True
+            step = int((free_until[open_pairs] + 1).min())
+            if step >= n:
+                return True
+            due = open_pairs[free_until[open_pairs] + 1 <= step]
+            q = a + (b - a) * (step / n)
+            found = self._exact_distances(q, pairs[due])
+            if bool((found <= 0.0).any()) and self.space.in_collision(q):
+                return False
+            free_until[due] = step + np.floor(np.maximum(found, 0.0) / rate[due])
+
+    def _exact_distances(self, q: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+        """Distances (m) at active joints ``q`` of ``pairs`` (indices as in :meth:`_pair_distances`)."""
+        world = self._moving
+        count = len(self._results)
+        pin.forwardKinematics(world.model, world.data, self.space.kin.full(q))
+        pin.updateGeometryPlacements(world.model, world.data, world.geometry, world.geometry_data)
+        out = np.array([pin.computeDistance(world.geometry, world.geometry_data, int(p)).min_distance
+                        if p < count else world.obstacle_clearance() for p in pairs])
+        return out
 
     def _constraint_fault(self, q: np.ndarray, evaluators) -> str | None:
         kin = self.space.kin
@@ -228,10 +262,11 @@ class PathCheck:
                           at_b: tuple[list, list], depth: int = 0) -> str | None:
         """Why a constraint fails strictly between a and b (:meth:`_constraint_state` at the
         ends), or None: certified when no distance can rise above its tolerance in between
-        (it is at most (d_a + d_b + change) / 2, :class:`ChangeBound`), else halved, and
-        checked at every step when that does not certify it in a few halvings."""
+        (it is at most (d_a + d_b + change) / 2, and at most max(d_a, d_b) + bow,
+        :class:`ChangeBound`), else halved, and checked at every step when that does not
+        certify it in a few halvings."""
         dq = np.abs(b - a)
-        if all((x + y + self._bound(e)(dq, sa, sb)) / 2.0 <= e.tolerance
+        if all(_certified(self._bound(e), e.tolerance, dq, x, y, sa, sb)
                for e, x, y, sa, sb in zip(evaluators, at_a[0], at_b[0], at_a[1], at_b[1])):
             return None
         n = self.steps(a, b)
@@ -277,24 +312,65 @@ class PathCheck:
                    deadline: float | None = None) -> tuple[str, float] | None:
         """(why, when: s) of the first fault of the sampled path (times s, active-joint
         rows, linear in between), or None when it is valid. A segment between two samples
-        is checked under the constraints active inside it (at its middle). Raises
-        :class:`CheckTimeout` once ``time.monotonic()`` passes ``deadline``."""
-        known = None  # the pairs' distances at sample k: lower bounds (m), which are measured
-        for k in range(len(times)):
-            evaluators = evaluators_at(float(times[k]))
-            # sample k's collision was checked before the segment that ends at it
-            fault = self.point_fault(configs[k], evaluators) if k == 0 else (
-                self._constraint_fault(configs[k], evaluators) if evaluators else None)
-            if fault is not None:
-                return f"{fault} at {times[k]:.3f} s", float(times[k])
+        is checked under the constraints active inside it (at its middle); consecutive
+        segments on one straight joint-space line under the same constraints are checked
+        as the one segment they make up (:func:`straight_runs`: the same points, fewer
+        bounds). Raises :class:`CheckTimeout` once ``time.monotonic()`` passes ``deadline``."""
+        known = None  # the pairs' distances at the run's start: lower bounds (m), which are measured
+        ends, active = straight_runs(times, configs, evaluators_at)
+        first = evaluators_at(float(times[0]))
+        fault = self.point_fault(configs[0], first)
+        if fault is not None:
+            return f"{fault} at {times[0]:.3f} s", float(times[0])
+        for (k, m), evaluators in zip(zip(ends, ends[1:]), active):
             if deadline is not None and wallclock.monotonic() > deadline:
                 raise CheckTimeout(f"the check of a {times[-1] - times[0]:.2f} s path was at {times[k]:.3f} s")
-            if k + 1 < len(times):
-                self.checks += 1
-                if self.space.in_collision(configs[k + 1]):
-                    return f"a collision at {times[k + 1]:.3f} s", float(times[k + 1])
-                mid = 0.5 * float(times[k] + times[k + 1])
-                fault, known = self._segment_fault(configs[k], configs[k + 1], evaluators_at(mid), known)
-                if fault is not None:
-                    return f"{fault} between {times[k]:.3f} s and {times[k + 1]:.3f} s", mid
+            self.checks += 1
+            if self.space.in_collision(configs[m]):
+                return f"a collision at {times[m]:.3f} s", float(times[m])
+            at_end = evaluators_at(float(times[m]))
+            fault = self._constraint_fault(configs[m], at_end) if at_end else None
+            if fault is not None:
+                return f"{fault} at {times[m]:.3f} s", float(times[m])
+            fault, known = self._segment_fault(configs[k], configs[m], evaluators, known)
+            if fault is not None:
+                return f"{fault} between {times[k]:.3f} s and {times[m]:.3f} s", 0.5 * float(times[k] + times[m])
         return None
+
+
+def _certified(bound: ChangeBound, tolerance: float, dq: np.ndarray, da: float, db: float,
+               spread_a: float, spread_b: float) -> bool:
+    """Whether a distance da at one end of a segment and db at the other stays within
+    ``tolerance`` in between, by either of ``bound``'s bounds."""
+    worst = max(da, db)
+    if worst > tolerance:
+        return False
+    return (da + db + bound(dq, spread_a, spread_b)) / 2.0 <= tolerance or worst + bound.bow(dq, worst) <= tolerance
+
+
+def straight_runs(times: np.ndarray, configs: np.ndarray, evaluators_at: Callable[[float], tuple],
+                  tolerance: float = 1e-9) -> tuple[list[int], list[tuple]]:
+    """(sample indices where the sampled path bends or its active constraints change, the
+    constraints active on each run between two of them): samples cut from one straight
+    motion lie on one joint-space line, and the path between them is that line (rad). A
+    sample stays inside a run only when the constraints active at it are the run's too."""
+    ends, active = [0], []
+    for k in range(len(times) - 1):
+        evaluators = tuple(evaluators_at(0.5 * float(times[k] + times[k + 1])))
+        if (active and evaluators == active[-1] and tuple(evaluators_at(float(times[k]))) == evaluators
+                and _on_line(configs[ends[-2]], configs[k], configs[k + 1], tolerance)):
+            ends[-1] = k + 1
+            continue
+        ends.append(k + 1)
+        active.append(evaluators)
+    return ends, active
+
+
+def _on_line(a: np.ndarray, b: np.ndarray, c: np.ndarray, tolerance: float) -> bool:
+    """Whether b lies on the straight segment a → c, strictly inside it (rad)."""
+    ac, ab = c - a, b - a
+    length = float(ac @ ac)
+    if length <= 0.0:
+        return False
+    w = float(ab @ ac) / length
+    return 0.0 < w < 1.0 and float(np.abs(ab - w * ac).max()) <= tolerance

@@ -71,6 +71,9 @@ class Region(ABC):
 
     kind: RegionKind
     dim: int
+    #: Whether the region is convex, so that its signed distance is a convex function
+    #: (the supremum of affine ones): on a straight chord it is at most its larger end value.
+    convex: bool = False
 
     # ---- vectorised API -------------------------------------------------------------
     @abstractmethod

@@ -24,6 +24,7 @@ class Cube(Region):
     """
 
     kind = RegionKind.CUBE
+    convex = True
 
     def __init__(self, r: Sequence[float]) -> None:
         half = tuple(finite_nonnegative(f"r[{i}]", v) for i, v in enumerate(r))

@@ -33,6 +33,7 @@ class Cylinder(AxisymmetricRegion):
             raise ValueError(f"Cylinder needs r1 ≥ r0, got r0={self.r0}, r1={self.r1}")
         self.dim = int(dim)
         self._hollow = self.r0 > 0.0
+        self.convex = not self._hollow
 
     # The section is the rectangle [r0, r1] × [0, h]: the 2-D box distance, in closed form.
     def _section_query(self, s, z):

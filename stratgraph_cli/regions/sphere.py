@@ -35,6 +35,7 @@ class Sphere(Region):
         if self.r1 < self.r0:
             raise ValueError(f"Sphere needs r1 ≥ r0, got r0={self.r0}, r1={self.r1}")
         self.dim = int(dim)
+        self.convex = self.r0 == 0.0  # a ball; a shell is not convex
 
     def spec_params(self):
         return (("r0", self.r0), ("r1", self.r1))

@@ -105,3 +105,69 @@ def test_a_rotation_vector_is_bounded_away_from_a_half_turn(parallel_to_the_axes
     assert math.isfinite(bound(step, 0.1, 0.1))
     assert bound(step, 0.1, 0.1) >= float(step @ bound._point_only)  # (φ/2)/sin(φ/2) ≥ 1
     assert bound(step, 3.13, 3.14) == math.inf  # the rotation vector may jump at π
+
+
+_CONVEX = """
+strategy Convex() {{
+    start s
+    target t
+    s -> t [0 s, 30 s] {{
+        H1.r in Cube(r = [200 mm, 150 mm, 30 mm]) at world * Pose(xyz = [400 mm, 0 mm, 400 mm], rpy = [10 deg, 20 deg, 0 deg])
+        H1.r in Sphere(r0 = 0 mm, r1 = 250 mm) at world * Pose(xyz = [400 mm, 100 mm, 300 mm], rpy = [0 deg, 0 deg, 0 deg])
+        H1.r in Cylinder(r0 = 0 mm, r1 = 200 mm, h = 300 mm) at world * Pose(xyz = [300 mm, 0 mm, 200 mm], rpy = [0 deg, 0 deg, 0 deg])
+        H1.q in Cone(a0 = 0 deg, a1 = {opening} deg, h = 1) at world * Pose(xyz = [0 mm, 0 mm, 0 mm], rpy = [180 deg, 0 deg, 0 deg])
+    }}
+}}
+"""
+
+
+@pytest.mark.parametrize("robot, opening", [("panda", 40), ("ur5-barrett", 5), ("kuka-schunk", 80)])
+def test_no_distance_rises_above_its_larger_end_by_more_than_its_bow(robot, opening, tmp_path):
+    # the second-order bound of a convex region or a narrow cone in a fixed frame: along a
+    # straight joint segment the distance is at most max(d_a, d_b) + bow; it must also be
+    # finite and much tighter than the first-order bound on short segments
+    source = tmp_path / "convex.sg"
+    source.write_text(_CONVEX.format(opening=opening))
+    task = Task.create(Strategy.load(source, "Convex"), robot)
+    space = PlanningSpace(task.tdcsp, task.robot, task.scene)
+    kin = space.kin
+    bounds = [(e, ChangeBound(space, e)) for e in _evaluators(space, task)]
+    assert len(bounds) == 4
+    rng = np.random.default_rng(3)
+    worst, tighter, checked = 0.0, 0, 0
+    for _ in range(80):
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, rng.choice([0.02, 0.1, 0.4]), a.shape), space.lower, space.upper)
+        dq = np.abs(b - a)
+        kin.update(a)
+        ends_a = [e.distance(kin) for e, _ in bounds]
+        kin.update(b)
+        ends_b = [e.distance(kin) for e, _ in bounds]
+        path = [a + (b - a) * s for s in np.linspace(0.0, 1.0, 201)[1:-1]]
+        for k, (e, bound) in enumerate(bounds):
+            top = max(ends_a[k], ends_b[k])
+            bow = bound.bow(dq, top)
+            if not math.isfinite(bow):
+                continue
+            highest = -math.inf
+            for q in path:
+                kin.update(q)
+                highest = max(highest, e.distance(kin))
+            assert highest <= top + bow + 1e-9, (e, highest - top, bow)
+            worst = max(worst, (highest - top) / bow if bow > 0 else 0.0)
+            tighter += bow < 0.5 * bound(dq)
+            checked += 1
+    assert checked > 200
+    assert tighter > checked // 2  # second order: tighter than the first-order bound on most segments
+    assert worst > 0.01  # and not vacuous
+
+
+def test_a_shell_or_a_wide_cone_has_no_bow(tmp_path):
+    source = tmp_path / "shell.sg"
+    source.write_text(_CONVEX.format(opening=120).replace("r0 = 0 mm, r1 = 250 mm", "r0 = 50 mm, r1 = 250 mm"))
+    task = Task.create(Strategy.load(source, "Convex"), "panda")
+    space = PlanningSpace(task.tdcsp, task.robot, task.scene)
+    bows = {type(e.region).__name__: ChangeBound(space, e).bow(np.full(len(space.active_q), 0.01), -0.1)
+            for e in _evaluators(space, task)}
+    assert math.isinf(bows["Sphere"]) and math.isinf(bows["DirectionCone"])
+    assert math.isfinite(bows["Cube"]) and math.isfinite(bows["Cylinder"])

@@ -16,7 +16,7 @@ from stratgraph_cli import resources
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.pipeline import Strategy, Task
 from stratgraph_cli.planning import plan
-from stratgraph_cli.planning.path_check import MOTION_STEP, BoundingBalls, CheckTimeout, PathCheck
+from stratgraph_cli.planning.path_check import MOTION_STEP, BoundingBalls, CheckTimeout, PathCheck, straight_runs
 from stratgraph_cli.planning.protocol import FAILURES, failure_kind
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.verify import verify_trajectory
@@ -91,6 +91,44 @@ def test_a_collision_with_an_obstacle_of_the_tree_between_two_samples_is_found(t
     times = np.linspace(0.0, 1.0, 5)
     fault, when = check.path_fault(times, a + np.outer(times, b - a), lambda t: ())
     assert fault.startswith("a collision") and 0.0 < when < 1.0
+
+
+def test_no_judge_step_of_a_certified_segment_collides(check):
+    # the certification (bounds, halving, conservative advancement near contact) never
+    # lets through a segment that collides at one of the judge's own steps
+    space = check.space
+    rng = np.random.default_rng(21)
+    found = certified = 0
+    while certified < 60 or found < 10:
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, 0.15, a.shape), space.lower, space.upper)
+        if space.in_collision(a) or space.in_collision(b):
+            continue
+        n = check.steps(a, b)
+        hit = any(space.in_collision(a + (b - a) * (s / n)) for s in range(1, n))
+        fault = check.segment_fault(a, b, ())
+        if hit:
+            assert fault == "a collision"
+            found += 1
+        elif fault is None:
+            certified += 1
+
+
+def test_samples_on_one_straight_motion_are_checked_as_one_segment(check, slab_wall):
+    space = check.space
+    slab = next(iter(space.compile_arcs(slab_wall.tdcsp).values())).evaluators
+    q = space.start.copy()
+    far = q.copy()
+    far[0] += 0.4
+    times = np.linspace(0.0, 1.0, 11)
+    line = q + np.outer(times, far - q)
+    assert straight_runs(times, line, lambda t: slab) == ([0, 10], [tuple(slab)])
+    bent = line.copy()
+    bent[5, 3] += 0.01  # a sample off the line: the runs meet there
+    assert straight_runs(times, bent, lambda t: slab)[0] == [0, 4, 5, 6, 10]
+    # the constraints change at 0.5 s: two runs, each under its own
+    ends, active = straight_runs(times, line, lambda t: slab if t < 0.5 else ())
+    assert ends == [0, 5, 10] and active == [tuple(slab), ()]
 
 
 def test_a_path_leaving_the_slab_between_samples_is_refused(check, slab_wall):
