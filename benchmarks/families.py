@@ -38,6 +38,9 @@ from stratgraph_cli.files import write_atomic
 
 OURS = "tdcsp-rrt"
 VARIANTS = ("projected", "atlas")
+#: Each OMPL variant's runs with its solved paths held to TDCSP-RRT's own check at the
+#: judge's resolution (a path with a fault there fails; the check's CPU time is added).
+CHECKED = tuple(f"{v}+check" for v in VARIANTS)
 _TEXT_CLASSES = (  # the planner's reason text -> class, for planners that give no failure kind
     ("violates the constraints of the arcs leaving", "no-start-projection"),
     ("no collision-free configuration satisfying", "no-goal-projection"),
@@ -98,7 +101,8 @@ def run_one(problem, planner: str, timeout: float, rrt_range: float | None) -> d
     run = {"problem": job.experiment, "family": problem.family, "robot": problem.robot, "seed": problem.seed,
            "planner": planner, "range": rrt_range, "timeout": timeout, "success": success, "solved": bool(result.solved),
            "time": result.time, "cpu": result.cpu_time, "reason": result.reason, "status": result.status,
-           "failure": getattr(result, "failure", None)}
+           "failure": getattr(result, "failure", None), "check_fault": getattr(result, "check_fault", None),
+           "check_cpu": getattr(result, "check_cpu", None)}
     run["class"] = failure_class(run)
     return run
 
@@ -159,19 +163,34 @@ def _unsolved(runs: list[dict], family: str) -> int:
     return sum(1 for v in solved.values() if not v)
 
 
+def checked_runs(runs: list[dict]) -> list[dict]:
+    """The OMPL runs whose paths were held to the same check, as runs of ``CHECKED``."""
+    out = []
+    for r in runs:
+        if r["planner"] in VARIANTS and "check_fault" in r and (r["check_fault"] is not None or not r["success"]):
+            extra = r["check_cpu"] or 0.0
+            fault = r["check_fault"] or ""
+            out.append({**r, "planner": f"{r['planner']}+check", "success": r["success"] and not fault,
+                        "cpu": None if r["cpu"] is None else r["cpu"] + extra, "time": r["time"] + extra,
+                        "reason": r["reason"] or fault, "failure": r["failure"] or ("path-refuted" if fault else None)})
+    return out
+
+
 def summarise(runs: list[dict]) -> dict:
     """Per family and planner: runs, successes, median wall/CPU time of the successes,
     failure classes; per family the best OMPL variant (most successes, then lowest
     median CPU time) and the ratio of TDCSP-RRT's median CPU time to its median (the
-    machine is shared: CPU time is what each planner spent; the wall ratio is kept too)."""
+    machine is shared: CPU time is what each planner spent; the wall ratio is kept too);
+    the same for the OMPL variants held to TDCSP-RRT's check (:func:`checked_runs`)."""
     table: dict = {}
     by = defaultdict(list)
+    runs = runs + checked_runs(runs)
     for r in runs:
         r["class"] = failure_class(r)
         by[(r["family"], r["planner"])].append(r)
     for family in FAMILIES + ("all",):
         rows = {}
-        for planner in (OURS, *VARIANTS):
+        for planner in (OURS, *VARIANTS, *CHECKED):
             group = [r for (f, p), rs in by.items() if p == planner and family in (f, "all") for r in rs]
             if not group:
                 continue
@@ -180,18 +199,23 @@ def summarise(runs: list[dict]) -> dict:
                              "median": _median([r["time"] for r in ok]),
                              "median_cpu": _median([r["cpu"] for r in ok if r["cpu"] is not None]),
                              "failures": dict(Counter(r["class"] for r in group if not r["success"]))}
-        peers = [p for p in VARIANTS if p in rows]
         if not rows:
             continue
-        best = min(peers, key=lambda p: (-rows[p]["successes"], rows[p]["median_cpu"] or float("inf")), default=None)
 
-        def ratio(key: str) -> float | None:
+        def best_of(variants: tuple[str, ...]) -> str | None:
+            peers = [p for p in variants if p in rows]
+            return min(peers, key=lambda p: (-rows[p]["successes"], rows[p]["median_cpu"] or float("inf")), default=None)
+
+        def ratio(key: str, best: str | None) -> float | None:
             ours, theirs = rows.get(OURS, {}).get(key), rows[best][key] if best else None
             return ours / theirs if ours is not None and theirs else None
 
-        table[family] = {"planners": rows, "best_ompl": best, "ratio": ratio("median_cpu"),
-                         "ratio_wall": ratio("median"), "paired_ratio": _paired_ratio(runs, family, best),
-                         "unsolved": _unsolved(runs, family)}
+        best, checked = best_of(VARIANTS), best_of(CHECKED)
+        table[family] = {"planners": rows, "best_ompl": best, "ratio": ratio("median_cpu", best),
+                         "ratio_wall": ratio("median", best), "paired_ratio": _paired_ratio(runs, family, best),
+                         "unsolved": _unsolved([r for r in runs if r["planner"] not in CHECKED], family),
+                         "best_checked": checked, "ratio_checked": ratio("median_cpu", checked),
+                         "paired_ratio_checked": _paired_ratio(runs, family, checked)}
     return table
 
 
@@ -220,6 +244,18 @@ def markdown(table: dict) -> str:
         lines.append(f"| {family} | {rows.get(OURS, {}).get('runs', 0)} | {ours[0]} | {ours[1]} | {pj[0]} | {pj[1]} | "
                      f"{at[0]} | {at[1]} | {entry['best_ompl'] or '-'} | {ratio} | {paired} | {entry['unsolved']} | "
                      f"{failures} |")
+    checked = [(family, entry) for family, entry in table.items() if entry.get("best_checked")]
+    if checked:
+        lines += ["", "OMPL's paths held to TDCSP-RRT's check at the judge's resolution (its CPU time added):", "",
+                  "| family | OMPL projected+check % | median CPU s | OMPL atlas+check % | median CPU s | best | "
+                  "ratio CPU | ratio CPU, both solved |", "|---|---|---|---|---|---|---|---|"]
+        for family, entry in checked:
+            rows = entry["planners"]
+            pj, at = (cell(rows.get(p)) for p in CHECKED)
+            ratio = "-" if entry["ratio_checked"] is None else f"{entry['ratio_checked']:.2f}"
+            paired = "-" if entry["paired_ratio_checked"] is None else f"{entry['paired_ratio_checked']:.2f}"
+            lines.append(f"| {family} | {pj[0]} | {pj[1]} | {at[0]} | {at[1]} | {entry['best_checked']} | {ratio} | "
+                         f"{paired} |")
     return "\n".join(lines)
 
 

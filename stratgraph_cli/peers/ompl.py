@@ -25,7 +25,12 @@ target's node constraints G. OMPL plans it in the planner's own active joint spa
 Pieces are planned one after the other, each from the end of the previous one.
 Temporal constraints are not OMPL's business and are not checked; OMPL's paths are
 not time-parameterised, so they are not verified (``verified`` is None): OMPL's own
-exact solution counts as a success (which favours the peer).
+exact solution counts as a success (which favours the peer). For a like-for-like
+figure a solved path is then held, outside OMPL's time, to the check TDCSP-RRT's paths
+must pass before they leave the planner — collisions and the path constraints on the
+straight joint motions between OMPL's states at the judge's resolution
+(:class:`~stratgraph_cli.planning.path_check.PathCheck`) — its fault and CPU time
+reported as ``check_fault`` and ``check_cpu``.
 
 Needs the optional extra ``peers`` (``pip install ompl``; OMPL ≥ 2.0's nanobind
 bindings on PyPI).
@@ -33,6 +38,7 @@ bindings on PyPI).
 
 from __future__ import annotations
 
+import re
 import time as wallclock
 
 import numpy as np
@@ -43,6 +49,7 @@ from stratgraph_cli.peers.ompl_formulation import formulate, ompl_constraint, on
 from stratgraph_cli.problem import Task
 from stratgraph_cli.planning.evaluation import ConstraintEvaluator
 from stratgraph_cli.planning.kinematics import Kinematics
+from stratgraph_cli.planning.path_check import PathCheck
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.protocol import Job, RunResult, SearchFailed, failure_kind
 from stratgraph_cli.planning.space import PlanningSpace
@@ -101,6 +108,10 @@ class _Peer:
         self.rng = np.random.default_rng(seed)
         self.projector = Projector(self.space.kin, self.space.lower, self.space.upper)
         self.states = 0  #: tree vertices of every OMPL search (reported as iterations)
+        #: per solved piece, its path interpolated by OMPL (None: not wanted), and the CPU
+        #: time (s) the interpolations took
+        self.interpolated: list[np.ndarray] | None = None
+        self.interpolating = 0.0
 
     def _plannable(self, constraints) -> tuple[ConstraintEvaluator, ...]:
         return tuple(e for e in (self.space.compile(c) for c in constraints) if e.plannable)
@@ -198,9 +209,15 @@ class _Peer:
             kind = "no-start-projection" if "start" in name.lower() else "connect-timeout"
             raise SearchFailed(f"OMPL: {name}", f"OMPL: {name}", kind)
         path = setup.getSolutionPath()
-        rows = [[path.getState(i)[k] for k in range(dof)] for i in range(path.getStateCount())]
+        rows = np.array([[path.getState(i)[k] for k in range(dof)] for i in range(path.getStateCount())])
+        if self.interpolated is not None:  # on the manifold, at OMPL's resolution, as OMPL's demos output it
+            checking = wallclock.process_time()
+            path.interpolate()
+            self.interpolated.append(np.array([[path.getState(i)[k] for k in range(dof)]
+                                               for i in range(path.getStateCount())]))
+            self.interpolating += wallclock.process_time() - checking
         del constraint
-        return np.array(rows)
+        return rows
 
 
 def _assign(state, values: np.ndarray) -> None:
@@ -245,15 +262,33 @@ def run_variant(job: Job, task: Task, variant: str, rrt_range: float | None) -> 
     started, cpu = wallclock.monotonic(), wallclock.process_time()
     deadline = started + job.timeout
     peer = _Peer(task, job.seed, ob, og, rrt_range, variant)
+    peer.interpolated = []
     q = peer.space.start.copy()
+    constraints = []
     try:
         for path, goal in parts:
-            path_evaluators = peer._plannable(path)
+            constraints.append(peer._plannable(path))
             target = peer.goal(q, peer._plannable(path + goal), deadline)
-            q = peer.plan_piece(q, path_evaluators, target, deadline)[-1]
+            q = peer.plan_piece(q, constraints[-1], target, deadline)[-1]
     except PlanningFailed as exc:
         return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states,
                          False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu,
                          failure=failure_kind(exc))
-    return RunResult(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, peer.states, True,
-                     None, "", "ok", wallclock.process_time() - cpu)
+    elapsed, used = wallclock.monotonic() - started, wallclock.process_time() - cpu - peer.interpolating
+    checking = wallclock.process_time()
+    fault = check_paths(peer.space, list(zip(peer.interpolated, constraints)))
+    return RunResult(job.experiment, job.planner, job.seed, elapsed, peer.states, True, None, "", "ok", used,
+                     check_fault=fault, check_cpu=wallclock.process_time() - checking + peer.interpolating)
+
+
+def check_paths(space: PlanningSpace, paths: list[tuple[np.ndarray, tuple]]) -> str:
+    """The first fault of OMPL's interpolated piece paths (states as rows, each piece under
+    its path constraints, straight joint motions between the states) under the planner's
+    own check at the judge's resolution, "" when none."""
+    check = PathCheck(space)
+    for k, (rows, evaluators) in enumerate(paths):
+        found = check.path_fault(np.arange(len(rows), dtype=float), rows, lambda t, e=evaluators: e)
+        if found is not None:
+            why = re.sub(r" (at|between) [0-9.]+ s( and [0-9.]+ s)?$", "", found[0])
+            return f"piece {k + 1} ({len(rows)} states): {why} near state {found[1]:.1f}"
+    return ""

@@ -83,6 +83,10 @@ class RunResult:
     nodes: int | None = None  #: tree nodes of the searches that gave the path (None: not solved)
     path_length: float | None = None  #: rad, joint-space length of the trajectory (None: not solved)
     failure: str | None = None  #: why not solved, a key of :data:`FAILURES` (None: solved, or failed before the search)
+    #: a peer's solved path held to the planner's own check at the judge's resolution
+    #: (:class:`~stratgraph_cli.planning.path_check.PathCheck`): its fault, "" when it passed, None: not checked
+    check_fault: str | None = None
+    check_cpu: float | None = None  #: s of CPU that check took (not in ``cpu_time``)
 
     @property
     def success(self) -> bool:

@@ -99,3 +99,36 @@ def test_both_variants_plan_a_generated_slab_problem_on_the_plane(tmp_path, vari
         peer.space.kin.update(q)
         assert abs(plane.values(peer.space.kin)[0]) <= 2e-4  # OMPL's tolerance 1e-4 m, on the centre plane
         assert not peer.space.in_collision(q)
+
+
+def test_ompl_paths_are_interpolated_and_held_to_the_planners_check(tmp_path):
+    # like for like: a solved OMPL path, interpolated on the manifold as OMPL's demos do,
+    # goes through TDCSP-RRT's own check at the judge's resolution (outside OMPL's time);
+    # a path whose straight motion between two states leaves the slab fails it
+    pytest.importorskip("ompl")
+    from stratgraph_cli.bench.generate import generate_problem
+    from stratgraph_cli.bench.runs import load_task
+    from stratgraph_cli.peers.ompl import check_paths, run_variant, single_arc
+    from stratgraph_cli.planning.protocol import Job
+
+    problem = generate_problem("slab", 0, tmp_path)
+    task = load_task(str(problem.strategy_file), problem.name, problem.robot, str(problem.scene_file))
+    job = Job("slab-0", "ompl", 0, 60.0, str(problem.strategy_file), problem.name, problem.robot,
+              str(problem.scene_file))
+    result = run_variant(job, task, "atlas", 1.0)
+    assert result.solved and result.check_fault is not None and result.check_cpu > 0.0
+    from stratgraph_cli.peers.ompl import _Peer, require_ompl
+
+    ob, og, _ = require_ompl()
+    peer = _Peer(task, 0, ob, og, 1.0, "atlas")
+    peer.interpolated = []
+    path, goal = single_arc(task.pieces[0])
+    evaluators = peer._plannable(path)
+    deadline = time.monotonic() + 60
+    target = peer.goal(peer.space.start, peer._plannable(path + goal), deadline)
+    raw = peer.plan_piece(peer.space.start, evaluators, target, deadline)
+    dense = peer.interpolated[0]
+    assert len(dense) >= len(raw) and np.allclose(dense[0], raw[0]) and np.allclose(dense[-1], raw[-1])
+    skipped = np.array([dense[0], dense[-1]])  # one straight joint motion from start to goal
+    bent = check_paths(peer.space, [(skipped, evaluators)])
+    assert bent.startswith("piece 1 (2 states): ") and ("left" in bent or "collision" in bent)
