@@ -195,6 +195,18 @@ class Monitor:
                 return check._region_frame(state)[:3, 2]
         return None
 
+    def held_about(self, node: str, state: SensedState) -> tuple[str, str, np.ndarray] | None:
+        """The first cylinder in which an arc leaving ``node`` holds an arm's tip about an
+        object: (the arm, the object, the cylinder's frame in the world now), or None."""
+        for check in self._arcs.get(node, []):
+            c = check.constraint
+            subject, where = c.obj.subject, c.region.frame.subject
+            if (c.obj.quantity is Quantity.POSITION and c.obj.frame is None and c.region.kind is RegionKind.CYLINDER
+                    and is_manipulator(subject) and subject in self.robot.manipulators
+                    and self.robot.manipulators[subject].is_arm and where is not None and not is_manipulator(where)):
+                return subject, check.bindings.get(where, where), check._region_frame(state)
+        return None
+
     def _ranked(self, node: str) -> list[_Conditional]:
         return sorted(self._conditional.get(node, []), key=lambda w: (-w.condition.priority, w.order))
 

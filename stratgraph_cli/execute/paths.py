@@ -22,7 +22,7 @@ from stratgraph_cli.world.phases import full_configurations
 
 TRANSITION_SPEED = 0.3  #: fraction of each joint's velocity limit used to join a branch
 MIN_TRANSITION = 0.2  #: s
-SQUEEZE = 0.2  #: rad (or m): how far past the planned closure a grasping hand's joints are commanded
+SQUEEZE = 0.4  #: rad (or m): how far past the planned closure a grasping hand's joints are commanded
 SQUEEZE_RAMP = 0.2  #: s: the squeeze builds up over this before the pick-up
 LIMIT_MARGIN = 0.05  #: rad (or m): a squeezed joint's target stays this far inside its limit
 GRIP_DWELL = 0.3  #: s the hand holds still at a pick-up while its grip force builds up
@@ -122,17 +122,22 @@ class Squeeze:
     room: np.ndarray
     hand: tuple[int, ...]
     object: str
+    begins: float | None = None  #: s: the start of the arc along which the hand picks the object up
 
     def shifted(self, by: float) -> "Squeeze":
-        return replace(self, since=self.since + by, at=self.at + by)
+        return replace(self, since=self.since + by, at=self.at + by,
+                       begins=None if self.begins is None else self.begins + by)
 
 
-def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: float) -> list[Squeeze]:
+def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: float,
+             node_times: dict[str, float] | None = None) -> list[Squeeze]:
     """For every pick-up (at its time + ``shift``, s): the hand's flexion joints (every
     finger, :func:`_flexes`), to be closed further from :data:`SQUEEZE_RAMP` before the
     pick-up until their fingers press on the object (by :data:`SQUEEZE` at most, never past
     :data:`LIMIT_MARGIN` from a joint limit), instead of stopping where the plan's geometric
-    grasp put them. A spread joint (turning the fingers about the palm) is not squeezed."""
+    grasp put them. A spread joint (turning the fingers about the palm) is not squeezed.
+    ``node_times`` (same times as ``times``): the grasp's arc begins at the last node before
+    the pick-up (``Squeeze.begins``)."""
     out = []
     for pick in pick_ups:
         hand = robot.manipulators.get(pick.by)
@@ -145,8 +150,10 @@ def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: flo
                          at[hand.q_indices] - robot.lower[hand.q_indices]) - LIMIT_MARGIN
         room[hand.q_indices] = np.minimum(SQUEEZE, np.maximum(np.nan_to_num(space, posinf=SQUEEZE), 0.0))
         closing[hand.q_indices] = sign
+        before = [v for v in (node_times or {}).values() if v < pick.time - 1e-6]  # not the node it is at
         out.append(Squeeze(pick.time + shift - SQUEEZE_RAMP, pick.time + shift, closing, room,
-                           tuple(int(k) for k in hand.q_indices), pick.object))
+                           tuple(int(k) for k in hand.q_indices), pick.object,
+                           max(before) + shift if before else None))
     return out
 
 
@@ -240,4 +247,4 @@ def branch_path(robot, scene, trajectory, branch, firing, q_now: np.ndarray, ord
     picks = [p for p in pick_ups if p.time >= t_target - 1e-9]
     timed = with_dwells(times, np.vstack([q_now, configs[keep]]), nodes, [p.time + shift for p in picks])
     return Path(*timed, order, f"branch {branch.source} -> {branch.target}",
-                 squeezes(robot, path_times, configs, picks, shift))
+                 squeezes(robot, path_times, configs, picks, shift, node_times))

@@ -89,6 +89,6 @@ def replanned(task, target: str, state, t_now: float, windows, order, seed: int 
     timed = with_dwells(np.concatenate([[t_now], times + start]), np.vstack([q, configs]), nodes,
                         [p.time + start for p in picks])
     path = Path(*timed, order, f"planned at {target} from the sensed state",
-                squeezes(robot, times, configs, picks, start))
+                squeezes(robot, times, configs, picks, start, node_times))
     return path, (f"planned from the sensed state in {spent:.2f} s CPU "
                   f"({len(trajectory.times)} samples, {', '.join(sorted(nodes, key=nodes.get))})"), spent

@@ -17,6 +17,11 @@ and runs the control loop at :data:`CONTROL_PERIOD`:
   leaving the current node; when a conditional arc fires, its target node is entered at
   once and the branch planned ahead for it (``trajectory.branches``) becomes the active
   path, joined from the current configuration by a joint-space transition;
+- while the current node's arcs hold an arm's tip in a cylinder about an object that no
+  finger has met yet, the tip is kept on the cylinder's axis as sensed
+  (:mod:`~stratgraph_cli.execute.centre`); a grasp's fingers close as
+  :mod:`~stratgraph_cli.execute.grip` says, and the plan waits at the pick-up for the grip
+  (never past the node's window less :data:`GRIP_RESERVE`);
 - a node whose outgoing arcs' time windows (the TDCSP's intervals, s after its entry) run
   out before the next node is entered is a failure with that reason; entering the
   strategy's target node is success.
@@ -33,6 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from stratgraph_cli.execute.anchor import anchored, displacement
+from stratgraph_cli.execute.centre import Centring
 from stratgraph_cli.execute.grip import Grip
 from stratgraph_cli.execute.guarded import GuardedMove
 from stratgraph_cli.execute.mjcf import TIMESTEP, ObjectOverride, build_model
@@ -46,6 +52,7 @@ CONTROL_PERIOD = 0.004  #: s (250 Hz): the controller's and the monitor's rate
 RECORD_PERIOD = 0.02  #: s (50 Hz)
 SETTLE = 0.2  #: s of holding the start before the plan starts (objects come to rest)
 VELOCITY_MARGIN = 0.9  #: fraction of the URDF velocity limits the commanded targets move at, at most
+GRIP_RESERVE = 0.45  #: s of a node's window left, at least, when the plan stops waiting for a grip
 LIMIT_INSIDE = 5e-3  #: rad (or m): how far inside its limits a joint's target stays
 
 
@@ -149,7 +156,8 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
                                                 trajectory.pick_ups, windows, order)
     timed = with_dwells(plan_times + SETTLE, planned, {n: t + SETTLE for n, t in node_times.items()},
                         [p.time + SETTLE for p in pick_ups])
-    nominal = Path(*timed, order, "nominal", squeezes(robot, plan_times, planned, pick_ups, SETTLE))
+    nominal = Path(*timed, order, "nominal", squeezes(robot, plan_times, planned, pick_ups, SETTLE,
+                                                                node_times))
     started, cpu_started = wallclock.perf_counter(), wallclock.process_time()  # the control loop's cost
     substeps = max(1, int(round(control_period / TIMESTEP)))
     limits = VELOCITY_MARGIN * np.where(np.isfinite(robot.velocity_limits) & (robot.velocity_limits > 0),
@@ -178,6 +186,7 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     mujoco.mj_forward(model, data)
     next_record = 0.0
     grips: list[Grip] = []
+    centring = Centring(robot)
     gripping = None
     success, reason = False, ""
     horizon = SETTLE + float(nominal.times[-1]) + sum(windows.values()) + 1.0
@@ -276,13 +285,23 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
             target = guard.advance(control_period)
         else:
             guard = None
+            deadline = None if windows.get(node) is None else entered + windows[node] - GRIP_RESERVE
             for grip in grips:
-                if grip.waiting(t):  # the plan held at its pick-up until the grip has formed
+                if grip.waiting(t, deadline):  # the plan held at its pick-up until the grip has formed
                     path = gripping = path.delayed(t, control_period)
                     grip.delay += control_period
+                elif not grip.formed and t >= grip.squeeze.at + grip.delay:
+                    grip.gave_up = True
             target = path.smoothed(hold_at if hold_at is not None else t)
             for grip in grips:
                 target = grip.apply(t, target, state.q, data, control_period)
+                news = grip.news(t)
+                if news:
+                    events.append(Event(t, "grip", node, news))
+        about = monitor.held_about(node, state) if t >= SETTLE else None
+        if about is not None and not any(g.met for g in grips if g.squeeze.object == about[1]):
+            centring.update(target, about[0], about[2], control_period)  # the tip on the region's axis
+        target = centring.apply(target)
         step = np.clip(target - command, -limits * control_period, limits * control_period)
         command = np.clip(command + step, inner_lower, inner_upper)
         # position targets with the damping's lag taken out: kp (q_ref - q) + kv (qd_ref - qd) - d qd_ref

@@ -1,0 +1,59 @@
+"""Centring: an arm's tip kept on the axis of the cylinder about an object it must stay in.
+
+A strategy may hold an arm's tip in a cylinder placed on an object (the force grasp's hand
+within 20 mm of the box's axis while the fingers close). The plan puts the tip somewhere
+in it (the planner's paths run along the edges of the regions), and the object, where the
+plan was made for it, is where it was perceived at the start; while the fingers close, the
+plan's tip wanders by millimetres across the cylinder, and the first finger that meets the
+object shoves it by as much again. A :class:`Centring` does what a visually servoed arm
+does: while the current node's arcs hold the tip in such a cylinder and the hand has not
+yet picked the object up, the tip's target is moved, across the cylinder's axis only (its
+height along the axis and the hand's orientation are the plan's), to the axis as sensed
+now — the object's pose read every control step, noise-free in this simulation — at
+:data:`CENTRING_SPEED` at most. Once the object is held (its grip has formed) the
+correction is kept as it is: a held object moves with the hand, and following it would
+chase it. The joints are solved by one damped-least-squares step on the arm's Jacobian,
+from the plan's configuration, the orientation held.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+CENTRING_SPEED = 0.05  #: m/s: how fast the tip's correction may change
+DAMPING = 1e-3  #: damped least squares λ (m)
+
+
+class Centring:
+    """The tip correction of one execution; :meth:`apply` to every joint target."""
+
+    def __init__(self, robot) -> None:
+        self.robot = robot
+        self.correction = np.zeros(3)  #: m, world: the tip's offset from the plan
+        self.arm = None  #: the manipulator whose tip is corrected
+
+    def update(self, target: np.ndarray, arm: str, frame: np.ndarray, dt: float) -> None:
+        """Move the correction towards the one that puts ``arm``'s tip, at ``target``'s
+        configuration, on the axis of the cylinder ``frame`` (world 4×4; z its axis)."""
+        self.arm = self.robot.manipulators[arm]
+        tip = self.robot.frame_position(self.arm.tip_id, target)
+        axis = frame[:3, 2]
+        offset = tip - frame[:3, 3]
+        across = offset - (offset @ axis) * axis
+        wanted = -across
+        step = wanted - self.correction
+        limit = CENTRING_SPEED * dt
+        norm = float(np.linalg.norm(step))
+        self.correction = self.correction + (step if norm <= limit else step * (limit / norm))
+
+    def apply(self, target: np.ndarray) -> np.ndarray:
+        """``target`` (full configuration) with the arm's tip moved by the correction."""
+        if self.arm is None or not np.any(self.correction):
+            return target
+        arm = self.arm
+        jacobian = self.robot.frame_jacobian(arm.tip_id, target)[:, arm.v_indices]
+        twist = np.concatenate([self.correction, np.zeros(3)])
+        rates = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + DAMPING ** 2 * np.eye(6), twist)
+        out = np.array(target, dtype=float)
+        out[arm.q_indices] += rates
+        return out

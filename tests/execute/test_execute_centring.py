@@ -1,0 +1,121 @@
+"""Row C's grasp, the behaviours that keep the hand in its region about the box: the tip
+centred on the region's axis until a finger meets the box, a finger that lost the box held
+until the others meet it, the grip watched from the start of the grasp's arc, the wait for
+the grip bounded by the node's window."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from stratgraph_cli.execute.centre import CENTRING_SPEED, Centring
+from stratgraph_cli.execute.grip import CLOSING_SPEED, PRESS, Grip
+from stratgraph_cli.execute.paths import full_path, squeezes
+
+
+def _frame(origin) -> np.ndarray:
+    out = np.eye(4)
+    out[:3, 3] = origin
+    return out
+
+
+def test_centring_puts_the_tip_on_the_axis_across_it_only_and_at_a_bounded_speed(force_grasp):
+    task, _ = force_grasp
+    robot = task.robot
+    arm = robot.manipulators["H1"]
+    q = robot.configuration("home").copy()
+    tip = robot.frame_pose(arm.tip_id, q)
+    axis_at = tip[:3, 3] + np.array([0.006, -0.008, 0.05])  # a vertical axis 10 mm away across it
+    centring = Centring(robot)
+    dt = 0.004
+    centring.update(q, "H1", _frame(axis_at), dt)
+    assert np.linalg.norm(centring.correction) <= CENTRING_SPEED * dt + 1e-12  # one step: bounded
+    for _ in range(200):
+        centring.update(q, "H1", _frame(axis_at), dt)
+    moved = robot.frame_pose(arm.tip_id, centring.apply(q))
+    assert np.linalg.norm(moved[:2, 3] - axis_at[:2]) < 2e-4  # on the axis
+    assert abs(moved[2, 3] - tip[2, 3]) < 2e-4  # at the plan's height along it
+    turn = np.arccos(np.clip((np.trace(moved[:3, :3].T @ tip[:3, :3]) - 1) / 2, -1, 1))
+    assert turn < math.radians(0.1)  # the hand's orientation is the plan's
+
+
+def test_a_perturbed_grasp_meets_the_box_with_the_hand_on_its_axis(force_grasp):
+    """The box 14 mm away from its model: when the first finger meets it, the hand's tip is
+    within 1.5 mm of the box's axis (the plan alone leaves it where the planner put it in
+    its 10 mm cylinder, re-anchored to the box as perceived at the start)."""
+    from stratgraph_cli.execute import ObjectOverride, execute
+    from stratgraph_cli.pose import Pose
+
+    task, trajectory = force_grasp
+    box = task.scene.objects["box"].pose
+    moved = Pose((box.xyz[0] + 0.012, box.xyz[1] - 0.007, box.xyz[2]), box.rpy)
+    execution = execute(task, trajectory, {"box": ObjectOverride(pose=moved)})
+    met = next(e.t for e in execution.events if e.kind == "grip" and "met" in e.detail)
+    samples = execution.samples
+    k = max(i for i, t in enumerate(samples.times) if t <= met)
+    robot = task.robot
+    top = samples.objects["box"][k] @ task.scene.object("box").type.frame("top").matrix()
+    tip = robot.frame_position(robot.manipulators["H1"].tip_id, np.asarray(samples.q[k]))
+    across = np.linalg.inv(top)[:3, :3] @ (tip - top[:3, 3])
+    assert math.hypot(across[0], across[1]) < 0.0015
+    assert any(e.kind == "grip" and "formed" in e.detail for e in execution.events)
+
+
+def _grip(task, trajectory):
+    from stratgraph_cli.execute.mjcf import build_model
+
+    robot = task.robot
+    sim = build_model(robot, task.scene, {"box"})
+    configs = full_path(robot, task.scene, trajectory.joint_names, trajectory.times, trajectory.positions)
+    (squeeze,) = squeezes(robot, np.asarray(trajectory.times), configs, trajectory.pick_ups, 0.0,
+                          trajectory.node_times)
+    return Grip(sim, squeeze), configs
+
+
+def test_the_grip_is_watched_from_the_start_of_the_grasp_arc(force_grasp):
+    """The pick-up lies at the node ``grasped`` (a nanosecond after it, in the stored plan):
+    the grip begins at the node before it, ``touched``."""
+    task, trajectory = force_grasp
+    grip, _ = _grip(task, trajectory)
+    assert abs(grip.squeeze.begins - trajectory.node_times["touched"]) < 1e-9
+    assert grip.active(trajectory.node_times["touched"] + 0.01)
+    assert not grip.active(trajectory.node_times["touched"] - 0.01)
+
+
+def test_a_finger_that_lost_the_box_holds_until_the_others_meet_it(force_grasp, monkeypatch):
+    task, trajectory = force_grasp
+    grip, configs = _grip(task, trajectory)
+    first, *others = grip.flexion
+    scripted = {k: 0.0 for k in grip.flexion}
+    monkeypatch.setattr(Grip, "forces", lambda self, data: dict(scripted))
+    t, dt = grip.squeeze.begins + 0.1, 0.004
+    q = configs[0].copy()
+    q[first] = 0.8
+    target = q.copy()
+    scripted[first] = 2.0  # the first finger meets the box
+    out = grip.apply(t, target, q, None, dt)
+    assert out[first] == 0.8 + grip.squeeze.closing[first] * PRESS
+    scripted[first] = 0.0  # and the box moves away from it
+    out = grip.apply(t + dt, target, q, None, dt)
+    held = 0.8 + grip.squeeze.closing[first] * PRESS
+    assert out[first] == held and first in grip.lost
+    closing = target.copy()
+    closing[first] = 1.2  # the plan closes the finger on: it is not followed
+    for step in range(2, 20):
+        out = grip.apply(t + step * dt, closing, q, None, dt)
+        assert out[first] == held
+    for k in others:  # the other fingers meet the box: the lost finger feels for it again, slowly
+        scripted[k] = 2.0
+    out = grip.apply(t + 20 * dt, closing, q, None, dt)
+    out = grip.apply(t + 21 * dt, closing, q, None, dt)
+    assert held < out[first] <= held + 2 * CLOSING_SPEED * dt + 1e-12
+
+
+def test_the_wait_for_the_grip_stops_at_the_deadline(force_grasp):
+    task, trajectory = force_grasp
+    grip, _ = _grip(task, trajectory)
+    at = grip.squeeze.at
+    assert grip.waiting(at + 0.01)
+    assert grip.waiting(at + 0.01, deadline=at + 0.5)
+    assert not grip.waiting(at + 0.01, deadline=at)
