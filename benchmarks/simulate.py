@@ -3,13 +3,16 @@
     python benchmarks/simulate.py [--plans 10] [--trials 10] [--jobs 1] [--perturb object=box,range=20mm]
                                   [--strategy force_grasp_barrett.sg] [--plan-seed 100] [--trial-seed 1000]
                                   [--margin 3] [--angle 8] [--share 0.5] [--judge] [--replan]
-                                  [--markdown docs/bench/simulate.md]
+                                  [--no-approach-check] [--markdown docs/bench/simulate.md]
 
 Row C: the strategy is planned with ``--plans`` planner seeds (from ``--plan-seed``) on
 the ur5-barrett's scene, its regions drawn in by ``--margin`` mm and ``--angle`` degrees
 (:func:`stratgraph_cli.execute.margin.inset`: room for the arm's tracking error; a tip's
 region about the box ``--share`` of its radius narrower: the box moves under the hand as
-the fingers close), each plan
+the fingers close); a plan whose approach to the pose above the box passes the hand
+through the box (the scene lets the hand touch the box, to grasp it, so the planner may;
+:func:`stratgraph_cli.execute.approach.approach_contacts`) is refused and planned again
+with the seed + 1000 (twice at most; ``--no-approach-check``: kept). Each plan
 executed ``--trials`` times with the box's position perturbed as ``--perturb`` says
 (default: uniformly in ±20 mm along x and y; trial seeds from ``--trial-seed``) in the
 same scene with the hand allowed to touch the table (what the force condition feels;
@@ -39,6 +42,7 @@ from stratgraph_cli import resources
 from stratgraph_cli.bench import LocalExecutor
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.execute import TrialJob, parse_perturbation, run_trials, summarise
+from stratgraph_cli.execute.approach import approach_contacts
 from stratgraph_cli.execute.contact import touchable
 from stratgraph_cli.execute.margin import inset
 from stratgraph_cli.files import write_atomic
@@ -46,6 +50,8 @@ from stratgraph_cli.formats.trajectory import save_trajectory
 from stratgraph_cli.pipeline import Task
 from stratgraph_cli.planning import plan
 
+APPROACH_ATTEMPTS = 3  #: plans per plan seed, at most, when the approach touches the box
+APPROACH_SEED_STEP = 1000  #: the k-th re-plan of plan seed s uses seed s + k * this
 PLAN_SEEDS = 100
 TRIAL_SEEDS = 1000
 
@@ -79,6 +85,9 @@ def main() -> None:
     parser.add_argument("--strategy", default="force_grasp_barrett.sg")
     parser.add_argument("--judge", action="store_true", help="verify every trial's recording")
     parser.add_argument("--replan", action="store_true", help="plan the rest on the spot when the contact arc fires")
+    parser.add_argument("--no-approach-check", dest="approach_check", action="store_false",
+                        help="keep a plan whose approach passes the hand through the box (default: refuse it, "
+                             "plan again with seed + 1000)")
     parser.add_argument("--markdown", type=Path)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
@@ -92,14 +101,25 @@ def main() -> None:
     margin, angle = args.margin / 1000.0, math.radians(args.angle)
     planned_tdcsp = inset(task.tdcsp, margin, angle, args.share)
     pieces = [inset(p, margin, angle, args.share) for p in task.pieces]
-    jobs, unplanned = [], []
+    jobs, unplanned, refused = [], [], []
     planning_started = time.perf_counter()
     for k in range(args.plans):
         seed = args.plan_seed + k
-        try:
-            trajectory = plan(planned_tdcsp, task.robot, task.scene, seed=seed, timeout=120.0, pieces=pieces)
-        except PlanningFailed as exc:
-            unplanned.append((seed, str(exc)))
+        trajectory = None
+        for attempt in range(APPROACH_ATTEMPTS):  # a plan whose approach sweeps the hand through the box: refused
+            tried = seed + attempt * APPROACH_SEED_STEP
+            try:
+                trajectory = plan(planned_tdcsp, task.robot, task.scene, seed=tried, timeout=120.0, pieces=pieces)
+            except PlanningFailed as exc:
+                unplanned.append((tried, str(exc)))
+                trajectory = None
+                break
+            touching = approach_contacts(task, trajectory) if args.approach_check else []
+            if not touching:
+                break
+            refused.append((tried, touching[0]))
+            trajectory = None
+        if trajectory is None:
             continue
         path = folder / f"plan_{seed}.traj.json"
         save_trajectory(trajectory, path)
@@ -121,7 +141,8 @@ def main() -> None:
         f"`python benchmarks/simulate.py --plans {args.plans} --trials {args.trials} --perturb {args.perturb}"
         f" --strategy {args.strategy} --plan-seed {args.plan_seed} --trial-seed {args.trial_seed}"
         f" --margin {args.margin:g} --angle {args.angle:g} --share {args.share:g}{' --judge' if args.judge else ''}"
-        f"{' --replan' if args.replan else ''} --jobs {args.jobs}` on "
+        f"{' --replan' if args.replan else ''}{'' if args.approach_check else ' --no-approach-check'}"
+        f" --jobs {args.jobs}` on "
         f"{platform.machine()} "
         f"(Python {platform.python_version()}); plan seeds {args.plan_seed}-{args.plan_seed + args.plans - 1}, "
         f"trial seeds {args.trial_seed}-{args.trial_seed + args.plans * args.trials - 1}.",
@@ -129,6 +150,10 @@ def main() -> None:
         "| measure | value |",
         "|---|---|",
         f"| trials | {summary.trials} ({len(per_plan)} plans; {len(unplanned)} planner seed(s) found no plan) |",
+        f"| plans refused, the approach passing the hand through the box (planned again, seed + "
+        f"{APPROACH_SEED_STEP}) | {len(refused)}"
+        + (" (" + ", ".join(f"{s}: {link} at {t:.2f} s" for s, (t, link, _) in refused) + ")" if refused else "")
+        + " |",
         f"| success (target reached in time) | {summary.successes}/{summary.trials} "
         f"({100 * summary.success_rate:.1f} %; Wilson 95 % {_percent(wilson(summary.successes, summary.trials))}) |",
     ]
@@ -171,7 +196,7 @@ def main() -> None:
         write_atomic(args.markdown, text)
     if args.json:
         write_atomic(args.json, json.dumps({"summary": summary.to_dict(), "trials": [r.to_dict() for r in results],
-                                            "unplanned": unplanned}, indent=1))
+                                            "unplanned": unplanned, "refused": refused}, indent=1))
 
 
 if __name__ == "__main__":

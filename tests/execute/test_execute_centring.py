@@ -119,3 +119,26 @@ def test_the_wait_for_the_grip_stops_at_the_deadline(force_grasp):
     assert grip.waiting(at + 0.01)
     assert grip.waiting(at + 0.01, deadline=at + 0.5)
     assert not grip.waiting(at + 0.01, deadline=at)
+
+
+def test_an_approach_that_sweeps_the_hand_through_the_box_is_found(force_grasp):
+    """The stored plan keeps the hand off the box until ``above``; the same plan with its
+    first samples replaced by the closed grasp (the fingers on the box) does not."""
+    import dataclasses
+
+    from stratgraph_cli.execute.approach import approach_contacts, approached
+
+    task, trajectory = force_grasp
+    assert approached(task.tdcsp, task.bindings) == {"box": "above"}
+    assert approach_contacts(task, trajectory) == []
+    times = np.asarray(trajectory.times)
+    grasped = trajectory.node_times["grasped"]
+    closed = np.array([np.interp(grasped, times, trajectory.positions[:, j])
+                       for j in range(trajectory.positions.shape[1])])
+    positions = trajectory.positions.copy()
+    early = times < trajectory.node_times["above"] / 2
+    positions[early] = closed
+    sweeping = dataclasses.replace(trajectory, positions=positions)
+    found = approach_contacts(task, sweeping)
+    assert found and all(name == "box" and link.startswith("G1_") for _, link, name in found)
+    assert all(t < trajectory.node_times["above"] for t, _, _ in found)
