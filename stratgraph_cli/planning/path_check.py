@@ -21,6 +21,7 @@ region boundaries and obstacles, the same judgement.
 
 from __future__ import annotations
 
+import heapq
 import math
 import time as wallclock
 import weakref
@@ -79,9 +80,10 @@ class PathCheck:
     Collisions along a segment are certified with distances rather than checked at every
     step: when no pair of bodies, ``d_a`` apart at one end and ``d_b`` at the other, can
     close in by ``d_a + d_b`` over the segment (:func:`pair_levers`: only the joints that
-    move one body and not the other count), nothing collides in between; otherwise the
-    segment is halved, and one too close to an obstacle to be certified in a few
-    halvings is checked at every step. Along a path, a pair's distance at the next
+    move one body and not the other count), nothing collides in between; the other pairs
+    are followed along the judge's steps by conservative advancement (a pair is measured
+    again only at the first step its last distance no longer keeps free; a step where
+    one touches is checked for collision). Along a path, a pair's distance at the next
     sample is bounded below by its distance here minus how much it can close in, so only
     the pairs whose bound has run down to their closing are measured again (a scene's
     obstacle tree counts as one pair: the least distance of every moving geometry to it)."""
@@ -185,58 +187,55 @@ class PathCheck:
         return self._collision_free(a, b, near, da, db, closing[near]), (after, measured_after)
 
     def _collision_free(self, a: np.ndarray, b: np.ndarray, pairs: np.ndarray, da: np.ndarray, db: np.ndarray,
-                        closing: np.ndarray, depth: int = 0) -> bool:
-        """No collision strictly between a and b of the ``pairs`` with distances da and db
-        (m) at the ends, which close in by at most ``closing`` (m) over the segment."""
+                        closing: np.ndarray) -> bool:
+        """No collision between a and b, at the judge's steps, of the ``pairs`` with
+        distances da and db (m) at the ends, which close in by at most ``closing`` (m) over
+        the segment: the pairs that cannot close in by their distances are free; the others
+        are followed by :meth:`_steps_free`."""
         short = closing >= da + db
         if not short.any() or float(closing.max()) <= MOTION_STEP:
             return True
-        pairs, da, db, closing = pairs[short], da[short], db[short], closing[short]
-        if depth >= 4 or bool((da + db < closing / 16.0).any()):  # near contact: the judge's steps
-            return self._steps_free(a, b, pairs, da, db, closing)
-        middle = 0.5 * (a + b)
         self.checks += 1
-        if self.space.in_collision(middle):
-            return False
-        half = 0.5 * closing  # the closing bound is linear in the joint change
-        dm = self._pair_distances(middle, pairs, half - np.minimum(da, db))[0]
-        return (self._collision_free(a, middle, pairs, da, dm, half, depth + 1)
-                and self._collision_free(middle, b, pairs, dm, db, half, depth + 1))
+        return self._steps_free(a, b, pairs[short], da[short], db[short], closing[short])
 
     def _steps_free(self, a: np.ndarray, b: np.ndarray, pairs: np.ndarray, da: np.ndarray, db: np.ndarray,
                     closing: np.ndarray) -> bool:
         """No collision at any of the judge's steps strictly between a and b of the ``pairs``
         (distances da, db (m) at the ends, closing in by at most ``closing`` over the
         segment). Conservative advancement: a pair is free at the steps its distance,
-        measured at a step before (or at an end), cannot close in by; only the pairs whose
-        bound runs out at the next such step are measured there."""
+        measured at a step before (or at an end), cannot close in by; the pairs whose bound
+        runs out at the next such step are measured there (a heap of due steps), and a step
+        where one touches (distance ≤ 0) is checked for collision."""
         n = self.steps(a, b)
-        rate = np.maximum(closing, 1e-12) / n  # m per step
-        free_until = np.floor(da / rate)  # steps after a that the distance at a keeps free
-        free_from = np.ceil(n - db / rate)  # ... and from which on the distance at b does
-        while True:
-            open_pairs = np.flatnonzero(free_until + 1 < free_from)
-            if not open_pairs.size:
-                return True
-            step = int((free_until[open_pairs] + 1).min())
-            if step >= n:
-                return True
-            due = open_pairs[free_until[open_pairs] + 1 <= step]
+        rate = [max(c, 1e-12) / n for c in closing.tolist()]  # m per step
+        free_from = [min(n, math.floor(n - d / r) + 1) for d, r in zip(db.tolist(), rate)]  # free by b's distance
+        ids = pairs.tolist()
+        due = [(max(1, math.ceil(d / r)), k) for k, (d, r) in enumerate(zip(da.tolist(), rate))]
+        due = [(s, k) for s, k in due if s < free_from[k]]
+        heapq.heapify(due)
+        while due:
+            step = due[0][0]
+            now = []
+            while due and due[0][0] == step:
+                now.append(heapq.heappop(due)[1])
             q = a + (b - a) * (step / n)
-            found = self._exact_distances(q, pairs[due])
-            if bool((found <= 0.0).any()) and self.space.in_collision(q):
+            found = self._exact_distances(q, [ids[k] for k in now])
+            if min(found) <= 0.0 and self.space.in_collision(q):  # coal: no contact <=> a distance > 0
                 return False
-            free_until[due] = step + np.floor(np.maximum(found, 0.0) / rate[due])
+            for k, d in zip(now, found):
+                later = step + max(1, math.ceil(d / rate[k]))
+                if later < free_from[k]:
+                    heapq.heappush(due, (later, k))
+        return True
 
-    def _exact_distances(self, q: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+    def _exact_distances(self, q: np.ndarray, pairs: list[int]) -> list[float]:
         """Distances (m) at active joints ``q`` of ``pairs`` (indices as in :meth:`_pair_distances`)."""
         world = self._moving
         count = len(self._results)
         pin.forwardKinematics(world.model, world.data, self.space.kin.full(q))
         pin.updateGeometryPlacements(world.model, world.data, world.geometry, world.geometry_data)
-        out = np.array([pin.computeDistance(world.geometry, world.geometry_data, int(p)).min_distance
-                        if p < count else world.obstacle_clearance() for p in pairs])
-        return out
+        return [pin.computeDistance(world.geometry, world.geometry_data, p).min_distance if p < count
+                else world.obstacle_clearance() for p in pairs]
 
     def _constraint_fault(self, q: np.ndarray, evaluators) -> str | None:
         kin = self.space.kin

@@ -155,6 +155,11 @@ class CollisionWorld:
             self._movers_manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(
                 self.model, self._movers, self._movers_data)
             self._movers_tree = self._movers_manager.getManager()
+            self._mover_shapes = [o.geometry for o in self._movers.geometryObjects]
+            self._mover_balls = []
+            for shape in self._mover_shapes:
+                shape.computeLocalAABB()
+                self._mover_balls.append((np.asarray(shape.aabb_center, dtype=float), float(shape.aabb_radius)))
 
     @classmethod
     def build(cls, model: pin.Model, robot_geometry: pin.GeometryModel, objects: list[WorldObject] = (),
@@ -240,8 +245,7 @@ class CollisionWorld:
         if not self.movers:
             return math.inf
         pin.updateGeometryPlacements(self.model, self.data, self._movers, self._movers_data)
-        self._movers_manager.update(False)
-        return self.obstacles.distance_to(self._movers_tree)
+        return self.obstacles.distance_to(self._mover_shapes, self._mover_balls, list(self._movers_data.oMg))
 
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
         """Every colliding pair at ``q`` as (name, name): robot link names or scene object

@@ -35,7 +35,8 @@ class ObstacleTree:
         self._callback = coal.CollisionCallBackDefault()
         self._callback.data.request.enable_contact = False  # a yes/no answer: no contact points
         self._result = self._callback.data.result
-        self._distance = coal.DistanceCallBackDefault()
+        self._transforms = [coal.Transform3s(p.rotation, p.translation) for p in placements]
+        self._lower, self._upper = lower, upper
 
     def __len__(self) -> int:
         return len(self.names)
@@ -50,12 +51,32 @@ class ObstacleTree:
         self.manager.collide(movers, self._callback)  # the manager initialises the callback
         return self._result.isCollision()
 
-    def distance_to(self, movers: coal.DynamicAABBTreeCollisionManager) -> float:
-        """Least distance (m) between an object of ``movers`` (updated to its current
-        placements) and an obstacle; 0 or less when they touch."""
-        self._distance.data.clear()
-        self.manager.distance(movers, self._distance)
-        return float(self._distance.data.result.min_distance)
+    def distance_to(self, shapes: list[coal.CollisionGeometry], balls: list[tuple[np.ndarray, float]],
+                    placements: list[pin.SE3]) -> float:
+        """Least distance (m) between a shape of ``shapes`` at its world ``placement`` and
+        an obstacle; 0 or less when they touch. ``balls`` holds each shape's bounding ball
+        (centre in the shape's frame, radius): obstacles are measured in the order of the
+        signed ball-to-bounding-box gap (a lower bound: containers penetrate at least as
+        deep), until that gap exceeds the least distance found (coal's
+        manager-to-manager distance overstated it, by 0.2 m for a finger 1 mm from a wall)."""
+        if not shapes or not len(self.geometries):
+            return float("inf")
+        centres = np.array([p.act(c) for p, (c, _) in zip(placements, balls)])
+        radii = np.array([r for _, r in balls])
+        below, above = self._lower[None] - centres[:, None], centres[:, None] - self._upper[None]  # (shape, obstacle, 3)
+        beyond = np.maximum(below, above)  # per axis, how far the centre lies outside the box (< 0: inside)
+        depth = np.minimum(beyond.max(axis=2), 0.0)  # a centre inside the box: minus its depth there
+        gap = np.linalg.norm(np.maximum(beyond, 0.0), axis=2) + depth - radii[:, None]  # signed ball-box gap (m)
+        best = float("inf")
+        count = len(self.geometries)
+        for flat in np.argsort(gap, axis=None):
+            m, k = divmod(int(flat), count)
+            if gap[m, k] >= best:
+                break
+            p = placements[m]
+            best = min(best, coal.distance(shapes[m], coal.Transform3s(p.rotation, p.translation), self.geometries[k],
+                                           self._transforms[k], coal.DistanceRequest(), coal.DistanceResult()))
+        return best
 
     def hits(self, geometry: coal.CollisionGeometry, placement: pin.SE3) -> list[int]:
         """Indices of the obstacles that ``geometry`` at world ``placement`` collides with,

@@ -93,9 +93,23 @@ def test_a_collision_with_an_obstacle_of_the_tree_between_two_samples_is_found(t
     assert fault.startswith("a collision") and 0.0 < when < 1.0
 
 
-def test_no_judge_step_of_a_certified_segment_collides(check):
-    # the certification (bounds, halving, conservative advancement near contact) never
-    # lets through a segment that collides at one of the judge's own steps
+def _crowded_check(tmp_path) -> PathCheck:
+    """The slab-and-wall scene with 20 far pebbles: its obstacles are one coal tree."""
+    far = "".join(f"  - {{name: pebble{k}, shape: box, size: [0.01, 0.01, 0.01], pose: {{xyz: [3.0, {k * 0.1}, 0.0]}}}}\n"
+                  for k in range(20))
+    scene = tmp_path / "crowded.yaml"
+    scene.write_text(DATA.joinpath("slab_wall.yaml").read_text().replace("obstacles:\n", "obstacles:\n" + far))
+    task = Task.create(Strategy.load(DATA / "slab_wall.sg", "SlabWall", check_time=True), None, scene)
+    return PathCheck(PlanningSpace(task.tdcsp, task.robot, task.scene))
+
+
+@pytest.mark.parametrize("obstacles", ["pairs", "tree"])
+def test_no_judge_step_of_a_certified_segment_collides(check, obstacles, tmp_path):
+    # the certification (bounds, conservative advancement near contact) never lets
+    # through a segment that collides at one of the judge's own steps
+    if obstacles == "tree":
+        check = _crowded_check(tmp_path)
+        assert check.space.world.obstacles is not None
     space = check.space
     rng = np.random.default_rng(21)
     found = certified = 0
