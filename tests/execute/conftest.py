@@ -31,7 +31,8 @@ def contact_scene(tmp_path_factory):
 def force_grasp(contact_scene):
     """(task, trajectory) of ForceGraspBarrett on the contact scene. The plan is stored
     (data/force_grasp_barrett_plan.json: planned on force_grasp.yaml, seed 16, its regions
-    drawn in by 3 mm and 2°): the planner's later
+    drawn in by 3 mm and 8°, a tip's region about the box by half its radius, as the Row C
+    bench plans; re-planned when the grasp arc's hand was made to keep pointing down): the planner's later
     pieces depend on its wall clock, and MuJoCo is deterministic, so a stored plan makes
     every run of these tests the same run."""
     from stratgraph_cli.formats.trajectory import load_trajectory
