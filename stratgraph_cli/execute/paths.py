@@ -202,7 +202,7 @@ def with_dwells(times: np.ndarray, configs: np.ndarray, node_times: dict[str, fl
         q = np.array([np.interp(t, times, configs[:, j]) for j in range(configs.shape[1])])
         times = np.concatenate([times[:k], [t, t + GRIP_DWELL], times[k:] + GRIP_DWELL])
         configs = np.vstack([configs[:k], q, q, configs[k:]])
-        node_times = {n: (v + GRIP_DWELL if v > t - 1e-9 else v) for n, v in node_times.items()}
+        node_times = {n: (v + GRIP_DWELL if v > t - 1e-6 else v) for n, v in node_times.items()}  # a node at the pick-up too
     return times, configs, node_times
 
 
