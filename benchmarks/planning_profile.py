@@ -26,7 +26,11 @@ about half a microsecond per call. Every time is CPU time of the process
 placements, Jacobians, collision checks) is timed on its own, and the time of
 ``ConstrainedExtend`` (projection, collision checks, restrictions) is split into the
 time spent inside those calls and the rest (the Python around them); the ratio of
-the two is what issue 15 bounds (≤ 2).
+the two is what issue 15 bounds (≤ 2). The timers cost time of their own (two clock
+reads and a wrapper per timed call, 20-60 µs per extension), which the instrumented
+split counts as Python; so the seeds are first planned with nothing timed but each
+extension as a whole, and the bound is taken with that time less the native time the
+instrumented run (the same seeds, the same extensions) measures inside the calls.
 """
 
 from __future__ import annotations
@@ -139,6 +143,46 @@ NATIVE_CALLS = ("forwardKinematics", "computeJointJacobians", "updateFramePlacem
 NATIVE: dict[str, float] = defaultdict(float)  # "extension": s in extend; "native": s in NATIVE_CALLS within it
 
 
+def _plain_extensions(tdcsp, robot, scene, pieces, args) -> tuple[float, int]:
+    """(CPU s inside ConstrainedExtend, extensions) of the seeds planned with nothing
+    else timed."""
+    extend = TDCSPRRT.extend
+    spent = [0.0, 0]
+
+    def timed(self, *a, **k):
+        start = CLOCK()
+        try:
+            return extend(self, *a, **k)
+        finally:
+            spent[0] += CLOCK() - start
+            spent[1] += 1
+
+    TDCSPRRT.extend = timed
+    try:
+        for seed in range(args.runs):
+            try:
+                plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces,
+                     gate=None if args.no_gate else refutation)
+            except PlanningFailed:
+                pass
+    finally:
+        TDCSPRRT.extend = extend
+    return spent[0], spent[1]
+
+
+def _bracket_cost(calls: int = 200_000) -> float:
+    """CPU s one timed bracket of :func:`_native` adds around a call that does nothing."""
+    saved = dict(NATIVE)
+    NATIVE["open"], NATIVE["native"] = 1, 0.0
+    nothing = _native(lambda: None)
+    for _ in range(calls):
+        nothing()
+    cost = NATIVE["native"] / calls
+    NATIVE.clear()
+    NATIVE.update(saved)
+    return cost
+
+
 def _native(fn):
     def wrapper(*args, **kwargs):
         if not NATIVE["open"]:
@@ -181,6 +225,7 @@ def main() -> None:
         source, name, scene_file = PROBLEMS[args.problem]
         task = Task.create(Strategy.load(ROOT / source, name, check_time=True), None, ROOT / scene_file)
         tdcsp, pieces, robot, scene = task.tdcsp, task.pieces, task.robot, task.scene
+    plain = _plain_extensions(tdcsp, robot, scene, pieces, args)
     _instrument()
     gate = None if args.no_gate else GATE
     solved, times, walls = 0, [], []
@@ -207,7 +252,18 @@ def main() -> None:
     rest = NATIVE["extension"] - inside
     print(f"per extension: {1e6 * NATIVE['extension'] / max(extensions, 1):.1f} µs, of which pinocchio + coal calls "
           f"{1e6 * inside / max(extensions, 1):.1f} µs ({NATIVE['native calls'] / max(extensions, 1):.1f} calls) and "
-          f"Python around them {1e6 * rest / max(extensions, 1):.1f} µs: overhead / native = {rest / max(inside, 1e-12):.2f}")
+          f"Python around them {1e6 * rest / max(extensions, 1):.1f} µs: overhead / native = {rest / max(inside, 1e-12):.2f}"
+          " (instrumented: the timers' own cost counts as Python)")
+    plain_time, plain_count = plain
+    if plain_count == extensions:
+        native = inside - _bracket_cost() * NATIVE["native calls"]  # less the clock reads inside each bracket
+        own = plain_time - native
+        print(f"per extension, nothing timed but the extension: {1e6 * plain_time / max(extensions, 1):.1f} µs, less "
+              f"the pinocchio + coal calls {1e6 * native / max(extensions, 1):.1f} µs (their timed brackets less a "
+              f"bracket's own cost): Python {1e6 * own / max(extensions, 1):.1f} µs, overhead / native = "
+              f"{own / max(native, 1e-12):.2f}")
+    else:
+        print(f"(the plain run made {plain_count} extensions, the instrumented {extensions}: no plain ratio)")
     for outcome in ("succeeded", "failed"):
         n = CALLS.get(f"newton {outcome}", 0)
         print(f"Newton projections {outcome}: {n}, {CALLS.get(f'newton iterations when {outcome}', 0) / max(n, 1):.1f} "
