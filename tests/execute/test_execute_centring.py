@@ -142,3 +142,13 @@ def test_an_approach_that_sweeps_the_hand_through_the_box_is_found(force_grasp):
     found = approach_contacts(task, sweeping)
     assert found and all(name == "box" and link.startswith("G1_") for _, link, name in found)
     assert all(t < trajectory.node_times["above"] for t, _, _ in found)
+
+
+def test_a_node_a_nanosecond_before_its_pick_up_waits_for_the_grip_dwell():
+    from stratgraph_cli.execute.paths import GRIP_DWELL, with_dwells
+
+    times = np.array([0.0, 1.0, 2.0])
+    configs = np.zeros((3, 2))
+    pick = 1.0 + 1.1e-9  # as the planner stores them: the pick-up a hair after its node
+    _, _, nodes = with_dwells(times, configs, {"touched": 0.0, "grasped": 1.0, "t": 2.0}, [pick])
+    assert nodes == {"touched": 0.0, "grasped": 1.0 + GRIP_DWELL, "t": 2.0 + GRIP_DWELL}
