@@ -170,17 +170,21 @@ def _plain_extensions(tdcsp, robot, scene, pieces, args) -> tuple[float, int]:
     return spent[0], spent[1]
 
 
-def _bracket_cost(calls: int = 200_000) -> float:
-    """CPU s one timed bracket of :func:`_native` adds around a call that does nothing."""
+def _bracket_cost(calls: int = 100_000, repeats: int = 5) -> float:
+    """CPU s one timed bracket of :func:`_native` adds around a call that does nothing:
+    the largest of ``repeats`` estimates (the more is taken off the native time, the
+    higher the overhead ratio comes out: the conservative side)."""
     saved = dict(NATIVE)
-    NATIVE["open"], NATIVE["native"] = 1, 0.0
     nothing = _native(lambda: None)
-    for _ in range(calls):
-        nothing()
-    cost = NATIVE["native"] / calls
+    costs = []
+    for _ in range(repeats):
+        NATIVE["open"], NATIVE["native"] = 1, 0.0
+        for _ in range(calls):
+            nothing()
+        costs.append(NATIVE["native"] / calls)
     NATIVE.clear()
     NATIVE.update(saved)
-    return cost
+    return max(costs)
 
 
 def _native(fn):
