@@ -138,8 +138,10 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
             if rejected:
                 why = f"{_refused(rejected, last_fault, last_refutation)}; {why}"
             kind = _kind(search, rejected, why)
-            raise SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}) "
-                               f"within the {'iteration budget' if left is not None else 'timeout'}: {why}",
+            # a start the piece refuses is refused at once, not for want of time
+            within = "" if not search.trees[0].nodes else (
+                f" within the {'iteration budget' if left is not None else 'timeout'}")
+            raise SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}){within}: {why}",
                                why, "iteration-budget" if left is not None and kind != "no-start-projection" else kind)
         times, configs, assignment = found
         ends = {a.index: (a.source, a.target) for a in piece.arcs}

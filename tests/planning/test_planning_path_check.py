@@ -184,6 +184,7 @@ def test_a_start_off_the_slab_fails_as_no_start_projection(tmp_path):
     failure = _failure(tmp_path, "xyz = [383 mm, 262 mm, 403 mm]", "xyz = [450 mm, 0 mm, 803 mm]")
     assert failure_kind(failure) == "no-start-projection"
     assert "violates" in str(failure)
+    assert "within the timeout" not in str(failure)  # refused at once, not for want of time
 
 
 def test_every_failure_kind_is_explained():
