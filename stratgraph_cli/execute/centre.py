@@ -14,6 +14,15 @@ now — the object's pose read every control step, noise-free in this simulation
 correction is kept as it is: a held object moves with the hand, and following it would
 chase it. The joints are solved by one damped-least-squares step on the arm's Jacobian,
 from the plan's configuration, the orientation held.
+
+Carrying (:meth:`Centring.carry`): once the hand holds the object and the plan goes on
+from the pick-up, the object is where the grip put it in the hand, not where the plan's
+grasp had it (the fingers pushed it, the hand could not go as low as planned with its
+fingertips on the table); the correction then becomes the hand's offset that puts the
+object back on its planned path (``T_tip · g_planned − T_tip · g_sensed``, positions
+only, computed once), so that the lift brings the object, not the hand, where the plan
+brings it (a box held 10 mm higher in the hand than planned ended 94 mm above the table
+instead of 100).
 """
 
 from __future__ import annotations
@@ -42,6 +51,13 @@ class Centring:
         across = offset - (offset @ axis) * axis
         wanted = -across
         step = wanted - self.correction
+        limit = CENTRING_SPEED * dt
+        norm = float(np.linalg.norm(step))
+        self.correction = self.correction + (step if norm <= limit else step * (limit / norm))
+
+    def carry(self, wanted: np.ndarray, dt: float) -> None:
+        """Move the correction towards ``wanted`` (m, world) at :data:`CENTRING_SPEED` at most."""
+        step = np.asarray(wanted, dtype=float) - self.correction
         limit = CENTRING_SPEED * dt
         norm = float(np.linalg.norm(step))
         self.correction = self.correction + (step if norm <= limit else step * (limit / norm))

@@ -75,6 +75,7 @@ class Grip:
         self._model, self._geom_bodies = model, model.geom_bodyid
         self._force6 = np.zeros(6)
         self._said: set[str] = set()
+        self.carried = None  #: the hand's correction (m, world) that carries the held object on its planned path
         self.gave_up = False  #: the plan went on at the pick-up without the grip formed
         self.lost: set[int] = set()  #: flexion joints whose finger touched the object, then lost it
 

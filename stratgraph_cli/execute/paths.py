@@ -123,6 +123,8 @@ class Squeeze:
     hand: tuple[int, ...]
     object: str
     begins: float | None = None  #: s: the start of the arc along which the hand picks the object up
+    by: str = ""  #: the hand
+    grasp: tuple | None = None  #: the planned grasp: the object's position (m) in the hand's tip frame
 
     def shifted(self, by: float) -> "Squeeze":
         return replace(self, since=self.since + by, at=self.at + by,
@@ -153,7 +155,7 @@ def squeezes(robot, times: np.ndarray, configs: np.ndarray, pick_ups, shift: flo
         before = [v for v in (node_times or {}).values() if v < pick.time - 1e-6]  # not the node it is at
         out.append(Squeeze(pick.time + shift - SQUEEZE_RAMP, pick.time + shift, closing, room,
                            tuple(int(k) for k in hand.q_indices), pick.object,
-                           max(before) + shift if before else None))
+                           max(before) + shift if before else None, pick.by, tuple(pick.grasp.xyz)))
     return out
 
 

@@ -152,3 +152,28 @@ def test_a_node_a_nanosecond_before_its_pick_up_waits_for_the_grip_dwell():
     pick = 1.0 + 1.1e-9  # as the planner stores them: the pick-up a hair after its node
     _, _, nodes = with_dwells(times, configs, {"touched": 0.0, "grasped": 1.0, "t": 2.0}, [pick])
     assert nodes == {"touched": 0.0, "grasped": 1.0 + GRIP_DWELL, "t": 2.0 + GRIP_DWELL}
+
+
+def test_the_lift_carries_the_object_on_its_planned_path(force_grasp):
+    """The stored plan with its grasp 8 mm nearer the hand (the plan "expects" the box 8 mm
+    higher in the hand than the grip holds it): the hand, once the plan goes on from the
+    pick-up, moves so that the box rises as the plan has it rise, within 3 mm (without
+    carrying, 8 mm short)."""
+    import dataclasses
+
+    from stratgraph_cli.execute import execute
+    from stratgraph_cli.pose import Pose
+
+    task, trajectory = force_grasp
+    (pick,) = trajectory.pick_ups
+    grasp = Pose((pick.grasp.xyz[0], pick.grasp.xyz[1], pick.grasp.xyz[2] - 0.008), pick.grasp.rpy)
+    nearer = dataclasses.replace(trajectory, pick_ups=[dataclasses.replace(pick, grasp=grasp)])
+    execution = execute(task, nearer)
+    assert execution.success, execution.reason
+    assert any(e.kind == "carry" for e in execution.events)
+    robot = task.robot
+    configs = full_path(robot, task.scene, trajectory.joint_names, trajectory.times, trajectory.positions)
+    planned = (robot.frame_pose(robot.manipulators[pick.by].tip_id, configs[-1]) @ grasp.matrix())[2, 3]
+    box = execution.samples.objects["box"]
+    rise, planned_rise = box[-1][2, 3] - box[0][2, 3], planned - task.scene.objects["box"].pose.xyz[2]
+    assert abs(rise - planned_rise) < 0.003, (rise, planned_rise)
