@@ -11,7 +11,10 @@ set of an *equality* constraint F(q) = 0 of co-dimension k. Following its tutori
   the cone's axis); an orientation ``Cube`` with every half-extent ≤ THIN_ANGLE is its
   centre rotation, three rows log3(Fᵀ R) = 0;
 * **with volume** (a box, a wide cone): in the projected variant a dead-zone row
-  max(d − tol, 0) (zero inside, the signed distance outside: :func:`dead_zone_rows`);
+  max(d + tol, 0) (zero from ``tol`` inside on, the signed distance plus ``tol``
+  outside), so that a state OMPL projects to within its tolerance (1e-4) is within the
+  judge's (``tol``: 0.1 mm or 1 mrad; with max(d − tol, 0), as until 2026-12-24, states
+  up to 0.2 mm outside a box were refused by the check below);
   in the atlas variant a condition of the state validity checker, since an atlas
   needs a manifold of dimension n − k everywhere, which a row that is zero inside a
   volume does not give;
@@ -176,8 +179,9 @@ def ompl_constraint(ob, kin: Kinematics, equalities: tuple[EqualityRows, ...],
                     dead_zone: tuple[ConstraintEvaluator, ...]):
     """An ``ompl.base.Constraint`` on its own ``kin`` (it skips an update at the x of the
     last one): the equality rows, then per dead-zone evaluator
-    f = max(d − tol, 0) with gradient ∇d outside and 0 inside (tol: the evaluator's own
-    tolerance, 0.1 mm or 1 mrad, within which planner and verifier count it met)."""
+    f = max(d + tol, 0) with gradient ∇d where it is positive and 0 elsewhere (tol: the
+    evaluator's own tolerance, 0.1 mm or 1 mrad, within which planner and verifier count
+    it met: OMPL's own tolerance on f then lands within it)."""
     rows = sum(r.count for r in equalities) + len(dead_zone)
 
     class _Rows(ob.Constraint):
@@ -201,7 +205,7 @@ def ompl_constraint(ob, kin: Kinematics, equalities: tuple[EqualityRows, ...],
                     out[k] = v
                     k += 1
             for e in dead_zone:
-                out[k] = max(e.distance(kin) - e.tolerance, 0.0)
+                out[k] = max(e.distance(kin) + e.tolerance, 0.0)
                 k += 1
 
         def jacobian(self, x, out) -> None:
@@ -212,7 +216,7 @@ def ompl_constraint(ob, kin: Kinematics, equalities: tuple[EqualityRows, ...],
                 k += r.count
             for e in dead_zone:
                 d, row = e.distance_and_row(kin)
-                out[k, :] = row if d > e.tolerance else 0.0
+                out[k, :] = row if d > -e.tolerance else 0.0
                 k += 1
 
     return _Rows()

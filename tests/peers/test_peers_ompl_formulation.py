@@ -132,3 +132,28 @@ def test_ompl_paths_are_interpolated_and_held_to_the_planners_check(tmp_path):
     skipped = np.array([dense[0], dense[-1]])  # one straight joint motion from start to goal
     bent = check_paths(peer.space, [(skipped, evaluators)])
     assert bent.startswith("piece 1 (2 states): ") and ("left" in bent or "collision" in bent)
+
+
+def test_projected_states_in_a_box_are_within_the_judges_tolerance(tmp_path):
+    # the dead zone aims a tolerance inside, so that OMPL's own tolerance on it (1e-4)
+    # lands every state within the evaluator's (the judge's) tolerance of the box
+    pytest.importorskip("ompl")
+    from stratgraph_cli.bench.generate import generate_problem
+    from stratgraph_cli.bench.runs import load_task
+    from stratgraph_cli.peers.ompl import _Peer, require_ompl, single_arc
+
+    problem = generate_problem("box", 2, tmp_path)
+    task = load_task(str(problem.strategy_file), problem.name, problem.robot, str(problem.scene_file))
+    ob, og, _ = require_ompl()
+    peer = _Peer(task, 0, ob, og, 1.0, "projected")
+    path, goal = single_arc(task.pieces[0])
+    evaluators = peer._plannable(path)
+    assert formulate(evaluators).volumes  # the box is a dead zone here
+    deadline = time.monotonic() + 60
+    target = peer.goal(peer.space.start, peer._plannable(path + goal), deadline)
+    states = peer.plan_piece(peer.space.start, evaluators, target, deadline)
+    worst = -math.inf
+    for q in states:
+        peer.space.kin.update(q)
+        worst = max(worst, max(e.distance(peer.space.kin) - e.tolerance for e in evaluators))
+    assert worst <= 0.0
