@@ -30,7 +30,11 @@ grasp controller does (the Barrett hand's fingers stop when they meet resistance
 - the grip is *formed* when every flexion joint's finger has touched; the executor holds
   the plan at its pick-up until then (:data:`GRIP_TIMEOUT` s at most, and not past the
   node's time window less a reserve: ``waiting(t, deadline)``), so the lift starts from a
-  formed grip; :meth:`Grip.news` says when the grip was met, formed, or given up on (the
+  formed grip; once the plan goes on from the pick-up (the lift), a finger pressing with
+  less than :data:`TOUCH_FORCE` presses again, :data:`HOLD` past where it is now (the
+  fingers hold a position, not a force: a box that settles deeper into the grip as the
+  fingers close their last 0.03 rad is then held by 0.3-0.6 N and slides down through
+  them when lifted); :meth:`Grip.news` says when the grip was met, formed, or given up on (the
   execution's events).
 
 The object is held by these contacts and friction only (nothing welds it).
@@ -39,6 +43,8 @@ The object is held by these contacts and friction only (nothing welds it).
 from __future__ import annotations
 
 import numpy as np
+
+from stratgraph_cli.execute.paths import GRIP_DWELL
 
 TOUCH_FORCE = 0.5  #: N: a finger pressing on the object with more than this touches it
 LOST = 0.2  #: a touching finger pressing with less than this share of TOUCH_FORCE has lost the object
@@ -138,6 +144,15 @@ class Grip:
                     self._goal[k] = min(step, limit) if sign > 0 else max(step, limit)
             if self.formed:
                 self._goal = {k: float(q[k]) + self.squeeze.closing[k] * HOLD for k in self.flexion}
+        elif t >= self.squeeze.at + self.delay + GRIP_DWELL:  # lifting: a slack finger presses again
+            forces = self.forces(data)
+            for k in self.flexion:
+                if forces[k] < TOUCH_FORCE:
+                    sign = self.squeeze.closing[k]
+                    limit = float(target[k]) + sign * self.squeeze.room[k]
+                    wanted = float(q[k]) + sign * HOLD
+                    wanted = min(wanted, limit) if sign > 0 else max(wanted, limit)
+                    self._goal[k] = max(self._goal[k], wanted) if sign > 0 else min(self._goal[k], wanted)
         if self.touched and self.held is None:
             self.held = {k: float(target[k]) for k in self.others}
         for k in self.flexion:

@@ -177,3 +177,28 @@ def test_the_lift_carries_the_object_on_its_planned_path(force_grasp):
     box = execution.samples.objects["box"]
     rise, planned_rise = box[-1][2, 3] - box[0][2, 3], planned - task.scene.objects["box"].pose.xyz[2]
     assert abs(rise - planned_rise) < 0.003, (rise, planned_rise)
+
+
+def test_a_slack_finger_of_a_formed_grip_presses_again_once_the_lift_begins(force_grasp, monkeypatch):
+    from stratgraph_cli.execute.grip import HOLD, TOUCH_FORCE
+    from stratgraph_cli.execute.paths import GRIP_DWELL
+
+    task, trajectory = force_grasp
+    grip, configs = _grip(task, trajectory)
+    scripted = {k: 2.0 for k in grip.flexion}
+    monkeypatch.setattr(Grip, "forces", lambda self, data: dict(scripted))
+    q = configs[0].copy()
+    q[grip.flexion] = 1.0
+    dt, at = 0.004, grip.squeeze.at
+    grip.apply(at - 0.1, q, q, None, dt)  # every finger touches: formed
+    assert grip.formed
+    first = grip.flexion[0]
+    sign = grip.squeeze.closing[first]
+    pressed = grip.apply(at - 0.1 + dt, q, q, None, dt)[first]
+    assert pressed == 1.0 + sign * HOLD
+    deeper = q.copy()
+    deeper[first] = 1.0 + sign * HOLD  # the finger has closed its last HOLD: the box settled
+    scripted[first] = 0.5 * TOUCH_FORCE
+    assert grip.apply(at + 0.1, q, deeper, None, dt)[first] == pressed  # still at the pick-up: no
+    again = grip.apply(at + GRIP_DWELL + 0.01, q, deeper, None, dt)[first]
+    assert again == 1.0 + 2 * sign * HOLD  # lifting: pressing again, HOLD past where it is
