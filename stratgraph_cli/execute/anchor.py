@@ -10,7 +10,11 @@ it: every sample's tip pose ``T`` becomes ``Δ(w) · T`` with ``Δ = T_real · T
 start), each arm's joints solved for it by damped least squares from the previous
 sample's solution. Hands' joints are unchanged. What the plan does *relative to the
 object* is what it did in the model, so the strategy's regions about the object hold as
-planned; world-fixed regions (the lift's target) see the motion moved by the offset.
+planned. Once the object is picked up (``back_from``: the pick-up's time), ``w`` falls back
+to 0 at the path's end: the lift ends where the plan ends it in the world, so that a
+world-fixed region (the lift's target, a cube whose edge the plan may end 3 mm inside)
+sees the plan's motion, not the motion moved by the offset (a box lifted 20 mm off its
+planned end in y had ended 3 mm outside the target's cube).
 """
 
 from __future__ import annotations
@@ -61,9 +65,11 @@ def _solve(robot, arm, q: np.ndarray, goal: np.ndarray) -> np.ndarray:
     return q
 
 
-def anchored(robot, times, configs, delta: np.ndarray, full_from: float | None = None) -> np.ndarray:
+def anchored(robot, times, configs, delta: np.ndarray, full_from: float | None = None,
+             back_from: float | None = None) -> np.ndarray:
     """``configs`` (full configurations at ``times``, s) with every arm's tip moved by ``Δ``,
-    blended in from the first sample to ``full_from`` (None: ``Δ`` throughout)."""
+    blended in from the first sample to ``full_from`` (None: ``Δ`` throughout) and, from
+    ``back_from`` on (the object picked up), blended out again to the last sample."""
     times, configs = np.asarray(times, dtype=float), np.asarray(configs, dtype=float)
     arms = [m for m in robot.manipulators.values() if m.is_arm and m.tip_id >= 0]
     out = configs.copy()
@@ -74,6 +80,8 @@ def anchored(robot, times, configs, delta: np.ndarray, full_from: float | None =
                 w = 1.0
             else:
                 w = float(np.clip((times[k] - times[0]) / (full_from - times[0]), 0.0, 1.0))
+            if back_from is not None and times[-1] > back_from and times[k] > back_from:
+                w *= float(np.clip((times[-1] - times[k]) / (times[-1] - back_from), 0.0, 1.0))
             if w == 0.0:
                 continue
             goal = _partial(delta, w) @ robot.frame_pose(arm.tip_id, q)

@@ -151,7 +151,9 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
     delta = None if perceived is None else perceived[1]
     if delta is not None:
         later = [t for t in trajectory.node_times.values() if t > trajectory.times[0] + 1e-9]
-        planned = anchored(robot, trajectory.times, planned, delta, min(later) if later else None)
+        picked = [p.time for p in trajectory.pick_ups if p.object == perceived[0]]
+        planned = anchored(robot, trajectory.times, planned, delta, min(later) if later else None,
+                           min(picked) if picked else None)
     plan_times, node_times, pick_ups = retimed(robot, trajectory.times, planned, trajectory.node_times,
                                                 trajectory.pick_ups, windows, order)
     timed = with_dwells(plan_times + SETTLE, planned, {n: t + SETTLE for n, t in node_times.items()},

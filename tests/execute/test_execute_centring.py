@@ -202,3 +202,24 @@ def test_a_slack_finger_of_a_formed_grip_presses_again_once_the_lift_begins(forc
     assert grip.apply(at + 0.1, q, deeper, None, dt)[first] == pressed  # still at the pick-up: no
     again = grip.apply(at + GRIP_DWELL + 0.01, q, deeper, None, dt)[first]
     assert again == 1.0 + 2 * sign * HOLD  # lifting: pressing again, HOLD past where it is
+
+
+def test_the_plan_moved_with_the_box_comes_back_to_its_own_lift_end(force_grasp):
+    """Re-anchored to a box 15 mm away, the plan's tip is moved by the offset from the first
+    node to the pick-up, and back to where the plan ends it in the world at its end."""
+    from stratgraph_cli.execute.anchor import anchored
+
+    task, trajectory = force_grasp
+    robot = task.robot
+    times = np.asarray(trajectory.times)
+    configs = full_path(robot, task.scene, trajectory.joint_names, times, trajectory.positions)
+    delta = np.eye(4)
+    delta[:2, 3] = [0.012, -0.009]
+    (pick,) = trajectory.pick_ups
+    moved = anchored(robot, times, configs, delta, trajectory.node_times["above"], pick.time)
+    tip = robot.manipulators["H1"].tip_id
+    k = int(np.searchsorted(times, trajectory.node_times["touched"]))
+    np.testing.assert_allclose(robot.frame_position(tip, moved[k]) - robot.frame_position(tip, configs[k]),
+                               delta[:3, 3], atol=1e-4)
+    np.testing.assert_allclose(robot.frame_position(tip, moved[-1]), robot.frame_position(tip, configs[-1]),
+                               atol=1e-6)
