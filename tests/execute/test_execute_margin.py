@@ -47,9 +47,9 @@ def test_every_position_and_orientation_region_is_drawn_in(task):
         elif kind is RegionKind.SPHERE:
             radial = max(0.003, OBJECT_SHARE * p["r1"]) if about_object(c) else 0.003
             assert q["r1"] == pytest.approx(p["r1"] - radial)
-        elif kind is RegionKind.CUBE:
+        elif kind is RegionKind.CUBE and c.obj.quantity is Quantity.POSITION:
             assert np.allclose(q["r"], np.asarray(p["r"]) - 0.003)
-        else:
+        else:  # force conditions and joint regions (the grasp's spread) as written
             assert d == c
     assert cylinders >= 5 and cones >= 2
     assert drawn.conditions == task.tdcsp.conditions  # the sensed force condition as written
