@@ -13,7 +13,7 @@ from stratgraph_cli.planning.protocol import Job
 from bench_data import GOOD, run
 
 RUN_FIELDS = {"experiment", "planner", "seed", "time", "iterations", "solved", "verified", "reason", "status",
-              "cold", "load_time", "judge_time", "failure",
+              "cold", "load_time", "judge_time", "failure", "check_fault", "check_cpu",
               "cpu_time", "nodes", "path_length"}
 
 
