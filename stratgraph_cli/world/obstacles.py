@@ -12,6 +12,7 @@ from __future__ import annotations
 import coal
 import numpy as np
 import pinocchio as pin
+from scipy.spatial import cKDTree
 
 
 class ObstacleTree:
@@ -37,6 +38,8 @@ class ObstacleTree:
         self._result = self._callback.data.result
         self._transforms = [coal.Transform3s(p.rotation, p.translation) for p in placements]
         self._lower, self._upper = lower, upper
+        self._centres = cKDTree(0.5 * (lower + upper))  # the obstacles' box centres ...
+        self._reach = float(0.5 * np.linalg.norm(upper - lower, axis=1).max())  # ... and the widest box's half-diagonal
 
     def __len__(self) -> int:
         return len(self.names)
@@ -55,28 +58,38 @@ class ObstacleTree:
                     placements: list[pin.SE3]) -> float:
         """Least distance (m) between a shape of ``shapes`` at its world ``placement`` and
         an obstacle; 0 or less when they touch. ``balls`` holds each shape's bounding ball
-        (centre in the shape's frame, radius): obstacles are measured in the order of the
-        signed ball-to-bounding-box gap (a lower bound: containers penetrate at least as
-        deep), until that gap exceeds the least distance found (coal's
-        manager-to-manager distance overstated it, by 0.2 m for a finger 1 mm from a wall)."""
+        (centre in the shape's frame, radius). Obstacles are measured in the order of the
+        signed gap between a shape's ball and an obstacle's bounding box (a lower bound:
+        containers penetrate at least as deep) until that gap exceeds the least distance
+        found; only obstacles whose bounding ball comes that close are looked at (a k-d
+        tree of their centres). coal's manager-to-manager distance overstated it, by 0.2 m
+        for a finger 1 mm from a wall."""
         if not shapes or not len(self.geometries):
             return float("inf")
         centres = np.array([p.act(c) for p, (c, _) in zip(placements, balls)])
         radii = np.array([r for _, r in balls])
-        below, above = self._lower[None] - centres[:, None], centres[:, None] - self._upper[None]  # (shape, obstacle, 3)
-        beyond = np.maximum(below, above)  # per axis, how far the centre lies outside the box (< 0: inside)
-        depth = np.minimum(beyond.max(axis=2), 0.0)  # a centre inside the box: minus its depth there
-        gap = np.linalg.norm(np.maximum(beyond, 0.0), axis=2) + depth - radii[:, None]  # signed ball-box gap (m)
-        best = float("inf")
-        count = len(self.geometries)
-        for flat in np.argsort(gap, axis=None):
-            m, k = divmod(int(flat), count)
-            if gap[m, k] >= best:
+        _, first = self._centres.query(centres)  # per shape, the obstacle whose centre is nearest
+        best = min(self._measured(shapes, placements, m, int(k)) for m, k in enumerate(first))
+        near = self._centres.query_ball_point(centres, max(best, 0.0) + radii + self._reach)
+        shape_of = np.repeat(np.arange(len(shapes)), [len(k) for k in near])
+        obstacle = np.fromiter((k for ks in near for k in ks), dtype=int, count=len(shape_of))
+        if not len(obstacle):
+            return best
+        c = centres[shape_of]
+        beyond = np.maximum(self._lower[obstacle] - c, c - self._upper[obstacle])  # per axis, outside the box (< 0: in)
+        gap = (np.linalg.norm(np.maximum(beyond, 0.0), axis=1) + np.minimum(beyond.max(axis=1), 0.0)
+               - radii[shape_of])
+        for j in np.argsort(gap).tolist():
+            if gap[j] >= best:
                 break
-            p = placements[m]
-            best = min(best, coal.distance(shapes[m], coal.Transform3s(p.rotation, p.translation), self.geometries[k],
-                                           self._transforms[k], coal.DistanceRequest(), coal.DistanceResult()))
+            best = min(best, self._measured(shapes, placements, int(shape_of[j]), int(obstacle[j])))
         return best
+
+    def _measured(self, shapes, placements, m: int, k: int) -> float:
+        """coal's distance (m) of shape ``m`` at its placement to obstacle ``k``."""
+        p = placements[m]
+        return coal.distance(shapes[m], coal.Transform3s(p.rotation, p.translation), self.geometries[k],
+                             self._transforms[k], coal.DistanceRequest(), coal.DistanceResult())
 
     def hits(self, geometry: coal.CollisionGeometry, placement: pin.SE3) -> list[int]:
         """Indices of the obstacles that ``geometry`` at world ``placement`` collides with,

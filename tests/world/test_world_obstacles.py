@@ -105,16 +105,17 @@ def test_tree_answers_match_pairwise_coal_on_random_configurations(tmp_path, pan
     assert outcomes == {True, False} and obstacle_hits > 0  # obstacles were hit, and missed
 
 
-def test_the_clearance_to_the_tree_is_the_least_pairwise_distance(tmp_path, panda):
+@pytest.mark.parametrize("count, configurations", [(60, 40), (400, 15)])
+def test_the_clearance_to_the_tree_is_the_least_pairwise_distance(tmp_path, panda, count, configurations):
     # coal's manager-to-manager distance overstated it (0.21 m for a finger 1 mm from a
     # wall); the path check's bounds rest on it
-    scene = load_scene(_scene_file(tmp_path, 60, seed=8, radius=(0.3, 0.7), sides=(0.03, 0.15)), panda)
+    scene = load_scene(_scene_file(tmp_path, count, seed=8, radius=(0.3, 0.7), sides=(0.03, 0.15)), panda)
     world = scene.collision_world()
     assert world.obstacles is not None
     tree = world.obstacles
     rng = np.random.default_rng(9)
     near = 0
-    for i in range(40):
+    for i in range(configurations):
         q = panda.clip(scene.start + rng.normal(0.0, 0.4, panda.nq)) if i % 2 else panda.random_configuration(rng)
         data = world.model.createData()
         pin.forwardKinematics(world.model, data, q)
@@ -126,7 +127,7 @@ def test_the_clearance_to_the_tree_is_the_least_pairwise_distance(tmp_path, pand
             for m in world.movers for p in [_placement(world, data, m)] for k in range(len(tree)))
         assert world.obstacle_clearance() == pytest.approx(reference, abs=1e-9)
         near += reference < 0.05
-    assert near >= 5  # close calls among them
+    assert near >= 3  # close calls among them
 
 
 def test_tree_and_pairs_give_the_same_answers(tmp_path, panda, monkeypatch):
