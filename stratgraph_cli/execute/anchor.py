@@ -8,7 +8,12 @@ exactly one object bound to a strategy parameter lies away from its model by mor
 it: every sample's tip pose ``T`` becomes ``Δ(w) · T`` with ``Δ = T_real · T_model⁻¹``,
 ``w`` rising from 0 at the path's start to 1 at ``full_from`` (the first node after the
 start), each arm's joints solved for it by damped least squares from the previous
-sample's solution. Hands' joints are unchanged. What the plan does *relative to the
+sample's correction (its solution less its plan) added to the sample's own configuration;
+a sample the solver cannot move so — it does not converge, or would turn a joint by more
+than :data:`MAX_TURN` — keeps the plan's configuration (an arm stretched out, its elbow
+straight, cannot reach 15 mm further: solved from the previous solution, a plan swinging
+the UR5 up to 1 m went on 5-6 rad away from its own configurations from the top of the
+swing on, its hand driven through the table). Hands' joints are unchanged. What the plan does *relative to the
 object* is what it did in the model, so the strategy's regions about the object hold as
 planned. Once the object is picked up (``back_from``: the pick-up's time), ``w`` falls back
 to 0 at the path's end: the lift ends where the plan ends it in the world, so that a
@@ -26,7 +31,9 @@ MIN_OFFSET = 1e-3  #: m: an object nearer its model is left as modelled
 MIN_TURN = np.radians(0.2)  #: rad
 ITERATIONS = 30  #: damped-least-squares steps per sample, at most
 TOLERANCE = 1e-5  #: m (and rad): a sample's tip pose solved to this
+REACHED = 1e-3  #: m (and rad): a sample not solved to this after the iterations keeps its plan
 DAMPING = 1e-3
+MAX_TURN = 0.5  #: rad: a sample whose solution turns a joint further from its plan keeps the plan
 
 
 def displacement(scene, bindings: dict[str, str], sensed: dict[str, np.ndarray]) -> tuple[str, np.ndarray] | None:
@@ -50,19 +57,23 @@ def _partial(delta: np.ndarray, w: float) -> np.ndarray:
     return out
 
 
-def _solve(robot, arm, q: np.ndarray, goal: np.ndarray) -> np.ndarray:
+def _solve(robot, arm, q: np.ndarray, goal: np.ndarray) -> np.ndarray | None:
+    """``q`` with ``arm``'s joints solved for its tip at ``goal``, or None when it does not
+    converge (its tip still :data:`REACHED` or more from ``goal`` after the iterations)."""
     q = q.copy()
-    for _ in range(ITERATIONS):
+    for k in range(ITERATIONS + 1):
         pose = robot.frame_pose(arm.tip_id, q)
         linear = goal[:3, 3] - pose[:3, 3]
         angular = Rotation.from_matrix(goal[:3, :3] @ pose[:3, :3].T).as_rotvec()
         error = np.concatenate([linear, angular])
         if np.max(np.abs(error)) < TOLERANCE:
-            break
+            return q
+        if k == ITERATIONS:
+            return q if np.max(np.abs(error)) < REACHED else None
         jacobian = robot.frame_jacobian(arm.tip_id, q)[:, arm.v_indices]
         step = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + DAMPING ** 2 * np.eye(6), error)
         q[arm.q_indices] = np.clip(q[arm.q_indices] + step, robot.lower[arm.q_indices], robot.upper[arm.q_indices])
-    return q
+    return None  # not reached: the loop returns
 
 
 def anchored(robot, times, configs, delta: np.ndarray, full_from: float | None = None,
@@ -74,7 +85,7 @@ def anchored(robot, times, configs, delta: np.ndarray, full_from: float | None =
     arms = [m for m in robot.manipulators.values() if m.is_arm and m.tip_id >= 0]
     out = configs.copy()
     for arm in arms:
-        previous = None
+        correction = np.zeros(len(arm.q_indices))  # the previous sample's solution less its plan
         for k, q in enumerate(configs):
             if full_from is None or full_from <= times[0]:
                 w = 1.0
@@ -86,8 +97,14 @@ def anchored(robot, times, configs, delta: np.ndarray, full_from: float | None =
                 continue
             goal = _partial(delta, w) @ robot.frame_pose(arm.tip_id, q)
             start = q.copy()
-            if previous is not None:
-                start[arm.q_indices] = previous[arm.q_indices]
-            out[k][arm.q_indices] = _solve(robot, arm, start, goal)[arm.q_indices]
-            previous = out[k]
+            start[arm.q_indices] = np.clip(q[arm.q_indices] + correction, robot.lower[arm.q_indices],
+                                           robot.upper[arm.q_indices])
+            solved = _solve(robot, arm, start, goal)
+            if solved is None or np.max(np.abs(solved[arm.q_indices] - q[arm.q_indices])) > MAX_TURN:
+                solved = None if np.array_equal(start, q) else _solve(robot, arm, q, goal)
+            if solved is None or np.max(np.abs(solved[arm.q_indices] - q[arm.q_indices])) > MAX_TURN:
+                correction = np.zeros(len(arm.q_indices))  # out of reach here: the plan's configuration
+                continue
+            out[k][arm.q_indices] = solved[arm.q_indices]
+            correction = solved[arm.q_indices] - q[arm.q_indices]
     return out
