@@ -97,19 +97,33 @@ def joint_levers(space: PlanningSpace) -> np.ndarray:
 
 
 def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel, levers: np.ndarray) -> np.ndarray:
-    """Per collision pair of ``geometry`` and active joint: the joint's lever when it moves
-    one body of the pair but not the other, else 0 — so ``pair_levers @ |Δq|`` bounds how
-    much the pair's distance can change (in the frame of their common support, the joints
-    both hang from move them together)."""
+    """Per collision pair of ``geometry`` and active joint: when the joint moves one body of
+    the pair but not the other, its lever for that body (the chain from the joint to the
+    far side of the body's bounding ball; 1 for a prismatic joint), else 0 — so
+    ``pair_levers @ |Δq|`` bounds how much the pair's distance can change (in the frame of
+    their common support, the joints both hang from move them together). ``levers`` (the
+    joints' levers for anything they carry, :func:`joint_levers`) give the columns' count."""
     model = space.robot.model
     columns = joint_columns(space)
-    moved_by = []  # per geometry: the set of active columns that move it
-    for obj in geometry.geometryObjects:
-        moved_by.append({columns[j][0] for j in model.supports[int(obj.parentJoint)] if j in columns})
+    extent = extents(space)
+    chain = chain_lengths(model, extent)
+    moved_by = []  # per geometry: the active columns that move it
+    own = np.zeros((len(geometry.geometryObjects), len(levers)))  # per geometry: each column's lever for it
+    for g, obj in enumerate(geometry.geometryObjects):
+        joint = int(obj.parentJoint)
+        moved_by.append({columns[j][0] for j in model.supports[joint] if j in columns})
+        centre, radius = geometry_ball(obj)
+        far = float(np.linalg.norm(centre)) + radius
+        for j in model.supports[joint]:
+            if j in columns:
+                c, scale = columns[j]
+                own[g, c] += scale * (1.0 if _prismatic(model, j) else chain[joint] - chain[j] + extent[joint] + far)
     out = np.zeros((len(geometry.collisionPairs), len(levers)))
     for p, cp in enumerate(geometry.collisionPairs):
-        for c in moved_by[cp.first] ^ moved_by[cp.second]:
-            out[p, c] = levers[c]
+        for c in moved_by[cp.first] - moved_by[cp.second]:
+            out[p, c] = own[cp.first, c]
+        for c in moved_by[cp.second] - moved_by[cp.first]:
+            out[p, c] = own[cp.second, c]
     return out
 
 

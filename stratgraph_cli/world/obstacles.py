@@ -39,7 +39,7 @@ class ObstacleTree:
         self._transforms = [coal.Transform3s(p.rotation, p.translation) for p in placements]
         self._lower, self._upper = lower, upper
         self._centres = cKDTree(0.5 * (lower + upper))  # the obstacles' box centres ...
-        self._reach = float(0.5 * np.linalg.norm(upper - lower, axis=1).max())  # ... and the widest box's half-diagonal
+        self._reach = float(0.5 * np.linalg.norm(upper - lower, axis=1).max(initial=0.0))  # ... the widest box's half-diagonal
 
     def __len__(self) -> int:
         return len(self.names)

@@ -53,6 +53,34 @@ def test_levers_bound_how_far_every_collision_geometry_moves(check):
     assert check.steps(a, b) >= float(np.abs(b - a) @ check.levers) / MOTION_STEP
 
 
+@pytest.mark.parametrize("robot", ["panda", "ur5-barrett", "baxter"])
+def test_no_pairs_distance_changes_more_than_its_pair_lever_along_a_segment(robot):
+    # each pair is bounded by the levers of the joints that move one body and not the
+    # other, for that body alone: the path check's closing bounds rest on it
+    from stratgraph_cli.planning.levers import joint_levers, pair_levers
+
+    task = Task.create(Strategy.load(DATA / "slab_wall.sg", "SlabWall", check_time=True), robot)
+    space = PlanningSpace(task.tdcsp, task.robot, task.scene)
+    world = space.world.moving(space.active_q)
+    rows = pair_levers(space, world.geometry, joint_levers(space))
+    rng = np.random.default_rng(13)
+    tight = 0
+    for _ in range(25):
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, 0.2, a.shape), space.lower, space.upper)
+        bound = rows @ np.abs(b - a)
+        pin.computeDistances(world.model, world.data, world.geometry, world.geometry_data, space.kin.full(a))
+        start = np.array([r.min_distance for r in world.geometry_data.distanceResults])
+        for s in (0.5, 1.0):
+            pin.computeDistances(world.model, world.data, world.geometry, world.geometry_data,
+                                 space.kin.full(a + (b - a) * s))
+            now = np.array([r.min_distance for r in world.geometry_data.distanceResults])
+            free = (start > 0) & (now > 0)  # (a distance inside a shape is no clearance)
+            assert (np.abs(now - start)[free] <= bound[free] * s + 1e-9).all()
+            tight += int((np.abs(now - start)[free] > 0.5 * bound[free] * s).sum())
+    assert tight > 0  # and the bounds are no vacuous ones
+
+
 def _colliding_segment(space: PlanningSpace, only: str | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Two free ends about 0.2 rad apart whose straight motion collides in between (with
     the shape named ``only`` and nothing else, when given)."""

@@ -228,3 +228,8 @@ def test_an_obstacle_tree_pickles_as_its_shapes(tmp_path, panda):
         assert copy.hits(probe, placement) == tree.hits(probe, placement)
         hit += bool(tree.hits(probe, placement))
     assert 0 < hit < 20
+
+
+def test_a_tree_of_no_obstacles_is_empty_and_infinitely_far():
+    tree = ObstacleTree([], [], [])
+    assert len(tree) == 0 and tree.distance_to([], [], []) == float("inf")
