@@ -20,9 +20,13 @@ from the pick-up, the object is where the grip put it in the hand, not where the
 grasp had it (the fingers pushed it, the hand could not go as low as planned with its
 fingertips on the table); the correction then becomes the hand's offset that puts the
 object back on its planned path (``T_tip · g_planned − T_tip · g_sensed``, positions
-only, computed once), so that the lift brings the object, not the hand, where the plan
-brings it (a box held 10 mm higher in the hand than planned ended 94 mm above the table
-instead of 100).
+only, the object sensed at every control step: the offset is relative to the hand, so
+moving the hand does not change it, and following it chases nothing), so that the lift
+brings the object, not the hand, where the plan brings it (a box held 10 mm higher in the
+hand than planned ended 94 mm above the table instead of 100; computed once, at the start
+of the lift, a box that then settled 8 mm in the fingers ended 3-8 mm outside the target's
+cube, where the plan ends the lift 3 mm inside its edge, and the strategy's window ran out:
+4 of 500 tuning trials).
 """
 
 from __future__ import annotations

@@ -104,3 +104,32 @@ def test_the_re_anchored_plan_keeps_to_its_own_configurations_through_a_stretche
     shifted = [np.linalg.norm(robot.frame_position(tip, m) - robot.frame_position(tip, c) - delta[:3, 3])
                for m, c in zip(moved, configs)]
     assert min(shifted) < 1e-4  # where it reaches, the offset is applied
+
+
+def test_the_held_object_is_carried_as_sensed_at_every_step(force_grasp, monkeypatch):
+    """The box sensed 6 mm lower in the hand from 0.1 s after the carry began (a box settling
+    in the fingers): the hand follows, ending 6 mm higher than in the same run sensed as it
+    is (computed once at the carry's start, the hand ended where it did)."""
+    from stratgraph_cli.execute import execute
+    from stratgraph_cli.execute.sensing import Senses
+
+    task, trajectory = force_grasp
+    plain = execute(task, trajectory)
+    assert plain.success, plain.reason
+    began = next(e.t for e in plain.events if e.kind == "carry")
+    read = Senses.read
+
+    def settled(self, data, *args, **kwargs):
+        state = read(self, data, *args, **kwargs)
+        if data.time > began + 0.1 and "box" in state.objects:
+            lower = state.objects["box"].copy()
+            lower[2, 3] -= 0.006
+            state.objects["box"] = lower
+        return state
+
+    monkeypatch.setattr(Senses, "read", settled)
+    moved = execute(task, trajectory)
+    tip = task.robot.manipulators["H1"].tip_id
+    rise = task.robot.frame_position(tip, moved.samples.q[-1])[2] - \
+        task.robot.frame_position(tip, plain.samples.q[-1])[2]
+    assert abs(rise - 0.006) < 0.0015, rise
