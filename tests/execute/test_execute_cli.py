@@ -122,7 +122,7 @@ def test_replan_plans_the_rest_on_the_spot_when_the_contact_arc_fires(force_gras
     save_trajectory(trajectory, plan_file)
     result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett", "-s", str(contact_scene),
                                  "--trajectory", str(plan_file), "--replan", "--require", "0", "-q",
-                                 "-o", str(report)])
+                                 "-o", str(report), "--record", str(tmp_path / "replan.mcap")])  # not in the cwd
     assert result.exit_code == 0, result.output
     kinds = [(e["kind"], e["node"]) for e in json.loads(report.read_text())["trials"][0]["events"]]
     fired = kinds.index(("fire", "descending"))
