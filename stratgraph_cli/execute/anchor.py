@@ -27,6 +27,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from stratgraph_cli.world.kinematics import damped_least_squares
+
 MIN_OFFSET = 1e-3  #: m: an object nearer its model is left as modelled
 MIN_TURN = np.radians(0.2)  #: rad
 ITERATIONS = 30  #: damped-least-squares steps per sample, at most
@@ -71,7 +73,7 @@ def _solve(robot, arm, q: np.ndarray, goal: np.ndarray) -> np.ndarray | None:
         if k == ITERATIONS:
             return q if np.max(np.abs(error)) < REACHED else None
         jacobian = robot.frame_jacobian(arm.tip_id, q)[:, arm.v_indices]
-        step = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + DAMPING ** 2 * np.eye(6), error)
+        step = damped_least_squares(jacobian, error, DAMPING)
         q[arm.q_indices] = np.clip(q[arm.q_indices] + step, robot.lower[arm.q_indices], robot.upper[arm.q_indices])
     return None  # not reached: the loop returns
 

@@ -15,7 +15,7 @@ correction is kept as it is: a held object moves with the hand, and following it
 chase it. The joints are solved by one damped-least-squares step on the arm's Jacobian,
 from the plan's configuration, the orientation held.
 
-Carrying (:meth:`Centring.carry`): once the hand holds the object and the plan goes on
+Carrying (:meth:`Centring.follow`): once the hand holds the object and the plan goes on
 from the pick-up, the object is where the grip put it in the hand, not where the plan's
 grasp had it (the fingers pushed it, the hand could not go as low as planned with its
 fingertips on the table); the correction then becomes the hand's offset that puts the
@@ -32,6 +32,9 @@ cube, where the plan ends the lift 3 mm inside its edge, and the strategy's wind
 from __future__ import annotations
 
 import numpy as np
+
+from stratgraph_cli.execute.paths import GRIP_DWELL
+from stratgraph_cli.world.kinematics import damped_least_squares
 
 CENTRING_SPEED = 0.05  #: m/s: how fast the tip's correction may change
 DAMPING = 1e-3  #: damped least squares λ (m)
@@ -52,14 +55,29 @@ class Centring:
         tip = self.robot.frame_position(self.arm.tip_id, target)
         axis = frame[:3, 2]
         offset = tip - frame[:3, 3]
-        across = offset - (offset @ axis) * axis
-        wanted = -across
-        step = wanted - self.correction
-        limit = CENTRING_SPEED * dt
-        norm = float(np.linalg.norm(step))
-        self.correction = self.correction + (step if norm <= limit else step * (limit / norm))
+        self._towards(-(offset - (offset @ axis) * axis), dt)
 
-    def carry(self, wanted: np.ndarray, dt: float) -> None:
+    def follow(self, grip, t: float, q: np.ndarray, objects: dict[str, np.ndarray], dt: float) -> str | None:
+        """Carry ``grip``'s object on its planned path (see the module documentation): once
+        the grip has formed and dwelt, the correction moves towards the hand's offset that
+        puts the object, as sensed in ``objects`` (world 4×4 poses) at configuration ``q``,
+        where the plan's grasp has it. The news, the first time: how far off it was held."""
+        squeeze = grip.squeeze
+        news = None
+        if (grip.formed and squeeze.grasp is not None and self.arm is not None
+                and t >= squeeze.at + grip.delay + GRIP_DWELL and squeeze.object in objects):
+            tip = self.robot.frame_pose(self.robot.manipulators[squeeze.by].tip_id, q)
+            held = objects[squeeze.object][:3, 3]  # the object where the grip holds it
+            first = grip.carried is None
+            grip.carried = tip[:3, :3] @ np.asarray(squeeze.grasp) + tip[:3, 3] - held  # the hand's whole offset
+            if first:
+                news = (f"{squeeze.object} held {1e3 * np.linalg.norm(grip.carried - self.correction):.1f} mm from "
+                        "the plan's grasp: the hand moved to bring it on its planned path")
+        if grip.carried is not None:
+            self._towards(grip.carried, dt)
+        return news
+
+    def _towards(self, wanted: np.ndarray, dt: float) -> None:
         """Move the correction towards ``wanted`` (m, world) at :data:`CENTRING_SPEED` at most."""
         step = np.asarray(wanted, dtype=float) - self.correction
         limit = CENTRING_SPEED * dt
@@ -73,7 +91,7 @@ class Centring:
         arm = self.arm
         jacobian = self.robot.frame_jacobian(arm.tip_id, target)[:, arm.v_indices]
         twist = np.concatenate([self.correction, np.zeros(3)])
-        rates = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + DAMPING ** 2 * np.eye(6), twist)
+        rates = damped_least_squares(jacobian, twist, DAMPING)
         out = np.array(target, dtype=float)
         out[arm.q_indices] += rates
         return out

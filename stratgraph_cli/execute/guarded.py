@@ -31,6 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from stratgraph_cli.world.kinematics import damped_least_squares
+
 GUARDED_TIP_SPEED = 0.03  #: m/s
 GUARDED_JOINT_SPEED = 0.1  #: rad/s, when no tip moved along the arc
 MIN_DISPLACEMENT = 0.005  #: m: a tip that moved less did not move
@@ -69,7 +71,7 @@ class GuardedMove:
             return self.target
         jacobian = self.robot.frame_jacobian(self.arm.tip_id, self.target)[:, self.arm.v_indices]
         twist = np.concatenate([GUARDED_TIP_SPEED * self.direction, self.turn(dt)])
-        rates = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + DAMPING ** 2 * np.eye(6), twist)
+        rates = damped_least_squares(jacobian, twist, DAMPING)
         self.target = self.target.copy()
         self.target[self.arm.q_indices] += rates * dt
         return self.target

@@ -43,7 +43,7 @@ from stratgraph_cli.execute.grip import Grip
 from stratgraph_cli.execute.guarded import GuardedMove
 from stratgraph_cli.execute.mjcf import TIMESTEP, ObjectOverride, build_model
 from stratgraph_cli.execute.monitor import Firing, Monitor
-from stratgraph_cli.execute.paths import GRIP_DWELL, Path, ahead, branch_path, full_path, retimed, squeezes, with_dwells
+from stratgraph_cli.execute.paths import Path, ahead, branch_path, full_path, retimed, squeezes, with_dwells
 from stratgraph_cli.execute.replan import replanned
 from stratgraph_cli.execute.sensing import Senses
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX
@@ -304,18 +304,9 @@ def execute(task, trajectory, overrides: dict[str, ObjectOverride] | None = None
         if about is not None and not any(g.met for g in grips if g.squeeze.object == about[1]):
             centring.update(target, about[0], about[2], control_period)  # the tip on the region's axis
         for grip in grips:  # the held object carried on its planned path, as sensed at every step
-            if grip.formed and grip.squeeze.grasp is not None and centring.arm is not None \
-                    and t >= grip.squeeze.at + grip.delay + GRIP_DWELL and grip.squeeze.object in state.objects:
-                tip = robot.frame_pose(robot.manipulators[grip.squeeze.by].tip_id, state.q)
-                held = state.objects[grip.squeeze.object][:3, 3]  # the object where the grip holds it
-                first = grip.carried is None
-                grip.carried = tip[:3, :3] @ np.asarray(grip.squeeze.grasp) + tip[:3, 3] - held  # the hand's whole offset
-                if first:
-                    events.append(Event(t, "carry", node, f"{grip.squeeze.object} held "
-                                        f"{1e3 * np.linalg.norm(grip.carried - centring.correction):.1f} mm from the "
-                                        "plan's grasp: the hand moved to bring it on its planned path"))
-            if grip.carried is not None:
-                centring.carry(grip.carried, control_period)
+            news = centring.follow(grip, t, state.q, state.objects, control_period)
+            if news:
+                events.append(Event(t, "carry", node, news))
         target = centring.apply(target)
         step = np.clip(target - command, -limits * control_period, limits * control_period)
         command = np.clip(command + step, inner_lower, inner_upper)

@@ -12,6 +12,13 @@ import pinocchio as pin
 WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
+def damped_least_squares(jacobian: np.ndarray, error: np.ndarray, damping: float) -> np.ndarray:
+    """The joint step Jᵀ(JJᵀ + λ²I)⁻¹ e that moves a frame by ``error`` (a 6-vector: m then
+    rad, world-aligned as :data:`WORLD_ALIGNED`), with damping ``λ`` (m)."""
+    rows = jacobian.shape[0]
+    return jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping ** 2 * np.eye(rows), error)
+
+
 def jacobian_at_point(jacobian: np.ndarray, lever: np.ndarray) -> np.ndarray:
     """The 6×nv world-aligned Jacobian of a point rigidly attached to a frame.
 
