@@ -96,34 +96,37 @@ def joint_levers(space: PlanningSpace) -> np.ndarray:
     return levers
 
 
-def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel, levers: np.ndarray) -> np.ndarray:
-    """Per collision pair of ``geometry`` and active joint: when the joint moves one body of
-    the pair but not the other, its lever for that body (the chain from the joint to the
-    far side of the body's bounding ball; 1 for a prismatic joint), else 0 — so
-    ``pair_levers @ |Δq|`` bounds how much the pair's distance can change (in the frame of
-    their common support, the joints both hang from move them together). ``levers`` (the
-    joints' levers for anything they carry, :func:`joint_levers`) give the columns' count."""
+def body_levers(space: PlanningSpace, joint: int, far: float) -> np.ndarray:
+    """Per active column: how far (m/rad; 1 for a prismatic joint) a unit change of it moves
+    a point ``far`` (m) from the origin of pinocchio joint ``joint`` (the chain from each
+    supporting joint to that point; a mimic joint adds, times its multiplier, to the column
+    it follows)."""
     model = space.robot.model
-    columns = joint_columns(space)
     extent = extents(space)
     chain = chain_lengths(model, extent)
-    moved_by = []  # per geometry: the active columns that move it
-    own = np.zeros((len(geometry.geometryObjects), len(levers)))  # per geometry: each column's lever for it
-    for g, obj in enumerate(geometry.geometryObjects):
-        joint = int(obj.parentJoint)
-        moved_by.append({columns[j][0] for j in model.supports[joint] if j in columns})
+    columns = joint_columns(space)
+    out = np.zeros(len(space.active_q))
+    for j in model.supports[joint]:
+        if j in columns:
+            c, scale = columns[j]
+            out[c] += scale * (1.0 if _prismatic(model, j) else chain[joint] - chain[j] + extent[joint] + far)
+    return out
+
+
+def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel) -> np.ndarray:
+    """Per collision pair of ``geometry`` and active joint: when the joint moves one body of
+    the pair but not the other, its lever for that body (:func:`body_levers` of the far side
+    of the body's bounding ball), else 0 — so ``pair_levers @ |Δq|`` bounds how much the
+    pair's distance can change (in the frame of their common support, the joints both hang
+    from move them together)."""
+    own = []  # per geometry: each column's lever for it (0: the column does not move it)
+    for obj in geometry.geometryObjects:
         centre, radius = geometry_ball(obj)
-        far = float(np.linalg.norm(centre)) + radius
-        for j in model.supports[joint]:
-            if j in columns:
-                c, scale = columns[j]
-                own[g, c] += scale * (1.0 if _prismatic(model, j) else chain[joint] - chain[j] + extent[joint] + far)
-    out = np.zeros((len(geometry.collisionPairs), len(levers)))
+        own.append(body_levers(space, int(obj.parentJoint), float(np.linalg.norm(centre)) + radius))
+    out = np.zeros((len(geometry.collisionPairs), len(space.active_q)))
     for p, cp in enumerate(geometry.collisionPairs):
-        for c in moved_by[cp.first] - moved_by[cp.second]:
-            out[p, c] = own[cp.first, c]
-        for c in moved_by[cp.second] - moved_by[cp.first]:
-            out[p, c] = own[cp.second, c]
+        first, second = own[cp.first], own[cp.second]
+        out[p] = np.where(second > 0.0, 0.0, first) + np.where(first > 0.0, 0.0, second)
     return out
 
 
@@ -131,22 +134,13 @@ def clearance_levers(space: PlanningSpace, evaluator: ClearanceEvaluator) -> np.
     """Per active joint: the largest lever (m/rad; 1 for a prismatic joint) of the joint for
     a ball round any shape of the clearance's body (0 for a joint that moves none)."""
     model = space.robot.model
-    extent = extents(space)
-    chain = chain_lengths(model, extent)
     out = np.zeros(len(space.active_q))
-    columns = joint_columns(space)
     for att, _, centre, radius in evaluator.body:
         if att.frame is None:
             continue
         frame = model.frames[att.frame]
-        joint = int(frame.parentJoint)
         far = float(np.linalg.norm(frame.placement.act(att.local.act(centre)))) + radius
-        shape_levers = np.zeros(len(out))  # a mimic joint adds to the column it follows
-        for j in model.supports[joint]:
-            if j in columns:
-                c, scale = columns[j]
-                shape_levers[c] += scale * (1.0 if _prismatic(model, j) else chain[joint] - chain[j] + extent[joint] + far)
-        out = np.maximum(out, shape_levers)
+        out = np.maximum(out, body_levers(space, int(frame.parentJoint), far))
     return out
 
 

@@ -117,7 +117,7 @@ class PathCheck:
         # pairs rigid to each other while the active joints move (fingers of a hand
         # at rest) keep their distance: only the others bound the clearance
         moving = world.moving(self.space.active_q)
-        rows = pair_levers(self.space, moving.geometry, levers)
+        rows = pair_levers(self.space, moving.geometry)
         tree = moving.obstacles is not None and bool(moving.movers)
         if tree:  # a static obstacle comes no closer than any moving point moves
             rows = np.vstack((rows, levers))

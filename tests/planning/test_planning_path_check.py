@@ -57,12 +57,12 @@ def test_levers_bound_how_far_every_collision_geometry_moves(check):
 def test_no_pairs_distance_changes_more_than_its_pair_lever_along_a_segment(robot):
     # each pair is bounded by the levers of the joints that move one body and not the
     # other, for that body alone: the path check's closing bounds rest on it
-    from stratgraph_cli.planning.levers import joint_levers, pair_levers
+    from stratgraph_cli.planning.levers import pair_levers
 
     task = Task.create(Strategy.load(DATA / "slab_wall.sg", "SlabWall", check_time=True), robot)
     space = PlanningSpace(task.tdcsp, task.robot, task.scene)
     world = space.world.moving(space.active_q)
-    rows = pair_levers(space, world.geometry, joint_levers(space))
+    rows = pair_levers(space, world.geometry)
     rng = np.random.default_rng(13)
     tight = 0
     for _ in range(25):
