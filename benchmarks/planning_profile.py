@@ -159,15 +159,25 @@ def _plain_extensions(tdcsp, robot, scene, pieces, args) -> tuple[float, int]:
 
     TDCSPRRT.extend = timed
     try:
-        for seed in range(args.runs):
-            try:
-                plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces,
-                     gate=None if args.no_gate else refutation)
-            except PlanningFailed:
-                pass
+        _plan_seeds(tdcsp, robot, scene, pieces, args, None if args.no_gate else refutation)
     finally:
         TDCSPRRT.extend = extend
     return spent[0], spent[1]
+
+
+def _plan_seeds(tdcsp, robot, scene, pieces, args, gate) -> tuple[int, list[float], list[float]]:
+    """(plans solved, CPU s and wall s of each) of seeds 0 .. runs-1."""
+    solved, times, walls = 0, [], []
+    for seed in range(args.runs):
+        start, wall = CLOCK(), time.perf_counter()
+        try:
+            plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces, gate=gate)
+            solved += 1
+        except PlanningFailed:
+            pass
+        times.append(CLOCK() - start)
+        walls.append(time.perf_counter() - wall)
+    return solved, times, walls
 
 
 def _bracket_cost(calls: int = 100_000, repeats: int = 5) -> float:
@@ -232,16 +242,7 @@ def main() -> None:
     plain = _plain_extensions(tdcsp, robot, scene, pieces, args)
     _instrument()
     gate = None if args.no_gate else GATE
-    solved, times, walls = 0, [], []
-    for seed in range(args.runs):
-        start, wall = CLOCK(), time.perf_counter()
-        try:
-            plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces, gate=gate)
-            solved += 1
-        except PlanningFailed:
-            pass
-        times.append(CLOCK() - start)
-        walls.append(time.perf_counter() - wall)
+    solved, times, walls = _plan_seeds(tdcsp, robot, scene, pieces, args, gate)
     total = sum(times)  # CPU s
     extensions = CALLS["extensions"]
     TOTALS["setup (compiling constraints, pieces)"] = total - sum(TOTALS.values())

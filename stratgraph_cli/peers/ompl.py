@@ -98,7 +98,7 @@ class _Peer:
     """OMPL on the pieces of one problem (see the module documentation)."""
 
     def __init__(self, task: Task, seed: int, ob, og, rrt_range: float | None = None,
-                 variant: str = "projected") -> None:
+                 variant: str = "projected", interpolate: bool = False) -> None:
         if variant not in VARIANTS:
             raise InputError(f"OMPL peer: unknown variant {variant!r} (known: {', '.join(VARIANTS)})")
         self.ob, self.og = ob, og
@@ -108,9 +108,9 @@ class _Peer:
         self.rng = np.random.default_rng(seed)
         self.projector = Projector(self.space.kin, self.space.lower, self.space.upper)
         self.states = 0  #: tree vertices of every OMPL search (reported as iterations)
-        #: per solved piece, its path interpolated by OMPL (None: not wanted), and the CPU
-        #: time (s) the interpolations took
-        self.interpolated: list[np.ndarray] | None = None
+        #: per solved piece, its path interpolated by OMPL (``interpolate``; else None), and
+        #: the CPU time (s) the interpolations took
+        self.interpolated: list[np.ndarray] | None = [] if interpolate else None
         self.interpolating = 0.0
 
     def _plannable(self, constraints) -> tuple[ConstraintEvaluator, ...]:
@@ -261,8 +261,7 @@ def run_variant(job: Job, task: Task, variant: str, rrt_range: float | None) -> 
         return RunResult(job.experiment, job.planner, job.seed, 0.0, 0, False, None, why, "skipped")
     started, cpu = wallclock.monotonic(), wallclock.process_time()
     deadline = started + job.timeout
-    peer = _Peer(task, job.seed, ob, og, rrt_range, variant)
-    peer.interpolated = []
+    peer = _Peer(task, job.seed, ob, og, rrt_range, variant, interpolate=True)
     q = peer.space.start.copy()
     constraints = []
     try:

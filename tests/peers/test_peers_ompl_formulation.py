@@ -120,8 +120,7 @@ def test_ompl_paths_are_interpolated_and_held_to_the_planners_check(tmp_path):
     from stratgraph_cli.peers.ompl import _Peer, require_ompl
 
     ob, og, _ = require_ompl()
-    peer = _Peer(task, 0, ob, og, 1.0, "atlas")
-    peer.interpolated = []
+    peer = _Peer(task, 0, ob, og, 1.0, "atlas", interpolate=True)
     path, goal = single_arc(task.pieces[0])
     evaluators = peer._plannable(path)
     deadline = time.monotonic() + 60
