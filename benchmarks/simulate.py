@@ -42,7 +42,7 @@ from stratgraph_cli import resources
 from stratgraph_cli.bench import LocalExecutor
 from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.execute import TrialJob, parse_perturbation, run_trials, summarise
-from stratgraph_cli.execute.approach import approach_contacts
+from stratgraph_cli.execute.approach import APPROACH_SEED_STEP, clear_approach
 from stratgraph_cli.execute.contact import touchable
 from stratgraph_cli.execute.margin import inset
 from stratgraph_cli.files import write_atomic
@@ -50,8 +50,6 @@ from stratgraph_cli.formats.trajectory import save_trajectory
 from stratgraph_cli.pipeline import Task
 from stratgraph_cli.planning import plan
 
-APPROACH_ATTEMPTS = 3  #: plans per plan seed, at most, when the approach touches the box
-APPROACH_SEED_STEP = 1000  #: the k-th re-plan of plan seed s uses seed s + k * this
 PLAN_SEEDS = 100
 TRIAL_SEEDS = 1000
 
@@ -105,21 +103,19 @@ def main() -> None:
     planning_started = time.perf_counter()
     for k in range(args.plans):
         seed = args.plan_seed + k
-        trajectory = None
-        for attempt in range(APPROACH_ATTEMPTS):  # a plan whose approach sweeps the hand through the box: refused
-            tried = seed + attempt * APPROACH_SEED_STEP
-            try:
-                trajectory = plan(planned_tdcsp, task.robot, task.scene, seed=tried, timeout=120.0, pieces=pieces)
-            except PlanningFailed as exc:
-                unplanned.append((tried, str(exc)))
-                trajectory = None
-                break
-            touching = approach_contacts(task, trajectory) if args.approach_check else []
-            if not touching:
-                break
-            refused.append((tried, touching[0]))
-            trajectory = None
-        if trajectory is None:
+        def planned(tried: int):
+            return plan(planned_tdcsp, task.robot, task.scene, seed=tried, timeout=120.0, pieces=pieces)
+
+        try:  # a plan whose approach sweeps the hand through the box: refused, planned again
+            if args.approach_check:
+                trajectory, used, refusals = clear_approach(task, seed, planned)
+                refused += refusals
+                if refusals and refusals[-1][0] == used:  # none clear: skipped
+                    continue
+            else:
+                trajectory = planned(seed)
+        except PlanningFailed as exc:
+            unplanned.append((seed, str(exc)))
             continue
         path = folder / f"plan_{seed}.traj.json"
         save_trajectory(trajectory, path)

@@ -32,15 +32,25 @@ from stratgraph_cli.errors import InputError
 
 def _plan(task, seed: int, timeout: float, out: Path, margin: float, angle: float):
     """Plan the task with its regions drawn in by ``margin`` (m) and ``angle`` (rad)
-    (TDCSP-RRT, judged by verify as ``plan`` does) and save it to ``out``."""
+    (TDCSP-RRT, judged by verify as ``plan`` does), planned again while its approach passes
+    a hand through the object it is to grasp (``clear_approach``), and save it to ``out``."""
     from stratgraph_cli.cli.progress import Status, say
     from stratgraph_cli.formats.trajectory import save_trajectory
     from stratgraph_cli.pipeline.jobs.plan import plan_task
-    from stratgraph_cli.pipeline.jobs.simulate import inset
+    from stratgraph_cli.pipeline.jobs.simulate import APPROACH_SEED_STEP, clear_approach, inset
+
+    def planned(tried: int):
+        return plan_task(task, seed=tried, timeout=timeout, draw_in=lambda t: inset(t, margin, angle),
+                         warn=lambda m: say(f"warning: {m}"))
 
     with Status(f"planning {task.tdcsp.strategy}"):
-        trajectory = plan_task(task, seed=seed, timeout=timeout, draw_in=lambda t: inset(t, margin, angle),
-                               warn=lambda m: say(f"warning: {m}"))
+        trajectory, seed, refused = clear_approach(task, seed, planned)
+    for tried, (t, link, obj) in refused:
+        say(f"the plan of seed {tried} passes {link} through {obj} at {t:.2f} s on its approach"
+            + ("" if tried == seed else f": planned again with seed {tried + APPROACH_SEED_STEP}"))
+    if refused and refused[-1][0] == seed:
+        say(f"warning: no plan of the {len(refused)} seeds tried approaches clear of {refused[-1][1][2]}; "
+            f"executing the one of seed {seed}")
     save_trajectory(trajectory, out)
     say(f"planned {task.tdcsp.strategy} (seed {seed}): {trajectory.duration:.2f} s, "
         f"{len(trajectory.branches)} branch(es); wrote {out}")

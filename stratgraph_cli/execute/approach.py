@@ -8,14 +8,16 @@ knocks the light box away before the descent (Row C: 3 to 5 runs in 100 failed s
 object that an arc holds a manipulator's tip about (the box under ``object.top``), along
 the plan *before* the first node from which such an arc leaves — up to the node ``above``
 of the force grasp, whose arc down to the box is the first to hold the hand about it —
-in the scene with that object's ``allow_contact`` taken away. The bench refuses such a plan
-and plans again (``benchmarks/simulate.py``); the judge is not changed (it keeps the
-scene's ``allow_contact``).
+in the scene with that object's ``allow_contact`` taken away. :func:`clear_approach`
+refuses such a plan and plans again, for ``stratgraph simulate`` and the Row C bench
+(``benchmarks/simulate.py``) alike; the judge is not changed (it keeps the scene's
+``allow_contact``).
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import numpy as np
 
@@ -72,3 +74,25 @@ def approach_contacts(task, trajectory) -> list[tuple[float, str, str]]:
                 if name in ends and t < ends[name] - 1e-9 and (link, name) not in found and link not in ends:
                     found[(link, name)] = float(t)
     return sorted((t, link, name) for (link, name), t in found.items())
+
+
+#: Plans per seed, at most, when the approach passes the hand through an object.
+APPROACH_ATTEMPTS = 3
+#: The k-th plan again of seed s uses seed s + k × this.
+APPROACH_SEED_STEP = 1000
+
+
+def clear_approach(task, seed: int, plan: Callable[[int], object]) -> tuple[object, int, list[tuple[int, tuple]]]:
+    """(the plan, its seed, the refused (seed, first contact) pairs): ``plan(seed)`` (a
+    trajectory) refused while :func:`approach_contacts` finds a contact, and planned again
+    with the seed + :data:`APPROACH_SEED_STEP`, :data:`APPROACH_ATTEMPTS` times at most.
+    When none is clear, the last plan is returned, its seed the last refused one."""
+    refused: list[tuple[int, tuple]] = []
+    for attempt in range(APPROACH_ATTEMPTS):
+        tried = seed + attempt * APPROACH_SEED_STEP
+        trajectory = plan(tried)
+        touching = approach_contacts(task, trajectory)
+        if not touching:
+            break
+        refused.append((tried, touching[0]))
+    return trajectory, tried, refused

@@ -142,6 +142,15 @@ def test_an_approach_that_sweeps_the_hand_through_the_box_is_found(force_grasp):
     found = approach_contacts(task, sweeping)
     assert found and all(name == "box" and link.startswith("G1_") for _, link, name in found)
     assert all(t < trajectory.node_times["above"] for t, _, _ in found)
+    # a sweeping plan is refused and the seed planned again, for the bench and `simulate`
+    from stratgraph_cli.execute.approach import APPROACH_ATTEMPTS, APPROACH_SEED_STEP, clear_approach
+
+    plans = {7: sweeping, 7 + APPROACH_SEED_STEP: trajectory}
+    kept, seed, refused = clear_approach(task, 7, plans.__getitem__)
+    assert kept is trajectory and seed == 7 + APPROACH_SEED_STEP
+    assert [s for s, _ in refused] == [7] and refused[0][1][2] == "box"
+    kept, seed, refused = clear_approach(task, 7, lambda s: sweeping)  # none clear: the last, refused too
+    assert kept is sweeping and len(refused) == APPROACH_ATTEMPTS and refused[-1][0] == seed
 
 
 def test_a_node_a_nanosecond_before_its_pick_up_waits_for_the_grip_dwell():
