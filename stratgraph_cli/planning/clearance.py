@@ -26,12 +26,7 @@ import numpy as np
 from stratgraph_cli.model.constraints import DomainConstraint
 from stratgraph_cli.planning.evaluation import POSITION_MARGIN, POSITION_TOLERANCE, ConstraintEvaluator, _point_row
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
-
-
-def shape_ball(shape: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
-    """(centre in the shape's frame, radius) (m) of a ball holding ``shape``."""
-    shape.computeLocalAABB()
-    return np.asarray(shape.aabb_center, dtype=float), float(shape.aabb_radius)
+from stratgraph_cli.world.obstacles import shape_ball
 
 
 class ClearanceEvaluator(ConstraintEvaluator):

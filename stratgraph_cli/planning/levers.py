@@ -21,6 +21,7 @@ from stratgraph_cli.planning.evaluation import (DirectionConeEvaluator, JointEva
                                                 RotationCubeEvaluator)
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
 from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.world.obstacles import shape_ball
 
 
 def joint_columns(space: PlanningSpace) -> dict[int, tuple[int, float]]:
@@ -69,9 +70,8 @@ def chain_lengths(model: pin.Model, extent: np.ndarray) -> np.ndarray:
 
 def geometry_ball(obj: pin.GeometryObject) -> tuple[np.ndarray, float]:
     """(centre in its joint's frame, radius) (m) of a ball that holds a collision geometry."""
-    shape = obj.geometry
-    shape.computeLocalAABB()
-    return obj.placement.act(np.asarray(shape.aabb_center, dtype=float)), float(shape.aabb_radius)
+    centre, radius = shape_ball(obj.geometry)
+    return obj.placement.act(centre), radius
 
 
 def joint_levers(space: PlanningSpace) -> np.ndarray:

@@ -24,7 +24,7 @@ import pinocchio as pin
 
 from stratgraph_cli.errors import RobotError
 from stratgraph_cli.world.description import RobotDescription
-from stratgraph_cli.world.obstacles import ObstacleTree
+from stratgraph_cli.world.obstacles import ObstacleTree, shape_ball
 
 
 @dataclass(frozen=True)
@@ -156,10 +156,7 @@ class CollisionWorld:
                 self.model, self._movers, self._movers_data)
             self._movers_tree = self._movers_manager.getManager()
             self._mover_shapes = [o.geometry for o in self._movers.geometryObjects]
-            self._mover_balls = []
-            for shape in self._mover_shapes:
-                shape.computeLocalAABB()
-                self._mover_balls.append((np.asarray(shape.aabb_center, dtype=float), float(shape.aabb_radius)))
+            self._mover_balls = [shape_ball(shape) for shape in self._mover_shapes]
 
     @classmethod
     def build(cls, model: pin.Model, robot_geometry: pin.GeometryModel, objects: list[WorldObject] = (),

@@ -15,6 +15,13 @@ import pinocchio as pin
 from scipy.spatial import cKDTree
 
 
+def shape_ball(shape: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
+    """(centre in the shape's own frame, radius) (m) of a ball that holds a coal shape: its
+    local bounding box's centre and half-diagonal."""
+    shape.computeLocalAABB()
+    return np.asarray(shape.aabb_center, dtype=float), float(shape.aabb_radius)
+
+
 class ObstacleTree:
     """Named static shapes at world placements, in a coal ``DynamicAABBTreeCollisionManager``."""
 
