@@ -46,7 +46,12 @@ class Kinematics:
         contiguous = len(self.active_v) > 0 and np.array_equal(
             self.active_v, np.arange(self.active_v[0], self.active_v[0] + len(self.active_v)))
         self._columns = slice(int(self.active_v[0]), int(self.active_v[-1]) + 1) if contiguous else self.active_v
+        # the active entries of q: a slice when contiguous too (assigning through it is cheaper)
+        contiguous = len(self.active_q) > 0 and np.array_equal(
+            self.active_q, np.arange(self.active_q[0], self.active_q[0] + len(self.active_q)))
+        self._entries = slice(int(self.active_q[0]), int(self.active_q[-1]) + 1) if contiguous else self.active_q
         self.q_full = np.array(base_q, dtype=float)
+        self._placements = self.data.oMf  # the frames' world placements, updated in place
         self._jac_cache: dict[int, np.ndarray] = {}
         self._rows_cache: dict[int, list[list[float]]] = {}
 
@@ -57,12 +62,12 @@ class Kinematics:
     def full(self, q: np.ndarray) -> np.ndarray:
         """The robot configuration vector for active joint values ``q`` (a new array)."""
         out = self.q_full.copy()
-        out[self.active_q] = q
+        out[self._entries] = q
         return out
 
     def update(self, q: np.ndarray, jacobians: bool = False) -> None:
         """Compute all frame placements at active values ``q`` (and joint Jacobians)."""
-        self.q_full[self.active_q] = q
+        self.q_full[self._entries] = q
         if jacobians:
             pin.computeJointJacobians(self.model, self.data, self.q_full)
         else:
@@ -77,7 +82,7 @@ class Kinematics:
         constraints look at the frame."""
         rows = self._rows_cache.get(frame)
         if rows is None:
-            rows = self._rows_cache[frame] = self.data.oMf[frame].homogeneous[:3].tolist()
+            rows = self._rows_cache[frame] = self._placements[frame].homogeneous[:3].tolist()
         return rows
 
     def placement(self, att: Attachment) -> pin.SE3:

@@ -15,6 +15,8 @@ Both return None when the constraints cannot be met within the iteration budget.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from stratgraph_cli.planning.evaluation import ConstraintEvaluator
@@ -71,9 +73,18 @@ class Projector:
         kin = self.kin
         lower, upper = self.lower, self.upper
         q = np.minimum(np.maximum(q, lower), upper)
+        # an upper bound of the iterate's weighted distance from ``within``'s origin: the
+        # clipped start's, plus each step's max norm times the largest weight (clipping to
+        # the limits, which hold the origin, only shortens it); the exact distance is
+        # computed only when the bound exceeds the reach
+        reach, bound, heaviest = math.inf, 0.0, 0.0
+        if within is not None:
+            reach, bound, heaviest = within[2], _weighted_distance(q, within), max(within[1].tolist())
         for it in range(iterations):
-            if within is not None and it and float((np.abs(q - within[0]) * within[1]).max()) > within[2]:
-                return None
+            if it and bound > reach:
+                bound = _weighted_distance(q, within)
+                if bound > reach:
+                    return None
             self.iterations += 1
             kin.update(q, jacobians=True)
             rows = []
@@ -108,11 +119,14 @@ class Projector:
                     step = jac.T @ np.linalg.solve(gram, np.array(errors))
                 except np.linalg.LinAlgError:
                     return None
-            biggest = float(np.abs(step).max())
-            if not np.isfinite(biggest) or (biggest < 1e-12 and not inside):
+            values = step.tolist()
+            biggest = max(map(abs, values))
+            if not math.isfinite(sum(values)) or (biggest < 1e-12 and not inside):
                 return None
             if biggest > MAX_STEP:
                 step *= MAX_STEP / biggest
+                biggest = MAX_STEP
+            bound += biggest * heaviest
             q = np.minimum(np.maximum(q - step, lower), upper)
         return None
 
@@ -147,3 +161,8 @@ class Projector:
                     if scale < 1e-5:
                         break
         return None
+
+
+def _weighted_distance(q: np.ndarray, within: tuple[np.ndarray, np.ndarray, float]) -> float:
+    """max_k |q_k − origin_k| · weights_k of ``within = (origin, weights, reach)`` (s)."""
+    return max(map(abs, ((q - within[0]) * within[1]).tolist()))

@@ -196,7 +196,7 @@ class TDCSPRRT:
             return REACHED, index
         reached = full <= opts.step_time
         q_step = target if reached else node.q + (target - node.q) * (opts.step_time / full)
-        dt = max(min(full, opts.step_time), opts.min_dt) * self.rng.uniform(1.0, opts.slowdown)
+        dt = max(min(full, opts.step_time), opts.min_dt) * (1.0 + (opts.slowdown - 1.0) * self.rng.random())
         t_new = node.time + dt
         timeline = tree.timeline
         if self.baseline:
@@ -253,7 +253,7 @@ class TDCSPRRT:
         return tree.timeline.value(restrictions, far).hi
 
     def _motion_collides(self, a: np.ndarray, b: np.ndarray) -> bool:
-        steps = int(np.max(np.abs(b - a)) / self.options.edge_resolution)
+        steps = int(max(map(abs, (b - a).tolist())) / self.options.edge_resolution)
         for i in range(1, steps + 1):
             if self.space.in_collision(a + (b - a) * (i / (steps + 1))):
                 return True

@@ -61,6 +61,7 @@ class PlanningSpace:
         velocity = robot.velocity_limits[self.active_v].copy()
         velocity[~np.isfinite(velocity) | (velocity <= 0)] = DEFAULT_VELOCITY
         self.velocity = velocity
+        self._inverse_velocity = 1.0 / velocity  # s/rad: the hot motion_time multiplies
         self.start_full = np.array(scene.start, dtype=float)
         self.start = self.start_full[self.active_q].copy()
         self.kin = Kinematics(robot.model, self.active_q, self.active_v, self.start_full)
@@ -266,7 +267,7 @@ class PlanningSpace:
 
     def motion_time(self, a: np.ndarray, b: np.ndarray) -> float:
         """Shortest time (s) to move from ``a`` to ``b`` within the joint velocity limits."""
-        return float((np.abs(b - a) / self.velocity).max()) if len(a) else 0.0
+        return max(map(abs, ((b - a) * self._inverse_velocity).tolist()), default=0.0)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.lower, self.upper)

@@ -91,8 +91,7 @@ class Timeline:
             if source.hi <= time <= target.lo and k not in blocked:
                 chosen.append(k)
                 blocked |= self.ordered[k]
-        for position in rng.permutation(len(self.all_arcs)):
-            k = self.all_arcs[int(position)]
+        for k in _shuffled(self.all_arcs, rng):
             if k in blocked or (not instants and k in self.instant):
                 continue
             if may_be_active(problem, restrictions, constraint[k], time):
@@ -138,3 +137,13 @@ class Timeline:
     def value(self, restrictions: Restrictions, var: str):
         """The restriction (IntervalUnion) of variable ``var``."""
         return restrictions[self.index[var]]
+
+
+def _shuffled(items: list[int], rng: np.random.Generator) -> list[int]:
+    """``items`` in a random order (Fisher-Yates on ``rng.random()``: a piece has a few
+    arcs, for which NumPy's ``permutation`` costs several times as much)."""
+    order = list(items)
+    for i in range(len(order) - 1, 0, -1):
+        j = int(rng.random() * (i + 1))
+        order[i], order[j] = order[j], order[i]
+    return order

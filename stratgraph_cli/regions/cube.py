@@ -76,6 +76,8 @@ class Cube(Region):
     def distance_and_gradient_one(self, x):
         r = self.r
         x = self._one(x)
+        if len(r) == 3:  # a place in R³, the planner's inner loop: the same sums, unrolled
+            return _distance_and_gradient_3(x, r)
         q = [abs(v) - h for v, h in zip(x, r)]
         worst = max(q)
         if worst <= 0.0:
@@ -90,6 +92,12 @@ class Cube(Region):
     def distance_one(self, x):
         r = self.r
         x = self._one(x)
+        if len(r) == 3:
+            x0, x1, x2 = x
+            q0, q1, q2 = abs(x0) - r[0], abs(x1) - r[1], abs(x2) - r[2]
+            if q0 <= 0.0 and q1 <= 0.0 and q2 <= 0.0:
+                return max(q0, q1, q2)
+            return math.hypot(*[v for v in (q0, q1, q2) if v > 0.0])
         q = [abs(v) - h for v, h in zip(x, r)]
         worst = max(q)
         if worst <= 0.0:
@@ -99,3 +107,19 @@ class Cube(Region):
     def project_one(self, x):
         x = self._one(x)
         return tuple([min(max(v, -h), h) for v, h in zip(x, self.r)])
+
+
+def _distance_and_gradient_3(x: Sequence[float], r: tuple[float, float, float]) -> tuple[float, tuple]:
+    """:meth:`Cube.distance_and_gradient_one` of a 3-dimensional box (the first face of
+    the largest excess when inside, as ``max`` and ``index`` pick it)."""
+    x0, x1, x2 = x
+    q0, q1, q2 = abs(x0) - r[0], abs(x1) - r[1], abs(x2) - r[2]
+    if q0 <= 0.0 and q1 <= 0.0 and q2 <= 0.0:
+        if q0 >= q1 and q0 >= q2:
+            return q0, (-1.0 if x0 < 0.0 else 1.0, 0.0, 0.0)
+        if q1 >= q2:
+            return q1, (0.0, -1.0 if x1 < 0.0 else 1.0, 0.0)
+        return q2, (0.0, 0.0, -1.0 if x2 < 0.0 else 1.0)
+    e0, e1, e2 = (q0 if q0 > 0.0 else 0.0), (q1 if q1 > 0.0 else 0.0), (q2 if q2 > 0.0 else 0.0)
+    out = math.hypot(e0, e1, e2)
+    return out, ((-e0 if x0 < 0.0 else e0) / out, (-e1 if x1 < 0.0 else e1) / out, (-e2 if x2 < 0.0 else e2) / out)

@@ -82,10 +82,12 @@ def on_grid(t: float) -> float:
     nanoseconds when ``t`` is within :data:`ROUND_OFF` of it, so that sums of decimal
     bounds compare exactly (0.1 + 0.2 is 0.30000000000000004, on the grid 0.3); any
     other value (a planner's node time) unchanged; ±inf unchanged."""
-    if t in (INF, -INF):
+    if t - t != 0.0:  # ±inf (the planner's hot loop calls this: no tuple, no max())
         return t
     grid = round(t * 1e9) / 1e9
-    return grid if abs(grid - t) <= ROUND_OFF * max(1.0, abs(t)) else t
+    if grid == t:
+        return t
+    return grid if abs(grid - t) <= ROUND_OFF * (t if t > 1.0 else -t if t < -1.0 else 1.0) else t
 
 
 def _on_grid(u: IntervalUnion) -> IntervalUnion:

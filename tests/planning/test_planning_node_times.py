@@ -4,14 +4,19 @@ disjunct of every constraint stay, and every bound is kept by 1 µs."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from stratgraph_cli.planning import Options, plan, planning_pieces
+from stratgraph_cli.pipeline import Strategy, Task
+from stratgraph_cli.planning import Options, plan
 from stratgraph_cli.bench.judge import refutation
 from stratgraph_cli.planning.node_times import INSIDE, distinct_times, earliest_node_times
 from stratgraph_cli.temporal.problem import TemporalProblem
 from stratgraph_cli.verify import verify_trajectory
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def _problem(constraints) -> TemporalProblem:
@@ -53,14 +58,19 @@ def test_no_times_when_the_phases_need_more_than_the_bounds_allow_or_the_times_b
     assert earliest_node_times(problem, {"s": 0.0, "m": 1.5, "t": 2.0}, [0.1, 0.1], "s") is None
 
 
-def test_a_compressed_plan_is_faster_verifies_and_keeps_within_the_velocity_limits(panda, panda_scene, pour_graph,
-                                                                                    pour_tdcsp):
-    pieces = planning_pieces(pour_graph)
-    fast = plan(pour_tdcsp, panda, panda_scene, seed=1, timeout=60, pieces=pieces, gate=refutation)
-    slow = plan(pour_tdcsp, panda, panda_scene, seed=1, timeout=60, pieces=pieces, options=Options(speed_share=0.0), gate=refutation)
+def test_a_compressed_plan_is_faster_verifies_and_keeps_within_the_velocity_limits():
+    # one piece, so both plans come from the same search (with several, each later piece
+    # starts at another time and searches differently); only the post-processing differs
+    task = Task.create(Strategy.load(EXAMPLES / "experiments" / "panda_constrained.sg", "PandaPlane", check_time=True),
+                       None, EXAMPLES / "scenes" / "panda_constrained.yaml")
+    assert len(task.pieces) == 1
+    fast = plan(task.tdcsp, task.robot, task.scene, seed=1, timeout=60, pieces=task.pieces, gate=refutation)
+    slow = plan(task.tdcsp, task.robot, task.scene, seed=1, timeout=60, pieces=task.pieces,
+                options=Options(speed_share=0.0), gate=refutation)
     assert fast.times[-1] < slow.times[-1]
-    assert verify_trajectory(fast, pour_tdcsp, panda, panda_scene).consistent
-    limits = np.array([panda.velocity_limits[panda.model.joints[panda.model.getJointId(name)].idx_v]
+    assert verify_trajectory(fast, task.tdcsp, task.robot, task.scene).consistent
+    robot = task.robot
+    limits = np.array([robot.velocity_limits[robot.model.joints[robot.model.getJointId(name)].idx_v]
                        for name in fast.joint_names])
     speeds = np.abs(np.diff(fast.positions, axis=0)) / np.diff(fast.times)[:, None]
     assert np.all(speeds <= limits * (1.0 + 1e-6))

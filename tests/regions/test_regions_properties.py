@@ -54,5 +54,6 @@ def test_projection_realises_the_distance_and_paths_agree(region, seed):
     for i, row in enumerate(pts.tolist()):
         d1, g1 = region.distance_and_gradient_one(row)
         assert math.isclose(d1, d[i], abs_tol=1e-12)
+        assert math.isclose(region.distance_one(row), d[i], abs_tol=1e-12)
         assert np.allclose(g1, g[i], atol=1e-9)
         assert np.allclose(region.project_one(row), proj[i], atol=1e-12)
