@@ -96,51 +96,61 @@ def joint_levers(space: PlanningSpace) -> np.ndarray:
     return levers
 
 
-def body_levers(space: PlanningSpace, joint: int, far: float) -> np.ndarray:
-    """Per active column: how far (m/rad; 1 for a prismatic joint) a unit change of it moves
-    a point ``far`` (m) from the origin of pinocchio joint ``joint`` (the chain from each
-    supporting joint to that point; a mimic joint adds, times its multiplier, to the column
-    it follows)."""
-    model = space.robot.model
-    extent = extents(space)
-    chain = chain_lengths(model, extent)
-    columns = joint_columns(space)
-    out = np.zeros(len(space.active_q))
-    for j in model.supports[joint]:
-        if j in columns:
-            c, scale = columns[j]
-            out[c] += scale * (1.0 if _prismatic(model, j) else chain[joint] - chain[j] + extent[joint] + far)
-    return out
+class BodyLevers:
+    """Per active column, how far (m/rad; 1 for a prismatic joint) a unit change of it moves
+    a point ``far`` (m) from the origin of a pinocchio joint: the chain from each supporting
+    joint to that point (a mimic joint adds, times its multiplier, to the column it
+    follows). The chain lengths are computed once for all the points asked about."""
+
+    def __init__(self, space: PlanningSpace) -> None:
+        self.model = space.robot.model
+        self.extent = extents(space)
+        self.chain = chain_lengths(self.model, self.extent)
+        self.columns = {j: (c, scale, _prismatic(self.model, j)) for j, (c, scale) in joint_columns(space).items()}
+        self.dof = len(space.active_q)
+
+    def __call__(self, joint: int, far: float) -> np.ndarray:
+        out = np.zeros(self.dof)
+        chain, columns = self.chain, self.columns
+        for j in self.model.supports[joint]:
+            if j in columns:
+                c, scale, prismatic = columns[j]
+                out[c] += scale * (1.0 if prismatic else chain[joint] - chain[j] + self.extent[joint] + far)
+        return out
 
 
 def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel) -> np.ndarray:
     """Per collision pair of ``geometry`` and active joint: when the joint moves one body of
-    the pair but not the other, its lever for that body (:func:`body_levers` of the far side
+    the pair but not the other, its lever for that body (:class:`BodyLevers` of the far side
     of the body's bounding ball), else 0 — so ``pair_levers @ |Δq|`` bounds how much the
     pair's distance can change (in the frame of their common support, the joints both hang
     from move them together)."""
+    body_levers = BodyLevers(space)
     own = []  # per geometry: each column's lever for it (0: the column does not move it)
     for obj in geometry.geometryObjects:
         centre, radius = geometry_ball(obj)
-        own.append(body_levers(space, int(obj.parentJoint), float(np.linalg.norm(centre)) + radius))
-    out = np.zeros((len(geometry.collisionPairs), len(space.active_q)))
-    for p, cp in enumerate(geometry.collisionPairs):
-        first, second = own[cp.first], own[cp.second]
-        out[p] = np.where(second > 0.0, 0.0, first) + np.where(first > 0.0, 0.0, second)
-    return out
+        own.append(body_levers(int(obj.parentJoint), float(np.linalg.norm(centre)) + radius))
+    pairs = geometry.collisionPairs
+    if not len(pairs):
+        return np.zeros((0, len(space.active_q)))
+    own_rows = np.array(own).reshape(len(own), len(space.active_q))
+    first = own_rows[np.array([cp.first for cp in pairs], dtype=int)]
+    second = own_rows[np.array([cp.second for cp in pairs], dtype=int)]
+    return np.where(second > 0.0, 0.0, first) + np.where(first > 0.0, 0.0, second)
 
 
 def clearance_levers(space: PlanningSpace, evaluator: ClearanceEvaluator) -> np.ndarray:
     """Per active joint: the largest lever (m/rad; 1 for a prismatic joint) of the joint for
     a ball round any shape of the clearance's body (0 for a joint that moves none)."""
     model = space.robot.model
+    body_levers = BodyLevers(space)
     out = np.zeros(len(space.active_q))
     for att, _, centre, radius in evaluator.body:
         if att.frame is None:
             continue
         frame = model.frames[att.frame]
         far = float(np.linalg.norm(frame.placement.act(att.local.act(centre)))) + radius
-        out = np.maximum(out, body_levers(space, int(frame.parentJoint), far))
+        out = np.maximum(out, body_levers(int(frame.parentJoint), far))
     return out
 
 
