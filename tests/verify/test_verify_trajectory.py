@@ -12,7 +12,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from stratgraph_cli.verify import verify_trajectory
+from stratgraph_cli.verify import robot_checks, verify_trajectory
 
 from verify_data import POUR_IN
 
@@ -95,7 +95,8 @@ def _full(robot, scene, trajectory, i: int) -> np.ndarray:
     return q
 
 
-def test_an_arm_driven_into_the_scene_is_a_collision_with_the_pair_and_time(trajectory, tdcsp, robot, scene):
+def test_an_arm_driven_into_the_scene_is_a_collision_with_the_pair_and_time(trajectory, tdcsp, robot, scene,
+                                                                           monkeypatch):
     t_end = trajectory.times[-1]
     start, end = 0.3 * t_end, 0.6 * t_end
     untouched = trajectory.positions.copy()
@@ -113,7 +114,13 @@ def test_an_arm_driven_into_the_scene_is_a_collision_with_the_pair_and_time(traj
     found = [i for i in report.issues if i.kind == "collision"]
     assert found
     reported = {tuple(sorted(i.what.split(" – "))) for i in found}
-    assert truth <= reported  # every pair colliding at a sample, and the grid in between
+    # the pairs are named at up to NAMED_PER_RUN checks of a run of colliding checks: with
+    # a check at every one, every pair colliding at a sample (and the grid in between) is
+    monkeypatch.setattr(robot_checks, "NAMED_PER_RUN", 10**9)
+    every = {tuple(sorted(i.what.split(" – "))) for i in verify_trajectory(trajectory, tdcsp, robot, scene).issues
+             if i.kind == "collision"}
+    assert truth <= every
+    assert reported <= every  # the default names some of them, none that does not collide
     for issue in found:
         assert start <= issue.start <= issue.end <= end
         q = np.array(scene.start, dtype=float)  # the configuration at the issue's start, interpolated
