@@ -18,7 +18,11 @@ class Options:
     #: the extension a direction (the extension projects its step again), and one that
     #: has not converged by then is used unprojected, as one whose projection fails
     sample_projection_iterations: int = 12
-    goal_roots: int = 8  #: most roots of the backward tree (goal configurations)
+    goal_roots: int = 8  #: most roots of the backward tree (goal configurations) at first
+    #: iterations after which one more root is allowed: with a fixed set of roots, a goal
+    #: whose roots all lie in components the start cannot reach (another IK branch under
+    #: an orientation constraint) is never found, however long the search runs
+    root_every: int = 300
     new_root: float = 0.1  #: probability per iteration of sampling another goal root
     goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
     goal_retries: int = 4  #: re-projections of a goal sample in collision, each from a jittered copy

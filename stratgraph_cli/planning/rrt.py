@@ -395,7 +395,7 @@ class TDCSPRRT:
             stats.iterations += 1
             if progress is not None and stats.iterations % 25 == 0:
                 progress(self)
-            if (len(backward.roots) < opts.goal_roots and self._goal_q is None
+            if (len(backward.roots) < opts.goal_roots + stats.iterations // opts.root_every and self._goal_q is None
                     and (not backward.roots or self.rng.random() < opts.new_root)):
                 self.sample_goal_root(backward)
             if not tree_a.nodes:
