@@ -23,6 +23,9 @@ class Options:
     #: whose roots all lie in components the start cannot reach (another IK branch under
     #: an orientation constraint) is never found, however long the search runs
     root_every: int = 300
+    #: iterations after which a search that found nothing is begun afresh (new trees, the
+    #: random stream going on), the budget doubling each time; None: never
+    restart_iterations: int | None = 1000
     new_root: float = 0.1  #: probability per iteration of sampling another goal root
     goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
     goal_retries: int = 4  #: re-projections of a goal sample in collision, each from a jittered copy

@@ -119,12 +119,22 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
     iterations, rejected, last_refutation, last_fault = 0, 0, None, None
     check = PathCheck(space)
     search = None
+    budget = options.restart_iterations  # of a search before it is begun afresh (doubling)
+    restarts = 0
     while True:
-        if search is None:  # a new search (the first, or after a refused path gave no edge to drop)
+        if search is None:  # a new search (the first, after a refused path gave no edge to drop, a restart)
             search = TDCSPRRT(piece, space, rng, options, baseline=baseline)
             left = None if max_iterations is None else max_iterations - iterations
             counted = 0
-            found = search.solve(q, t, deadline, progress=progress, max_iterations=left)
+            cap = left if budget is None else budget if left is None else min(left, budget)
+            found = search.solve(q, t, deadline, progress=progress, max_iterations=cap)
+            if (found is None and cap is not None and cap != left and search.stats.iterations >= cap
+                    and wallclock.monotonic() < deadline):
+                iterations += search.stats.iterations
+                restarts += 1
+                budget *= 2
+                search = None
+                continue
         else:  # the same trees, for as many iterations as the refused path took; then afresh
             found = search.resume(deadline, progress=progress, more=counted)
             if found is None and wallclock.monotonic() < deadline and (left is None or search.stats.iterations < left):
@@ -137,6 +147,8 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
             why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
             if rejected:
                 why = f"{_refused(rejected, last_fault, last_refutation)}; {why}"
+            if restarts:
+                why = f"{why} (the last of {restarts + 1} searches, each begun afresh after twice the iterations)"
             kind = _kind(search, rejected, why)
             # a start the piece refuses is refused at once, not for want of time
             within = "" if not search.trees[0].nodes else (
