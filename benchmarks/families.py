@@ -4,6 +4,7 @@
     python benchmarks/families.py tune --count 10 --seed 0 --timeout 5 --ranges auto 0.1 0.3 1.0
     python benchmarks/families.py run --count 200 --seed 1000 --timeout 10 \\
         --ranges-from docs/bench/families_tuning.json --results docs/bench/families_runs.jsonl
+    python benchmarks/families.py run --count 200 --seed 5000 --planners tdcsp-rrt --results R.jsonl
     python benchmarks/families.py report --results docs/bench/families_runs.jsonl \\
         --json docs/bench/families.json --plot docs/bench/families.png
 
@@ -307,7 +308,9 @@ def main(argv: list[str] | None = None) -> int:
     sub.choices["tune"].add_argument("--ranges", nargs="+", default=["auto", "0.1", "0.3", "1.0"])
     sub.choices["tune"].add_argument("--results", type=Path, default=Path("families_tuning.jsonl"))
     sub.choices["tune"].add_argument("--chosen", type=Path, default=Path("families_tuning.json"))
-    sub.choices["run"].add_argument("--ranges-from", type=Path, required=True)
+    sub.choices["run"].add_argument("--ranges-from", type=Path, help="the tuned ranges (needed with OMPL)")
+    sub.choices["run"].add_argument("--planners", nargs="+", choices=(OURS, *VARIANTS), default=[OURS, *VARIANTS],
+                                    help="the planners to run (default: all three)")
     sub.choices["run"].add_argument("--results", type=Path, default=Path("families_runs.jsonl"))
     report = sub.add_parser("report")
     report.add_argument("--results", type=Path, required=True)
@@ -338,8 +341,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"chosen ranges: {chosen} -> {args.chosen}")
         return 0
     if args.command == "run":
-        ranges = json.loads(args.ranges_from.read_text())["ranges"]
-        settings = [(OURS, None)] + [(v, ranges[v]) for v in VARIANTS]
+        peers = [v for v in VARIANTS if v in args.planners]
+        if peers and args.ranges_from is None:
+            parser.error("run: --ranges-from is needed for the OMPL variants")
+        ranges = json.loads(args.ranges_from.read_text())["ranges"] if peers else {}
+        settings = ([(OURS, None)] if OURS in args.planners else []) + [(v, ranges[v]) for v in peers]
         runs = sweep(args.count, args.family, args.seed, args.out, args.timeout, settings, args.results)
         print(markdown(summarise(runs)))
         return 0
