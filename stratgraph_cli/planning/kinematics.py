@@ -30,6 +30,14 @@ class Attachment:
         return self.frame is not None
 
 
+def _as_slice(indices: np.ndarray) -> slice | np.ndarray:
+    """``indices`` as a slice when they are contiguous (reading through it gives a view,
+    writing through it is cheaper than through an index array), else as they are."""
+    if len(indices) and np.array_equal(indices, np.arange(indices[0], indices[0] + len(indices))):
+        return slice(int(indices[0]), int(indices[-1]) + 1)
+    return indices
+
+
 class Kinematics:
     """FK and Jacobians of a pinocchio model restricted to the active joints.
 
@@ -42,14 +50,8 @@ class Kinematics:
         self.data = model.createData()
         self.active_q = np.asarray(active_q, dtype=int)
         self.active_v = np.asarray(active_v, dtype=int)
-        # Jacobian columns of the active joints: a slice (a view, no copy) when contiguous
-        contiguous = len(self.active_v) > 0 and np.array_equal(
-            self.active_v, np.arange(self.active_v[0], self.active_v[0] + len(self.active_v)))
-        self._columns = slice(int(self.active_v[0]), int(self.active_v[-1]) + 1) if contiguous else self.active_v
-        # the active entries of q: a slice when contiguous too (assigning through it is cheaper)
-        contiguous = len(self.active_q) > 0 and np.array_equal(
-            self.active_q, np.arange(self.active_q[0], self.active_q[0] + len(self.active_q)))
-        self._entries = slice(int(self.active_q[0]), int(self.active_q[-1]) + 1) if contiguous else self.active_q
+        self._columns = _as_slice(self.active_v)  # the active joints' Jacobian columns
+        self._entries = _as_slice(self.active_q)  # ... and entries of q
         self.q_full = np.array(base_q, dtype=float)
         self._placements = self.data.oMf  # the frames' world placements, updated in place
         self._jac_cache: dict[int, np.ndarray] = {}

@@ -23,9 +23,6 @@ class Options:
     #: whose roots all lie in components the start cannot reach (another IK branch under
     #: an orientation constraint) is never found, however long the search runs
     root_every: int = 300
-    #: iterations after which a search that found nothing is begun afresh (new trees, the
-    #: random stream going on), the budget doubling each time; None: never
-    restart_iterations: int | None = 1000
     new_root: float = 0.1  #: probability per iteration of sampling another goal root
     goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
     goal_retries: int = 4  #: re-projections of a goal sample in collision, each from a jittered copy
@@ -42,3 +39,6 @@ class Options:
     #: previous piece is planned again, to end in another state (counted, not timed, so
     #: a seed gives the same plan on any machine)
     backtrack_iterations: int = 1500
+    #: iterations after which a search that found nothing is begun afresh (new trees, the
+    #: random stream going on), the budget doubling each time; None: never
+    restart_iterations: int | None = 1000

@@ -128,14 +128,10 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
             counted = 0
             cap = left if budget is None else budget if left is None else min(left, budget)
             found = search.solve(q, t, deadline, progress=progress, max_iterations=cap)
-            if (found is None and cap is not None and cap != left and search.stats.iterations >= cap
-                    and wallclock.monotonic() < deadline):
-                iterations += search.stats.iterations
-                restarts += 1
-                budget *= 2
-                search = None
-                continue
+            # the restart budget ran out (not the backtracking one, nor the time): afresh
+            restart = found is None and cap != left and search.stats.iterations >= cap
         else:  # the same trees, for as many iterations as the refused path took; then afresh
+            restart = False
             found = search.resume(deadline, progress=progress, more=counted)
             if found is None and wallclock.monotonic() < deadline and (left is None or search.stats.iterations < left):
                 iterations += search.stats.iterations - counted
@@ -143,6 +139,11 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
                 continue
         iterations += search.stats.iterations - counted
         counted = search.stats.iterations
+        if restart and wallclock.monotonic() < deadline:
+            restarts += 1
+            budget *= 2
+            search = None
+            continue
         if found is None:
             why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
             if rejected:

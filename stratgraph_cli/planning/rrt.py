@@ -74,7 +74,7 @@ class TDCSPRRT:
         self.forward_timeline = Timeline(tdcsp, self.arcs, inverted=False, problem=self.problem)
         self.backward_timeline = Timeline(tdcsp, self.arcs, inverted=True, problem=self.problem)
         self.projector = Projector(space.kin, space.lower, space.upper, self.options.projection, rng)
-        self.weights = 1.0 / space.velocity
+        self.weights = space.inverse_velocity
         self.stats = Statistics()
         by_index = {a.index: a for a in tdcsp.arcs}
         self.into_target = [k for k in self.arcs if by_index[k].target == tdcsp.target]

@@ -61,7 +61,8 @@ class PlanningSpace:
         velocity = robot.velocity_limits[self.active_v].copy()
         velocity[~np.isfinite(velocity) | (velocity <= 0)] = DEFAULT_VELOCITY
         self.velocity = velocity
-        self._inverse_velocity = 1.0 / velocity  # s/rad: the hot motion_time multiplies
+        #: s/rad per joint: motion_time's and the search's weights
+        self.inverse_velocity = 1.0 / velocity
         self.start_full = np.array(scene.start, dtype=float)
         self.start = self.start_full[self.active_q].copy()
         self.kin = Kinematics(robot.model, self.active_q, self.active_v, self.start_full)
@@ -267,7 +268,7 @@ class PlanningSpace:
 
     def motion_time(self, a: np.ndarray, b: np.ndarray) -> float:
         """Shortest time (s) to move from ``a`` to ``b`` within the joint velocity limits."""
-        return max(map(abs, ((b - a) * self._inverse_velocity).tolist()), default=0.0)
+        return max(map(abs, ((b - a) * self.inverse_velocity).tolist()), default=0.0)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         return rng.uniform(self.lower, self.upper)

@@ -93,11 +93,7 @@ class Cube(Region):
         r = self.r
         x = self._one(x)
         if len(r) == 3:
-            x0, x1, x2 = x
-            q0, q1, q2 = abs(x0) - r[0], abs(x1) - r[1], abs(x2) - r[2]
-            if q0 <= 0.0 and q1 <= 0.0 and q2 <= 0.0:
-                return max(q0, q1, q2)
-            return math.hypot(*[v for v in (q0, q1, q2) if v > 0.0])
+            return _distance_3(x, r)
         q = [abs(v) - h for v, h in zip(x, r)]
         worst = max(q)
         if worst <= 0.0:
@@ -123,3 +119,12 @@ def _distance_and_gradient_3(x: Sequence[float], r: tuple[float, float, float]) 
     e0, e1, e2 = (q0 if q0 > 0.0 else 0.0), (q1 if q1 > 0.0 else 0.0), (q2 if q2 > 0.0 else 0.0)
     out = math.hypot(e0, e1, e2)
     return out, ((-e0 if x0 < 0.0 else e0) / out, (-e1 if x1 < 0.0 else e1) / out, (-e2 if x2 < 0.0 else e2) / out)
+
+
+def _distance_3(x: Sequence[float], r: tuple[float, float, float]) -> float:
+    """:meth:`Cube.distance_one` of a 3-dimensional box, unrolled."""
+    x0, x1, x2 = x
+    q0, q1, q2 = abs(x0) - r[0], abs(x1) - r[1], abs(x2) - r[2]
+    if q0 <= 0.0 and q1 <= 0.0 and q2 <= 0.0:
+        return max(q0, q1, q2)
+    return math.hypot(*[v for v in (q0, q1, q2) if v > 0.0])
