@@ -9,7 +9,7 @@ D2.1-D2.3 (``library/strategies/d2_bypass.sg``), on the cluttered table scene an
 same scene with its obstacles removed (the bare table):
 
 1. **Plain projection**, the paper's ConstrainedSample + projection with no collision
-   awareness, done by the planner's own code (``TDCSPRRT.constrained_sample``: a uniform
+   awareness, done by the planner's own code (``ConstrainedSampler.sample``: a uniform
    configuration, the box placed by IK in its regions with the planner's probability, then
    ``Projector.project``, Newton's method or Stilman's RGD). For every constraint set of
    the row (each arc's and the target's), ``--samples`` samples: the share the projection
@@ -73,7 +73,7 @@ def plain_projection(name: str, scene: Path, samples: int, method: str, seed: in
         evaluators = search.sets[k].evaluators
         for _ in range(samples):
             total += 1
-            q = search.constrained_sample(evaluators, project=False)
+            q = search.sampler.sample(evaluators, project=False)
             projected = search.projector.project(q, evaluators)
             if projected is None:
                 continue

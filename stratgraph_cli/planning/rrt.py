@@ -30,17 +30,15 @@ extension, restrictions ignored, the goal test applied to the joined path only.
 
 from __future__ import annotations
 
-import math
 import time as wallclock
 
 import numpy as np
 
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.planning.consistency import assign_node_times
-from stratgraph_cli.planning.evaluation import (
-    ConstraintSet, DirectionConeEvaluator, JointEvaluator, PositionEvaluator, RotationCubeEvaluator,
-)
+from stratgraph_cli.planning.evaluation import ConstraintSet
 from stratgraph_cli.planning.projection import Projector
+from stratgraph_cli.planning.sampling import ConstrainedSampler
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.timeline import Timeline
@@ -74,6 +72,7 @@ class TDCSPRRT:
         self.forward_timeline = Timeline(tdcsp, self.arcs, inverted=False, problem=self.problem)
         self.backward_timeline = Timeline(tdcsp, self.arcs, inverted=True, problem=self.problem)
         self.projector = Projector(space.kin, space.lower, space.upper, self.options.projection, rng)
+        self.sampler = ConstrainedSampler(space, self.projector, rng, self.options)
         self.weights = space.inverse_velocity
         self.stats = Statistics()
         by_index = {a.index: a for a in tdcsp.arcs}
@@ -121,69 +120,7 @@ class TDCSPRRT:
         evaluators = self._evaluators(arcs)
         if not evaluators:
             return self.space.random_configuration(self.rng)
-        return self.constrained_sample(evaluators)
-
-    def constrained_sample(self, evaluators, base: np.ndarray | None = None, project: bool = True) -> np.ndarray:
-        """A configuration from the regions of ``evaluators``: joint regions sampled directly,
-        a position (and orientation) of one manipulator by IK, then (``project``) projected
-        onto all. The joints not set by a region start uniform at random, or at ``base``."""
-        space, rng = self.space, self.rng
-        q = space.random_configuration(rng) if base is None else base.copy()
-        joints = [e for e in evaluators if isinstance(e, JointEvaluator)]
-        for e in joints:
-            try:
-                q[e.columns] = e.region.sample(rng, 1)[0]
-            except ValueError:
-                pass
-        posed = [e for e in evaluators if isinstance(e, (PositionEvaluator, DirectionConeEvaluator, RotationCubeEvaluator))
-                 and e.obj.moves]
-        if posed and rng.random() < self.options.ik_sample:
-            q = self._ik_sample(q, posed)
-        if not project:
-            return q
-        projected = self.projector.project(q, evaluators, iterations=self.options.sample_projection_iterations)
-        return projected if projected is not None else q
-
-    def _ik_sample(self, q: np.ndarray, posed) -> np.ndarray:
-        from stratgraph_cli.regions.frames import orientation_from_direction, rotvec_to_orientation
-
-        space, rng = self.space, self.rng
-        kin = space.kin
-        kin.update(q)
-        pick = posed[int(rng.integers(len(posed)))]
-        same = [e for e in posed if e.obj.frame == pick.obj.frame and e.obj.local == pick.obj.local]
-        position = orientation = None
-        for e in same:
-            frame = kin.placement(e.region_frame)
-            try:
-                value = e.region.sample(rng, 1)[0]
-            except ValueError:
-                continue
-            if isinstance(e, PositionEvaluator) and position is None:
-                position = frame.act(np.asarray(value, dtype=float))
-            elif isinstance(e, DirectionConeEvaluator) and orientation is None:
-                local = orientation_from_direction(value, e.axis, rng.uniform(-math.pi, math.pi))
-                orientation = frame.rotation @ local
-            elif isinstance(e, RotationCubeEvaluator) and orientation is None:
-                orientation = frame.rotation @ rotvec_to_orientation(value)
-        if position is None:
-            return q
-        target = position
-        if orientation is not None:
-            target = np.eye(4)
-            target[:3, :3] = orientation
-            target[:3, 3] = position
-        robot = space.robot
-        solution = robot.ik(pick.obj.frame, target, q0=kin.full(q), rng=rng, joints=self._joints_of(pick.obj.frame),
-                            offset=pick.obj.local.homogeneous, restarts=0, max_iters=60)
-        return q if solution is None else solution[space.active_q]
-
-    def _joints_of(self, frame: int) -> np.ndarray | None:
-        for name in self.space.manipulators:
-            m = self.space.robot.manipulators[name]
-            if m.tip_id == frame:
-                return m.q_indices
-        return None
+        return self.sampler.sample(evaluators)
 
     # ---- ConstrainedExtend -----------------------------------------------------------
     def extend(self, tree: Tree, index: int, target: np.ndarray) -> tuple[str, int]:
@@ -334,7 +271,7 @@ class TDCSPRRT:
         base = None
         if forward.nodes and self.rng.random() < self.options.goal_near_tree:
             base = forward.nodes[int(self.rng.integers(len(forward)))].q
-        q = self.constrained_sample(evaluators, base, project=False) if evaluators else self.space.random_configuration(self.rng)
+        q = self.sampler.sample(evaluators, base, project=False) if evaluators else self.space.random_configuration(self.rng)
         for _ in range(self.options.goal_retries + 1):
             projected = self.projector.project(q, evaluators)
             if projected is None:
