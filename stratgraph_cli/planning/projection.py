@@ -16,6 +16,7 @@ Both return None when the constraints cannot be met within the iteration budget.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -34,6 +35,19 @@ MAX_STEP = 0.3
 ACCEPT_AFTER = 1
 
 
+class Reach(NamedTuple):
+    """How far (s, in the weighted max norm) a projection may stray from where an extension
+    starts: ``origin`` (active joints, within the limits), ``weights`` (s/rad: 1/velocity),
+    ``limit`` (s), ``heaviest`` = max(weights), and ``start``, an upper bound of the
+    projected configuration's own distance from ``origin`` (None: computed)."""
+
+    origin: np.ndarray
+    weights: np.ndarray
+    limit: float
+    heaviest: float
+    start: float | None = None
+
+
 class Projector:
     """Projects active joint vectors onto sets of evaluators; counts what it did."""
 
@@ -50,12 +64,11 @@ class Projector:
         self.iterations = 0
 
     def project(self, q: np.ndarray, evaluators: tuple[ConstraintEvaluator, ...],
-                within: tuple[np.ndarray, np.ndarray, float] | None = None,
-                iterations: int = NEWTON_ITERATIONS) -> np.ndarray | None:
+                within: Reach | None = None, iterations: int = NEWTON_ITERATIONS) -> np.ndarray | None:
         """A configuration near ``q`` satisfying every evaluator, or None.
 
-        ``within = (origin, weights, reach)`` gives up (None) as soon as a Newton iterate
-        is farther than ``reach`` from ``origin`` in the weighted max norm
+        ``within`` (a :class:`Reach`) gives up (None) as soon as a Newton iterate
+        is farther than its ``limit`` from its ``origin`` in the weighted max norm
         (max_k |q_k − origin_k| · weights_k; with weights 1/velocity, s): an extension
         whose projection runs that far is rejected anyway, so it need not converge.
         ``iterations`` bounds the Newton iterations (not RGD's). On success the
@@ -79,7 +92,8 @@ class Projector:
         # computed only when the bound exceeds the reach
         reach, bound, heaviest = math.inf, 0.0, 0.0
         if within is not None:
-            reach, bound, heaviest = within[2], _weighted_distance(q, within), max(within[1].tolist())
+            reach, heaviest = within.limit, within.heaviest
+            bound = within.start if within.start is not None else _weighted_distance(q, within)
         for it in range(iterations):
             if it and bound > reach:
                 bound = _weighted_distance(q, within)
@@ -163,6 +177,6 @@ class Projector:
         return None
 
 
-def _weighted_distance(q: np.ndarray, within: tuple[np.ndarray, np.ndarray, float]) -> float:
-    """max_k |q_k − origin_k| · weights_k of ``within = (origin, weights, reach)`` (s)."""
-    return max(map(abs, ((q - within[0]) * within[1]).tolist()))
+def _weighted_distance(q: np.ndarray, within: Reach) -> float:
+    """max_k |q_k − origin_k| · weights_k of ``within``'s origin and weights (s)."""
+    return max(map(abs, ((q - within.origin) * within.weights).tolist()))

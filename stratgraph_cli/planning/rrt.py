@@ -37,7 +37,7 @@ import numpy as np
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.planning.consistency import assign_node_times
 from stratgraph_cli.planning.evaluation import ConstraintSet
-from stratgraph_cli.planning.projection import Projector
+from stratgraph_cli.planning.projection import Projector, Reach
 from stratgraph_cli.planning.sampling import ConstrainedSampler
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
@@ -74,13 +74,20 @@ class TDCSPRRT:
         self.projector = Projector(space.kin, space.lower, space.upper, self.options.projection, rng)
         self.sampler = ConstrainedSampler(space, self.projector, rng, self.options)
         self.weights = space.inverse_velocity
+        self._heaviest = max(self.weights.tolist())
+        self._evaluators_of: dict[tuple[int, ...], tuple] = {}
         self.stats = Statistics()
         by_index = {a.index: a for a in tdcsp.arcs}
         self.into_target = [k for k in self.arcs if by_index[k].target == tdcsp.target]
 
     # ---- the temporal side of a node ---------------------------------------------------
     def _evaluators(self, arcs: list[int]):
-        return tuple(e for k in arcs for e in self.sets[k].evaluators)
+        """The evaluators of the constraint sets of ``arcs`` (kept per arc list)."""
+        key = tuple(arcs)
+        found = self._evaluators_of.get(key)
+        if found is None:
+            found = self._evaluators_of[key] = tuple(e for k in arcs for e in self.sets[k].evaluators)
+        return found
 
     def _seen_bits(self, candidates: list[int], projected: list[int] = ()) -> tuple[list[int], int]:
         """(invalid arcs among candidates, bitmask of valid ones) at the current kinematics;
@@ -140,7 +147,10 @@ class TDCSPRRT:
             arcs: list[int] = []
         else:
             arcs = timeline.constraints(node.restrictions, t_new, self.rng)
-        within = (node.q, self.weights, 2.0 * opts.step_time)
+        # q_step's weighted distance from node.q is at most ``full`` or the step (a hair
+        # over, for rounding): Newton's reach test starts from that bound
+        within = Reach(node.q, self.weights, 2.0 * opts.step_time, self._heaviest,
+                       full if reached else opts.step_time * (1.0 + 1e-9))
         q_new = self.projector.project(q_step, self._evaluators(arcs), within)
         if q_new is None and any(k in timeline.instant for k in arcs):
             # arriving at a split node here is out of reach: stay on the arcs before it
@@ -190,9 +200,13 @@ class TDCSPRRT:
         return tree.timeline.value(restrictions, far).hi
 
     def _motion_collides(self, a: np.ndarray, b: np.ndarray) -> bool:
-        steps = int(max(map(abs, (b - a).tolist())) / self.options.edge_resolution)
+        """Whether the straight motion a → b collides at a joint step of ``edge_resolution``
+        (rad; the ends are not checked)."""
+        delta = b - a
+        steps = int(max(map(abs, delta.tolist())) / self.options.edge_resolution)
+        in_collision = self.space.in_collision
         for i in range(1, steps + 1):
-            if self.space.in_collision(a + (b - a) * (i / (steps + 1))):
+            if in_collision(a + delta * (i / (steps + 1))):
                 return True
         return False
 

@@ -58,3 +58,28 @@ def test_an_unreachable_region_is_reported_as_none(space):
                            RegionSpec(RegionKind.SPHERE, (("r0", 0.0), ("r1", 0.05)), FrameRef(None, None, Pose((3.0, 0.0, 0.0)))))
     projector = Projector(space.kin, space.lower, space.upper)
     assert projector.project(space.start, (space.compile(far),)) is None
+
+
+def test_a_reach_stops_a_projection_that_strays_and_its_start_bound_changes_nothing(space):
+    """``Reach``: a projection that must go farther than the limit from the origin gives
+    up (None); a start bound that holds gives the same answers as one computed."""
+    from stratgraph_cli.planning.projection import Reach
+
+    evaluators = _constraints(space)
+    projector = Projector(space.kin, space.lower, space.upper)
+    weights = space.inverse_velocity
+    heaviest = float(weights.max())
+    free = projector.project(space.start, evaluators)
+    assert free is not None
+    far = float(np.max(np.abs(free - space.start) * weights))
+    assert projector.project(space.start, evaluators, Reach(space.start, weights, 0.5 * far, heaviest)) is None
+    rng = np.random.default_rng(4)
+    for _ in range(10):
+        q = space.random_configuration(rng)
+        own = float(np.max(np.abs(q - space.start) * weights))
+        for limit in (0.5 * own, own + 0.2, math.inf):
+            computed = projector.project(q, evaluators, Reach(space.start, weights, limit, heaviest))
+            bounded = projector.project(q, evaluators, Reach(space.start, weights, limit, heaviest, own * (1 + 1e-9)))
+            assert (computed is None) == (bounded is None)
+            if computed is not None:
+                assert np.array_equal(computed, bounded)
