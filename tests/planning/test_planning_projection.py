@@ -18,17 +18,9 @@ def space(pour_tdcsp, panda, panda_scene):
     return PlanningSpace(pour_tdcsp, panda, panda_scene)
 
 
-def _constraints(space):
-    above = DomainConstraint(ConstrainedObject("bottle", Quantity.POSITION, "opening"),
-                             RegionSpec(RegionKind.CUBE, (("r", (0.05, 0.05, 0.05)),), FrameRef(None, None, Pose((0.5, 0.1, 0.4)))))
-    upright = DomainConstraint(ConstrainedObject("bottle", Quantity.ORIENTATION),
-                               RegionSpec(RegionKind.CONE, (("a0", 0.0), ("a1", math.radians(20)), ("h", 1.0))))
-    return (space.compile(above), space.compile(upright))
-
-
 @pytest.mark.parametrize("method", ["newton", "rgd"])
-def test_projection_lands_inside_every_region(space, method):
-    evaluators = _constraints(space)
+def test_projection_lands_inside_every_region(space, over_the_table, method):
+    evaluators = over_the_table
     projector = Projector(space.kin, space.lower, space.upper, method, np.random.default_rng(0))
     rng = np.random.default_rng(1)
     landed = 0
@@ -43,8 +35,8 @@ def test_projection_lands_inside_every_region(space, method):
     assert landed >= (6 if method == "newton" else 3)
 
 
-def test_newton_goes_strictly_inside_not_onto_the_boundary(space):
-    evaluators = _constraints(space)
+def test_newton_goes_strictly_inside_not_onto_the_boundary(space, over_the_table):
+    evaluators = over_the_table
     projector = Projector(space.kin, space.lower, space.upper)
     q = projector.project(space.start, evaluators)
     assert q is not None
@@ -60,12 +52,12 @@ def test_an_unreachable_region_is_reported_as_none(space):
     assert projector.project(space.start, (space.compile(far),)) is None
 
 
-def test_a_reach_stops_a_projection_that_strays_and_its_start_bound_changes_nothing(space):
+def test_a_reach_stops_a_projection_that_strays_and_its_start_bound_changes_nothing(space, over_the_table):
     """``Reach``: a projection that must go farther than the limit from the origin gives
     up (None); a start bound that holds gives the same answers as one computed."""
     from stratgraph_cli.planning.projection import Reach
 
-    evaluators = _constraints(space)
+    evaluators = over_the_table
     projector = Projector(space.kin, space.lower, space.upper)
     weights = space.inverse_velocity
     heaviest = float(weights.max())

@@ -2,17 +2,13 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
-from stratgraph_cli.model.constraints import ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, RegionSpec
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.sampling import ConstrainedSampler
 from stratgraph_cli.planning.space import PlanningSpace
-from stratgraph_cli.pose import Pose
 
 
 @pytest.fixture(scope="module")
@@ -26,18 +22,9 @@ def _sampler(space, seed, **options):
                               Options(**options))
 
 
-def _over_the_table(space):
-    """The bottle's opening in a 10 cm cube in front of the robot, the bottle upright."""
-    above = DomainConstraint(ConstrainedObject("bottle", Quantity.POSITION, "opening"),
-                             RegionSpec(RegionKind.CUBE, (("r", (0.05, 0.05, 0.05)),), FrameRef(None, None, Pose((0.5, 0.1, 0.4)))))
-    upright = DomainConstraint(ConstrainedObject("bottle", Quantity.ORIENTATION),
-                               RegionSpec(RegionKind.CONE, (("a0", 0.0), ("a1", math.radians(20)), ("h", 1.0))))
-    return (space.compile(above), space.compile(upright))
-
-
-def test_projected_samples_lie_in_every_region_and_within_the_joint_limits(space):
+def test_projected_samples_lie_in_every_region_and_within_the_joint_limits(space, over_the_table):
     """Given the iterations to converge (the search gives a sample 12: it only steers)."""
-    evaluators = _over_the_table(space)
+    evaluators = over_the_table
     sampler = _sampler(space, 3, sample_projection_iterations=50)
     inside = 0
     for _ in range(20):
@@ -48,10 +35,10 @@ def test_projected_samples_lie_in_every_region_and_within_the_joint_limits(space
     assert inside >= 10  # a projection that does not converge hands back the unprojected sample
 
 
-def test_ik_places_the_constrained_point_in_its_region_before_any_projection(space):
+def test_ik_places_the_constrained_point_in_its_region_before_any_projection(space, over_the_table):
     """With IK always on, the unprojected sample has the opening within 1 cm of the cube
     often (IK may fail or leave the joint limits); uniform configurations hardly ever."""
-    evaluators = _over_the_table(space)
+    evaluators = over_the_table
     position = evaluators[0]
 
     def share_inside(sampler):
@@ -65,16 +52,16 @@ def test_ik_places_the_constrained_point_in_its_region_before_any_projection(spa
     assert share_inside(_sampler(space, 5, ik_sample=0.0)) <= 0.05
 
 
-def test_joints_that_no_region_sets_keep_the_base_configuration(space):
+def test_joints_that_no_region_sets_keep_the_base_configuration(space, over_the_table):
     """Without IK or projection, a sample from position regions alone is ``base`` itself."""
-    evaluators = _over_the_table(space)
+    evaluators = over_the_table
     base = space.start.copy()
     q = _sampler(space, 7, ik_sample=0.0).sample(evaluators, base=base, project=False)
     assert np.array_equal(q, base) and q is not base
 
 
-def test_the_same_seed_gives_the_same_samples(space):
-    evaluators = _over_the_table(space)
+def test_the_same_seed_gives_the_same_samples(space, over_the_table):
+    evaluators = over_the_table
     first, second = _sampler(space, 11), _sampler(space, 11)
     for _ in range(5):
         assert np.array_equal(first.sample(evaluators), second.sample(evaluators))
