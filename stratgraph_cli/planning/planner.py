@@ -32,7 +32,7 @@ from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.path_check import CheckTimeout, PathCheck
 from stratgraph_cli.planning.protocol import SearchFailed
 from stratgraph_cli.planning.rrt import TDCSPRRT
-from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.planning.space import PICK_UP_REACH, PlanningSpace
 from stratgraph_cli.world.model import Robot
 
 PLANNERS = ("tdcsp-rrt", "rrt")
@@ -204,6 +204,12 @@ def _pick_ups(piece: TDCSP, following: TDCSP | None, space: PlanningSpace, q: np
         holder = space.holder_for_pick_up(subject)
         if holder is None:
             continue
+        gap = space.reach(subject, holder, q)
+        if gap > PICK_UP_REACH:
+            name = space.bindings.get(subject, subject)
+            raise SearchFailed(f"{holder} is {gap * 1000:.1f} mm from {name} at {piece.start} (t = {t:.3f} s), "
+                               f"where {piece.strategy} picks it up: farther than {PICK_UP_REACH * 1000:g} mm",
+                               f"{holder} out of reach of {name} at {piece.start}", "pick-up-out-of-reach")
         scene, grasp = space.pick_up(subject, holder, q)
         space.use_scene(scene)
         out.append(PickUp(space.bindings.get(subject, subject), holder, t, grasp))
@@ -220,8 +226,10 @@ def _plan_pieces(pieces: list[TDCSP], space: PlanningSpace, q: np.ndarray, t: fl
     arm posture from which the next motion collides everywhere). So a piece after the
     first that finds nothing within ``options.backtrack_iterations`` sends the planner
     back: the previous piece is planned again, to end in another state — the n-th time
-    that piece fails, n pieces back (the posture may have been fixed earlier). When the
-    deadline passes, the failure of the furthest piece reached is raised."""
+    that piece fails, n pieces back (the posture may have been fixed earlier). A piece
+    that picks an object up fails at once when the hand ends the piece before farther
+    than :data:`~stratgraph_cli.planning.space.PICK_UP_REACH` from it. When the deadline
+    passes, the failure of the furthest piece reached is raised."""
     results: list[PieceResult] = []
     pick_ups: list[PickUp] = []
     scenes: list = []
@@ -234,8 +242,8 @@ def _plan_pieces(pieces: list[TDCSP], space: PlanningSpace, q: np.ndarray, t: fl
         q, t = starts[k]
         del scenes[k:]
         scenes.append((space.scene, len(pick_ups)))
-        pick_ups += _pick_ups(piece, pieces[k + 1] if k + 1 < len(pieces) else None, space, q, t)
-        try:
+        try:  # a pick-up out of reach fails the piece at once: the previous one ends elsewhere
+            pick_ups += _pick_ups(piece, pieces[k + 1] if k + 1 < len(pieces) else None, space, q, t)
             result = _plan_piece(piece, space, q, t, rng, deadline, options, baseline, progress, gate,
                                  max_iterations=options.backtrack_iterations if k > 0 else None)
         except PlanningFailed as failure:

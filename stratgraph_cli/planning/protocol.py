@@ -47,6 +47,8 @@ FAILURES = {
     "check-timeout": "a path was found, but the timeout passed while it was shortcut and checked at the "
                      "judge's resolution",
     "iteration-budget": "a piece after the first ran out of its iterations and backtracking did not help",
+    "pick-up-out-of-reach": "a piece that picks an object up starts with the hand too far from it (the "
+                            "earlier pieces, planned again, did not end nearer)",
 }
 
 

@@ -12,6 +12,8 @@ for compiling constraints, and checks collisions of active-joint vectors.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import coal
 import pinocchio as pin
@@ -32,6 +34,9 @@ from stratgraph_cli.world.shapes import coal_shape, se3
 DEFAULT_VELOCITY = 1.0
 #: A picked-up object is held this far (m) above where it lay, clear of its support.
 PICK_UP_CLEARANCE = 0.002
+#: Largest distance (m) between the geometry a manipulator's own joints move and a lying
+#: object it picks up (the verifier allows 10 mm; the planner keeps 1 mm inside that).
+PICK_UP_REACH = 0.009
 
 
 def constraints_of(tdcsp: TDCSP) -> list[DomainConstraint]:
@@ -207,6 +212,32 @@ class PlanningSpace:
         return [shape for group in groups for shape in group]
 
     # ---- picking objects up ------------------------------------------------------------
+    def reach(self, subject: str, holder: str, q: np.ndarray) -> float:
+        """Least distance (m) at active joints ``q`` between the lying object ``subject``
+        and the geometry that manipulator ``holder``'s own joints move (a hand's fingers,
+        and what mimic joints move with them; the links that carry the hand do not count)."""
+        model = self.robot.model
+        moved: set[int] = set()
+        for joint in self.robot.manipulators[holder].joints:
+            moved.update(int(j) for j in model.subtrees[model.getJointId(joint)])
+        for mimicking, mimicked in zip(model.mimicking_joints, model.mimicked_joints):
+            if int(mimicked) in moved:
+                moved.update(int(j) for j in model.subtrees[mimicking])
+        obj = self.scene.object(self.bindings.get(subject, subject))
+        parts = [(coal_shape(p.shape, p.size), se3(obj.pose) * se3(p.pose)) for p in obj.type.geometry]
+        self.kin.update(q)
+        best = math.inf
+        for geometry in self.robot.geometry.geometryObjects:
+            if int(geometry.parentJoint) not in moved:
+                continue
+            placed = self.kin.data.oMi[geometry.parentJoint] * geometry.placement
+            for shape, pose in parts:
+                result = coal.DistanceResult()
+                coal.distance(geometry.geometry, coal.Transform3s(placed.rotation, placed.translation), shape,
+                              coal.Transform3s(pose.rotation, pose.translation), coal.DistanceRequest(), result)
+                best = min(best, float(result.min_distance))
+        return best
+
     def use_scene(self, scene: Scene) -> None:
         """Plan from now on in ``scene`` (the same robot and objects, some now held)."""
         self.scene = scene
