@@ -204,15 +204,15 @@ def _pick_ups(piece: TDCSP, following: TDCSP | None, space: PlanningSpace, q: np
         holder = space.holder_for_pick_up(subject)
         if holder is None:
             continue
+        name = space.bindings.get(subject, subject)
         gap = space.reach(subject, holder, q)
         if gap > PICK_UP_REACH:
-            name = space.bindings.get(subject, subject)
             raise SearchFailed(f"{holder} is {gap * 1000:.1f} mm from {name} at {piece.start} (t = {t:.3f} s), "
                                f"where {piece.strategy} picks it up: farther than {PICK_UP_REACH * 1000:g} mm",
                                f"{holder} out of reach of {name} at {piece.start}", "pick-up-out-of-reach")
         scene, grasp = space.pick_up(subject, holder, q)
         space.use_scene(scene)
-        out.append(PickUp(space.bindings.get(subject, subject), holder, t, grasp))
+        out.append(PickUp(name, holder, t, grasp))
     return out
 
 

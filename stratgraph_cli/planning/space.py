@@ -204,7 +204,7 @@ class PlanningSpace:
         groups = [[(coal_shape(o.primitive.shape, o.primitive.size), se3(o.primitive.pose))] for o in self.scene.obstacles]
         for name, obj in self.scene.objects.items():
             if obj.held_by is None and name != own:
-                groups.append([(coal_shape(p.shape, p.size), se3(obj.pose) * se3(p.pose)) for p in obj.type.geometry])
+                groups.append(_lying_shapes(obj))
         lying = own is not None and self.scene.object(own).held_by is None
         if lying:  # what a lying subject rests on is its support, not an obstacle to keep clear of
             body = [(shape, att.local) for att, shape in self.body(subject, subject)]
@@ -216,27 +216,13 @@ class PlanningSpace:
         """Least distance (m) at active joints ``q`` between the lying object ``subject``
         and the geometry that manipulator ``holder``'s own joints move (a hand's fingers,
         and what mimic joints move with them; the links that carry the hand do not count)."""
-        model = self.robot.model
-        moved: set[int] = set()
-        for joint in self.robot.manipulators[holder].joints:
-            moved.update(int(j) for j in model.subtrees[model.getJointId(joint)])
-        for mimicking, mimicked in zip(model.mimicking_joints, model.mimicked_joints):
-            if int(mimicked) in moved:
-                moved.update(int(j) for j in model.subtrees[mimicking])
-        obj = self.scene.object(self.bindings.get(subject, subject))
-        parts = [(coal_shape(p.shape, p.size), se3(obj.pose) * se3(p.pose)) for p in obj.type.geometry]
+        moved = self.scene.manipulator_joints(holder)
+        parts = _lying_shapes(self.scene.object(self.bindings.get(subject, subject)))
         self.kin.update(q)
-        best = math.inf
-        for geometry in self.robot.geometry.geometryObjects:
-            if int(geometry.parentJoint) not in moved:
-                continue
-            placed = self.kin.data.oMi[geometry.parentJoint] * geometry.placement
-            for shape, pose in parts:
-                result = coal.DistanceResult()
-                coal.distance(geometry.geometry, coal.Transform3s(placed.rotation, placed.translation), shape,
-                              coal.Transform3s(pose.rotation, pose.translation), coal.DistanceRequest(), result)
-                best = min(best, float(result.min_distance))
-        return best
+        return min((_distance(geometry.geometry, self.kin.data.oMi[geometry.parentJoint] * geometry.placement,
+                              shape, pose)
+                    for geometry in self.robot.geometry.geometryObjects if geometry.parentJoint in moved
+                    for shape, pose in parts), default=math.inf)
 
     def use_scene(self, scene: Scene) -> None:
         """Plan from now on in ``scene`` (the same robot and objects, some now held)."""
@@ -309,13 +295,18 @@ class PlanningSpace:
 SUPPORT_GAP = 0.002
 
 
+def _lying_shapes(obj) -> list[tuple[object, pin.SE3]]:
+    """(coal shape, world placement) of each part of a scene object lying at its pose."""
+    return [(coal_shape(p.shape, p.size), se3(obj.pose) * se3(p.pose)) for p in obj.type.geometry]
+
+
+def _distance(shape, pose: pin.SE3, other, other_pose: pin.SE3) -> float:
+    """coal's distance (m) between two shapes at world placements (≤ 0: touching)."""
+    return float(coal.distance(shape, coal.Transform3s(pose.rotation, pose.translation), other,
+                               coal.Transform3s(other_pose.rotation, other_pose.translation),
+                               coal.DistanceRequest(), coal.DistanceResult()))
+
+
 def _touches(a: list, b: list) -> bool:
     """Whether two groups of (coal shape, world placement) come within :data:`SUPPORT_GAP`."""
-    for shape, pose in a:
-        for other, other_pose in b:
-            result = coal.DistanceResult()
-            if coal.distance(shape, coal.Transform3s(pose.rotation, pose.translation), other,
-                             coal.Transform3s(other_pose.rotation, other_pose.translation),
-                             coal.DistanceRequest(), result) <= SUPPORT_GAP:
-                return True
-    return False
+    return any(_distance(shape, pose, other, other_pose) <= SUPPORT_GAP for shape, pose in a for other, other_pose in b)

@@ -185,7 +185,7 @@ class Scene:
         """Colliding pairs at ``q`` (robot link or object names)."""
         return self.collision_world().collisions(q)
 
-    def _manipulator_joints(self, name: str) -> set[int]:
+    def manipulator_joints(self, name: str) -> set[int]:
         """Joint ids moved by a manipulator's joints (their subtrees, mimics included)."""
         model = self.robot.model
         ids: set[int] = set()
@@ -201,7 +201,7 @@ class Scene:
         links its joints are mounted on (a hand's palm; the Barrett hand's knuckle of F3)
         and those fixed below them — part of the hand, on the arm's last joint."""
         model, geometry = self.robot.model, self.robot.geometry
-        moved = self._manipulator_joints(name)
+        moved = self.manipulator_joints(name)
         mounts = set()
         for joint in self.robot.manipulators[name].joints:
             if model.parents[model.getJointId(joint)] not in moved:  # mounted on a link it does not move
@@ -227,7 +227,7 @@ class Scene:
             ignore: set[int] = set()
             geometries: set[int] = set()
             for manipulator in obj.allow_contact:
-                ignore |= self._manipulator_joints(manipulator)
+                ignore |= self.manipulator_joints(manipulator)
                 geometries |= self._manipulator_geometries(manipulator)
             if obj.held_by is not None:
                 tip = model.frames[self.robot.manipulators[obj.held_by].tip_id]
