@@ -131,21 +131,44 @@ def _crowded_check(tmp_path) -> PathCheck:
     return PathCheck(PlanningSpace(task.tdcsp, task.robot, task.scene))
 
 
+def _segments_through_contact(space: PlanningSpace, rng: np.random.Generator):
+    """Collision-free segment ends (a, b) whose straight motion passes near a colliding
+    configuration: c ± d + e for a colliding c, d ~ N(0, 0.1 rad), e ~ N(0, 0.03 rad),
+    so some segments collide and the others miss it narrowly."""
+    while True:
+        c = space.random_configuration(rng)
+        if not space.in_collision(c):
+            continue
+        d, e = rng.normal(0.0, 0.1, c.shape), rng.normal(0.0, 0.03, c.shape)
+        a, b = (np.clip(c + s * d + e, space.lower, space.upper) for s in (1.0, -1.0))
+        if not (space.in_collision(a) or space.in_collision(b)):
+            yield a, b
+
+
+def _random_segments(space: PlanningSpace, rng: np.random.Generator):
+    """Collision-free segment ends (a, b): a uniform, b ~ a + N(0, 0.15 rad)."""
+    while True:
+        a = space.random_configuration(rng)
+        b = np.clip(a + rng.normal(0.0, 0.15, a.shape), space.lower, space.upper)
+        if not (space.in_collision(a) or space.in_collision(b)):
+            yield a, b
+
+
 @pytest.mark.parametrize("obstacles", ["pairs", "tree"])
-def test_no_judge_step_of_a_certified_segment_collides(check, obstacles, tmp_path):
+@pytest.mark.parametrize("draw, certified_needed, found_needed",
+                         [(_random_segments, 60, 0), (_segments_through_contact, 200, 30)],
+                         ids=["random", "through-contact"])
+def test_no_judge_step_of_a_certified_segment_collides(check, obstacles, draw, certified_needed, found_needed,
+                                                       tmp_path):
     # the certification (bounds, conservative advancement near contact) never lets
-    # through a segment that collides at one of the judge's own steps
+    # through a segment that collides at one of the judge's own steps; segments drawn
+    # through contact test it where it matters (random ones collide once in ~900)
     if obstacles == "tree":
         check = _crowded_check(tmp_path)
         assert check.space.world.obstacles is not None
     space = check.space
-    rng = np.random.default_rng(21)
     found = certified = 0
-    while certified < 60 or found < 10:
-        a = space.random_configuration(rng)
-        b = np.clip(a + rng.normal(0.0, 0.15, a.shape), space.lower, space.upper)
-        if space.in_collision(a) or space.in_collision(b):
-            continue
+    for a, b in draw(space, np.random.default_rng(21)):
         n = check.steps(a, b)
         hit = any(space.in_collision(a + (b - a) * (s / n)) for s in range(1, n))
         fault = check.segment_fault(a, b, ())
@@ -154,6 +177,8 @@ def test_no_judge_step_of_a_certified_segment_collides(check, obstacles, tmp_pat
             found += 1
         elif fault is None:
             certified += 1
+        if certified >= certified_needed and found >= found_needed:
+            break
 
 
 def test_samples_on_one_straight_motion_are_checked_as_one_segment(check, slab_wall):
