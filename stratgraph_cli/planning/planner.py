@@ -69,10 +69,29 @@ def _reason(search: TDCSPRRT) -> str:
                      f"in the time allowed")
     if not search.trees[1].roots:
         target = search.tdcsp.target.removesuffix(SPLIT_SUFFIX)
-        parts.append(f"no collision-free configuration satisfying the constraints at `{target}` was found")
+        parts.append(f"no collision-free configuration satisfying the constraints at `{target}` was found"
+                     f"{_goal_attempts(search)}")
     if stats.goal_tests:
         parts.append(f"{stats.goal_tests} candidate paths were temporally inconsistent")
     return "; ".join(parts) or "no extension succeeded"
+
+
+def _goal_attempts(search: TDCSPRRT) -> str:
+    """What the goal samples of a search that found no goal ran into, as a clause: how
+    many were drawn, projected, in collision, and the pairs colliding most often in the
+    configurations it kept."""
+    stats = search.stats
+    if not stats.goal_samples:
+        return ""
+    text = (f" ({stats.goal_samples} goal samples; {stats.goal_projected} projections onto the constraints "
+            f"converged, retries near a colliding one included")
+    if stats.goal_in_collision:
+        seen: Counter = Counter()
+        for q in stats.goal_collided:
+            seen.update(set(search.space.collisions(q)))
+        pairs = ", ".join(f"{a} with {b} in {n}" for (a, b), n in seen.most_common(2))
+        text += f", {stats.goal_in_collision} of them in collision; of the first {len(stats.goal_collided)}: {pairs}"
+    return text + ")"
 
 
 def _kind(search: TDCSPRRT, rejected: int, why: str) -> str:

@@ -42,7 +42,7 @@ from stratgraph_cli.planning.sampling import ConstrainedSampler
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.timeline import Timeline
-from stratgraph_cli.planning.tree import Node, Statistics, Tree
+from stratgraph_cli.planning.tree import KEPT_GOAL_COLLISIONS, Node, Statistics, Tree
 from stratgraph_cli.planning.velocity import SLACK, SpeedLimit, speed_limits
 from stratgraph_cli.temporal.problem import TemporalProblem
 
@@ -286,10 +286,13 @@ class TDCSPRRT:
         if forward.nodes and self.rng.random() < self.options.goal_near_tree:
             base = forward.nodes[int(self.rng.integers(len(forward)))].q
         q = self.sampler.sample(evaluators, base, project=False) if evaluators else self.space.random_configuration(self.rng)
+        stats = self.stats
+        stats.goal_samples += 1
         for _ in range(self.options.goal_retries + 1):
             projected = self.projector.project(q, evaluators)
             if projected is None:
                 return
+            stats.goal_projected += 1
             if not self.space.in_collision(projected):
                 start = self.trees[0].nodes[0] if self.trees[0].nodes else None
                 if start is not None and self.space.motion_time(start.q, projected) > self._latest(tree, restrictions):
@@ -297,6 +300,9 @@ class TDCSPRRT:
                     return
                 self._root(tree, projected, 0.0, pin)
                 return
+            stats.goal_in_collision += 1
+            if len(stats.goal_collided) < KEPT_GOAL_COLLISIONS:
+                stats.goal_collided.append(projected)
             # in collision: try again near it (the constrained set is often a thin shell)
             q = projected + self.rng.normal(0.0, self.options.goal_jitter, projected.shape)
 

@@ -39,6 +39,16 @@ class Statistics:
     grown_at: int = 0  #: the iteration that added the latest node to either tree
     late: int = 0  #: extensions dropped for arriving later than the tree's far end may be
     late_roots: int = 0  #: goal roots dropped for being out of reach in time from the start
+    goal_samples: int = 0  #: goal configurations drawn for the backward tree's roots
+    goal_projected: int = 0  #: of their projections onto the target's constraints, those that converged
+    goal_in_collision: int = 0  #: ... and were in collision there
+    #: the first :data:`KEPT_GOAL_COLLISIONS` of those configurations (active joints), whose
+    #: colliding pairs the reason of a search that finds no goal names
+    goal_collided: list = field(default_factory=list)
+
+
+#: Goal configurations in collision a search keeps for naming what collides there.
+KEPT_GOAL_COLLISIONS = 20
 
 
 class Tree:

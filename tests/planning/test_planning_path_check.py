@@ -5,6 +5,7 @@ valid path into an invalid one), and every failure names its kind."""
 
 from __future__ import annotations
 
+import re
 import time
 from pathlib import Path
 
@@ -286,3 +287,24 @@ def test_a_plan_whose_check_outlasts_the_timeout_fails_as_check_timeout(slab_wal
         plan(slab_wall.tdcsp, slab_wall.robot, slab_wall.scene, seed=1, timeout=60, pieces=slab_wall.pieces)
     assert failure_kind(failed.value) == "check-timeout"
     assert "timeout passed while it was checked" in str(failed.value)
+
+
+def test_a_goal_inside_an_obstacle_fails_naming_what_its_goal_samples_collide_with(tmp_path):
+    # the target's sphere lies inside the wall: goal samples project onto it, and every
+    # one is in collision there; the reason counts them and names the pair
+    path = tmp_path / "into_wall.sg"
+    path.write_text("strategy IntoWall() {\n    start s\n    target t {\n"
+                    "        H1.r in Sphere(r0 = 0 mm, r1 = 20 mm) at world * Pose(xyz = [600 mm, 0 mm, 200 mm], "
+                    "rpy = [0 deg, 0 deg, 0 deg])\n    }\n    s -> t [0 s, 30 s]\n}\n")
+    task = Task.create(Strategy.load(path, "IntoWall", check_time=True), None, DATA / "slab_wall.yaml")
+    with pytest.raises(PlanningFailed) as failed:
+        plan(task.tdcsp, task.robot, task.scene, seed=0, timeout=1.5, pieces=task.pieces)
+    assert failure_kind(failed.value) == "no-goal-projection"
+    found = re.search(r"\((\d+) goal samples; (\d+) projections onto the constraints converged, retries near a "
+                      r"colliding one included, (\d+) of them in collision; of the first (\d+): (\S+) with (\S+) in (\d+)",
+                      failed.value.reason)
+    assert found, failed.value.reason
+    samples, converged, colliding, first, link, obstacle, times = found.groups()
+    assert int(samples) > 0 and int(colliding) == int(converged) > 0
+    assert int(first) == min(int(colliding), 20) and 0 < int(times) <= int(first)
+    assert obstacle == "wall" and link.startswith("panda_")
