@@ -63,7 +63,7 @@ def _reason(search: TDCSPRRT) -> str:
         k, n = failed.most_common(1)[0]
         parts.append(f"projection onto the constraints of `{labels[k]}` failed {n} times")
     if stats.collisions:
-        parts.append(f"{stats.collisions} extensions collided")
+        parts.append(f"{stats.collisions} extensions collided{_most_colliding(search, stats.collided, ' (', ')')}")
     if stats.late or stats.late_roots:
         parts.append(f"{stats.late} extensions and {stats.late_roots} goal configurations were out of reach "
                      f"in the time allowed")
@@ -86,12 +86,20 @@ def _goal_attempts(search: TDCSPRRT) -> str:
     text = (f" ({stats.goal_samples} goal samples; {stats.goal_projected} projections onto the constraints "
             f"converged, retries near a colliding one included")
     if stats.goal_in_collision:
-        seen: Counter = Counter()
-        for q in stats.goal_collided:
-            seen.update(set(search.space.collisions(q)))
-        pairs = ", ".join(f"{a} with {b} in {n}" for (a, b), n in seen.most_common(2))
-        text += f", {stats.goal_in_collision} of them in collision; of the first {len(stats.goal_collided)}: {pairs}"
+        text += f", {stats.goal_in_collision} of them in collision{_most_colliding(search, stats.goal_collided, '; ')}"
     return text + ")"
+
+
+def _most_colliding(search: TDCSPRRT, configs: list, before: str = "", after: str = "") -> str:
+    """The two pairs colliding most often in ``configs`` (active joints, the first ones a
+    search kept), as "of the first N: a with b in k, ..." between ``before`` and ``after``."""
+    if not configs:
+        return ""
+    seen: Counter = Counter()
+    for q in configs:
+        seen.update(set(search.space.collisions(q)))
+    pairs = ", ".join(f"{a} with {b} in {n}" for (a, b), n in seen.most_common(2))
+    return f"{before}of the first {len(configs)}: {pairs}{after}" if pairs else ""
 
 
 def _kind(search: TDCSPRRT, rejected: int, why: str) -> str:

@@ -42,7 +42,7 @@ from stratgraph_cli.planning.sampling import ConstrainedSampler
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.timeline import Timeline
-from stratgraph_cli.planning.tree import KEPT_GOAL_COLLISIONS, Node, Statistics, Tree
+from stratgraph_cli.planning.tree import KEPT_COLLISIONS, KEPT_GOAL_COLLISIONS, Node, Statistics, Tree
 from stratgraph_cli.planning.velocity import SLACK, SpeedLimit, speed_limits
 from stratgraph_cli.temporal.problem import TemporalProblem
 
@@ -173,8 +173,11 @@ class TDCSPRRT:
         if not self.baseline and t_new > self._latest(tree, node.restrictions):
             stats.late += 1
             return TRAPPED, index
-        if space.in_collision(q_new) or self._motion_collides(node.q, q_new):
+        hit = q_new if space.in_collision(q_new) else self._motion_collision(node.q, q_new)
+        if hit is not None:
             stats.collisions += 1
+            if len(stats.collided) < KEPT_COLLISIONS:
+                stats.collided.append(hit)
             return TRAPPED, index
         if self.baseline:
             restrictions = None
@@ -199,16 +202,17 @@ class TDCSPRRT:
         far = self.tdcsp.start if tree.backward else self.tdcsp.target
         return tree.timeline.value(restrictions, far).hi
 
-    def _motion_collides(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """Whether the straight motion a → b collides at a joint step of ``edge_resolution``
-        (rad; the ends are not checked)."""
+    def _motion_collision(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+        """The first configuration of the straight motion a → b, at joint steps of
+        ``edge_resolution`` (rad; the ends are not checked), that collides; None if none."""
         delta = b - a
         steps = int(max(map(abs, delta.tolist())) / self.options.edge_resolution)
         in_collision = self.space.in_collision
         for i in range(1, steps + 1):
-            if in_collision(a + delta * (i / (steps + 1))):
-                return True
-        return False
+            q = a + delta * (i / (steps + 1))
+            if in_collision(q):
+                return q
+        return None
 
     # ---- goal tests ------------------------------------------------------------------
     def path_validity(self, configs: np.ndarray) -> dict[int, np.ndarray]:

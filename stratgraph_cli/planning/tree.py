@@ -33,6 +33,9 @@ class Statistics:
     extensions: int = 0
     projection_failed: Counter = field(default_factory=Counter)  # arc set → count
     collisions: int = 0
+    #: the first :data:`KEPT_COLLISIONS` colliding configurations of extensions (active
+    #: joints), whose colliding pairs the reason of a failed search names
+    collided: list = field(default_factory=list)
     emptied: Counter = field(default_factory=Counter)  # arc → count
     goal_tests: int = 0
     joins: int = 0
@@ -47,8 +50,9 @@ class Statistics:
     goal_collided: list = field(default_factory=list)
 
 
-#: Goal configurations in collision a search keeps for naming what collides there.
-KEPT_GOAL_COLLISIONS = 20
+#: Colliding configurations of extensions, and goal configurations in collision, a
+#: search keeps (each) for naming what collides there when it fails.
+KEPT_COLLISIONS = KEPT_GOAL_COLLISIONS = 20
 
 
 class Tree:

@@ -308,3 +308,7 @@ def test_a_goal_inside_an_obstacle_fails_naming_what_its_goal_samples_collide_wi
     assert int(samples) > 0 and int(colliding) == int(converged) > 0
     assert int(first) == min(int(colliding), 20) and 0 < int(times) <= int(first)
     assert obstacle == "wall" and link.startswith("panda_")
+    # the extensions that collided, driven into the wall by the goal roots' direction, likewise
+    extensions = re.search(r"(\d+) extensions collided \(of the first (\d+): \S+ with (\S+) in (\d+)", failed.value.reason)
+    assert extensions, failed.value.reason
+    assert int(extensions.group(2)) == min(int(extensions.group(1)), 20) and extensions.group(3) == "wall"
