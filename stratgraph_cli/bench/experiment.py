@@ -205,6 +205,29 @@ def load_experiments(path: Path) -> list[Experiment]:
     return [load_experiment(path)]
 
 
+#: ``--generate``'s names of the generator as a whole (every family in turn), as #15 calls it.
+ALL_FAMILIES = ("all", "panda-constrained")
+
+
+def generate_experiments(family: str, count: int, seed: int, folder: Path) -> list[Path]:
+    """The experiment files of ``count`` generated problems (``stratgraph bench
+    --generate``): family ``family`` (or every family in turn, :data:`ALL_FAMILIES`),
+    problem k from seed ``seed + k``, generated once into ``folder`` (kept: the same seed
+    loads the same problem again)."""
+    from stratgraph_cli.bench.families import FAMILIES
+    from stratgraph_cli.bench.generate import generated_experiments
+
+    if family not in (*FAMILIES, *ALL_FAMILIES):
+        raise InputError(f"--generate: expected one of {', '.join((*FAMILIES, *ALL_FAMILIES))}, got {family!r}")
+    if count < 1:
+        raise InputError(f"--count: expected a positive number of problems, got {count}")
+    if seed < 0:
+        raise InputError(f"--seed: expected a non-negative seed for generated problems, got {seed}")
+    data = {"name": folder.name, "kind": "generated", "family": "all" if family in ALL_FAMILIES else family,
+            "count": count, "seed": seed}
+    return generated_experiments(folder.parent / f"{folder.name}.yaml", data)
+
+
 def resolve_experiments(selectors: list[str], folder: Path | None = None) -> list[Experiment]:
     """Experiments by name (from ``folder``) or by path (a ``generated`` one: its
     problems); none selected means every experiment in ``folder`` of kind table or

@@ -155,3 +155,29 @@ def strategy_text(name: str, title: str, arcs: list[tuple[list[Region], tuple[fl
         lines.append("    }")
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+def family_summary(runs) -> list[str]:
+    """One line per family and planner of the runs of generated problems (experiments
+    named ``<family>-<seed>``): how many the judge found consistent (TDCSP-RRT) or the
+    peer solved, the median time (s, wall and CPU) of those, and the failures by kind."""
+    import statistics
+    from collections import Counter, defaultdict
+
+    groups: dict[tuple[str, str], list] = defaultdict(list)
+    for run in runs:
+        family = run.experiment.rsplit("-", 1)[0]
+        if family in FAMILIES:
+            groups[(family, run.planner)].append(run)
+    lines = []
+    for (family, planner), group in sorted(groups.items(), key=lambda item: (FAMILIES.index(item[0][0]), item[0][1])):
+        won = [r for r in group if (r.verified is True if planner != "ompl" else r.solved)]
+        line = f"{family} ({planner}): {len(won)}/{len(group)} {'consistent' if planner != 'ompl' else 'solved'}"
+        if won:
+            line += (f", median {statistics.median(r.time for r in won):.2f} s "
+                     f"(CPU {statistics.median(r.cpu_time or 0.0 for r in won):.2f} s)")
+        failed = Counter(r.failure or r.status for r in group if r not in won)
+        if failed:
+            line += "; failures: " + ", ".join(f"{kind} {n}" for kind, n in failed.most_common())
+        lines.append(line)
+    return lines

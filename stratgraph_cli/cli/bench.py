@@ -22,6 +22,12 @@ DEFAULT_RESULTS = Path("bench-results.jsonl")
 def bench(
     experiments: list[str] = typer.Argument(None, help="Experiment names (examples/experiments) or YAML paths; "
                                                         "default: every table and generalisation row."),
+    generate: str | None = typer.Option(None, "--generate", metavar="FAMILY", help="Also bench generated constrained "
+                                        "problems (#15): cone, slab, box, cone-slab, two-arc, or all (= "
+                                        "panda-constrained: each in turn); problem k from seed --seed + k."),
+    count: int = typer.Option(20, "--count", help="How many problems --generate draws."),
+    into: Path = typer.Option(Path("generated"), "--into", help="Folder --generate writes its problems to (kept: "
+                              "the same seed loads the same problem)."),
     runs: int | None = typer.Option(None, "--runs", help="Runs per experiment and planner (default: the experiment's)."),
     jobs: int = typer.Option(1, "--jobs", help="Parallel worker processes (local pool)."),
     timeout: float | None = timeout_option(None, "Seconds per run (default: the experiment's)."),
@@ -81,10 +87,13 @@ def bench(
     if plot is not None:
         _require_matplotlib(plot)
 
-    from stratgraph_cli.pipeline.jobs.bench import BenchProgress, Interrupted, make_executor, make_jobs, plan_runs, \
-        resolve_experiments, run_sitting
+    from stratgraph_cli.pipeline.jobs.bench import BenchProgress, Interrupted, generate_experiments, make_executor, \
+        make_jobs, plan_runs, resolve_experiments, run_sitting
 
     selectors = [str(Path(e).resolve()) if Path(e).suffix in (".yaml", ".yml") else e for e in experiments or []]
+    if generate is not None:  # its problems' experiment files, as if named: a --resume finds them again
+        say(f"generating {count} {generate} problems from seed {seed} into {into}/")
+        selectors += [str(p.resolve()) for p in generate_experiments(generate, count, seed, into.resolve())]
     chosen = resolve_experiments(selectors)
     work = make_jobs(chosen, runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)),
                      ompl_range=ompl_range)
@@ -120,6 +129,13 @@ def bench(
     if bad_input:
         raise InputError(bad_input[0].reason)
     _report(results_path, output, report_as, markdown, plot, interrupted=interrupted)
+    if generate is not None:  # the generated problems per family, after the table
+        from stratgraph_cli.pipeline.jobs.bench import family_summary, report_of
+
+        names = {e.name for e in chosen}
+        lines = family_summary([r for r in report_of(results_path)[1] if r.experiment in names])
+        typer.echo("\n".join(["per family:", *(f"  {line}" for line in lines)]),
+                   err=report_as == "json" and output is None)
     crashed = [r for r in fresh if r.status == "crash"]
     if interrupted:
         typer.echo(f"continue with: stratgraph bench --resume {results_path}", err=True)

@@ -188,3 +188,19 @@ def test_an_experiment_of_kind_generated_is_its_problems(tmp_path):
     spec.write_text("name: families\nkind: generated\nfamily: all\ncount: 0\n")
     with pytest.raises(InputError, match="families.yaml: `count` must be a positive integer, got 0"):
         resolve_experiments([str(spec)])
+
+
+def test_bench_generate_plans_the_problems_of_a_seed_and_sums_them_up_per_family(tmp_path, monkeypatch):
+    # #15's command: `stratgraph bench --generate panda-constrained --count N --seed S`
+    monkeypatch.chdir(tmp_path)
+    result = run("bench", "--generate", "panda-constrained", "--count", 2, "--seed", 70, "--runs", 1)
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in (tmp_path / "generated").iterdir()) == ["cone-70", "slab-71"]
+    assert (tmp_path / "generated" / "slab-71" / "problem.json").is_file()
+    summary = result.output.split("per family:", 1)[1]
+    assert "cone (tdcsp-rrt): 1/1 consistent" in summary and "slab (tdcsp-rrt): 1/1 consistent" in summary
+    # the same seeds load the same problems again, and the runs done are skipped on --resume
+    again = run("bench", "--resume", "bench-results.jsonl")
+    assert again.exit_code == 0 and "(2 of 2 runs there already)" in again.output, again.output
+    wrong = run("bench", "--generate", "spiral")
+    assert wrong.exit_code == 2 and "--generate: expected one of cone, slab" in wrong.output
