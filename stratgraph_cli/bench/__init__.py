@@ -24,6 +24,7 @@ from stratgraph_cli.planning.protocol import Executor, Job, RunResult
 
 # The commands (stratgraph_cli.cli) import the bench through this package only (docs/architecture.md).
 __all__ = ["BenchProgress", "Executor", "Experiment", "Interrupted", "Job", "LocalExecutor", "PaperNumbers",
-           "RunResult", "Summary", "document", "family_summary", "generate_experiments", "load_experiment", "load_manifest", "machine_info", "make_executor",
-           "make_jobs", "markdown_report", "plan_runs", "plot_times", "read_results", "refutation", "report_of",
-           "require_ompl", "resolve_experiments", "results_table", "run_all", "run_job", "run_sitting", "summarise"]
+           "RunResult", "Summary", "document", "family_summary", "generate_experiments", "load_experiment",
+           "load_manifest", "machine_info", "make_executor", "make_jobs", "markdown_report", "plan_runs",
+           "plot_times", "read_results", "refutation", "report_of", "require_ompl", "resolve_experiments",
+           "results_table", "run_all", "run_job", "run_sitting", "summarise"]

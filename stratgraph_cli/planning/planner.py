@@ -30,7 +30,7 @@ from stratgraph_cli.planning.acceptance import Gate
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.path_check import CheckTimeout, PathCheck
-from stratgraph_cli.planning.protocol import SearchFailed
+from stratgraph_cli.planning.protocol import SearchFailed, final_failure
 from stratgraph_cli.planning.rrt import TDCSPRRT
 from stratgraph_cli.planning.space import PICK_UP_REACH, PlanningSpace
 from stratgraph_cli.world.model import Robot
@@ -50,8 +50,10 @@ class PieceResult:
     tree_sizes: tuple[int, int]
 
 
-def _reason(search: TDCSPRRT) -> str:
-    """Why a search did not finish: the arcs whose constraints failed most often."""
+def _reason(search: TDCSPRRT, world=None) -> str:
+    """Why a search did not finish: the arcs whose constraints failed most often; given
+    the collision ``world`` it searched in, also what its kept colliding configurations
+    collide with (a pass over every pair for each: only for the failure shown)."""
     stats = search.stats
     labels = {a.index: a.label or f"{a.source} -> {a.target}" for a in search.tdcsp.arcs}
     parts = []
@@ -63,41 +65,44 @@ def _reason(search: TDCSPRRT) -> str:
         k, n = failed.most_common(1)[0]
         parts.append(f"projection onto the constraints of `{labels[k]}` failed {n} times")
     if stats.collisions:
-        parts.append(f"{stats.collisions} extensions collided{_most_colliding(search, stats.collided, ' (', ')')}")
+        named = _most_colliding(search, world, stats.collided, " (", ")")
+        parts.append(f"{stats.collisions} extensions collided{named}")
     if stats.late or stats.late_roots:
         parts.append(f"{stats.late} extensions and {stats.late_roots} goal configurations were out of reach "
                      f"in the time allowed")
     if not search.trees[1].roots:
         target = search.tdcsp.target.removesuffix(SPLIT_SUFFIX)
         parts.append(f"no collision-free configuration satisfying the constraints at `{target}` was found"
-                     f"{_goal_attempts(search)}")
+                     f"{_goal_attempts(search, world)}")
     if stats.goal_tests:
         parts.append(f"{stats.goal_tests} candidate paths were temporally inconsistent")
     return "; ".join(parts) or "no extension succeeded"
 
 
-def _goal_attempts(search: TDCSPRRT) -> str:
+def _goal_attempts(search: TDCSPRRT, world) -> str:
     """What the goal samples of a search that found no goal ran into, as a clause: how
-    many were drawn, projected, in collision, and the pairs colliding most often in the
-    configurations it kept."""
+    many were drawn, projected, in collision, and (given ``world``) the pairs colliding
+    most often in the configurations it kept."""
     stats = search.stats
     if not stats.goal_samples:
         return ""
     text = (f" ({stats.goal_samples} goal samples; {stats.goal_projected} projections onto the constraints "
             f"converged, retries near a colliding one included")
     if stats.goal_in_collision:
-        text += f", {stats.goal_in_collision} of them in collision{_most_colliding(search, stats.goal_collided, '; ')}"
+        named = _most_colliding(search, world, stats.goal_collided, "; ")
+        text += f", {stats.goal_in_collision} of them in collision{named}"
     return text + ")"
 
 
-def _most_colliding(search: TDCSPRRT, configs: list, before: str = "", after: str = "") -> str:
-    """The two pairs colliding most often in ``configs`` (active joints, the first ones a
-    search kept), as "of the first N: a with b in k, ..." between ``before`` and ``after``."""
-    if not configs:
+def _most_colliding(search: TDCSPRRT, world, configs: list, before: str = "", after: str = "") -> str:
+    """The two pairs of ``world`` colliding most often in ``configs`` (active joints, the
+    first ones a search kept), as "of the first N: a with b in k, ..." between ``before``
+    and ``after``; "" without a world."""
+    if world is None or not configs:
         return ""
     seen: Counter = Counter()
     for q in configs:
-        seen.update(set(search.space.collisions(q)))
+        seen.update(set(world.collisions(search.space.kin.full(q))))
     pairs = ", ".join(f"{a} with {b} in {n}" for (a, b), n in seen.most_common(2))
     return f"{before}of the first {len(configs)}: {pairs}{after}" if pairs else ""
 
@@ -172,17 +177,7 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
             search = None
             continue
         if found is None:
-            why = _reason(search) if search.trees[0].nodes else _root_reason(search, q, t)
-            if rejected:
-                why = f"{_refused(rejected, last_fault, last_refutation)}; {why}"
-            if restarts:
-                why = f"{why} (the last of {restarts + 1} searches, each begun afresh after twice the iterations)"
-            kind = _kind(search, rejected, why)
-            # a start the piece refuses is refused at once, not for want of time
-            within = "" if not search.trees[0].nodes else (
-                f" within the {'iteration budget' if left is not None else 'timeout'}")
-            raise SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}){within}: {why}",
-                               why, "iteration-budget" if left is not None and kind != "no-start-projection" else kind)
+            raise _search_failed(piece, search, q, t, rejected, last_fault, last_refutation, restarts, left)
         times, configs, assignment = found
         ends = {a.index: (a.source, a.target) for a in piece.arcs}
         tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits,
@@ -210,6 +205,27 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
         # the same trees; otherwise (only the gate refuted it) search afresh
         if segment is None or not search.discard_edge(segment):
             search = None
+
+
+def _search_failed(piece: TDCSP, search: TDCSPRRT, q: np.ndarray, t: float, rejected: int, last_fault: str | None,
+                   last_refutation: str | None, restarts: int, left: int | None,
+                   world=None) -> SearchFailed:
+    """The failure of a piece whose search found nothing. Without ``world`` (the
+    collision world it searched in) what collided is not named, and the failure's
+    ``named`` builds it again, named in the world the piece searched in."""
+    why = _reason(search, world) if search.trees[0].nodes else _root_reason(search, q, t)
+    if rejected:
+        why = f"{_refused(rejected, last_fault, last_refutation)}; {why}"
+    if restarts:
+        why = f"{why} (the last of {restarts + 1} searches, each begun afresh after twice the iterations)"
+    kind = _kind(search, rejected, why)
+    # a start the piece refuses is refused at once, not for want of time
+    within = "" if not search.trees[0].nodes else f" within the {'iteration budget' if left is not None else 'timeout'}"
+    searched_in = search.space.world  # the piece's scene: later pieces may hold other objects
+    named = None if world is not None else (
+        lambda: _search_failed(piece, search, q, t, rejected, last_fault, last_refutation, restarts, left, searched_in))
+    return SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}){within}: {why}",
+                        why, "iteration-budget" if left is not None and kind != "no-start-projection" else kind, named)
 
 
 def _leaving(piece: TDCSP) -> set:
@@ -277,7 +293,7 @@ def _plan_pieces(pieces: list[TDCSP], space: PlanningSpace, q: np.ndarray, t: fl
             if furthest is None or k >= furthest[0]:
                 furthest = (k, failure)
             if k == 0 or wallclock.monotonic() >= deadline:
-                raise furthest[1] from None
+                raise final_failure(furthest[1]) from None
             failures[k] += 1  # back one piece more each time this one fails, in the scene it started in
             k -= min(k, failures[k])
             scene, count = scenes[k]

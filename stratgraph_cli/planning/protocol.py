@@ -53,11 +53,22 @@ FAILURES = {
 
 
 class SearchFailed(PlanningFailed):
-    """A plan failed for the reason ``kind`` (a key of :data:`FAILURES`)."""
+    """A plan failed for the reason ``kind`` (a key of :data:`FAILURES`). ``named``, when
+    given, builds the same failure with what collided named (a pass over every collision
+    pair per kept configuration): called only for the failure a plan ends with, not for
+    those backtracking recovers from."""
 
-    def __init__(self, message: str, reason: str | None, kind: str) -> None:
+    def __init__(self, message: str, reason: str | None, kind: str,
+                 named: Callable[[], SearchFailed] | None = None) -> None:
         super().__init__(message, reason=reason)
         self.kind = kind
+        self.named = named
+
+
+def final_failure(exc: PlanningFailed) -> PlanningFailed:
+    """The failure a plan ends with, as it is shown: with what collided named, where known."""
+    named = getattr(exc, "named", None)
+    return named() if named is not None else exc
 
 
 def failure_kind(exc: PlanningFailed) -> str | None:

@@ -42,7 +42,7 @@ from stratgraph_cli.planning.sampling import ConstrainedSampler
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.timeline import Timeline
-from stratgraph_cli.planning.tree import KEPT_COLLISIONS, KEPT_GOAL_COLLISIONS, Node, Statistics, Tree
+from stratgraph_cli.planning.tree import KEPT_COLLISIONS, Node, Statistics, Tree
 from stratgraph_cli.planning.velocity import SLACK, SpeedLimit, speed_limits
 from stratgraph_cli.temporal.problem import TemporalProblem
 
@@ -305,7 +305,7 @@ class TDCSPRRT:
                 self._root(tree, projected, 0.0, pin)
                 return
             stats.goal_in_collision += 1
-            if len(stats.goal_collided) < KEPT_GOAL_COLLISIONS:
+            if len(stats.goal_collided) < KEPT_COLLISIONS:
                 stats.goal_collided.append(projected)
             # in collision: try again near it (the constrained set is often a thin shell)
             q = projected + self.rng.normal(0.0, self.options.goal_jitter, projected.shape)

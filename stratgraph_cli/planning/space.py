@@ -283,11 +283,6 @@ class PlanningSpace:
         self.collision_checks += 1
         return self.world.in_collision(self.kin.full(q))
 
-    def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
-        """The colliding pairs at the active joint vector ``q`` as (name, name): robot
-        links, scene objects, held objects (a pass over every pair: for diagnostics)."""
-        return self.world.collisions(self.kin.full(q))
-
     def motion_time(self, a: np.ndarray, b: np.ndarray) -> float:
         """Shortest time (s) to move from ``a`` to ``b`` within the joint velocity limits."""
         return max(map(abs, ((b - a) * self.inverse_velocity).tolist()), default=0.0)

@@ -45,14 +45,14 @@ class Statistics:
     goal_samples: int = 0  #: goal configurations drawn for the backward tree's roots
     goal_projected: int = 0  #: of their projections onto the target's constraints, those that converged
     goal_in_collision: int = 0  #: ... and were in collision there
-    #: the first :data:`KEPT_GOAL_COLLISIONS` of those configurations (active joints), whose
+    #: the first :data:`KEPT_COLLISIONS` of those configurations (active joints), whose
     #: colliding pairs the reason of a search that finds no goal names
     goal_collided: list = field(default_factory=list)
 
 
 #: Colliding configurations of extensions, and goal configurations in collision, a
 #: search keeps (each) for naming what collides there when it fails.
-KEPT_COLLISIONS = KEPT_GOAL_COLLISIONS = 20
+KEPT_COLLISIONS = 20
 
 
 class Tree:
