@@ -19,6 +19,8 @@ are drawn.
 
 from __future__ import annotations
 
+import statistics
+from collections import Counter, defaultdict
 from dataclasses import dataclass
 
 import numpy as np
@@ -161,9 +163,6 @@ def family_summary(runs) -> list[str]:
     """One line per family and planner of the runs of generated problems (experiments
     named ``<family>-<seed>``): how many the judge found consistent (TDCSP-RRT) or the
     peer solved, the median time (s, wall and CPU) of those, and the failures by kind."""
-    import statistics
-    from collections import Counter, defaultdict
-
     groups: dict[tuple[str, str], list] = defaultdict(list)
     for run in runs:
         family = run.experiment.rsplit("-", 1)[0]
@@ -171,13 +170,19 @@ def family_summary(runs) -> list[str]:
             groups[(family, run.planner)].append(run)
     lines = []
     for (family, planner), group in sorted(groups.items(), key=lambda item: (FAMILIES.index(item[0][0]), item[0][1])):
-        won = [r for r in group if (r.verified is True if planner != "ompl" else r.solved)]
-        line = f"{family} ({planner}): {len(won)}/{len(group)} {'consistent' if planner != 'ompl' else 'solved'}"
+        won = [r for r in group if _succeeded(r)]
+        line = f"{family} ({planner}): {len(won)}/{len(group)} {'solved' if planner == 'ompl' else 'consistent'}"
         if won:
             line += (f", median {statistics.median(r.time for r in won):.2f} s "
                      f"(CPU {statistics.median(r.cpu_time or 0.0 for r in won):.2f} s)")
-        failed = Counter(r.failure or r.status for r in group if r not in won)
+        failed = Counter(r.failure or r.status for r in group if not _succeeded(r))
         if failed:
             line += "; failures: " + ", ".join(f"{kind} {n}" for kind, n in failed.most_common())
         lines.append(line)
     return lines
+
+
+def _succeeded(run) -> bool:
+    """TDCSP-RRT's runs succeed when the judge finds them consistent; a peer's paths are not
+    judged, so its success is its own solution."""
+    return run.solved if run.planner == "ompl" else run.verified is True

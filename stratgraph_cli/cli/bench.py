@@ -25,9 +25,9 @@ def bench(
     generate: str | None = typer.Option(None, "--generate", metavar="FAMILY", help="Also bench generated constrained "
                                         "problems (#15): cone, slab, box, cone-slab, two-arc, or all (= "
                                         "panda-constrained: each in turn); problem k from seed --seed + k."),
-    count: int = typer.Option(20, "--count", help="How many problems --generate draws."),
-    into: Path = typer.Option(Path("generated"), "--into", help="Folder --generate writes its problems to (kept: "
-                              "the same seed loads the same problem)."),
+    count: int | None = typer.Option(None, "--count", help="How many problems --generate draws (default 20)."),
+    into: Path | None = typer.Option(None, "--into", help="Folder --generate writes its problems to (default "
+                                     "./generated; kept: the same seed loads the same problem)."),
     runs: int | None = typer.Option(None, "--runs", help="Runs per experiment and planner (default: the experiment's)."),
     jobs: int = typer.Option(1, "--jobs", help="Parallel worker processes (local pool)."),
     timeout: float | None = timeout_option(None, "Seconds per run (default: the experiment's)."),
@@ -78,6 +78,8 @@ def bench(
     if resume is not None and not experiments:  # continue the recorded sitting as it was asked for
         runs, timeout, seed, peer, ompl_range, experiments = _recorded(resume, runs, timeout, seed, peer, ompl_range)
     _validate(runs, jobs, timeout, ompl_range, peer)
+    if generate is None and (count is not None or into is not None):
+        raise InputError("--count and --into go with --generate FAMILY")
     if resume is not None and results_file is not None and resume != results_file:
         raise InputError("--resume FILE appends to FILE: leave out --results or give the same file")
     results_path = resume or results_file or (output.with_suffix(".jsonl") if output else DEFAULT_RESULTS)
@@ -92,6 +94,7 @@ def bench(
 
     selectors = [str(Path(e).resolve()) if Path(e).suffix in (".yaml", ".yml") else e for e in experiments or []]
     if generate is not None:  # its problems' experiment files, as if named: a --resume finds them again
+        count, into = count if count is not None else 20, into if into is not None else Path("generated")
         say(f"generating {count} {generate} problems from seed {seed} into {into}/")
         selectors += [str(p.resolve()) for p in generate_experiments(generate, count, seed, into.resolve())]
     chosen = resolve_experiments(selectors)

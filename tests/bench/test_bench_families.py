@@ -204,3 +204,5 @@ def test_bench_generate_plans_the_problems_of_a_seed_and_sums_them_up_per_family
     assert again.exit_code == 0 and "(2 of 2 runs there already)" in again.output, again.output
     wrong = run("bench", "--generate", "spiral")
     assert wrong.exit_code == 2 and "--generate: expected one of cone, slab" in wrong.output
+    alone = run("bench", "--count", 5)
+    assert alone.exit_code == 2 and "--count and --into go with --generate FAMILY" in alone.output
