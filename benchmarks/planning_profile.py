@@ -31,6 +31,9 @@ reads and a wrapper per timed call, 20-60 µs per extension), which the instrume
 split counts as Python; so the seeds are first planned with nothing timed but each
 extension as a whole, and the bound is taken with that time less the native time the
 instrumented run (the same seeds, the same extensions) measures inside the calls.
+That pair of runs is a *round*; ``--rounds`` (3) repeats it, each round's ratio is
+printed, and the bound is read off the median round (a round whose machine was
+disturbed comes out off by up to 50 %, in either direction).
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ import argparse
 import cProfile
 import functools
 import pstats
+import statistics
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -89,7 +93,8 @@ def _timed(category: str, fn):
     return wrapper
 
 
-def _instrument() -> None:
+def _instrument() -> list[tuple[object, str, object]]:
+    """Wrap the timed functions; returns (owner, name, original) of each, for :func:`_restore`."""
     targets = [
         ("kinematics (pinocchio FK, Jacobians)", Kinematics, ("update", "jacobian")),
         ("collision (coal broad phase)", PlanningSpace, ("in_collision",)),
@@ -104,6 +109,9 @@ def _instrument() -> None:
     for cls in (evaluation.PositionEvaluator, evaluation.DirectionConeEvaluator, evaluation.RotationCubeEvaluator,
                 evaluation.JointEvaluator):
         targets.append(("constraint evaluation", cls, ("distance", "distance_and_row")))
+    saved = [(cls, name, getattr(cls, name)) for _, cls, names in targets for name in names]
+    saved += [(Projector, "_newton", Projector._newton), (TDCSPRRT, "extend", TDCSPRRT.extend)]
+    saved += [(pin, name, getattr(pin, name)) for name in NATIVE_CALLS]
     for category, cls, names in targets:
         for name in names:
             setattr(cls, name, _timed(category, getattr(cls, name)))
@@ -135,6 +143,15 @@ def _instrument() -> None:
     TDCSPRRT.extend = counted
     for name in NATIVE_CALLS:
         setattr(pin, name, _native(getattr(pin, name)))
+    return saved
+
+
+def _restore(saved: list[tuple[object, str, object]]) -> None:
+    """Undo :func:`_instrument` (the originals, in reverse order)."""
+    global GATE
+    GATE = refutation
+    for owner, name, original in reversed(saved):
+        setattr(owner, name, original)
 
 
 #: pinocchio / coal functions the planner calls, timed inside extensions.
@@ -226,6 +243,9 @@ def main() -> None:
     parser.add_argument("--no-gate", action="store_true", help="plan without the verifier as the gate")
     parser.add_argument("--runs", type=int, default=5)
     parser.add_argument("--timeout", type=float, default=30.0)
+    parser.add_argument("--rounds", type=int, default=3,
+                        help="rounds of the plain and the instrumented run; the ratio is the median round's")
+    parser.add_argument("--verbose", action="store_true", help="the split of every round, not only the first")
     parser.add_argument("--cprofile", type=int, default=0, metavar="N",
                         help="run once more under cProfile and list the N functions with most own time")
     args = parser.parse_args()
@@ -239,20 +259,48 @@ def main() -> None:
         source, name, scene_file = PROBLEMS[args.problem]
         task = Task.create(Strategy.load(ROOT / source, name, check_time=True), None, ROOT / scene_file)
         tdcsp, pieces, robot, scene = task.tdcsp, task.pieces, task.robot, task.scene
-    plain = _plain_extensions(tdcsp, robot, scene, pieces, args)
-    _instrument()
+    ratios = []
+    for round_ in range(1, args.rounds + 1):
+        plain = _plain_extensions(tdcsp, robot, scene, pieces, args)
+        for table in (TOTALS, CALLS, NATIVE):
+            table.clear()
+        saved = _instrument()
+        try:
+            ratio = _instrumented_round(tdcsp, robot, scene, pieces, args, plain, round_)
+        finally:
+            _restore(saved)
+        if ratio is not None:
+            ratios.append(ratio)
+    if ratios:
+        print(f"overhead / native, nothing timed but the extension: median {statistics.median(ratios):.2f} of "
+              f"{len(ratios)} rounds ({', '.join(f'{r:.2f}' for r in ratios)})")
+    if args.cprofile:
+        profiler = cProfile.Profile()
+        profiler.enable()
+        try:
+            plan(tdcsp, robot, scene, seed=0, timeout=args.timeout, pieces=pieces, gate=None if args.no_gate else GATE)
+        except PlanningFailed:
+            pass
+        profiler.disable()
+        pstats.Stats(profiler).sort_stats("tottime").print_stats(args.cprofile)
+
+
+def _instrumented_round(tdcsp, robot, scene, pieces, args, plain: tuple[float, int], round_: int) -> float | None:
+    """Plan the seeds instrumented, print the split, and return the round's overhead /
+    native ratio against ``plain`` (CPU s in extensions, extensions; None: the runs differ)."""
     gate = None if args.no_gate else GATE
     solved, times, walls = _plan_seeds(tdcsp, robot, scene, pieces, args, gate)
     total = sum(times)  # CPU s
     extensions = CALLS["extensions"]
     TOTALS["setup (compiling constraints, pieces)"] = total - sum(TOTALS.values())
-    print(f"{robot.name}: {args.problem}, {solved}/{args.runs} solved, {total:.2f} s CPU in plan() "
+    print(f"round {round_}: {robot.name}: {args.problem}, {solved}/{args.runs} solved, {total:.2f} s CPU in plan() "
           f"({sum(walls):.2f} s wall; a busy machine shows as wall > CPU), median {sorted(times)[len(times) // 2]:.2f} s "
           f"CPU, {sorted(walls)[len(walls) // 2]:.2f} s wall, {extensions} extensions")
-    print(f"{'part':40s} {'CPU s':>8s} {'share':>7s} {'µs/extension':>13s} {'calls':>9s}")
-    for label, value in sorted(TOTALS.items(), key=lambda item: -item[1]):
-        print(f"{label:40s} {value:8.3f} {100 * value / total:6.1f}% {1e6 * value / max(extensions, 1):13.1f} "
-              f"{CALLS.get(label, ''):>9}")
+    if round_ == 1 or args.verbose:
+        print(f"{'part':40s} {'CPU s':>8s} {'share':>7s} {'µs/extension':>13s} {'calls':>9s}")
+        for label, value in sorted(TOTALS.items(), key=lambda item: -item[1]):
+            print(f"{label:40s} {value:8.3f} {100 * value / total:6.1f}% {1e6 * value / max(extensions, 1):13.1f} "
+                  f"{CALLS.get(label, ''):>9}")
     inside = NATIVE["native"]
     rest = NATIVE["extension"] - inside
     print(f"per extension: {1e6 * NATIVE['extension'] / max(extensions, 1):.1f} µs, of which pinocchio + coal calls "
@@ -260,28 +308,21 @@ def main() -> None:
           f"Python around them {1e6 * rest / max(extensions, 1):.1f} µs: overhead / native = {rest / max(inside, 1e-12):.2f}"
           " (instrumented: the timers' own cost counts as Python)")
     plain_time, plain_count = plain
+    ratio = None
     if plain_count == extensions:
         native = inside - _bracket_cost() * NATIVE["native calls"]  # less the clock reads inside each bracket
         own = plain_time - native
+        ratio = own / max(native, 1e-12)
         print(f"per extension, nothing timed but the extension: {1e6 * plain_time / max(extensions, 1):.1f} µs, less "
               f"the pinocchio + coal calls {1e6 * native / max(extensions, 1):.1f} µs (their timed brackets less a "
-              f"bracket's own cost): Python {1e6 * own / max(extensions, 1):.1f} µs, overhead / native = "
-              f"{own / max(native, 1e-12):.2f}")
+              f"bracket's own cost): Python {1e6 * own / max(extensions, 1):.1f} µs, overhead / native = {ratio:.2f}")
     else:
         print(f"(the plain run made {plain_count} extensions, the instrumented {extensions}: no plain ratio)")
     for outcome in ("succeeded", "failed"):
         n = CALLS.get(f"newton {outcome}", 0)
         print(f"Newton projections {outcome}: {n}, {CALLS.get(f'newton iterations when {outcome}', 0) / max(n, 1):.1f} "
               f"iterations each")
-    if args.cprofile:
-        profiler = cProfile.Profile()
-        profiler.enable()
-        try:
-            plan(tdcsp, robot, scene, seed=0, timeout=args.timeout, pieces=pieces, gate=gate)
-        except PlanningFailed:
-            pass
-        profiler.disable()
-        pstats.Stats(profiler).sort_stats("tottime").print_stats(args.cprofile)
+    return ratio
 
 
 if __name__ == "__main__":
