@@ -7,7 +7,7 @@ an :class:`Executor` (``LocalExecutor(workers)``) runs :func:`run_job` on them;
 """
 
 from stratgraph_cli.bench.executor import Interrupted, LocalExecutor
-from stratgraph_cli.bench.experiment import Experiment, PaperNumbers, generate_experiments, load_experiment, \
+from stratgraph_cli.bench.experiment import Experiment, PaperNumbers, check_generate, generate_experiments, load_experiment, \
     resolve_experiments
 from stratgraph_cli.bench.families import family_summary
 from stratgraph_cli.bench.jobs import make_jobs
@@ -24,7 +24,7 @@ from stratgraph_cli.planning.protocol import Executor, Job, RunResult
 
 # The commands (stratgraph_cli.cli) import the bench through this package only (docs/architecture.md).
 __all__ = ["BenchProgress", "Executor", "Experiment", "Interrupted", "Job", "LocalExecutor", "PaperNumbers",
-           "RunResult", "Summary", "document", "family_summary", "generate_experiments", "load_experiment",
+           "RunResult", "Summary", "check_generate", "document", "family_summary", "generate_experiments", "load_experiment",
            "load_manifest", "machine_info", "make_executor", "make_jobs", "markdown_report", "plan_runs",
            "plot_times", "read_results", "refutation", "report_of", "require_ompl", "resolve_experiments",
            "results_table", "run_all", "run_job", "run_sitting", "summarise"]

@@ -209,13 +209,9 @@ def load_experiments(path: Path) -> list[Experiment]:
 ALL_FAMILIES = ("all", "panda-constrained")
 
 
-def generate_experiments(family: str, count: int, seed: int, folder: Path) -> list[Path]:
-    """The experiment files of ``count`` generated problems (``stratgraph bench
-    --generate``): family ``family`` (or every family in turn, :data:`ALL_FAMILIES`),
-    problem k from seed ``seed + k``, generated once into ``folder`` (kept: the same seed
-    loads the same problem again)."""
+def check_generate(family: str, count: int, seed: int) -> None:
+    """InputError naming the option for a bad ``stratgraph bench --generate`` request."""
     from stratgraph_cli.bench.families import FAMILIES
-    from stratgraph_cli.bench.generate import generated_experiments
 
     if family not in (*FAMILIES, *ALL_FAMILIES):
         raise InputError(f"--generate: expected one of {', '.join((*FAMILIES, *ALL_FAMILIES))}, got {family!r}")
@@ -223,6 +219,16 @@ def generate_experiments(family: str, count: int, seed: int, folder: Path) -> li
         raise InputError(f"--count: expected a positive number of problems, got {count}")
     if seed < 0:
         raise InputError(f"--seed: expected a non-negative seed for generated problems, got {seed}")
+
+
+def generate_experiments(family: str, count: int, seed: int, folder: Path) -> list[Path]:
+    """The experiment files of ``count`` generated problems (``stratgraph bench
+    --generate``): family ``family`` (or every family in turn, :data:`ALL_FAMILIES`),
+    problem k from seed ``seed + k``, generated once into ``folder`` (kept: the same seed
+    loads the same problem again)."""
+    from stratgraph_cli.bench.generate import generated_experiments
+
+    check_generate(family, count, seed)
     data = {"name": folder.name, "kind": "generated", "family": "all" if family in ALL_FAMILIES else family,
             "count": count, "seed": seed}
     return generated_experiments(folder.parent / f"{folder.name}.yaml", data)

@@ -344,12 +344,21 @@ def load_problem(folder: Path) -> Problem:
     """A generated problem back from its folder (``problem.json``)."""
     from stratgraph_cli.files import read_text
 
-    data = json.loads(read_text(Path(folder) / "problem.json"))
-    witness = data.get("witness", {})
-    return Problem(data["family"], int(data["seed"]), data["robot"], data["strategy"], Path(folder),
-                   tuple(data["joints"]), tuple(tuple(c) for c in data["configurations"]),
-                   tuple(witness.get("times", ())), tuple(tuple(c) for c in witness.get("configurations", ())),
-                   tuple(witness.get("nodes", ())))
+    path = Path(folder) / "problem.json"
+    try:
+        data = json.loads(read_text(path))
+        witness = data.get("witness", {})
+        return Problem(data["family"], int(data["seed"]), data["robot"], data["strategy"], Path(folder),
+                       tuple(data["joints"]), tuple(tuple(c) for c in data["configurations"]),
+                       tuple(witness.get("times", ())), tuple(tuple(c) for c in witness.get("configurations", ())),
+                       tuple(witness.get("nodes", ())))
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg} (delete the folder to "
+                         "generate the problem again)") from None
+    except (KeyError, IndexError, TypeError, ValueError, AttributeError, RecursionError) as exc:
+        why = f"no field `{exc.args[0]}`" if isinstance(exc, KeyError) else f"{type(exc).__name__}: {exc}"
+        raise InputError(f"{path}: not a generated problem ({why}; delete the folder to generate the problem "
+                         "again)") from None
 
 
 def scratch_folder() -> Path:
@@ -392,13 +401,16 @@ def generated_experiments(path: Path, data: dict) -> list[Path]:
     folder = Path(path).parent / name
     families = FAMILIES if family == "all" else (family,)
     out = []
-    for k in range(count):
-        problem_folder = folder / f"{families[k % len(families)]}-{seed + k}"
-        problem = (load_problem(problem_folder) if (problem_folder / "problem.json").is_file()
-                   else generate_problem(families[k % len(families)], seed + k, folder))
-        text = problem.experiment_file.read_text()
-        wanted = text.replace(f"timeout: {TIME_LIMIT:g}\n", f"timeout: {timeout:g}\n")
-        if wanted != text:
-            write_atomic(problem.experiment_file, wanted)
-        out.append(problem.experiment_file)
+    try:
+        for k in range(count):
+            problem_folder = folder / f"{families[k % len(families)]}-{seed + k}"
+            problem = (load_problem(problem_folder) if (problem_folder / "problem.json").is_file()
+                       else generate_problem(families[k % len(families)], seed + k, folder))
+            text = problem.experiment_file.read_text()
+            wanted = text.replace(f"timeout: {TIME_LIMIT:g}\n", f"timeout: {timeout:g}\n")
+            if wanted != text:
+                write_atomic(problem.experiment_file, wanted)
+            out.append(problem.experiment_file)
+    except OSError as exc:
+        raise InputError(f"{folder}: cannot write the generated problems there ({exc.strerror or exc})") from None
     return out

@@ -89,12 +89,13 @@ def bench(
     if plot is not None:
         _require_matplotlib(plot)
 
-    from stratgraph_cli.pipeline.jobs.bench import BenchProgress, Interrupted, generate_experiments, make_executor, \
-        make_jobs, plan_runs, resolve_experiments, run_sitting
+    from stratgraph_cli.pipeline.jobs.bench import BenchProgress, Interrupted, check_generate, generate_experiments, \
+        make_executor, make_jobs, plan_runs, resolve_experiments, run_sitting
 
     selectors = [str(Path(e).resolve()) if Path(e).suffix in (".yaml", ".yml") else e for e in experiments or []]
     if generate is not None:  # its problems' experiment files, as if named: a --resume finds them again
         count, into = count if count is not None else 20, into if into is not None else Path("generated")
+        check_generate(generate, count, seed)
         say(f"generating {count} {generate} problems from seed {seed} into {into}/")
         selectors += [str(p.resolve()) for p in generate_experiments(generate, count, seed, into.resolve())]
     chosen = resolve_experiments(selectors)

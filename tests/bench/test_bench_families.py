@@ -206,3 +206,24 @@ def test_bench_generate_plans_the_problems_of_a_seed_and_sums_them_up_per_family
     assert wrong.exit_code == 2 and "--generate: expected one of cone, slab" in wrong.output
     alone = run("bench", "--count", 5)
     assert alone.exit_code == 2 and "--count and --into go with --generate FAMILY" in alone.output
+
+
+def test_bench_generate_refuses_a_bad_request_and_a_damaged_problem_in_one_line(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    zero = run("bench", "--generate", "cone", "--count", 0)
+    assert zero.exit_code == 2 and "--count: expected a positive number" in zero.output
+    assert "generating" not in zero.output  # refused before it announces any work
+    blocked = tmp_path / "a-file"
+    blocked.write_text("")
+    nowhere = run("bench", "--generate", "cone", "--count", 1, "--into", blocked / "sub")
+    assert nowhere.exit_code == 2 and "cannot write the generated problems there" in nowhere.output
+    assert "Traceback" not in nowhere.output
+    generate_problem("cone", 0, tmp_path / "generated")
+    damaged = tmp_path / "generated" / "cone-0" / "problem.json"
+    for text, cause in (('{"family": ', "problem.json:1:12: not valid JSON"),
+                        ('{"family": "cone"}', "not a generated problem (no field `seed`"),
+                        ("[1]", "not a generated problem (AttributeError")):
+        damaged.write_text(text)
+        result = run("bench", "--generate", "cone", "--count", 1)
+        assert result.exit_code == 2 and cause in result.output, result.output
+        assert "Traceback" not in result.output
