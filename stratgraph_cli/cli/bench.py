@@ -176,6 +176,14 @@ def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
     stored = read_results(resume).settings
     if "selectors" not in stored:
         raise InputError(f"--resume {resume}: the file records no sitting; name the experiments")
+    expected = {"runs": (int, type(None)), "timeout": (int, float, type(None)), "seed": (int,),
+                "peers": (list, type(None)), "ompl_range": (int, float, type(None)), "selectors": (list,)}
+    for key, types in expected.items():
+        value = stored.get(key)
+        if key in stored and (isinstance(value, bool) or not isinstance(value, types)
+                              or (key == "seed" and value < 0)
+                              or (key in ("peers", "selectors") and not all(isinstance(v, str) for v in value))):
+            raise InputError(f"--resume {resume}: the recorded sitting's `{key}` is not valid ({value!r})")
     return (runs if runs is not None else stored.get("runs"), timeout if timeout is not None else stored.get("timeout"),
             seed if seed != 0 else stored.get("seed", 0), peer or list(stored.get("peers") or []),
             ompl_range if ompl_range is not None else stored.get("ompl_range"), list(stored["selectors"]))

@@ -66,7 +66,8 @@ def format_option(help: str = "text, json or github; default: json when -o names
 
 
 def seed_option(help: str) -> typer.models.OptionInfo:
-    return typer.Option(0, "--seed", help=help)
+    """--seed: a non-negative integer (numpy's generators take no negative seed)."""
+    return typer.Option(0, "--seed", min=0, help=help)
 
 
 def timeout_option(default: float | None, help: str) -> typer.models.OptionInfo:

@@ -141,6 +141,25 @@ def test_resume_after_the_experiment_changed_runs_everything_again(write_experim
     assert len(stored.runs) == 4 and not first & set(stored.planned)
 
 
+def test_resume_refuses_a_recorded_sitting_whose_options_were_edited_into_nonsense(write_experiment, tmp_path):
+    experiment = write_experiment(GOOD)
+    results = tmp_path / "r.jsonl"
+    assert run("bench", experiment, "--runs", "1", *CHEAP, "--results", results).exit_code == 0
+    lines = _lines(results)
+    for key, value in (("seed", -4), ("seed", "x"), ("runs", "3"), ("selectors", [1])):
+        edited = [dict(line, settings={**line["settings"], key: value}) if line["type"] == "bench" else line
+                  for line in lines]
+        results.write_text("".join(json.dumps(line) + "\n" for line in edited))
+        resumed = run("bench", "--resume", results)
+        assert resumed.exit_code == 2, resumed.output
+        assert f"the recorded sitting's `{key}` is not valid ({value!r})" in resumed.output
+
+
+def test_a_negative_seed_is_a_usage_error():
+    result = run("bench", "D2.1", "--seed", "-1")
+    assert result.exit_code == 2 and "-1 is not in the range x>=0" in result.output
+
+
 def test_report_takes_no_experiments(tmp_path):
     result = run("bench", "D2.1", "--report", tmp_path / "r.jsonl")
     assert result.exit_code == 2 and "--report" in result.output

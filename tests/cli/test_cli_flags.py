@@ -177,6 +177,16 @@ def test_an_option_means_the_same_in_every_command():
             assert first[1] == kind, f"{_long(option)}: {first[0]} has {first[1]}, {name} has {kind}"
 
 
+def test_every_seed_is_a_non_negative_integer():
+    # numpy's generators take no negative seed: refused by the option (exit 2), not a traceback
+    seeds = [(name, o) for name in COMMANDS for o in _options(name) if _long(o) == "--seed"]
+    assert {name for name, _ in seeds} >= {"plan", "bench", "simulate"}
+    for name, option in seeds:
+        assert option.type.min == 0 and not option.type.min_open, f"{name}: --seed takes {option.type}"
+    refused = runner.invoke(app, ["plan", str(POUR_IN), "--robot", "kuka-schunk", "--seed", "-1"])
+    assert refused.exit_code == 2 and "-1 is not in the range x>=0" in refused.output
+
+
 def test_only_the_old_spellings_are_hidden():
     hidden = {(name, o.opts[0]) for name in COMMANDS for o in _options(name, hidden=True)}
     assert hidden == set(DEPRECATED)
