@@ -6,6 +6,7 @@ collision, the plan is refused at once (exit 2, the cause in one line).
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import typer
@@ -43,7 +44,8 @@ def plan(
     scene: Path | None = scene_option("Scene YAML (default: the robot's default scene; with no --robot, the scene "
                                       "names the robot)."),
     seed: int = seed_option("Seed of the planner's random generator."),
-    timeout: float = timeout_option(60.0, "Wall-time limit in seconds."),
+    timeout: float = timeout_option(60.0, "Wall-time limit in seconds, loading the strategy, robot and scene "
+                                    "included."),
     planner: str = typer.Option("tdcsp-rrt", "--planner", help="tdcsp-rrt or rrt (the plain baseline)."),
     output: Path | None = output_option("Trajectory JSON (default: <strategy>.traj.json)."),
     quiet: bool = quiet_option(),
@@ -55,6 +57,7 @@ def plan(
     Exit 0 solved, 1 not solved within the timeout (with the reason), 2 bad input (a start
     configuration outside the joint limits or in collision too).
     """
+    started = time.monotonic()  # --timeout bounds the command: loading counts too
     from rich.console import Console
     from rich.table import Table
 
@@ -75,8 +78,8 @@ def plan(
     say(f"planning {tdcsp.strategy} on {task.robot.name} in {task.scene.path.name} "
         f"({len(pieces)} piece{'s' if len(pieces) != 1 else ''}, {planner}, seed {seed})")
     with Status(f"planning {tdcsp.strategy}") as status:  # PlanningFailed → exit 1 with the reason
-        trajectory = plan_task(task, seed=seed, timeout=timeout, planner=planner, progress=_progress(status),
-                               warn=warn)
+        left = max(timeout - (time.monotonic() - started), 1e-3)  # s of the timeout loading left
+        trajectory = plan_task(task, seed=seed, timeout=left, planner=planner, progress=_progress(status), warn=warn)
     out = output if output is not None else Path.cwd() / f"{tdcsp.strategy}.traj.json"
     save_trajectory(trajectory, out)
     if quiet:

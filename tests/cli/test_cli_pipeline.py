@@ -38,6 +38,32 @@ def test_plan_without_a_robot_names_what_to_give(tmp_path):
     assert result.exit_code == 2 and "no robot given" in result.output
 
 
+def test_plan_timeout_counts_the_loading_too(tmp_path, monkeypatch):
+    # --timeout bounds the command: what loading the strategy, robot and scene took is not
+    # given to the planner again
+    import time
+
+    from stratgraph_cli.pipeline import Task
+    from stratgraph_cli.pipeline.jobs import plan as jobs
+
+    given = []
+    create, plan_task = Task.create.__func__, jobs.plan_task
+
+    def slow_create(cls, *args, **kwargs):
+        time.sleep(1.0)
+        return create(cls, *args, **kwargs)
+
+    def recording(task, timeout, **kwargs):
+        given.append(timeout)
+        return plan_task(task, timeout=timeout, **kwargs)
+
+    monkeypatch.setattr(Task, "create", classmethod(slow_create))
+    monkeypatch.setattr(jobs, "plan_task", recording)
+    result = run("plan", POUR_IN, "-n", "PourIn", "--scene", PANDA_POUR, "--timeout", "1.2", "-o", tmp_path / "t.json")
+    assert result.exit_code == 1 and "within the timeout" in result.output, result.output
+    assert len(given) == 1 and 0 < given[0] <= 0.2
+
+
 def test_plan_and_linearise_count_the_same_pieces():
     listed = run("linearise", POUR_IN, "-n", "PourIn")
     assert listed.exit_code == 0 and listed.output.startswith("PourIn: 5 piece(s)")
