@@ -21,7 +21,13 @@ from stratgraph_cli.planning.evaluation import (DirectionConeEvaluator, JointEva
                                                 RotationCubeEvaluator)
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
 from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.world.collision import pair_indices
 from stratgraph_cli.world.obstacles import shape_ball
+
+
+def _length(v: np.ndarray) -> float:
+    """The Euclidean length of a 3-vector, as ``np.linalg.norm`` computes it (√(v·v)), without its overhead."""
+    return math.sqrt(float(v.dot(v)))
 
 
 def joint_columns(space: PlanningSpace) -> dict[int, tuple[int, float]]:
@@ -64,7 +70,7 @@ def chain_lengths(model: pin.Model, extent: np.ndarray) -> np.ndarray:
     chain = np.zeros(model.njoints)
     for j in range(1, model.njoints):
         parent = model.parents[j]
-        chain[j] = chain[parent] + float(np.linalg.norm(model.jointPlacements[j].translation)) + extent[parent]
+        chain[j] = chain[parent] + _length(model.jointPlacements[j].translation) + extent[parent]
     return chain
 
 
@@ -82,11 +88,14 @@ def joint_levers(space: PlanningSpace) -> np.ndarray:
     extent = extents(space)
     chain = chain_lengths(model, extent)
     reach = np.zeros(model.njoints)
-    carried = [(int(f.parentJoint), float(np.linalg.norm(f.placement.translation))) for f in model.frames]
+    farthest: dict[int, float] = {}  # per joint, the farthest (m) a frame or geometry it carries reaches
+    carried = [(int(f.parentJoint), _length(f.placement.translation)) for f in model.frames]
     for obj in space.world.geometry.geometryObjects:
         centre, radius = geometry_ball(obj)
-        carried.append((int(obj.parentJoint), float(np.linalg.norm(centre)) + radius))
+        carried.append((int(obj.parentJoint), _length(centre) + radius))
     for joint, far in carried:
+        farthest[joint] = max(far, farthest.get(joint, far))
+    for joint, far in farthest.items():  # the chain length grows with far: its farthest decides
         for j in model.supports[joint]:
             if j > 0:
                 reach[j] = max(reach[j], chain[joint] - chain[j] + extent[joint] + far)
@@ -108,11 +117,12 @@ class BodyLevers:
         self.chain = chain_lengths(self.model, self.extent)
         self.columns = {j: (c, scale, _prismatic(self.model, j)) for j, (c, scale) in joint_columns(space).items()}
         self.dof = len(space.active_q)
+        self._supports = [list(s) for s in self.model.supports]  # read once: pinocchio copies it per access
 
     def __call__(self, joint: int, far: float) -> np.ndarray:
         out = np.zeros(self.dof)
         chain, columns = self.chain, self.columns
-        for j in self.model.supports[joint]:
+        for j in self._supports[joint]:
             if j in columns:
                 c, scale, prismatic = columns[j]
                 out[c] += scale * (1.0 if prismatic else chain[joint] - chain[j] + self.extent[joint] + far)
@@ -129,13 +139,12 @@ def pair_levers(space: PlanningSpace, geometry: pin.GeometryModel) -> np.ndarray
     own = []  # per geometry: each column's lever for it (0: the column does not move it)
     for obj in geometry.geometryObjects:
         centre, radius = geometry_ball(obj)
-        own.append(body_levers(int(obj.parentJoint), float(np.linalg.norm(centre)) + radius))
+        own.append(body_levers(int(obj.parentJoint), _length(centre) + radius))
     pairs = geometry.collisionPairs
     if not len(pairs):
         return np.zeros((0, len(space.active_q)))
     own_rows = np.array(own).reshape(len(own), len(space.active_q))
-    first = own_rows[np.array([cp.first for cp in pairs], dtype=int)]
-    second = own_rows[np.array([cp.second for cp in pairs], dtype=int)]
+    first, second = (own_rows[k] for k in pair_indices(geometry))
     return np.where(second > 0.0, 0.0, first) + np.where(first > 0.0, 0.0, second)
 
 

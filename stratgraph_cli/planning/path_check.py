@@ -32,6 +32,7 @@ import pinocchio as pin
 
 from stratgraph_cli.planning.levers import ChangeBound, geometry_ball, joint_levers, pair_levers
 from stratgraph_cli.planning.space import PlanningSpace
+from stratgraph_cli.world.collision import pair_indices
 
 #: Largest motion (m) of any robot or held-object point between two checks.
 MOTION_STEP = 0.002
@@ -59,9 +60,7 @@ class BoundingBalls:
         self._slot = np.array([slot[int(o.parentJoint)] for o in objects], dtype=int)
         self._centres = np.array([centre for centre, _ in balls], dtype=float).reshape(-1, 3)
         self._radii = np.array([radius for _, radius in balls])
-        pairs = world.geometry.collisionPairs
-        self._first = np.array([cp.first for cp in pairs], dtype=int)
-        self._second = np.array([cp.second for cp in pairs], dtype=int)
+        self._first, self._second = pair_indices(world.geometry)
 
     def lower_bounds(self, data: pin.Data, pairs: np.ndarray) -> np.ndarray:
         """Lower bounds (m) of the distances of ``pairs`` at the joint placements of ``data``."""

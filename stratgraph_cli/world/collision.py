@@ -74,6 +74,17 @@ def _apply_capsules(model: pin.Model, geom: pin.GeometryModel, links: tuple[str,
             raise RobotError(f"{where}: collision.capsules: link {link!r} has no cylinder collision geometry")
 
 
+def pair_indices(geometry: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray]:
+    """(first, second) geometry index of each collision pair, in the order of
+    ``geometry.collisionPairs`` (read off its pair mapping, without a Python loop over the pairs)."""
+    mapping = np.asarray(geometry.collisionPairMapping)
+    rows, cols = np.nonzero(np.triu(mapping >= 0, 1))
+    first, second = np.empty(len(rows), dtype=int), np.empty(len(rows), dtype=int)
+    order = mapping[rows, cols]
+    first[order], second[order] = rows, cols
+    return first, second
+
+
 def _remove_pairs(geom: pin.GeometryModel, drop) -> None:
     pairs = [(cp.first, cp.second) for cp in geom.collisionPairs]  # copy: the C++ vector changes below
     for first, second in pairs:
@@ -198,13 +209,16 @@ class CollisionWorld:
         returned world in a planner's inner loop.
         """
         model = self.model
-        moving = {j for j in range(1, model.njoints)
-                  if model.joints[j].nq > 0 and model.joints[j].idx_q in set(int(i) for i in q_indices)}
+        wanted = {int(i) for i in q_indices}
+        moving = {j for j in range(1, model.njoints) if model.joints[j].nq > 0 and model.joints[j].idx_q in wanted}
         moving |= {a for a, b in zip(model.mimicking_joints, model.mimicked_joints) if b in moving}
         support = [frozenset(model.supports[j]) & moving for j in range(model.njoints)]
         geometry = self.geometry.copy()
         joints = [obj.parentJoint for obj in geometry.geometryObjects]
-        _remove_pairs(geometry, lambda a, b: support[joints[a]] == support[joints[b]])
+        ids: dict[frozenset, int] = {}  # geometries on joints with one moving support move rigidly together
+        rigid = np.array([ids.setdefault(support[j], len(ids)) for j in joints], dtype=int)
+        checked = (np.asarray(geometry.collisionPairMapping) >= 0) & (rigid[:, None] != rigid[None, :])
+        geometry.setCollisionPairs(checked, True)  # symmetric: its upper triangle
         movers = tuple(i for i in self.movers if support[joints[i]])  # an obstacle's support is empty
         return CollisionWorld(model, geometry, list(self.names), self.obstacles, movers)
 

@@ -7,7 +7,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from stratgraph_cli.world.collision import link_of_geometry
+from stratgraph_cli.world.collision import link_of_geometry, pair_indices
 
 
 def _pairwise(world, q):
@@ -102,6 +102,19 @@ def test_moving_world_drops_only_rigid_pairs(panda, panda_scene):
         q = base.copy()
         q[arm] = rng.uniform(panda.lower[arm], panda.upper[arm])
         assert moving.in_collision(q) == world.in_collision(q)  # the start is collision-free
+
+
+def test_pair_indices_are_the_collision_pairs_in_their_order(panda, panda_scene):
+    world = panda_scene.collision_world()
+    for geometry in (world.geometry, world.moving(panda.manipulator("H1").q_indices[3:]).geometry):
+        first, second = pair_indices(geometry)
+        assert list(zip(first.tolist(), second.tolist())) == [(cp.first, cp.second) for cp in geometry.collisionPairs]
+    scrambled = pin.GeometryModel()
+    for obj in world.geometry.geometryObjects[:4]:
+        scrambled.addGeometryObject(obj)
+    for a, b in ((2, 3), (0, 1), (1, 3)):  # not in the mapping's row order
+        scrambled.addCollisionPair(pin.CollisionPair(a, b))
+    assert [p.tolist() for p in pair_indices(scrambled)] == [[2, 0, 1], [3, 1, 3]]
 
 
 @pytest.mark.parametrize("scene_name", ["baxter_pour.yaml", "force_grasp.yaml", "d3_table.yaml"])
