@@ -73,7 +73,6 @@ class PlanningSpace:
         self.kin = Kinematics(robot.model, self.active_q, self.active_v, self.start_full)
         self.world = scene.collision_world()
         self._column = {int(q): c for c, q in enumerate(self.active_q)}
-        self.collision_checks = 0
 
     # ---- which manipulators move ----------------------------------------------------
     def _holder(self, subject: str) -> str | None:
@@ -280,7 +279,6 @@ class PlanningSpace:
 
     def in_collision(self, q: np.ndarray) -> bool:
         """True if the active joint vector ``q`` collides (robot, scene, held objects)."""
-        self.collision_checks += 1
         return self.world.in_collision(self.kin.full(q))
 
     def motion_time(self, a: np.ndarray, b: np.ndarray) -> float:
