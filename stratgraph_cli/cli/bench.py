@@ -169,6 +169,20 @@ def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
         require_ompl()
 
 
+#: The types of the options a results file records for its sitting, which --resume reads back.
+RECORDED = {"runs": (int, type(None)), "timeout": (int, float, type(None)), "seed": (int,),
+            "peers": (list, type(None)), "ompl_range": (int, float, type(None)), "selectors": (list,)}
+
+
+def _valid_recorded(key: str, value) -> bool:
+    """Whether a recorded option of :data:`RECORDED` has its type (a seed ≥ 0, lists of names)."""
+    if isinstance(value, bool) or not isinstance(value, RECORDED[key]):
+        return False
+    if key == "seed":
+        return value >= 0
+    return not isinstance(value, list) or all(isinstance(v, str) for v in value)
+
+
 def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
     """The options of the sitting recorded in ``resume``, where the command line gives none."""
     from stratgraph_cli.pipeline.jobs.bench import read_results
@@ -176,13 +190,8 @@ def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
     stored = read_results(resume).settings
     if "selectors" not in stored:
         raise InputError(f"--resume {resume}: the file records no sitting; name the experiments")
-    expected = {"runs": (int, type(None)), "timeout": (int, float, type(None)), "seed": (int,),
-                "peers": (list, type(None)), "ompl_range": (int, float, type(None)), "selectors": (list,)}
-    for key, types in expected.items():
-        value = stored.get(key)
-        if key in stored and (isinstance(value, bool) or not isinstance(value, types)
-                              or (key == "seed" and value < 0)
-                              or (key in ("peers", "selectors") and not all(isinstance(v, str) for v in value))):
+    for key, value in stored.items():
+        if key in RECORDED and not _valid_recorded(key, value):
             raise InputError(f"--resume {resume}: the recorded sitting's `{key}` is not valid ({value!r})")
     return (runs if runs is not None else stored.get("runs"), timeout if timeout is not None else stored.get("timeout"),
             seed if seed != 0 else stored.get("seed", 0), peer or list(stored.get("peers") or []),
