@@ -75,8 +75,9 @@ def _apply_capsules(model: pin.Model, geom: pin.GeometryModel, links: tuple[str,
 
 
 def pair_indices(geometry: pin.GeometryModel) -> tuple[np.ndarray, np.ndarray]:
-    """(first, second) geometry index of each collision pair, in the order of
-    ``geometry.collisionPairs`` (read off its pair mapping, without a Python loop over the pairs)."""
+    """(lower, higher) geometry index of each collision pair, in the order of
+    ``geometry.collisionPairs`` (read off its symmetric pair mapping, without a Python loop
+    over the pairs; a pair added as (3, 2) reads (2, 3))."""
     mapping = np.asarray(geometry.collisionPairMapping)
     rows, cols = np.nonzero(np.triu(mapping >= 0, 1))
     first, second = np.empty(len(rows), dtype=int), np.empty(len(rows), dtype=int)

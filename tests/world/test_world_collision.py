@@ -112,7 +112,7 @@ def test_pair_indices_are_the_collision_pairs_in_their_order(panda, panda_scene)
     scrambled = pin.GeometryModel()
     for obj in world.geometry.geometryObjects[:4]:
         scrambled.addGeometryObject(obj)
-    for a, b in ((2, 3), (0, 1), (1, 3)):  # not in the mapping's row order
+    for a, b in ((2, 3), (0, 1), (3, 1)):  # not in the mapping's row order, the last one reversed
         scrambled.addCollisionPair(pin.CollisionPair(a, b))
     assert [p.tolist() for p in pair_indices(scrambled)] == [[2, 0, 1], [3, 1, 3]]
 
