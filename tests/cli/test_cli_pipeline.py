@@ -60,7 +60,7 @@ def test_plan_timeout_counts_the_loading_too(tmp_path, monkeypatch):
     monkeypatch.setattr(Task, "create", classmethod(slow_create))
     monkeypatch.setattr(jobs, "plan_task", recording)
     result = run("plan", POUR_IN, "-n", "PourIn", "--scene", PANDA_POUR, "--timeout", "1.2", "-o", tmp_path / "t.json")
-    assert result.exit_code == 1 and "within the timeout" in result.output, result.output
+    assert result.exit_code == 1 and "no trajectory for PourIn" in result.output, result.output
     assert len(given) == 1 and 0 < given[0] <= 0.2
 
 
