@@ -89,8 +89,9 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
             budget *= 2
             search = None
             continue
-        if found is None:
-            raise search_failed(piece, search, q, t, rejected, last_fault, last_refutation, restarts, left)
+        if found is None:  # the deadline, or else the iteration budget, ended the search
+            spent = None if wallclock.monotonic() >= deadline else left
+            raise search_failed(piece, search, q, t, rejected, last_fault, last_refutation, restarts, spent)
         times, configs, assignment = found
         ends = {a.index: (a.source, a.target) for a in piece.arcs}
         tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits,

@@ -106,11 +106,12 @@ def refused(rejected: int, fault: str | None, refutation: str | None) -> str:
 
 
 def search_failed(piece: TDCSP, search: TDCSPRRT, q: np.ndarray, t: float, rejected: int, last_fault: str | None,
-                   last_refutation: str | None, restarts: int, left: int | None,
+                   last_refutation: str | None, restarts: int, budget: int | None,
                    world=None) -> SearchFailed:
-    """The failure of a piece whose search found nothing. Without ``world`` (the
-    collision world it searched in) what collided is not named, and the failure's
-    ``named`` builds it again, named in the world the piece searched in."""
+    """The failure of a piece whose search found nothing: ``budget`` is the iterations it
+    was allowed when they, not the deadline, ended it (None: the deadline did). Without
+    ``world`` (the collision world it searched in) what collided is not named, and the
+    failure's ``named`` builds it again, named in the world the piece searched in."""
     why = _reason(search, world) if search.trees[0].nodes else _root_reason(search, q, t)
     if rejected:
         why = f"{refused(rejected, last_fault, last_refutation)}; {why}"
@@ -118,12 +119,12 @@ def search_failed(piece: TDCSP, search: TDCSPRRT, q: np.ndarray, t: float, rejec
         why = f"{why} (the last of {restarts + 1} searches, each begun afresh after twice the iterations)"
     kind = _kind(search, rejected, why)
     # a start the piece refuses is refused at once, not for want of time
-    within = "" if not search.trees[0].nodes else f" within the {'iteration budget' if left is not None else 'timeout'}"
+    within = "" if not search.trees[0].nodes else f" within the {'iteration budget' if budget is not None else 'timeout'}"
     searched_in = search.space.world  # the piece's scene: later pieces may hold other objects
     named = None if world is not None else (
-        lambda: search_failed(piece, search, q, t, rejected, last_fault, last_refutation, restarts, left, searched_in))
+        lambda: search_failed(piece, search, q, t, rejected, last_fault, last_refutation, restarts, budget, searched_in))
     return SearchFailed(f"no trajectory for {piece.strategy} ({piece.start} -> {piece.target}){within}: {why}",
-                        why, "iteration-budget" if left is not None and kind != "no-start-projection" else kind, named)
+                        why, "iteration-budget" if budget is not None and kind != "no-start-projection" else kind, named)
 
 
 def _root_reason(search: TDCSPRRT, q: np.ndarray, t: float) -> str:

@@ -80,3 +80,23 @@ def test_when_the_deadline_passes_the_furthest_piece_reached_is_blamed(pour_in, 
         plan(tdcsp, robot, scene, seed=0, timeout=3, pieces=pieces, options=Options(backtrack_iterations=0), gate=refutation)
     furthest = max(([p.strategy for p in pieces].index(name) for name, _ in calls))
     assert pieces[furthest].strategy in str(failure.value)
+
+
+def test_a_piece_the_deadline_ends_says_so_though_it_had_an_iteration_budget(pour_in):
+    # a piece after the first searches within an iteration budget; when the deadline
+    # ends it first, the failure is the timeout's, not the budget's
+    import time
+
+    from stratgraph_cli.planning.planner import _plan_piece
+    from stratgraph_cli.planning.protocol import failure_kind
+    from stratgraph_cli.planning.space import PlanningSpace
+
+    tdcsp, pieces, robot, scene = pour_in
+    space = PlanningSpace(tdcsp, robot, scene)
+    for deadline, said, kind in ((time.monotonic(), "within the timeout", None),
+                                 (time.monotonic() + 60, "within the iteration budget", "iteration-budget")):
+        with pytest.raises(PlanningFailed) as failure:
+            _plan_piece(pieces[0], space, space.start.copy(), 0.0, np.random.default_rng(0), deadline, Options(), False,
+                        None, None, max_iterations=1)
+        assert said in str(failure.value), str(failure.value)
+        assert (failure_kind(failure.value) == "iteration-budget") == (kind is not None)
