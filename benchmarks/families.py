@@ -34,7 +34,8 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from stratgraph_cli.bench.families import FAMILIES
-from stratgraph_cli.bench.generate import generate_problem, load_problem
+from stratgraph_cli.bench.generate import generate_problem
+from stratgraph_cli.bench.generated import load_problem
 from stratgraph_cli.files import write_atomic
 
 OURS = "tdcsp-rrt"

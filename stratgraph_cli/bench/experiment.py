@@ -196,10 +196,10 @@ def available_experiments(folder: Path | None = None) -> dict[str, Path]:
 
 def load_experiments(path: Path) -> list[Experiment]:
     """The experiment of a file, or the problems of an experiment of kind ``generated``
-    (:func:`stratgraph_cli.bench.generate.generated_experiments`)."""
+    (:func:`stratgraph_cli.bench.generated.generated_experiments`)."""
     data = read_yaml(path)
     if isinstance(data, dict) and data.get("kind") == "generated":
-        from stratgraph_cli.bench.generate import generated_experiments
+        from stratgraph_cli.bench.generated import generated_experiments
 
         return [load_experiment(p) for p in generated_experiments(Path(path), data)]
     return [load_experiment(path)]
@@ -226,7 +226,7 @@ def generate_experiments(family: str, count: int, seed: int, folder: Path) -> li
     --generate``): family ``family`` (or every family in turn, :data:`ALL_FAMILIES`),
     problem k from seed ``seed + k``, generated once into ``folder`` (kept: the same seed
     loads the same problem again)."""
-    from stratgraph_cli.bench.generate import generated_experiments
+    from stratgraph_cli.bench.generated import generated_experiments
 
     check_generate(family, count, seed)
     data = {"name": folder.name, "kind": "generated", "family": "all" if family in ALL_FAMILIES else family,

@@ -8,7 +8,8 @@ import pytest
 import yaml
 
 from stratgraph_cli.bench.families import FAMILIES
-from stratgraph_cli.bench.generate import generate, generate_problem, load_problem
+from stratgraph_cli.bench.generate import generate, generate_problem
+from stratgraph_cli.bench.generated import load_problem
 from stratgraph_cli.errors import InputError
 
 from bench_data import run
