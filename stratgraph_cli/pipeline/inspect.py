@@ -44,7 +44,7 @@ def load_scene_for(path: "str | os.PathLike", robot: "str | os.PathLike | None" 
 
 def scene_problems(scene: "Scene") -> list[str]:
     """The scene's start configuration outside the joint limits or in collision (empty if fine)."""
-    from stratgraph_cli.world.scene import check_scene
+    from stratgraph_cli.world.check import check_scene
 
     return check_scene(scene)
 

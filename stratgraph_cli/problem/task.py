@@ -113,7 +113,7 @@ class Task:
     def check_start(self) -> None:
         """InputError naming the first problem of the scene's start configuration (outside
         the joint limits or in collision), so a plan is refused before any search."""
-        from stratgraph_cli.world.scene import check_scene
+        from stratgraph_cli.world.check import check_scene
 
         problems = check_scene(self.scene)
         if problems:

@@ -1,8 +1,14 @@
-"""Validation of a loaded robot beyond what loading enforces (``stratgraph robot check``)."""
+"""Validation of a loaded robot or scene beyond what loading enforces (``stratgraph robot
+check``, ``stratgraph scene check``, the start checks of ``plan``)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from stratgraph_cli.world.model import Robot
+
+if TYPE_CHECKING:
+    from stratgraph_cli.world.scene import Scene
 
 
 def check_robot(robot: Robot) -> list[str]:
@@ -37,4 +43,12 @@ def check_robot(robot: Robot) -> list[str]:
     scene = robot.description.default_scene
     if scene is not None and not scene.is_file():
         problems.append(f"default_scene {scene.name} not found in {scene.parent}")
+    return problems
+
+
+def check_scene(scene: Scene) -> list[str]:
+    """Problems of a loaded scene: start outside limits or in collision (empty if fine)."""
+    problems = [f"start: {v}" for v in scene.robot.limit_violations(scene.start)]
+    for a, b in scene.collisions(scene.start):
+        problems.append(f"start configuration in collision: {a} – {b}")
     return problems

@@ -393,11 +393,3 @@ def default_scene(robot: Robot) -> Path:
     if not scene.is_file():
         raise SceneError(f"{robot.path}: default_scene {scene.name} not found in {resources.scenes_dir()}")
     return scene
-
-
-def check_scene(scene: Scene) -> list[str]:
-    """Problems of a loaded scene: start outside limits or in collision (empty if fine)."""
-    problems = [f"start: {v}" for v in scene.robot.limit_violations(scene.start)]
-    for a, b in scene.collisions(scene.start):
-        problems.append(f"start configuration in collision: {a} – {b}")
-    return problems

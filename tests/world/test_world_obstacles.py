@@ -10,7 +10,8 @@ import pytest
 from stratgraph_cli.world import collision
 from stratgraph_cli.world.obstacles import ObstacleTree
 from stratgraph_cli.world.phases import held_scene
-from stratgraph_cli.world.scene import check_scene, load_scene
+from stratgraph_cli.world.check import check_scene
+from stratgraph_cli.world.scene import load_scene
 
 HEADER = """robot: panda
 objects:

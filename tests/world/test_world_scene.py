@@ -10,7 +10,8 @@ import pinocchio as pin
 import pytest
 
 from stratgraph_cli.errors import SceneError
-from stratgraph_cli.world.scene import check_scene, default_scene, load_scene
+from stratgraph_cli.world.check import check_scene
+from stratgraph_cli.world.scene import default_scene, load_scene
 from stratgraph_cli.world import load_robot
 
 SCENE = """

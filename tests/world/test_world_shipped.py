@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from stratgraph_cli import resources
-from stratgraph_cli.world.scene import check_scene, default_scene, load_scene
+from stratgraph_cli.world.check import check_scene
+from stratgraph_cli.world.scene import default_scene, load_scene
 from stratgraph_cli.world import load_robot
 from stratgraph_cli.world.check import check_robot
 
