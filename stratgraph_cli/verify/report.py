@@ -74,7 +74,7 @@ class Report:
     robot: str | None
     scene: str | None
     resolution: float
-    samples: int
+    samples: int  # points checked: the time grid and (with a robot) the motion steps
     start: float
     end: float
     consistent: bool = False
@@ -185,8 +185,9 @@ def render(report: Report, console) -> None:
     verdict = {"consistent": "[green]consistent[/green]", "inconsistent": "[red]NOT consistent[/red]",
                "unverified": "[yellow]unverified[/yellow] (some constraints could not be evaluated)"}[report.verdict]
     where = f" on {report.robot}" if report.robot else ""
-    console.print(f"{report.source}: {report.strategy}{where} ({report.mode}, {report.samples} samples "
-                  f"at {report.resolution * 1000:g} ms, {report.start:.3f}–{report.end:.3f} s): {verdict}")
+    steps = " and the motion steps" if report.robot else ""
+    console.print(f"{report.source}: {report.strategy}{where} ({report.mode}, {report.start:.3f}–{report.end:.3f} s, "
+                  f"{report.samples} points checked: a {report.resolution * 1000:g} ms grid{steps}): {verdict}")
     if report.node_times:
         table = Table(title="node times", show_header=True)
         table.add_column("node")
