@@ -31,9 +31,10 @@ def refutation(tdcsp: TDCSP, robot, scene, times: np.ndarray, positions: np.ndar
     trajectory = Trajectory(robot.name, tdcsp.strategy, tuple(robot.joint_names), np.asarray(times),
                             np.asarray(positions), dict(node_times), PlannerInfo("gate"), [],
                             str(scene.path), list(pick_ups))
-    # a piece starts where the previous one ended; the planner cannot plan what the
-    # verifier cannot evaluate (forces), so only an inconsistent path is refuted here
-    report = verify_trajectory(trajectory, tdcsp, robot, scene, start=np.asarray(positions)[0])
+    # a piece starts where and when the previous one ended (its times, and the windows,
+    # are on the strategy's clock); the planner cannot plan what the verifier cannot
+    # evaluate (forces), so only an inconsistent path is refuted here
+    report = verify_trajectory(trajectory, tdcsp, robot, scene, start=np.asarray(positions)[0], origin=0.0)
     return None if report.verdict != "inconsistent" else report.first_issue()
 
 

@@ -160,15 +160,18 @@ class SearchResult:
 
 
 class AssignmentSearch:
-    """Search node times for ``tdcsp`` on the grid ``times`` (s, increasing; the first is
-    the strategy's time origin) given per arc index the samples where its constraints
-    hold (``masks``); ``preferred`` node times (s) are tried first."""
+    """Search node times for ``tdcsp`` on the grid ``times`` (s, increasing) given per arc
+    index the samples where its constraints hold (``masks``); ``preferred`` node times (s)
+    are tried first. Windows count from ``origin`` (s, on the grid's clock: when the
+    strategy began; default the first grid time, a piece planned later passes its own)."""
 
     def __init__(self, tdcsp: TDCSP, times: np.ndarray, masks: dict[int, np.ndarray],
-                 preferred: dict[str, float] | None = None, budget: int = DEFAULT_BUDGET) -> None:
+                 preferred: dict[str, float] | None = None, budget: int = DEFAULT_BUDGET,
+                 origin: float | None = None) -> None:
         self.tdcsp = tdcsp
         self.times = np.asarray(times, dtype=float)
-        self.rel = self.times - self.times[0]
+        self.origin = float(self.times[0]) if origin is None else float(origin)
+        self.rel = self.times - self.origin
         self.n = len(self.times)
         self.tables = [ArcTable.build(a, masks[a.index]) for a in tdcsp.arcs]
         self.variables = list(tdcsp.variables)
@@ -283,8 +286,7 @@ class AssignmentSearch:
     def _check_temporal(self, assignment: dict[str, float]) -> None:
         """The assignment meets every window and arc interval (checked by the temporal part)."""
         problem = TemporalProblem.from_tdcsp(self.tdcsp)
-        origin = float(self.times[0])
-        shifted = {v: t - origin for v, t in assignment.items()}
+        shifted = {v: t - self.origin for v, t in assignment.items()}
         bad = [problem.constraints[k].label for k in problem.violated(shifted, tolerance=1e-6)]
         if bad:
             raise AssertionError(f"assignment search produced times violating {bad}")

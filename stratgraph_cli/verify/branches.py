@@ -7,7 +7,8 @@ target's node constraints hold on arrival), then the part of the graph reachable
 leave the nominal path where the nominal path is at the branch's first time (every
 joint within :data:`~stratgraph_cli.verify.world_checks.START_TOLERANCE`), and the
 pick-ups it lists from before that time must be the nominal path's own (which the
-nominal verification checks); its own pick-ups are checked like a trajectory's.
+nominal verification checks); its own pick-ups are checked like a trajectory's. Its
+times are the nominal path's: node windows count from the nominal path's start.
 """
 
 from __future__ import annotations
@@ -93,8 +94,9 @@ def verify_branches(trajectory, graph: StrategyGraph, robot, scene, resolution: 
         as_trajectory = Trajectory(trajectory.robot, f"{graph.name}.branch", trajectory.joint_names, path.times,
                                    path.positions, claimed, trajectory.planner, [], trajectory.scene,
                                    list(branch.pick_ups))
+        # on the nominal path's clock: the strategy's windows count from its start, not the branch's
         report = verify_with(as_trajectory, branch_tdcsp(graph, branch.source, branch.target), robot, scene,
-                             resolution, label, start, len(inherited))
+                             resolution, label, start, len(inherited), origin=float(times[0]))
         if not times[0] - 1e-9 <= t0 <= times[-1] + 1e-9:
             report.issues.insert(0, Issue("start", f"branch at {t0:.3f} s", t0, t0,
                                           detail=f"the nominal path runs {times[0]:.3f}–{times[-1]:.3f} s"))

@@ -52,9 +52,11 @@ def _indices(grid: np.ndarray, times: dict[str, float]) -> dict[str, int]:
 
 
 def judge(report: Report, tdcsp: TDCSP, grid: np.ndarray, traces: list[ConstraintTrace],
-          claimed: dict[str, float] | None) -> dict[str, float] | None:
+          claimed: dict[str, float] | None, origin: float | None = None) -> dict[str, float] | None:
     """Search node times and fill ``report``: verdict, node times, constraint issues.
+    Windows count from ``origin`` (s on the grid's clock; default the first grid time).
     Returns the assignment found (TDCSP variable → s), or None."""
+    origin = float(grid[0]) if origin is None else float(origin)
     report.conditions = _conditions(tdcsp, grid, [t for t in traces if t.arc < 0])
     report.unchecked = [f"{constraint_text(t.constraint)} ({_source_line(t.constraint) or 'no source'}): {t.note}"
                         for t in traces if t.distance is None]
@@ -66,17 +68,17 @@ def judge(report: Report, tdcsp: TDCSP, grid: np.ndarray, traces: list[Constrain
         report.claimed = dict(claimed)
         if all(node_name(v) in claimed for v in tdcsp.variables):
             claimed_vars = {v: claimed[node_name(v)] for v in tdcsp.variables}
-    search = AssignmentSearch(tdcsp, grid, arc_masks(tdcsp, traces, len(grid)), claimed_vars)
+    search = AssignmentSearch(tdcsp, grid, arc_masks(tdcsp, traces, len(grid)), claimed_vars, origin=origin)
     result = search.witness() or search.solve()
     if claimed_vars is not None:
-        claimed_issues = _claimed_issues(tdcsp, grid, checked, claimed_vars)
+        claimed_issues = _claimed_issues(tdcsp, grid, checked, claimed_vars, origin)
         report.claimed_consistent = not claimed_issues
     if result.assignment is not None:
         report.node_times = {node_name(v): t for v, t in result.assignment.items() if not v.endswith(SPLIT_SUFFIX)}
         report.consistent = not report.issues and not report.unchecked
         return result.assignment
     unplaced, found = _explain(result.unplaced, grid, checked)
-    core = _temporal_core(tdcsp, float(grid[-1] - grid[0]))
+    core = _temporal_core(tdcsp, float(grid[0] - origin), float(grid[-1] - origin))
     if core:
         unplaced.detail = (f"node {unplaced.what}: no node times of a {grid[-1] - grid[0]:.3f} s path meet the "
                            f"strategy's temporal constraints alone ({'; '.join(core)}), whatever the motion")
@@ -153,17 +155,17 @@ def _cut_short(unplaced, grid: np.ndarray, checked: list[ConstraintTrace]) -> Is
     return None
 
 
-def _temporal_core(tdcsp: TDCSP, duration: float) -> list[str]:
-    """Labels of temporal constraints that no path of ``duration`` s can meet (the start
-    at 0, the target at ``duration``), by the temporal part's complete solver; empty when
-    some node times exist."""
+def _temporal_core(tdcsp: TDCSP, begin: float, end: float) -> list[str]:
+    """Labels of temporal constraints that no path from ``begin`` to ``end`` (s since the
+    strategy's origin) can meet (the start at ``begin``, the target at ``end``), by the
+    temporal part's complete solver; empty when some node times exist."""
     from stratgraph_cli.temporal.problem import Constraint, Disjunct
     from stratgraph_cli.temporal.solver import solve
 
     problem = TemporalProblem.from_tdcsp(tdcsp)
     pins = tuple(Constraint((Disjunct(None, problem.index[v], t, t),), label=label, kind="window")
-                 for v, t, label in ((tdcsp.start, 0.0, "the path's start"),
-                                     (tdcsp.target, duration, f"the path's end at {duration:.3f} s")))
+                 for v, t, label in ((tdcsp.start, begin, "the path's start" + (f" at {begin:.3f} s" if begin else "")),
+                                     (tdcsp.target, end, f"the path's end at {end:.3f} s")))
     pinned = TemporalProblem(problem.variables, problem.constraints + pins, problem.start, problem.target)
     # a strategy's few node times: the uncompiled sparse search decides them at once (the
     # compiled dense one would cost its one-off compilation on a fresh machine)
@@ -194,10 +196,10 @@ def _conditions(tdcsp: TDCSP, grid: np.ndarray, traces: list[ConstraintTrace]) -
 
 
 def _claimed_issues(tdcsp: TDCSP, grid: np.ndarray, checked: list[ConstraintTrace],
-                    claimed: dict[str, float]) -> list[Issue]:
-    """What breaks at the node times the input claims: temporal constraints, constraints."""
+                    claimed: dict[str, float], origin: float) -> list[Issue]:
+    """What breaks at the node times the input claims (s on the grid's clock, windows from
+    ``origin``): temporal constraints, constraints."""
     out = []
-    origin = float(grid[0])
     problem = TemporalProblem.from_tdcsp(tdcsp)
     shifted = {v: t - origin for v, t in claimed.items()}
     for k in problem.violated(shifted, tolerance=1e-6):

@@ -97,15 +97,18 @@ def _finish(report: Report, found: bool) -> None:
 
 
 def verify_trajectory(trajectory, tdcsp: TDCSP, robot, scene, resolution: float = DEFAULT_RESOLUTION,
-                      source: str = "<trajectory>", start: np.ndarray | None = None) -> Report:
+                      source: str = "<trajectory>", start: np.ndarray | None = None,
+                      origin: float | None = None) -> Report:
     """Verify a :class:`~stratgraph_cli.formats.trajectory.Trajectory` of ``robot`` in ``scene``
     against ``tdcsp`` at grid step ``resolution`` (s); the trajectory must begin at
-    ``start`` (full configuration; default the scene's start)."""
-    return verify_with(trajectory, tdcsp, robot, scene, resolution, source, start)
+    ``start`` (full configuration; default the scene's start). Node windows count from
+    ``origin`` (s on the trajectory's clock; default its first sample): a piece of a
+    strategy that begins later, on the strategy's clock, passes 0."""
+    return verify_with(trajectory, tdcsp, robot, scene, resolution, source, start, origin=origin)
 
 
 def verify_with(trajectory, tdcsp: TDCSP, robot, scene, resolution: float, source: str,
-                start: np.ndarray | None, inherited: int = 0) -> Report:
+                start: np.ndarray | None, inherited: int = 0, origin: float | None = None) -> Report:
     """:func:`verify_trajectory`; the first ``inherited`` pick-ups (in time order) were made
     before the trajectory begins and are checked by the caller (a branch's)."""
     check_resolution(resolution)
@@ -135,7 +138,7 @@ def verify_with(trajectory, tdcsp: TDCSP, robot, scene, resolution: float, sourc
     traces = _phased_traces(report, tdcsp, phases, grid, configs)
     report.issues += joint_limit_issues(robot, grid, configs, columns)
     report.issues += velocity_issues(robot, times, trajectory.positions, columns)
-    assignment = judge(report, tdcsp, grid, traces, claimed or None)
+    assignment = judge(report, tdcsp, grid, traces, claimed or None, origin)
     if assignment is not None:
         report.issues += pick_up_timing_issues(ordered[inherited:], tdcsp, frames, assignment, resolution)
     _finish(report, assignment is not None)

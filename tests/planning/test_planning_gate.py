@@ -124,3 +124,61 @@ def test_every_branch_of_the_force_grasp_verifies_on_its_own(force_grasp, tmp_pa
     for branch in loaded.branches:
         branch.pick_ups = []
     assert not any(report.consistent for _, report in verify_branches(loaded, graph, robot, scene))
+
+
+def test_a_branch_is_judged_on_the_nominal_clock_so_a_window_on_its_nodes_is_the_strategy_s(force_grasp):
+    import dataclasses
+
+    from stratgraph_cli.verify import verify_branches
+
+    graph, _, robot, scene, trajectory = force_grasp
+    [(branch, report)] = verify_branches(trajectory, graph, robot, scene)
+    left = float(branch.path.times[0])
+    assert left > 0.1  # the branch leaves after the strategy's start
+    # a window on the branch's target around its own time there, on the strategy's clock
+    at = report.node_times[branch.target]
+    windowed = dataclasses.replace(graph, nodes={**graph.nodes, branch.target: dataclasses.replace(
+        graph.nodes[branch.target], window=((at - 0.02, at + 0.02),))})
+    [(_, kept)] = verify_branches(trajectory, windowed, robot, scene)
+    assert kept.consistent, kept.to_dict()
+    # the same window counted from the branch's first time is missed
+    early = dataclasses.replace(graph, nodes={**graph.nodes, branch.target: dataclasses.replace(
+        graph.nodes[branch.target], window=((at - left - 0.02, at - left + 0.02),))})
+    [(_, missed)] = verify_branches(trajectory, early, robot, scene)
+    assert not missed.consistent
+
+
+#: A cut node with a window: the second piece starts where the first ended, at 1-6 s.
+WINDOWED = """
+strategy Windowed() {
+    start s
+    node m at [1 s, 6 s] {
+        H1.r in Sphere(r0 = 0 mm, r1 = 20 mm) at start(H1) * Pose(xyz = [0 mm, 150 mm, 0 mm], rpy = [0 deg, 0 deg, 0 deg])
+    }
+    target t {
+        H1.r in Sphere(r0 = 0 mm, r1 = 20 mm) at start(H1) * Pose(xyz = [0 mm, 150 mm, -100 mm], rpy = [0 deg, 0 deg, 0 deg])
+    }
+    s -> m [500 ms, 6 s]
+    m -> t [500 ms, 6 s]
+}
+"""
+
+
+def test_a_later_piece_is_judged_on_the_strategy_clock_so_a_window_at_its_start_holds():
+    from stratgraph_cli.lang.compiler import compile_text
+    from stratgraph_cli.verify import verify_trajectory
+
+    result = compile_text(WINDOWED, "windowed.sg")
+    graph = expand(result.strategies["Windowed"], result.available)
+    tdcsp, robot = lower(graph), load_robot("panda")
+    scene = load_scene(default_scene(robot), robot)
+    pieces = planning_pieces(graph)
+    assert len(pieces) == 2 and pieces[1].start == "m"
+    trajectory = plan(tdcsp, robot, scene, seed=0, timeout=30, pieces=pieces, gate=refutation)
+    assert 1.0 <= trajectory.node_times["m"] <= 6.0
+    assert verify_trajectory(trajectory, tdcsp, robot, scene).verdict == "consistent"
+    # the second piece alone, on the strategy's clock: its start m is in its window
+    later = trajectory.times >= trajectory.node_times["m"] - 1e-9
+    times, positions = trajectory.times[later], trajectory.positions[later]
+    nodes = {k: v for k, v in trajectory.node_times.items() if k in ("m", "t")}
+    assert refutation(pieces[1], robot, scene, times, positions, nodes) is None

@@ -127,3 +127,15 @@ def test_no_witness_without_a_claimed_time_for_every_node():
     assert AssignmentSearch(tdcsp, TIMES, masks, preferred={"a": 1.5, "b": 3.0}).witness() is None
     claimed = {"s": 0.0, "a": 1.5, "b": 3.0, "t": 4.0}
     assert AssignmentSearch(tdcsp, TIMES, masks, preferred=claimed).witness().assignment == claimed
+
+
+def test_windows_count_from_the_origin_a_later_piece_passes():
+    """A piece planned from 2 s on: its start's window [1.5 s, 3 s] holds on the strategy's
+    clock (origin 0), not when its first sample is taken for the origin."""
+    tdcsp = _diamond([(0.0, 4.0)] * 4)
+    tdcsp.windows = (TemporalWindow("s", ((1.5, 3.0),)),)
+    masks = {k: np.ones(N, dtype=bool) for k in range(4)}
+    later = 2.0 + TIMES
+    assert AssignmentSearch(tdcsp, later, masks, origin=0.0).solve().assignment["s"] == 2.0
+    assert AssignmentSearch(tdcsp, later, masks).solve().assignment is None
+    assert AssignmentSearch(tdcsp, later - 2.0, masks).solve().assignment is None
