@@ -136,10 +136,11 @@ def simulate(
     """
     from stratgraph_cli.cli.progress import set_verbosity, say
     from stratgraph_cli.pipeline import Strategy, Task, quantity
-    from stratgraph_cli.pipeline.jobs.simulate import TrialJob, check_executable, make_executor, parse_perturbation, \
-        run_trials, summarise
+    from stratgraph_cli.pipeline.jobs.simulate import TrialJob, check_executable, check_simulator, make_executor, \
+        parse_perturbation, run_trials, summarise
 
     set_verbosity(quiet, verbose)
+    check_simulator()
     if trials < 1:
         raise InputError(f"--trials: expected at least 1, got {trials}")
     if not timeout > 0:

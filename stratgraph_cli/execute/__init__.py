@@ -15,10 +15,10 @@ from stratgraph_cli.execute.mjcf import ObjectOverride
 from stratgraph_cli.execute.perturb import Perturbation, draw, parse_perturbation
 from stratgraph_cli.execute.record import write_recording
 from stratgraph_cli.execute.run import Event, Execution, execute
-from stratgraph_cli.execute.trials import (Summary, TrialJob, TrialResult, check_executable, run_trial, run_trials,
-                                           summarise)
+from stratgraph_cli.execute.trials import (Summary, TrialJob, TrialResult, check_executable, check_simulator, run_trial,
+                                           run_trials, summarise)
 
 # The commands (stratgraph_cli.cli) import execution through this package only.
 __all__ = ["ANGLE", "MARGIN", "Event", "Execution", "ObjectOverride", "Perturbation", "Summary", "TrialJob",
-           "TrialResult", "check_executable", "draw", "execute", "inset", "parse_perturbation", "run_trial",
-           "run_trials", "summarise", "touchable", "write_recording"]
+           "TrialResult", "check_executable", "check_simulator", "draw", "execute", "inset", "parse_perturbation",
+           "run_trial", "run_trials", "summarise", "touchable", "write_recording"]

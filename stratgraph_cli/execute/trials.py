@@ -165,6 +165,16 @@ def _reason_kind(reason: str) -> str:
     return head
 
 
+def check_simulator() -> None:
+    """InputError when MuJoCo (the ``sim`` extra) is missing, before anything is planned."""
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        from stratgraph_cli.errors import InputError
+
+        raise InputError("stratgraph simulate needs MuJoCo: pip install 'stratgraph[sim]'") from None
+
+
 def check_executable(task) -> None:
     """InputError when the task's conditions cannot be sensed (e.g. a force condition on a
     robot without that wrench sensor), before anything is planned or simulated."""

@@ -34,6 +34,16 @@ def test_a_bad_perturbation_is_one_line_and_exit_2(spec, says):
     assert says in result.output and "Traceback" not in result.output
 
 
+def test_without_the_sim_extra_simulate_says_so_before_planning(monkeypatch, tmp_path):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # as if MuJoCo were not installed
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["simulate", FORCE_GRASP, "-r", "ur5-barrett"])
+    assert result.exit_code == 2 and "needs MuJoCo: pip install 'stratgraph[sim]'" in result.output
+    assert "planning" not in result.output and not list(tmp_path.iterdir())  # nothing was planned
+
+
 def test_perturbations_read_as_si_units():
     p = parse_perturbation("object=box,range=2cm,axes=xyz,yaw=90deg,mass=20%,friction=0.5")
     assert (p.object, p.range, p.axes, p.mass, p.friction) == ("box", 0.02, "xyz", 0.2, 0.5)
