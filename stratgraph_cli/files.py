@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -18,16 +19,33 @@ def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
     """Write ``data`` to ``path`` via a temporary file in the same folder and a rename.
 
     Either the old content or the complete new content is on disk, never a part.
+    A symlink is followed: its final target is replaced, the link stays. A path that
+    is a device, FIFO or socket is written directly (never replaced by a file).
     Missing parent folders are created. A path that cannot be written raises
     :class:`CannotWrite` ("PATH: cannot write: cause").
     """
     target = Path(path)
     payload = data.encode("utf-8") if isinstance(data, str) else data
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        _write_via_temporary(target, payload)
+        final = Path(os.path.realpath(target))
+        try:
+            mode = final.stat().st_mode
+        except FileNotFoundError:
+            mode = None
+        if mode is not None and not stat.S_ISREG(mode) and not stat.S_ISDIR(mode):
+            _write_directly(final, payload)
+            return
+        final.parent.mkdir(parents=True, exist_ok=True)
+        _write_via_temporary(final, payload)
     except OSError as exc:
         raise CannotWrite(f"{target}: cannot write: {exc.strerror or exc}") from None
+
+
+def _write_directly(target: Path, payload: bytes) -> None:
+    """Write ``payload`` into a device, FIFO or socket in place (no rename)."""
+    with open(target, "wb") as handle:
+        handle.write(payload)
+        handle.flush()
 
 
 def _write_via_temporary(target: Path, payload: bytes) -> None:

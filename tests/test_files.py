@@ -155,3 +155,69 @@ def test_read_yaml_raises_the_error_type_it_is_given(tmp_path):
     path.write_text(billion_laughs())
     with pytest.raises(SceneError, match="limit on aliases"):
         read_yaml(path, SceneError)
+
+
+# ---- symlinks, FIFOs and devices: followed or written in place, never replaced -----
+import threading  # noqa: E402
+
+
+def test_a_symlink_is_followed_the_link_stays_and_its_target_gets_the_content(tmp_path):
+    real = tmp_path / "real.sg"
+    real.write_text("old")
+    real.chmod(0o640)
+    link = tmp_path / "link.sg"
+    link.symlink_to("real.sg")
+    write_atomic(link, "new")
+    assert link.is_symlink() and os.readlink(link) == "real.sg"
+    assert real.read_text() == "new" and stat.S_IMODE(real.stat().st_mode) == 0o640
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.sg", "real.sg"]
+
+
+def test_a_symlink_chain_into_another_folder_writes_the_last_target_there(tmp_path):
+    (tmp_path / "data").mkdir()
+    (tmp_path / "links").mkdir()
+    real = tmp_path / "data" / "out.json"
+    real.write_text("old")
+    middle = tmp_path / "links" / "middle.json"
+    middle.symlink_to(real)
+    first = tmp_path / "first.json"
+    first.symlink_to(middle)
+    write_atomic(first, "new")
+    assert first.is_symlink() and middle.is_symlink() and real.read_text() == "new"
+    assert [p.name for p in (tmp_path / "data").iterdir()] == ["out.json"]  # the temporary file was beside it
+
+
+def test_a_dangling_symlink_creates_its_target(tmp_path):
+    link = tmp_path / "link.txt"
+    link.symlink_to(tmp_path / "sub" / "made.txt")
+    write_atomic(link, "data")
+    assert link.is_symlink() and (tmp_path / "sub" / "made.txt").read_text() == "data"
+
+
+def test_a_symlink_loop_is_a_one_line_input_error(tmp_path):
+    (tmp_path / "a").symlink_to(tmp_path / "b")
+    (tmp_path / "b").symlink_to(tmp_path / "a")
+    with pytest.raises(InputError, match="cannot write: ") as caught:
+        write_atomic(tmp_path / "a", "data")
+    assert "\n" not in str(caught.value)
+
+
+def test_a_fifo_is_written_into_and_stays_a_fifo(tmp_path):
+    fifo = tmp_path / "out.json"
+    os.mkfifo(fifo)
+    received: list[bytes] = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_bytes()), daemon=True)
+    reader.start()
+    write_atomic(fifo, "through the pipe\n")
+    reader.join(timeout=10)
+    assert received == [b"through the pipe\n"]
+    assert stat.S_ISFIFO(fifo.lstat().st_mode)
+    assert [p.name for p in tmp_path.iterdir()] == ["out.json"]
+
+
+def test_a_symlink_to_a_character_device_writes_into_the_device(tmp_path):
+    link = tmp_path / "null"
+    link.symlink_to("/dev/null")
+    write_atomic(link, "discarded")
+    assert link.is_symlink() and stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    assert [p.name for p in tmp_path.iterdir()] == ["null"]
