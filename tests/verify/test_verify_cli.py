@@ -30,6 +30,19 @@ def test_a_planned_trajectory_and_its_mcap_export_verify(planned, tmp_path):
     from_mcap = json.loads(_verify(str(run), "--format", "json").output)  # robot and scene from the MCAP's metadata
     assert from_mcap["consistent"] and from_mcap["mode"] == "robot recording"
 
+def test_a_trajectory_of_a_strategy_the_file_lacks_is_judged_against_the_last_with_a_note(planned, tmp_path):
+    import dataclasses
+
+    source = tmp_path / "renamed.traj.json"
+    save_trajectory(dataclasses.replace(planned, strategy="Nope"), source)
+    report = json.loads(_verify(str(source), "--format", "json").output)
+    assert report["strategy"] == "PourIn"
+    assert any("strategy Nope, which pour_in.sg does not define" in n for n in report["notes"])
+    as_planned = tmp_path / "pour.traj.json"
+    save_trajectory(planned, as_planned)
+    assert json.loads(_verify(str(as_planned), "--format", "json").output)["notes"] == []
+
+
 def test_a_broken_trajectory_exits_1_with_the_issue_in_the_json(trajectory, tmp_path):
     k = trajectory.joint_names.index("H1_a4")
     trajectory.positions[10:20, k] = -3.0  # far below the limit

@@ -38,6 +38,9 @@ def judge_trajectory(source: str | os.PathLike, strategy: str | os.PathLike, *, 
     trajectory = load_trajectory(Path(source))
     task = Task.for_trajectory(trajectory, strategy, name=name, robot=robot, scene=scene, source=source)
     report = verify_trajectory(trajectory, task.tdcsp, task.robot, task.scene, resolution, str(source))
+    if name is None and trajectory.strategy and trajectory.strategy != task.tdcsp.strategy:
+        report.notes.append(f"the trajectory is of strategy {trajectory.strategy}, which {Path(strategy).name} "
+                            f"does not define; it is judged against {task.tdcsp.strategy} (--name chooses)")
     branches = verify_branches(trajectory, task.strategy.graph, task.robot, task.scene, resolution, str(source))
     return Judgement(report, branches)
 
