@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from enum import Enum
+from functools import lru_cache
 
 
 class Severity(str, Enum):
@@ -63,25 +64,48 @@ def warning(code: str, message: str, span: Span | None = None, *notes: str) -> D
     return Diagnostic(Severity.WARNING, code, message, span, tuple(notes))
 
 
+#: The most characters of a source line shown under a diagnostic, and how many of them
+#: come before the column when the line is cut (docs/limits.md).
+EXCERPT_WIDTH = 120
+EXCERPT_BEFORE = 40
+
+
+@lru_cache(maxsize=2)
+def _source_lines(source: str) -> list[str]:
+    return source.splitlines()
+
+
+def excerpt(text: str, start: int, width: int) -> tuple[str, int, int]:
+    """The window of ``text`` shown around 0-based column ``start`` (``…`` where cut), the
+    caret's column in it and the caret's width, both kept inside the window."""
+    start = min(max(start, 0), len(text))
+    if len(text) <= EXCERPT_WIDTH:
+        return text, start, max(width, 1)
+    lo = max(0, min(start - EXCERPT_BEFORE, len(text) - EXCERPT_WIDTH))
+    hi = lo + EXCERPT_WIDTH
+    shown = ("…" if lo else "") + text[lo:hi] + ("…" if hi < len(text) else "")
+    return shown, start - lo + (1 if lo else 0), max(min(width, hi - start), 1)
+
+
 def format_text(diag: Diagnostic, source: str | None = None) -> str:
-    """Render one diagnostic as text, with the source line and a caret when known."""
+    """Render one diagnostic as text, with (a window of) the source line and a caret when known."""
     head = f"{diag.severity.value}[{diag.code}]: {diag.message}"
     if diag.span is None:
         lines = [head]
     else:
         lines = [f"{diag.span}: {head}"]
-        if source is not None:
-            src_lines = source.splitlines()
-            if 1 <= diag.span.line <= len(src_lines):
-                text = src_lines[diag.span.line - 1].expandtabs(1)
-                start = max(diag.span.col - 1, 0)
-                if diag.span.end_line in (None, diag.span.line) and diag.span.end_col:
-                    width = max(diag.span.end_col - diag.span.col, 1)
-                else:
-                    width = max(len(text.rstrip()) - start, 1)
-                gutter = f"{diag.span.line:>4} | "
-                lines.append(gutter + text)
-                lines.append(" " * (len(gutter) + start) + "^" * width)
+        src_lines = _source_lines(source) if source is not None else []
+        if 1 <= diag.span.line <= len(src_lines):
+            text = src_lines[diag.span.line - 1].expandtabs(1)
+            start = max(diag.span.col - 1, 0)
+            if diag.span.end_line in (None, diag.span.line) and diag.span.end_col:
+                width = diag.span.end_col - diag.span.col
+            else:
+                width = len(text.rstrip()) - start
+            shown, at, width = excerpt(text, start, width)
+            gutter = f"{diag.span.line:>4} | "
+            lines.append(gutter + shown)
+            lines.append(" " * (len(gutter) + at) + "^" * width)
     lines.extend(f"  note: {note}" for note in diag.notes)
     return "\n".join(lines)
 

@@ -26,6 +26,46 @@ def test_check_reports_errors_with_source_and_caret_and_exits_1(runner, write):
     assert "\n" + " " * 16 + "^\n" in result.output
 
 
+def _excerpt_and_caret(output: str, path) -> tuple[str, str]:
+    """The source line and the caret line under the first diagnostic of ``path``."""
+    lines = output.splitlines()
+    at = next(i for i, line in enumerate(lines) if line.startswith(f"{path}:"))
+    return lines[at + 1], lines[at + 2]
+
+
+def test_check_cuts_a_long_line_to_a_window_with_the_caret_under_the_error(runner, write):
+    pad = "a" * 3000
+    line = "strategy A() { start s target t node " + pad + " s -> x [0 s, 5 s] node b" + pad + " }"
+    path = write("long.sg", line + "\n")
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code == 1
+    assert f"{path}:1:{line.index(' x ') + 2}: error[E108]: node 'x' is not declared" in result.output
+    source, caret = _excerpt_and_caret(result.output, path)
+    assert source.startswith("   1 | …") and source.endswith("…")
+    assert len(source) <= 130 and len(caret) <= 130
+    assert caret.strip() == "^" and source[caret.index("^")] == "x"
+    assert source[:caret.index("^") + 1].endswith("a s -> x")
+    assert len(result.output) < 1000
+
+
+def test_check_a_long_token_at_the_end_of_a_line_keeps_the_caret_inside_the_window(runner, write):
+    path = write("long.sg", "strategy A() { start s target t {" + "x" * 200_000 + "} }\n")
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code == 1 and "error[E001]" in result.output
+    source, caret = _excerpt_and_caret(result.output, path)
+    assert source.startswith("   1 | …") and not source.endswith("…")
+    assert source[caret.index("^")] == "}" and caret.count("^") == 1
+    assert len(result.output) < 1000
+
+
+def test_check_a_short_line_is_shown_whole(runner, write):
+    line = "strategy A() { start s target t s -> x [0 s, 5 s] }"
+    path = write("short.sg", line + "\n")
+    source, caret = _excerpt_and_caret(runner.invoke(app, ["check", str(path)]).output, path)
+    assert source == "   1 | " + line
+    assert caret == " " * (len("   1 | ") + line.index("x")) + "^"
+
+
 def test_check_walks_folders_for_strategies_and_object_files(runner, write):
     write("lib/a.sg", GOOD)
     write("lib/sub/b.sg", BAD)
