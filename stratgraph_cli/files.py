@@ -145,6 +145,29 @@ def compose_yaml(text: str, where: str = "<string>", duplicate_keys: bool = Fals
         raise YamlError(where, 1, 1, f"not valid YAML ({str(exc).splitlines()[0]})") from None
 
 
+#: YAML 1.2 floats with an exponent (``1e-1``, ``5E2``, ``-3e+4``, ``.5e3``), which PyYAML's
+#: YAML 1.1 resolver leaves as strings; a quoted ``'1e-1'`` stays a string.
+YAML12_EXPONENT_FLOAT = r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"
+_RESOLVER = None
+
+
+def _resolver_type():
+    """PyYAML's safe resolver (standard tags only), also reading YAML 1.2 exponent floats."""
+    global _RESOLVER
+    if _RESOLVER is None:
+        import re
+
+        from yaml.resolver import Resolver
+
+        class Yaml12FloatResolver(Resolver):
+            """PyYAML's resolver, with :data:`YAML12_EXPONENT_FLOAT` as ``!!float`` too."""
+
+        Yaml12FloatResolver.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(YAML12_EXPONENT_FLOAT),
+                                                  list("-+.0123456789"))
+        _RESOLVER = Yaml12FloatResolver
+    return _RESOLVER
+
+
 def _too_deep() -> str:
     return f"YAML nested more than {MAX_YAML_DEPTH} levels deep (the limit on nesting)"
 
@@ -154,12 +177,11 @@ class _Composer:
 
     def __init__(self, where: str, duplicate_keys: bool) -> None:
         from yaml import events, nodes
-        from yaml.resolver import Resolver
 
         self.ev, self.nodes = events, nodes  # looked up once: a scene may hold 10^5 events
         self.where = where
         self.duplicate_keys = duplicate_keys
-        self.resolver = Resolver()
+        self.resolver = _resolver_type()()
         self.anchors: dict = {}
         self.sizes: dict[int, int] = {}  # id(anchored node) -> values in it, aliases expanded
         self.values = 0  # values so far, aliases expanded
