@@ -4,7 +4,9 @@ Obstacles never move, are never held and may touch nothing: each is checked agai
 every geometry that moves with a joint (robot links off the base, held objects) and
 against nothing fixed. An :class:`ObstacleTree` keeps their coal collision objects (world
 placements, m) in a dynamic AABB tree, so building it is O(N log N) and a query costs
-about log N per moving geometry, however many obstacles there are.
+about log N per moving geometry, however many obstacles there are. The tree is grown one
+insertion at a time (coal's Python binding cannot take a list), in a fixed shuffled
+order: inserted in sorted order (obstacles in a row) it degenerates and building is N².
 """
 
 from __future__ import annotations
@@ -22,6 +24,15 @@ def shape_ball(shape: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
     return np.asarray(shape.aabb_center, dtype=float), float(shape.aabb_radius)
 
 
+#: Seed of the order obstacles go into the tree: fixed, so every build is the same tree.
+INSERTION_SEED = 0
+
+
+def insertion_order(count: int) -> list[int]:
+    """The indices 0..count-1 in the fixed pseudo-random order the tree is grown in."""
+    return np.random.default_rng(INSERTION_SEED).permutation(count).tolist()
+
+
 class ObstacleTree:
     """Named static shapes at world placements, in a coal ``DynamicAABBTreeCollisionManager``."""
 
@@ -34,7 +45,8 @@ class ObstacleTree:
         self.manager = coal.DynamicAABBTreeCollisionManager()
         for obj in self._objects:
             obj.computeAABB()
-            self.manager.registerObject(obj)
+        for k in insertion_order(len(self._objects)):
+            self.manager.registerObject(self._objects[k])
         self.manager.setup()
         boxes = [obj.getAABB() for obj in self._objects]
         lower = np.array([b.min_ for b in boxes], dtype=float).reshape(-1, 3)
