@@ -3,6 +3,7 @@ published as diagnostics on every change and shared by the other features."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from lsprotocol import types
@@ -11,6 +12,7 @@ from pygls.uris import from_fs_path, to_fs_path
 
 from stratgraph_cli import __version__
 from stratgraph_cli.diagnostics import Span
+from stratgraph_cli.errors import InputError
 from stratgraph_cli.lsp.analysis import Analyser, Analysis
 from stratgraph_cli.lsp.completion import completions
 from stratgraph_cli.lsp.diagnostics import lsp_diagnostics
@@ -18,6 +20,7 @@ from stratgraph_cli.lsp.formatting import formatted
 from stratgraph_cli.lsp.hover import hover_text
 from stratgraph_cli.lsp.navigation import definition, outline
 from stratgraph_cli.lsp.positions import client_position, span_range
+from stratgraph_cli.lsp.transport import BoundedInput, quiet_logs, refusal
 
 SYMBOL_KINDS = {"use": types.SymbolKind.Namespace, "strategy": types.SymbolKind.Function,
                 "start": types.SymbolKind.Event, "target": types.SymbolKind.Event, "node": types.SymbolKind.Variable,
@@ -141,5 +144,10 @@ def make_server() -> StrategyServer:
 
 
 def serve() -> None:
-    """Run the server on standard input and output until the client exits."""
-    make_server().start_io()
+    """Run the server on standard input and output until the client exits; a message over
+    the size limit stops it with an InputError (exit 2)."""
+    quiet_logs()
+    stdin = BoundedInput(sys.stdin.buffer)
+    make_server().start_io(stdin=stdin)
+    if stdin.refused is not None:
+        raise InputError(refusal(stdin.refused))
