@@ -25,16 +25,16 @@ def subgoal_pieces(graph: StrategyGraph) -> list[StrategyGraph]:
     """The pieces of an expanded graph between consecutive subgoals, in order start → target.
 
     The parts of :func:`~stratgraph_cli.model.linearise.linearise` that meet at a cut
-    node without node constraints are one piece (module docstring).
+    node without node constraints are one piece (module docstring). Each run of such
+    parts is joined at once, so the cost grows with the graph's size, not its square.
     """
-    merged: list[StrategyGraph] = []
-    for piece in linearise(graph):
-        previous = merged[-1] if merged else None
-        if previous is not None and not graph.nodes[previous.target].constraints:
-            merged[-1] = _join_pieces(previous, piece)
+    runs: list[list[StrategyGraph]] = []
+    for part in linearise(graph):
+        if runs and not graph.nodes[runs[-1][-1].target].constraints:
+            runs[-1].append(part)
         else:
-            merged.append(piece)
-    return merged
+            runs.append([part])
+    return [run[0] if len(run) == 1 else _join_pieces(run) for run in runs]
 
 
 def planning_pieces(graph: StrategyGraph) -> list[TDCSP]:
@@ -60,18 +60,23 @@ def _with_boundary(piece: StrategyGraph, following: StrategyGraph) -> StrategyGr
     return dataclasses.replace(piece, nodes=nodes)
 
 
-def _join_pieces(first: StrategyGraph, second: StrategyGraph) -> StrategyGraph:
-    """Two consecutive pieces as one: the shared boundary becomes an inner node."""
-    nodes = dict(first.nodes)
-    boundary = first.target
-    nodes[boundary] = dataclasses.replace(first.nodes[boundary], kind=NodeKind.INNER)
-    for name, node in second.nodes.items():
-        if name != boundary:
-            nodes[name] = node
-    return StrategyGraph(name=first.name, parameters=first.parameters, nodes=nodes,
-                         arcs=[*first.arcs, *second.arcs],
-                         conditional_arcs=[*first.conditional_arcs, *second.conditional_arcs], span=first.span)
-
+def _join_pieces(parts: list[StrategyGraph]) -> StrategyGraph:
+    """Consecutive pieces as one: the boundaries between them become inner nodes."""
+    nodes: dict[str, Node] = {}
+    arcs: list[Arc] = []
+    conditional: list = []
+    last = len(parts) - 1
+    for k, part in enumerate(parts):
+        start, target = part.start, part.target
+        for name, node in part.nodes.items():
+            if k > 0 and name == start:
+                continue  # the previous part's target, already an inner node here
+            nodes[name] = dataclasses.replace(node, kind=NodeKind.INNER) if name == target and k < last else node
+        arcs += part.arcs
+        conditional += part.conditional_arcs
+    first = parts[0]
+    return StrategyGraph(name=first.name, parameters=first.parameters, nodes=nodes, arcs=arcs,
+                         conditional_arcs=conditional, span=first.span)
 
 
 def branch_tdcsp(graph: StrategyGraph, source: str, target: str) -> TDCSP:

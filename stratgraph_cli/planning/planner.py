@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stratgraph_cli.errors import PlanningFailed
+from stratgraph_cli.errors import InputError, PlanningFailed
 from stratgraph_cli.world.scene import Scene
 from stratgraph_cli.formats.trajectory import Branch, PickUp, PlannerInfo, TimedPath, Trajectory
 from stratgraph_cli.model.constraints import is_manipulator
@@ -37,6 +37,17 @@ from stratgraph_cli.planning.space import PICK_UP_REACH, PlanningSpace
 from stratgraph_cli.world.model import Robot
 
 PLANNERS = ("tdcsp-rrt", "rrt")
+#: Most time points (TDCSP variables, every call inlined) of a strategy the planner takes:
+#: its temporal bookkeeping grows with their square (which arcs are ordered), and a
+#: manipulation strategy has tens.
+MAX_PLANNED_VARIABLES = 2000
+
+
+def check_planned_size(tdcsp: TDCSP) -> None:
+    """InputError when ``tdcsp`` has more time points than :data:`MAX_PLANNED_VARIABLES`."""
+    if len(tdcsp.variables) > MAX_PLANNED_VARIABLES:
+        raise InputError(f"{tdcsp.strategy} has {len(tdcsp.variables)} time points with every sub-strategy "
+                         f"inlined; plan takes at most {MAX_PLANNED_VARIABLES} (the limit on planned size)")
 
 
 @dataclass
@@ -215,6 +226,7 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     """
     if planner not in PLANNERS:
         raise ValueError(f"unknown planner {planner!r} (expected {', '.join(PLANNERS)})")
+    check_planned_size(tdcsp)
     started = wallclock.monotonic()
     deadline = started + timeout
     rng = np.random.default_rng(seed)

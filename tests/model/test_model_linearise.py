@@ -64,3 +64,38 @@ def test_graph_to_dict_is_json_ready():
     d = json.loads(json.dumps(graph_to_dict(g)))
     assert d["start"] == "s" and d["arcs"][0]["constraints"][0]["object"] == "cup.r"
     assert d["arcs"][1]["intervals"] == [[0.0, None]]
+
+
+def test_subgoal_pieces_join_the_parts_between_subgoals_in_order():
+    from stratgraph_cli.model.pieces import subgoal_pieces
+
+    g = build([("s", "a"), ("a", "b"), ("b", "c"), ("c", "d"), ("d", "t")])
+    g.nodes["c"].constraints = (position_in("cup"),)  # the one subgoal
+    first, second = subgoal_pieces(g)
+    assert (first.start, first.target, second.start, second.target) == ("s", "c", "c", "t")
+    assert list(first.nodes) == ["s", "a", "b", "c"] and list(second.nodes) == ["c", "d", "t"]
+    assert [first.nodes[n].kind for n in "sabc"] == [NodeKind.START, NodeKind.INNER, NodeKind.INNER, NodeKind.TARGET]
+    assert [(x.source, x.target) for x in first.arcs] == [("s", "a"), ("a", "b"), ("b", "c")]
+
+
+def test_a_long_chain_without_subgoals_is_one_piece_in_linear_work():
+    from stratgraph_cli.model import graph as graph_module
+    from stratgraph_cli.model.pieces import subgoal_pieces
+
+    n = 3000
+    g = build([(f"n{k}", f"n{k + 1}") for k in range(n)], start="n0", target=f"n{n}")
+    looked = [0]
+    original = graph_module.StrategyGraph.target
+
+    def counted(self):
+        looked[0] += len(self.nodes)  # the nodes a target lookup scans
+        return original.fget(self)
+
+    graph_module.StrategyGraph.target = property(counted)
+    try:
+        (piece,) = subgoal_pieces(g)
+    finally:
+        graph_module.StrategyGraph.target = original
+    assert (piece.start, piece.target, len(piece.arcs), len(piece.nodes)) == ("n0", f"n{n}", n, n + 1)
+    assert all(piece.nodes[f"n{k}"].kind is NodeKind.INNER for k in range(1, n))
+    assert looked[0] < 10 * n  # pairwise joining scanned the growing piece each time: ~n²/2

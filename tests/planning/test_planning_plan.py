@@ -243,3 +243,26 @@ def test_the_same_seed_gives_the_same_file_in_other_processes(tmp_path):
         data = json.loads(out.read_text())
         outputs.append((data["positions"], data["node_times"], data["times"]))
     assert outputs[0] == outputs[1]
+
+
+def _doubling(levels: int) -> str:
+    """Strategies S0 … S<levels>, each S<k> calling S<k-1> twice in a row: 2^levels arcs."""
+    lines = ["strategy S0() {", "    start s", "    target t", "    s -> t [1 ms, 1 s]", "}"]
+    for k in range(1, levels + 1):
+        lines += [f"strategy S{k}() {{", "    start s", "    target t", "    node m", f"    s -> m : S{k - 1}()",
+                  f"    m -> t : S{k - 1}()", "}"]
+    return "\n".join(lines) + "\n"
+
+
+def test_a_strategy_beyond_the_planned_size_is_refused_at_once_with_exit_2(tmp_path):
+    from stratgraph_cli.planning import MAX_PLANNED_VARIABLES
+
+    source = tmp_path / "doubling.sg"
+    source.write_text(_doubling(11))  # 2048 arcs in a row: 2049 time points, check accepts it
+    assert CliRunner().invoke(app, ["check", str(source)]).exit_code == 0
+    result = CliRunner().invoke(app, ["plan", str(source), "-r", "panda", "--timeout", "5",
+                                      "-o", str(tmp_path / "d.json")])
+    assert result.exit_code == 2, result.output
+    assert f"plan takes at most {MAX_PLANNED_VARIABLES} (the limit on planned size)" in result.output
+    assert "Traceback" not in result.output and "planning S11" not in result.output
+    assert not (tmp_path / "d.json").exists()
