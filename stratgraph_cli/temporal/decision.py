@@ -26,6 +26,7 @@ import time as _time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from stratgraph_cli.temporal import numba_cache
 from stratgraph_cli.temporal.compiled import CompiledProblem, compiled
 from stratgraph_cli.temporal.intervals import IntervalUnion
 from typing import TYPE_CHECKING
@@ -46,6 +47,9 @@ PYTHON_CONFLICTS = 400
 #: Time (s) the first load of the compiled search may take in a fresh process; with less
 #: time left before the deadline the Python search goes on instead.
 COMPILED_LOAD_SECONDS = 2.0
+#: Time (s) compiling the compiled search takes when the cache does not hold it yet
+#: (tens of seconds; more on a loaded machine): the handover waits for that much time left.
+COMPILED_BUILD_SECONDS = 60.0
 
 #: Cores up to this many constraints are minimised by deletion filtering.
 MINIMISE_CORE_SIZE = 40
@@ -131,6 +135,7 @@ def _run_compiled(c: CompiledProblem, deadline: float | None, stats: dict) -> tu
     search = DenseSearch(c, deadline)
     try:
         status, data = search.run()
+        numba_cache.mark_warm()  # compiled (or loaded) now: a later process only loads it
     finally:
         stats.update(engine="compiled", decisions=stats.get("decisions", 0) + search.decisions,
                      conflicts=stats.get("conflicts", 0) + search.conflicts)
@@ -161,8 +166,10 @@ def _search(problem: TemporalProblem, deadline: float | None, engine: str) -> tu
                 stats.update(engine="python", decisions=search.decisions, conflicts=search.conflicts)
             if status == "budget":
                 left = None if deadline is None else deadline - _time.perf_counter()
-                try:  # loading the compiled search takes ~1-2 s: only with more time left
-                    fits = (left is None or left > COMPILED_LOAD_SECONDS) and _compiled_fits(c)
+                # loading the compiled search takes ~1-2 s, compiling it tens: only with more time left
+                ready = COMPILED_LOAD_SECONDS if loaded or numba_cache.is_warm() else COMPILED_BUILD_SECONDS
+                try:
+                    fits = (left is None or left > ready) and _compiled_fits(c)
                 except ImportError:  # numba missing: the Python search goes on
                     fits = False
                 if fits:

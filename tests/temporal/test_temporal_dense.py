@@ -39,3 +39,50 @@ def test_machine_code_is_cached_in_the_users_cache_folder(monkeypatch, tmp_path)
     import numba
 
     assert numba.config.CACHE_DIR == os.environ["NUMBA_CACHE_DIR"]
+
+
+def test_a_compiled_run_marks_the_cache_warm(monkeypatch, tmp_path):
+    from stratgraph_cli.temporal import numba_cache
+
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))  # the marker's folder (numba keeps its own)
+    assert not numba_cache.is_warm()
+    decide(stergiou_koubarakis(np.random.default_rng(1), 10, 40), engine="compiled")
+    assert numba_cache.is_warm()
+
+
+def _hard_problem() -> dict:
+    """40 variables, 240 ternary disjunctions: more than the Python search's first budget."""
+    import random
+
+    rng = random.Random(1)
+    constraints = []
+    for _ in range(240):
+        disjuncts = []
+        for _ in range(3):
+            a, b = rng.sample(range(40), 2)
+            lo = rng.randint(-50, 50)
+            disjuncts.append({"from": f"v{a}", "to": f"v{b}", "lo": lo, "hi": lo + rng.randint(0, 20)})
+        constraints.append({"kind": "arc", "disjuncts": disjuncts})
+    return {"variables": [f"v{i}" for i in range(40)], "constraints": constraints}
+
+
+def test_a_cold_cache_is_not_compiled_into_against_a_short_timeout(tmp_path):
+    """Compiling the search takes tens of seconds; with 4 s and nothing cached the Python
+    search goes on to the deadline instead (it took 24 s when it compiled)."""
+    import json
+    import os
+    import subprocess
+    import sys
+    import time
+
+    source = tmp_path / "hard.json"
+    source.write_text(json.dumps(_hard_problem()))
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["XDG_CACHE_HOME"] = str(tmp_path / "cache")
+    started = time.monotonic()
+    run = subprocess.run([sys.executable, "-m", "stratgraph_cli", "tcsp", str(source), "--timeout", "4"],
+                         capture_output=True, text=True, env=env, timeout=120)
+    elapsed = time.monotonic() - started
+    assert run.returncode in (0, 1) and "Traceback" not in run.stderr, run.stderr
+    assert not list((tmp_path / "cache").rglob("*.nbi"))  # nothing was compiled
+    assert elapsed < 15.0
