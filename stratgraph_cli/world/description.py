@@ -84,6 +84,8 @@ class RobotDescription:
     collision: CollisionSpec = CollisionSpec()
     default_scene: Path | None = None
     frames: dict[str, FrameSpec] = field(default_factory=dict)
+    #: The URDF's collision meshes: (where, resolved file), confined as the paths above.
+    meshes: tuple[tuple[str, Path], ...] = ()
 
 
 def resolve_robot_path(name_or_path: str | Path) -> Path:
@@ -274,7 +276,12 @@ def read_description(path: str | Path) -> RobotDescription:
         urdf_text = read_text(urdf)
     except InputError as exc:
         raise RobotError(str(exc)) from None
-    check_collision_elements(urdf_text, urdf)
+    package_dirs = _package_dirs(urdf_text, yaml_path)
+    folders, folder_name = (base,), "the robot's folder"
+    if isinstance(raw["urdf"], dict):  # or in the URDF's package, as the URDF is
+        folders += (_package_root(str(raw["urdf"]["package"])),)  # type: ignore[assignment]
+        folder_name += f" or package {raw['urdf']['package']}"
+    meshes = check_collision_elements(urdf_text, urdf, package_dirs, folders, folder_name)
     default_scene = None
     if raw.get("default_scene") is not None:
         if not isinstance(raw["default_scene"], str):
@@ -289,7 +296,7 @@ def read_description(path: str | Path) -> RobotDescription:
         path=yaml_path,
         urdf=urdf,
         srdf=srdf,
-        package_dirs=_package_dirs(urdf_text, yaml_path),
+        package_dirs=package_dirs,
         manipulators=_manipulators(raw.get("manipulators"), yaml_path),
         sensors=_sensors(raw.get("sensors"), yaml_path),
         configurations=configurations,
@@ -297,4 +304,5 @@ def read_description(path: str | Path) -> RobotDescription:
         collision=_collision(raw.get("collision"), yaml_path),
         default_scene=default_scene,
         frames=_frames(raw.get("frames"), yaml_path),
+        meshes=meshes,
     )

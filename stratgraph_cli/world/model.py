@@ -23,6 +23,7 @@ from stratgraph_cli.world.collision import CollisionScene, CollisionWorld, build
 from stratgraph_cli.world.description import RobotDescription, read_description, resolve_robot_path
 from stratgraph_cli.world.ik import solve_ik
 from stratgraph_cli.world.kinematics import WORLD_ALIGNED, jacobian_at_point
+from stratgraph_cli.world.urdf_collision import unreadable_mesh
 
 @dataclass(frozen=True)
 class Manipulator:
@@ -77,6 +78,12 @@ def _build_model(desc: RobotDescription) -> pin.Model:
         raise RobotError(f"{desc.urdf}: not a loadable URDF: {str(exc).splitlines()[0]}") from None
     if model.nq != model.nv:
         raise RobotError(f"{desc.urdf}: continuous or floating joints are not supported (nq {model.nq} != nv {model.nv})")
+    for j in range(1, model.njoints):
+        for i in range(model.joints[j].idx_q, model.joints[j].idx_q + model.joints[j].nq):
+            low, high = model.lowerPositionLimit[i], model.upperPositionLimit[i]
+            if not low <= high:  # inverted (urdfdom refuses NaN): no configuration is within them
+                raise RobotError(f"{desc.urdf}: joint {model.names[j]}: lower limit {low:.6g} is above "
+                                 f"its upper limit {high:.6g}")
     return model
 
 
@@ -128,7 +135,10 @@ class Robot:
         self.configurations: dict[str, np.ndarray] = {
             name: self._configuration(values, f"configurations.{name}")
             for name, values in desc.configurations.items()}
-        self.geometry = build_robot_geometry(desc, self.model)
+        try:
+            self.geometry = build_robot_geometry(desc, self.model)
+        except RobotError as exc:  # coal's cause names its own source file: name the mesh instead
+            raise unreadable_mesh(desc.meshes) or exc from None
         self._self_world: CollisionWorld | None = None
 
     # ---- names, indices, configurations -------------------------------------------
