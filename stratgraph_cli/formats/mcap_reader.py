@@ -46,6 +46,7 @@ from scipy.spatial.transform import Rotation
 
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.files import read_bytes
+from stratgraph_cli.formats.mcap_chunks import check_chunks
 from stratgraph_cli.formats.mcap_messages import (JOINT_SCHEMAS, POSE_SCHEMAS, SUPPORTED_SCHEMAS, TRANSFORM_SCHEMAS,
                                                   field_of, frame_id, joint_values, stamp_ns, transforms,
                                                   wrench_values, xyz, xyzw)
@@ -86,6 +87,7 @@ def read_recording(path: str | os.PathLike, mapping: dict[str, str] | None = Non
     channel_schema: dict[int, str] = {}
     decoder_cache: dict[int, object] = {}
     try:
+        check_chunks(p, data)
         reader = make_reader(io.BytesIO(data))
         summary = reader.get_summary()
         if summary is not None:

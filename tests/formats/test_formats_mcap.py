@@ -321,3 +321,24 @@ def test_a_corrupt_ros2_schema_prints_nothing_but_the_error(tmp_path: Path, caps
     with pytest.raises(InputError, match=r"schema\.mcap: "):
         read_recording(path)
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("compression", ["zstd", "lz4"])
+def test_a_chunk_that_decompresses_past_the_limit_is_refused_before_it_is(tmp_path: Path, monkeypatch,
+                                                                          compression: str) -> None:
+    from mcap.writer import CompressionType
+
+    from stratgraph_cli.formats import mcap_chunks
+
+    monkeypatch.setattr(mcap_chunks, "MAX_CHUNK_BYTES", 2**20)  # 1 MiB here, 256 MiB in use
+    path = tmp_path / "bomb.mcap"
+    with open(path, "wb") as f:
+        w = RawWriter(f, compression=getattr(CompressionType, compression.upper()), chunk_size=2**23)
+        w.start()
+        sid = w.register_schema("foxglove.PoseInFrame", "jsonschema", b"{}")
+        cid = w.register_channel("/bottle/pose", "json", sid)
+        w.add_message(cid, log_time=0, data=bytes(3 * 2**20), publish_time=0)  # 3 MiB of zeros
+        w.finish()
+    assert path.stat().st_size < 2**18  # a small file
+    with pytest.raises(InputError, match=r"bomb\.mcap: a chunk decompresses to \d+ bytes, over the limit of 1048576"):
+        read_recording(path)
