@@ -16,13 +16,13 @@ from pathlib import Path
 import yaml
 
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.files import write_atomic
+from stratgraph_cli.files import read_yaml, write_atomic
 
 
 def touchable(scene_file: str | os.PathLike, contacts: dict[str, list[str]], out: str | os.PathLike) -> Path:
     """Write ``scene_file`` to ``out`` with each object of ``contacts`` touchable by its
     manipulators too (added to its ``allow_contact``)."""
-    raw = yaml.safe_load(Path(scene_file).read_text(encoding="utf-8"))
+    raw = read_yaml(scene_file)
     objects = raw.get("objects") or {}
     for name, manipulators in contacts.items():
         if name not in objects:

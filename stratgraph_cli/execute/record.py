@@ -25,7 +25,7 @@ import numpy as np
 import yaml
 from scipy.spatial.transform import Rotation
 
-from stratgraph_cli.files import write_atomic
+from stratgraph_cli.files import read_yaml, write_atomic
 from stratgraph_cli.formats.mcap_writer import McapWriter
 from stratgraph_cli.formats.trajectory import PickUp
 from stratgraph_cli.pose import Pose
@@ -39,7 +39,7 @@ LIFTED = 0.005  #: m above its first sensed height: an object has been picked up
 
 def scene_as_simulated(scene, execution, path: str | os.PathLike) -> Path:
     """Write the scene with the perturbed objects' real poses to ``path`` (atomically)."""
-    raw = yaml.safe_load(Path(scene.path).read_text(encoding="utf-8"))
+    raw = read_yaml(scene.path)
     for name, override in execution.overrides.items():
         if override.pose is not None:
             raw["objects"][name]["pose"] = {"xyz": [round(float(v), 9) for v in override.pose.xyz],

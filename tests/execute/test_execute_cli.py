@@ -137,3 +137,15 @@ def test_replan_plans_the_rest_on_the_spot_when_the_contact_arc_fires(force_gras
     kinds = [(e["kind"], e["node"]) for e in json.loads(report.read_text())["trials"][0]["events"]]
     fired = kinds.index(("fire", "descending"))
     assert kinds[fired + 1] == ("replanned", "touched")
+
+
+def test_a_touchable_copy_of_a_scene_keeps_its_exponent_numbers(tmp_path):
+    from stratgraph_cli.execute import touchable
+    from stratgraph_cli.world.scene import load_scene
+
+    source = tmp_path / "scene.yaml"
+    text = (resources.scenes_dir() / "force_grasp.yaml").read_text()
+    source.write_text(text.replace("size: [0.02, 0.8, 0.6]", "size: [2e-2, 8e-1, 6e-1]"))
+    scene = load_scene(touchable(source, {"table": ["G1"]}, tmp_path / "touch.yaml"))
+    assert "G1" in scene.objects["table"].allow_contact
+    assert load_scene(source).obstacles[0] == scene.obstacles[0]  # the wall read as numbers in both
