@@ -346,6 +346,9 @@ def load_scene(path: str | Path, robot: Robot | str | Path | None = None, kb: Kn
     scene_path = Path(path).resolve()
     raw = read_yaml_mapping(scene_path, _TOP_LEVEL_KEYS, SceneError)
     if robot is None:
+        if "robot" in raw and not isinstance(raw["robot"], str):
+            raise SceneError(f"{scene_path}: robot: expected a robot's name or robot.yaml path, "
+                             f"got {type(raw['robot']).__name__} {str(raw['robot'])[:40]}")
         if not isinstance(raw.get("robot"), str):
             raise SceneError(f"{scene_path}: no robot given and the scene names none (add `robot: NAME`)")
         try:

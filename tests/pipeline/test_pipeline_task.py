@@ -51,6 +51,9 @@ def test_no_robot_and_no_scene_or_a_missing_scene_is_bad_input(tmp_path):
     scene.write_text("objects: {}\n")
     with pytest.raises(SceneError, match="names none"):
         load_world(scene=scene)
+    scene.write_text("robot: [panda]\n")  # named, but not as a name
+    with pytest.raises(SceneError, match=r"robot: expected a robot's name or robot.yaml path, got list \['panda'\]"):
+        load_world(scene=scene)
 
 
 def test_an_unbound_parameter_is_reported_when_the_bindings_are_asked_for(tmp_path):
