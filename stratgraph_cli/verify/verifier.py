@@ -33,7 +33,7 @@ from stratgraph_cli.verify.robot_values import RobotConstraints, SubjectFrames
 from stratgraph_cli.verify.sampling import DEFAULT_RESOLUTION, check_times, fine_grid
 from stratgraph_cli.world.phases import interpolate, robot_columns
 from stratgraph_cli.verify.values import ConstraintTrace
-from stratgraph_cli.verify.verdict import judge
+from stratgraph_cli.verify.verdict import judge, node_name
 from stratgraph_cli.verify.slips import recorded_phases
 from stratgraph_cli.verify.world_checks import (pick_up_issues, pick_up_timing_issues, resting_issues,
                                                 start_issues)
@@ -126,6 +126,7 @@ def verify_with(trajectory, tdcsp: TDCSP, robot, scene, resolution: float, sourc
                     float(grid[0]), float(grid[-1]))
     if trajectory.scene and Path(trajectory.scene).resolve() != Path(scene.path).resolve():
         report.notes.append(f"the trajectory names scene {trajectory.scene}; it is judged in {scene.path}")
+    report.notes += _input_notes(trajectory, tdcsp, robot)
     expected = np.asarray(scene.start if start is None else start, dtype=float)
     report.issues += start_issues(robot, expected, columns, trajectory.positions[0], float(times[0]))
     report.issues += resting_issues(scene, float(times[0]))
@@ -143,6 +144,23 @@ def verify_with(trajectory, tdcsp: TDCSP, robot, scene, resolution: float, sourc
         report.issues += pick_up_timing_issues(ordered[inherited:], tdcsp, frames, assignment, resolution)
     _finish(report, assignment is not None)
     return report
+
+
+def _input_notes(trajectory, tdcsp: TDCSP, robot) -> list[str]:
+    """What the trajectory leaves out or names in vain: joints it has no column for (held
+    at the start configuration) and node times of nodes the strategy does not have."""
+    notes = []
+    absent = [n for n in robot.joint_names if n not in set(trajectory.joint_names)
+              and n not in robot.mimic_joints and n not in robot.locked_joints]
+    if absent:
+        notes.append(f"no positions for joint(s) {', '.join(absent[:5])}{' …' if len(absent) > 5 else ''}: "
+                     f"judged at the start configuration")
+    nodes = {node_name(v) for v in tdcsp.variables}
+    unknown = sorted(n for n in trajectory.node_times if n not in nodes)
+    if unknown:
+        notes.append(f"node_times names {', '.join(unknown[:5])}{' …' if len(unknown) > 5 else ''}, "
+                     f"which {tdcsp.strategy} has no node of: ignored")
+    return notes
 
 
 def _phased_traces(report: Report, tdcsp: TDCSP, phases, grid: np.ndarray, configs: np.ndarray,

@@ -85,3 +85,18 @@ def test_bad_input_exits_2_with_a_one_line_cause(tmp_path, planned):
     corrupt.write_bytes(b"not an mcap")
     assert _verify(str(corrupt)).exit_code == 2
     assert "Traceback" not in missing.output + bad.output + unmapped.output
+
+
+def test_a_trajectory_without_a_joint_or_with_an_unknown_node_is_judged_with_a_note_each(planned, tmp_path):
+    import dataclasses
+
+    k = planned.joint_names.index("H1_a4")
+    partial = dataclasses.replace(planned, joint_names=tuple(n for n in planned.joint_names if n != "H1_a4"),
+                                  positions=planned.positions[:, [j for j in range(len(planned.joint_names))
+                                                                  if j != k]],
+                                  node_times={**planned.node_times, "bogus": 0.5})
+    source = tmp_path / "partial.traj.json"
+    save_trajectory(partial, source)
+    notes = json.loads(_verify(str(source), "--format", "json").output)["notes"]
+    assert any(n.startswith("no positions for joint(s) H1_a4: judged at the start configuration") for n in notes)
+    assert any(n.startswith("node_times names bogus, which PourIn has no node of: ignored") for n in notes)
