@@ -57,6 +57,8 @@ def check(
     set_verbosity(quiet, verbose)
     chosen = report_format(output_format, output)
     diagnostics, sources, files = check_paths(paths)
+    if not files:
+        say(f"warning: no strategy (.sg) or object (.yaml) files in {', '.join(str(p) for p in paths)}")
     errors = sum(1 for d in diagnostics if d.is_error)
     warnings = len(diagnostics) - errors
     for path in files:

@@ -17,6 +17,12 @@ def test_check_clean_library_exits_0(runner):
     assert "0 error(s)" in result.output
 
 
+def test_check_of_a_folder_without_strategies_warns_and_exits_0(runner, tmp_path):
+    result = runner.invoke(app, ["check", str(tmp_path)])
+    assert result.exit_code == 0
+    assert f"warning: no strategy (.sg) or object (.yaml) files in {tmp_path}" in result.output
+
+
 def test_check_reports_errors_with_source_and_caret_and_exits_1(runner, write):
     path = write("bad.sg", BAD)
     result = runner.invoke(app, ["check", str(path)])
