@@ -26,6 +26,7 @@ from pathlib import Path
 
 from stratgraph_cli.bench.experiment import Experiment, PaperNumbers
 from stratgraph_cli.errors import InputError
+from stratgraph_cli.files import CannotWrite
 from stratgraph_cli.planning.protocol import Job, RunResult
 
 FORMAT = "stratgraph.bench.results/1"
@@ -92,9 +93,12 @@ class ResultsWriter:
 
     def __init__(self, path: Path, fresh: bool = False) -> None:
         self.path = Path(path)
-        if not fresh and self.path.is_file():
-            _cut_torn_tail(self.path)
-        self._file = open(self.path, "w" if fresh else "a", encoding="utf-8")
+        try:
+            if not fresh and self.path.is_file():
+                _cut_torn_tail(self.path)
+            self._file = open(self.path, "w" if fresh else "a", encoding="utf-8")
+        except OSError as exc:
+            raise CannotWrite(f"{self.path}: cannot write the results file: {exc.strerror or exc}") from None
 
     def write(self, record: dict) -> None:
         self._file.write(json.dumps(record, separators=(",", ":"), ensure_ascii=False) + "\n")

@@ -253,6 +253,20 @@ def _check_writable(paths: list[Path]) -> None:
             raise InputError(f"{path}: cannot write: no folder {folder}")
         if not os.access(folder, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):
             raise InputError(f"{path}: cannot write: permission denied")
+        _probe(path)
+
+
+def _probe(path: Path) -> None:
+    """Create and remove a ``path`` that does not exist yet, or open a regular file for
+    appending: os.access says yes to root, also in /sys or /proc."""
+    try:
+        if not os.path.lexists(path):
+            os.close(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+            os.unlink(path)
+        elif path.is_file():
+            open(path, "ab").close()
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write: {exc.strerror or exc}") from None
 
 
 def _require_matplotlib(plot: Path) -> None:

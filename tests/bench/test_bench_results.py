@@ -81,6 +81,33 @@ def test_unwritable_outputs_are_found_before_any_run(write_experiment, tmp_path)
     assert result.exit_code == 2 and "is a folder" in result.output
 
 
+@pytest.mark.parametrize("where, cause", [("/sys/x.jsonl", "Permission denied"),
+                                          ("/proc/x.jsonl", "No such file or directory")])
+def test_a_results_file_that_cannot_be_created_is_one_line_before_planning(write_experiment, tmp_path,
+                                                                        monkeypatch, where, cause):
+    monkeypatch.chdir(tmp_path)  # os.access says yes to root in /sys and /proc: the file is really tried
+    started = time.monotonic()
+    result = run("bench", write_experiment(GOOD), "--runs", 1, "--timeout", 1, "--results", where)
+    assert result.exit_code == 2, result.output
+    assert result.output.strip().splitlines() == [f"stratgraph: error: {where}: cannot write: {cause}"] or \
+        result.output.strip().splitlines() == [f"stratgraph: error: {where}: cannot write: permission denied"]
+    assert "Traceback" not in result.output and "results:" not in result.output  # nothing planned
+    assert not Path(where).exists() and time.monotonic() - started < 5.0
+
+
+def test_the_results_writer_raises_a_one_line_input_error(tmp_path):
+    for where in (Path("/proc/x.jsonl"), tmp_path):
+        with pytest.raises(InputError, match="cannot write the results file") as caught:
+            ResultsWriter(where, fresh=True)
+        assert str(caught.value).startswith(f"{where}: ") and "\n" not in str(caught.value)
+
+
+def test_probing_a_new_results_file_leaves_no_file(tmp_path):
+    result = run("bench", "no-such-experiment", "--results", tmp_path / "r.jsonl")
+    assert result.exit_code == 2 and "no-such-experiment" in result.output  # refused after the probe
+    assert not (tmp_path / "r.jsonl").exists()
+
+
 def _wait_for_runs(path: Path, count: int, process: subprocess.Popen, limit: float = 60.0) -> None:
     deadline = time.monotonic() + limit
     while time.monotonic() < deadline:
