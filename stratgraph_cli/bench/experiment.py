@@ -58,6 +58,14 @@ class PaperNumbers:
         return "-" if self.success is None else f"{self.success:g}"
 
 
+#: Runs per experiment and planner: ``--runs``, an experiment's ``runs:``, a CI manifest's ``runs:``.
+MAX_RUNS = 10_000
+#: Problems ``stratgraph bench --generate`` draws (``--count``).
+MAX_COUNT = 10_000
+#: Runs one bench sitting or CI manifest plans in all (each is held in memory; ~400 bytes).
+MAX_PLANNED_RUNS = 200_000
+
+
 @dataclass(frozen=True)
 class Experiment:
     """A validated experiment; paths are absolute."""
@@ -157,6 +165,8 @@ def load_experiment(path: Path) -> Experiment:
     runs = data["runs"]
     if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
         raise _fail(path, f"`runs` must be a positive integer, got {runs!r}")
+    if runs > MAX_RUNS:
+        raise _fail(path, f"`runs` is {runs}, over the limit of {MAX_RUNS} runs")
     planners = data.get("planners", list(PLANNER_NAMES))
     if not isinstance(planners, list) or not planners or any(p not in PLANNER_NAMES for p in planners):
         raise _fail(path, f"`planners` must be a list of {', '.join(PLANNER_NAMES)}, got {planners!r}")
@@ -217,6 +227,8 @@ def check_generate(family: str, count: int, seed: int) -> None:
         raise InputError(f"--generate: expected one of {', '.join((*FAMILIES, *ALL_FAMILIES))}, got {family!r}")
     if count < 1:
         raise InputError(f"--count: expected a positive number of problems, got {count}")
+    if count > MAX_COUNT:
+        raise InputError(f"--count: {count} problems is over the limit of {MAX_COUNT}")
     if seed < 0:
         raise InputError(f"--seed: expected a non-negative seed for generated problems, got {seed}")
 

@@ -21,7 +21,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from stratgraph_cli import resources
-from stratgraph_cli.bench.experiment import Experiment
+from stratgraph_cli.bench.experiment import MAX_PLANNED_RUNS, MAX_RUNS, Experiment
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.files import read_yaml
 
@@ -76,7 +76,10 @@ def load_manifest(path: str | Path) -> tuple[list[Experiment], int]:
     runs = data.get("runs", 1)
     if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
         raise InputError(f"{manifest}: `runs` must be a positive integer, got {runs!r}")
+    if runs > MAX_RUNS:
+        raise InputError(f"{manifest}: `runs` is {runs}, over the limit of {MAX_RUNS} runs per check")
     checks: list[Experiment] = []
+    seen: set[str] = set()
     for k, entry in enumerate(_names(manifest, "`plan`", data["plan"])):
         where = f"plan[{k}]"
         if not isinstance(entry, dict) or "strategy" not in entry or set(entry) - _ENTRY:
@@ -85,14 +88,17 @@ def load_manifest(path: str | Path) -> tuple[list[Experiment], int]:
         name = entry.get("name")
         if name is not None and not isinstance(name, str):
             raise InputError(f"{manifest}: {where}.name must be a strategy name, got {name!r}")
+        label_name = name or _last_strategy(strategy)  # parsed once per entry, not per robot and scene
         for robot in _names(manifest, f"{where}.robots", entry.get("robots")):
             for scene in _names(manifest, f"{where}.scenes", entry.get("scenes")):
+                if (len(checks) + 1) * runs > MAX_PLANNED_RUNS:
+                    raise InputError(f"{manifest}: {where}: more than {MAX_PLANNED_RUNS} runs in all (checks times "
+                                     "`runs`, the limit of a manifest)")
                 scene_path = _find(manifest, f"{where}.scenes", scene, resources.scenes_dir())
-                label = f"{name or _last_strategy(strategy)}@{Path(str(robot)).name}/{scene_path.stem}"
+                label = f"{label_name}@{Path(str(robot)).name}/{scene_path.stem}"
+                if label in seen:
+                    raise InputError(f"{manifest}: the check {label} is listed twice")
+                seen.add(label)
                 checks.append(Experiment(label, label, "table", strategy, name, _robot(manifest, robot), scene_path,
                                          float(timeout), runs, ("tdcsp-rrt",), path=manifest.resolve()))
-    names = [c.name for c in checks]
-    twice = next((n for n in names if names.count(n) > 1), None)
-    if twice is not None:
-        raise InputError(f"{manifest}: the check {twice} is listed twice")
     return checks, runs

@@ -9,8 +9,8 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.cli.options import TextOrJson, deprecated, format_option, hidden_option, output_option, \
-    quiet_option, report_format, seed_option, timeout_option
+from stratgraph_cli.cli.options import MAX_COUNT, MAX_PLANNED_RUNS, MAX_RUNS, TextOrJson, deprecated, format_option, \
+    hidden_option, output_option, quiet_option, report_format, seed_option, timeout_option
 from stratgraph_cli.errors import InputError, JobFailed
 
 EXIT_INTERRUPTED = 130
@@ -25,10 +25,12 @@ def bench(
     generate: str | None = typer.Option(None, "--generate", metavar="FAMILY", help="Also bench generated constrained "
                                         "problems (#15): cone, slab, box, cone-slab, two-arc, or all (= "
                                         "panda-constrained: each in turn); problem k from seed --seed + k."),
-    count: int | None = typer.Option(None, "--count", help="How many problems --generate draws (default 20)."),
+    count: int | None = typer.Option(None, "--count", max=MAX_COUNT,
+                                     help="How many problems --generate draws (default 20)."),
     into: Path | None = typer.Option(None, "--into", help="Folder --generate writes its problems to (default "
                                      "./generated; kept: the same seed loads the same problem)."),
-    runs: int | None = typer.Option(None, "--runs", help="Runs per experiment and planner (default: the experiment's)."),
+    runs: int | None = typer.Option(None, "--runs", max=MAX_RUNS,
+                                    help="Runs per experiment and planner (default: the experiment's)."),
     jobs: int = typer.Option(1, "--jobs", help="Parallel worker processes (local pool)."),
     timeout: float | None = timeout_option(None, "Seconds per run (default: the experiment's)."),
     seed: int = seed_option("Seed of the first run; run k uses seed + k."),
@@ -99,8 +101,13 @@ def bench(
         say(f"generating {count} {generate} problems from seed {seed} into {into}/")
         selectors += [str(p.resolve()) for p in generate_experiments(generate, count, seed, into.resolve())]
     chosen = resolve_experiments(selectors)
-    work = make_jobs(chosen, runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)),
-                     ompl_range=ompl_range)
+    work: list = []
+    for e in chosen:  # one experiment at a time: at most MAX_RUNS jobs per planner over the limit
+        work += make_jobs([e], runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)),
+                          ompl_range=ompl_range)
+        if len(work) > MAX_PLANNED_RUNS:
+            raise InputError(f"the sitting would plan more than {MAX_PLANNED_RUNS} runs (the limit; {len(chosen)} "
+                             "experiment(s)): give fewer --runs, --count or experiments")
     planned = plan_runs(chosen, work)
     settings = {"load_average_at_start": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
                 "runs": runs, "jobs": jobs, "timeout": timeout, "seed": seed, "peers": list(peer), "ompl_range": ompl_range,
@@ -154,6 +161,8 @@ def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
     """Check the options (InputError naming the first bad one)."""
     if runs is not None and runs < 1:
         raise InputError(f"--runs: expected a positive number of runs, got {runs}")
+    if runs is not None and runs > MAX_RUNS:
+        raise InputError(f"--runs: {runs} runs is over the limit of {MAX_RUNS}")
     if jobs < 1:
         raise InputError(f"--jobs: expected at least 1 worker, got {jobs}")
     if timeout is not None and not timeout > 0:

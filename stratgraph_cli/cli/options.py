@@ -22,6 +22,14 @@ if TYPE_CHECKING:
     from rich.console import Console
 
 
+#: The bench's bounds, as ``stratgraph_cli.bench.experiment`` has them (the CLI may not import
+#: it at start-up; tests/bench/test_bench_limits.py asserts they agree): runs per experiment
+#: and planner, problems ``--generate`` draws, and runs a sitting plans in all.
+MAX_RUNS = 10_000
+MAX_COUNT = 10_000
+MAX_PLANNED_RUNS = 200_000
+
+
 class Format(str, Enum):
     """Every report format: ``text`` for people, ``json`` for programs, ``github`` annotations."""
 
