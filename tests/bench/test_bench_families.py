@@ -189,6 +189,10 @@ def test_an_experiment_of_kind_generated_is_its_problems(tmp_path):
     spec.write_text("name: families\nkind: generated\nfamily: all\ncount: 0\n")
     with pytest.raises(InputError, match="families.yaml: `count` must be a positive integer, got 0"):
         resolve_experiments([str(spec)])
+    spec.write_text("name: families\nkind: generated\nfamily: all\ncount: 99999999999\n")
+    with pytest.raises(InputError, match="families.yaml: `count` is 99999999999, over the limit of 10000 problems"):
+        resolve_experiments([str(spec)])
+    assert sorted(p.name for p in (tmp_path / "families").iterdir()) == ["box-62", "cone-60", "slab-61"]  # none more
 
 
 def test_bench_generate_plans_the_problems_of_a_seed_and_sums_them_up_per_family(tmp_path, monkeypatch):
