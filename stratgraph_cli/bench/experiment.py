@@ -211,6 +211,10 @@ def load_experiments(path: Path) -> list[Experiment]:
     if isinstance(data, dict) and data.get("kind") == "generated":
         from stratgraph_cli.bench.generated import generated_experiments
 
+        count = data.get("count")
+        if isinstance(count, int) and not isinstance(count, bool) and count > MAX_COUNT:
+            raise InputError(f"{path}: `count` is {count}, over the limit of {MAX_COUNT} problems")
+
         return [load_experiment(p) for p in generated_experiments(Path(path), data)]
     return [load_experiment(path)]
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from stratgraph_cli.bench.experiment import MAX_COUNT
 from stratgraph_cli.bench.families import FAMILIES
 from stratgraph_cli.bench.generate import TIME_LIMIT, Problem, generate_problem
 from stratgraph_cli.errors import InputError
@@ -64,8 +63,6 @@ def generated_experiments(path: Path, data: dict) -> list[Path]:
         if isinstance(value, bool) or not isinstance(value, int) or value < (1 if key == "count" else 0):
             raise InputError(f"{path}: `{key}` must be a {'positive' if key == 'count' else 'non-negative'} "
                              f"integer, got {value!r}")
-    if count > MAX_COUNT:
-        raise InputError(f"{path}: `count` is {count}, over the limit of {MAX_COUNT} problems")
     if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout < 1e6:
         raise InputError(f"{path}: `timeout` must be a positive number of seconds, got {timeout!r}")
     folder = Path(path).parent / name
