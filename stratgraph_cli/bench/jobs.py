@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from stratgraph_cli.bench.experiment import Experiment
+from stratgraph_cli.bench.experiment import MAX_PLANNED_RUNS, Experiment
+from stratgraph_cli.errors import InputError
 from stratgraph_cli.planning.protocol import Job
 
 #: Most runs of the plain RRT baseline per experiment: it mostly runs to its time limit,
@@ -18,6 +19,7 @@ def make_jobs(experiments: list[Experiment], runs: int | None = None, timeout: f
     plain RRT baseline runs at most :data:`BASELINE_RUNS` of them.
     ``runs`` and ``timeout`` (s) override the experiment's own when given;
     ``ompl_range`` (rad) is the OMPL peer's RRTConnect range (None: OMPL's automatic one).
+    InputError, before more are built, when there would be more than :data:`MAX_PLANNED_RUNS`.
     """
     jobs = []
     for e in experiments:
@@ -27,4 +29,7 @@ def make_jobs(experiments: list[Experiment], runs: int | None = None, timeout: f
             for k in range(min(n, BASELINE_RUNS) if planner == "rrt" else n):
                 jobs.append(Job(e.name, planner, seed + k, limit, str(e.strategy_file), e.strategy_name,
                                 e.robot, str(e.scene), ompl_range if planner == "ompl" else None))
+        if len(jobs) > MAX_PLANNED_RUNS:  # checked per experiment: at most one experiment's jobs over
+            raise InputError(f"the sitting would plan more than {MAX_PLANNED_RUNS} runs (the limit; "
+                             f"{len(experiments)} experiment(s)): give fewer --runs, --count or experiments")
     return jobs

@@ -30,7 +30,8 @@ def bench(
     into: Path | None = typer.Option(None, "--into", help="Folder --generate writes its problems to (default "
                                      "./generated; kept: the same seed loads the same problem)."),
     runs: int | None = typer.Option(None, "--runs", max=MAX_RUNS,
-                                    help="Runs per experiment and planner (default: the experiment's)."),
+                                    help=f"Runs per experiment and planner (default: the experiment's; at most "
+                                    f"{MAX_RUNS}, and {MAX_PLANNED_RUNS} in the sitting)."),
     jobs: int = typer.Option(1, "--jobs", help="Parallel worker processes (local pool)."),
     timeout: float | None = timeout_option(None, "Seconds per run (default: the experiment's)."),
     seed: int = seed_option("Seed of the first run; run k uses seed + k."),
@@ -101,13 +102,8 @@ def bench(
         say(f"generating {count} {generate} problems from seed {seed} into {into}/")
         selectors += [str(p.resolve()) for p in generate_experiments(generate, count, seed, into.resolve())]
     chosen = resolve_experiments(selectors)
-    work: list = []
-    for e in chosen:  # one experiment at a time: at most MAX_RUNS jobs per planner over the limit
-        work += make_jobs([e], runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)),
-                          ompl_range=ompl_range)
-        if len(work) > MAX_PLANNED_RUNS:
-            raise InputError(f"the sitting would plan more than {MAX_PLANNED_RUNS} runs (the limit; {len(chosen)} "
-                             "experiment(s)): give fewer --runs, --count or experiments")
+    work = make_jobs(chosen, runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)),
+                     ompl_range=ompl_range)  # refused past MAX_PLANNED_RUNS as it is built
     planned = plan_runs(chosen, work)
     settings = {"load_average_at_start": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
                 "runs": runs, "jobs": jobs, "timeout": timeout, "seed": seed, "peers": list(peer), "ompl_range": ompl_range,

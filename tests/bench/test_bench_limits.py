@@ -8,7 +8,6 @@ import time
 import pytest
 
 from stratgraph_cli.bench import experiment
-from stratgraph_cli.cli import bench as bench_command
 from stratgraph_cli.cli import options
 from stratgraph_cli.errors import InputError
 
@@ -67,7 +66,9 @@ def test_a_sitting_over_the_planned_runs_bound_is_refused_before_planning(write_
 
 def test_the_planned_runs_bound_counts_every_planner_and_resume_is_checked_too(write_experiment, tmp_path,
                                                                                monkeypatch):
-    monkeypatch.setattr(bench_command, "MAX_PLANNED_RUNS", 5)
+    from stratgraph_cli.bench import jobs
+
+    monkeypatch.setattr(jobs, "MAX_PLANNED_RUNS", 5)
     path = write_experiment(GOOD.replace("planners: [tdcsp-rrt]", "planners: [tdcsp-rrt, rrt]"))
     result = run("bench", path, "--runs", "3", "--results", tmp_path / "r.jsonl")  # 3 + 3 runs
     assert result.exit_code == 2 and "would plan more than 5 runs" in result.output, result.output
