@@ -57,10 +57,17 @@ def test_plan_timeout_counts_the_loading_too(tmp_path, monkeypatch):
         given.append(timeout)
         return plan_task(task, timeout=timeout, **kwargs)
 
+    # a region 5 m away: no planner solves it, however fast the machine (the strategy once
+    # was PourIn, which a fast machine solved in what was left of the timeout)
+    far = tmp_path / "far.sg"
+    far.write_text('use Bottle from "objects"\n'
+                   "strategy Far(bottle: Bottle) {\n    start s\n    target t {\n"
+                   "        bottle.r in Sphere(r0 = 5 m, r1 = 6 m) at world\n    }\n"
+                   "    s -> t [0 s, 5 s] { }\n}\n")
     monkeypatch.setattr(Task, "create", classmethod(slow_create))
     monkeypatch.setattr(jobs, "plan_task", recording)
-    result = run("plan", POUR_IN, "-n", "PourIn", "--scene", PANDA_POUR, "--timeout", "1.2", "-o", tmp_path / "t.json")
-    assert result.exit_code == 1 and "no trajectory for PourIn" in result.output, result.output
+    result = run("plan", far, "--scene", PANDA_POUR, "--timeout", "1.2", "-o", tmp_path / "t.json")
+    assert result.exit_code == 1 and "no trajectory for Far" in result.output, result.output
     assert len(given) == 1 and 0 < given[0] <= 0.2
 
 
