@@ -38,7 +38,7 @@ CONVENTIONS = [
     ("--scene", "`-s, --scene FILE`", "scene YAML; default: the robot's default scene, or the input's"),
     ("--name", "`-n, --name NAME`", "the strategy of a `.sg` file (default: the file's last, or the one the input names)"),
     ("--output", "`-o, --output FILE`", "the file a command writes; a command that reports writes its report there instead of "
-                                      "on stdout and says `wrote FILE` on stderr"),
+                                      "on stdout and says `wrote FILE` on stderr; `-o -` writes the same bytes to stdout"),
     ("--format", "`--format text|json|github`", "the form of a report: text for people, JSON for programs, GitHub "
                                                 "annotations; default text (`tcsp`: json), or json when `-o` names a `.json` file"),
     ("--seed", "`--seed N`", "seed of the random generator (the same seed gives the same result)"),

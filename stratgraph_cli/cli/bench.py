@@ -10,7 +10,7 @@ import typer
 
 from stratgraph_cli.cli.app import app
 from stratgraph_cli.cli.options import MAX_COUNT, MAX_PLANNED_RUNS, MAX_RUNS, TextOrJson, deprecated, format_option, \
-    hidden_option, output_option, quiet_option, report_format, seed_option, timeout_option
+    hidden_option, is_stdout, output_option, quiet_option, refuse_stdout, report_format, seed_option, timeout_option
 from stratgraph_cli.errors import InputError, JobFailed
 
 EXIT_INTERRUPTED = 130
@@ -36,7 +36,7 @@ def bench(
     timeout: float | None = timeout_option(None, "Seconds per run (default: the experiment's)."),
     seed: int = seed_option("Seed of the first run; run k uses seed + k."),
     output: Path | None = output_option("Write the report to this file: every run, the summary and the machine "
-                                        "(JSON unless --format text)."),
+                                        "(JSON unless --format text; -: on stdout, the table on stderr)."),
     output_format: TextOrJson | None = format_option("text or json: of -o's file (default: json), or on stdout "
                                                      "without -o (default: text, the table)."),
     plot: Path | None = typer.Option(None, "--plot", help="Write a PNG of the time distributions (needs matplotlib)."),
@@ -70,6 +70,7 @@ def bench(
 
     set_verbosity(quiet)
     output = deprecated(output, old_json, "--json FILE", "-o/--output FILE")
+    _refuse_stdout(results_file, resume, markdown, plot, into)
     report_as = report_format(output_format, output, default="json" if output is not None else "text")
     if report is not None:
         if experiments or resume or scheduler or cluster or results_file:
@@ -85,7 +86,8 @@ def bench(
         raise InputError("--count and --into go with --generate FAMILY")
     if resume is not None and results_file is not None and resume != results_file:
         raise InputError("--resume FILE appends to FILE: leave out --results or give the same file")
-    results_path = resume or results_file or (output.with_suffix(".jsonl") if output else DEFAULT_RESULTS)
+    beside = output is not None and not is_stdout(output)
+    results_path = resume or results_file or (output.with_suffix(".jsonl") if beside else DEFAULT_RESULTS)
     if resume is not None and not resume.is_file():
         raise InputError(f"--resume {resume}: no such results file")
     _check_writable([p for p in (output, markdown, plot, results_path) if p is not None])
@@ -142,7 +144,7 @@ def bench(
         names = {e.name for e in chosen}
         lines = family_summary([r for r in report_of(results_path)[1] if r.experiment in names])
         typer.echo("\n".join(["per family:", *(f"  {line}" for line in lines)]),
-                   err=report_as == "json" and output is None)
+                   err=(report_as == "json" and output is None) or is_stdout(output))
     crashed = [r for r in fresh if r.status == "crash"]
     if interrupted:
         typer.echo(f"continue with: stratgraph bench --resume {results_path}", err=True)
@@ -151,6 +153,16 @@ def bench(
         raise typer.Exit(EXIT_INTERRUPTED)
     if crashed:
         raise JobFailed(f"{len(crashed)} run(s) crashed (first: {crashed[0].reason})")
+
+
+def _refuse_stdout(results_file, resume, markdown, plot, into) -> None:
+    """InputError for ``-`` (stdout) given where only a file or folder makes sense."""
+    why = "the results file is appended to as each run finishes, and read back"
+    refuse_stdout(results_file, "--results", why)
+    refuse_stdout(resume, "--resume", why)
+    refuse_stdout(markdown, "--markdown", "stdout carries the report (-o -)")
+    refuse_stdout(plot, "--plot", "stdout carries the report (-o -)")
+    refuse_stdout(into, "--into", "the generated problems are a folder of files")
 
 
 def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
@@ -215,12 +227,13 @@ def _already_done(resume: Path | None, planned) -> int:
 def _report(results_path: Path, output: Path | None, report_as: str, markdown: Path | None, plot: Path | None,
             interrupted: bool) -> None:
     """The report of the results file: the table on stdout (or, ``--format json`` without
-    ``-o``, the JSON document), ``-o``'s file in the format chosen, the Markdown and the plot."""
+    ``-o``, the JSON document), ``-o``'s file in the format chosen, the Markdown and the plot.
+    With ``-o -`` stdout has only the report; the table is on stderr (json; not with ``-q``) or is the report."""
     import json
 
     from stratgraph_cli.pipeline.jobs.bench import document, markdown_report, plot_times, report_of, results_table
     from stratgraph_cli.cli.options import emit, rich_report
-    from stratgraph_cli.cli.progress import say
+    from stratgraph_cli.cli.progress import VERBOSITY, say
     from stratgraph_cli.formats import write_atomic
 
     experiments, results, settings, done, planned = report_of(results_path)
@@ -231,7 +244,10 @@ def _report(results_path: Path, output: Path | None, report_as: str, markdown: P
     table = results_table(experiments, results, title=title)
     settings = {**settings, "results_file": str(results_path), "runs_planned": planned, "runs_done": done}
     doc = json.dumps(document(experiments, results, settings, complete=complete), indent=1)
-    if output is not None or report_as == "text":
+    if is_stdout(output):
+        if report_as == "json" and not VERBOSITY.quiet:  # the table for people, beside the JSON
+            rich_report(None, lambda console: console.print(table), width=200, err=True)
+    elif output is not None or report_as == "text":
         rich_report(None, lambda console: console.print(table), width=200)
     for r in results:
         if r.status == "crash":
@@ -251,6 +267,8 @@ def _report(results_path: Path, output: Path | None, report_as: str, markdown: P
 def _check_writable(paths: list[Path]) -> None:
     """InputError naming the first output that cannot be written (checked before any run)."""
     for path in paths:
+        if is_stdout(path):
+            continue
         folder = path.parent if str(path.parent) else Path(".")
         if path.is_dir():
             raise InputError(f"{path}: is a folder, expected a file to write")

@@ -15,14 +15,14 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.cli.options import name_option, output_option, quiet_option
+from stratgraph_cli.cli.options import name_option, output_option, quiet_option, write_output, wrote
 from stratgraph_cli.errors import InputError
 
 
 @app.command()
 def learn(
     demos: list[Path] = typer.Argument(..., help="Demonstration recordings (.mcap) of one task."),
-    output: Path | None = output_option("Output .sg (default: next to the first input)."),
+    output: Path | None = output_option("Output .sg (default: next to the first input; -: stdout)."),
     name: str | None = name_option("Strategy name (default: from the first file name)."),
     maps: list[str] = typer.Option([], "--map", help="TOPIC=OBJECT or FRAME=OBJECT (OBJECT '-' ignores it); repeatable."),
     map_file: Path | None = typer.Option(None, "--map-file", help="YAML mapping of topics/frames to objects."),
@@ -49,7 +49,6 @@ def learn(
 ) -> None:
     """Learn a strategy from demonstrations: segment into nodes, fit regions (eq. 2), write .sg."""
     from stratgraph_cli.cli.progress import Status, say, set_verbosity
-    from stratgraph_cli.formats import write_atomic
     from stratgraph_cli.formats.mcap_reader import read_recording
     from stratgraph_cli.formats.subjects import parse_mapping
     from stratgraph_cli.pipeline.jobs.learn import OPTIMIZERS, FitOptions, LearnOptions, SegmentationParams
@@ -104,7 +103,7 @@ def learn(
         result = learn_strategy(recordings, kb, name, options, progress=report)
     text = strategy_source([result.graph], result.uses, str(demos[0]))
     target = output if output is not None else demos[0].with_suffix(".sg")
-    write_atomic(target, text)
+    write_output(target, text)
     for problem in result.skipped:
         typer.echo(f"warning: left out: {problem}", err=True)
     if explain:
@@ -112,4 +111,4 @@ def learn(
             typer.echo(line, err=True)
     for line in result.summary():
         say(line)
-    say(f"wrote {target}")
+    wrote(target)

@@ -12,8 +12,8 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.cli.options import deprecated, hidden_option, name_option, output_option, quiet_option, \
-    robot_option, scene_option, seed_option, timeout_option, verbose_option
+from stratgraph_cli.cli.options import deprecated, hidden_option, is_stdout, name_option, output_option, \
+    quiet_option, robot_option, scene_option, seed_option, staged_output, timeout_option, verbose_option
 from stratgraph_cli.errors import InputError
 
 
@@ -47,7 +47,8 @@ def plan(
     timeout: float = timeout_option(60.0, "Wall-time limit in seconds, loading the strategy, robot and scene "
                                     "included."),
     planner: str = typer.Option("tdcsp-rrt", "--planner", help="tdcsp-rrt or rrt (the plain baseline)."),
-    output: Path | None = output_option("Trajectory JSON (default: <strategy>.traj.json)."),
+    output: Path | None = output_option("Trajectory JSON (default: <strategy>.traj.json; -: on stdout, the summary "
+                                        "stays on stderr)."),
     quiet: bool = quiet_option(),
     verbose: bool = verbose_option("A line as each piece is started; progress every second when not on a terminal."),
     old_strategy: str | None = hidden_option("--strategy"),
@@ -82,7 +83,8 @@ def plan(
         left = max(timeout - (time.monotonic() - started), 1e-3)  # s of the timeout loading left
         trajectory = plan_task(task, seed=seed, timeout=left, planner=planner, progress=_progress(status), warn=warn)
     out = output if output is not None else Path.cwd() / f"{tdcsp.strategy}.traj.json"
-    save_trajectory(trajectory, out)
+    with staged_output(out, ".json") as path:
+        save_trajectory(trajectory, path)
     if quiet:
         return
     table = Table(title=f"{tdcsp.strategy}: solved", show_header=False)
@@ -95,5 +97,5 @@ def plan(
         table.add_row(f"node {node}", f"{t:.3f} s")
     for b in trajectory.branches:
         table.add_row(f"branch {b.source} -> {b.target}", f"priority {b.priority}, {b.path.duration:.2f} s")
-    table.add_row("written", str(out))
+    table.add_row("written", "stdout" if is_stdout(out) else str(out))
     Console(stderr=True).print(table)

@@ -26,7 +26,7 @@ import typer
 
 from stratgraph_cli.cli.app import app
 from stratgraph_cli.cli.options import Format, emit, format_option, name_option, output_option, quiet_option, \
-    report_format, robot_option, scene_option, seed_option, timeout_option, verbose_option
+    refuse_stdout, report_format, robot_option, scene_option, seed_option, timeout_option, verbose_option
 from stratgraph_cli.errors import InputError
 
 
@@ -140,6 +140,7 @@ def simulate(
         parse_perturbation, run_trials, summarise
 
     set_verbosity(quiet, verbose)
+    refuse_stdout(record, "--record", "a trial's recording is an MCAP file (several: a folder of them)")
     check_simulator()
     if trials < 1:
         raise InputError(f"--trials: expected at least 1, got {trials}")

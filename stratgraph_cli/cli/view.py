@@ -7,7 +7,8 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.cli.options import deprecated, hidden_option, output_option, robot_option, scene_option
+from stratgraph_cli.cli.options import deprecated, hidden_option, output_option, robot_option, scene_option, \
+    write_output, wrote
 
 
 @app.command()
@@ -16,14 +17,12 @@ def view(
     scene_file: Path | None = scene_option("Scene YAML (default: the robot's default scene, if it has one)."),
     config: str | None = typer.Option(None, "-c", "--config", metavar="NAME",
                                       help="Named configuration (default: the scene's start, else home, else zeros)."),
-    output: Path = output_option("HTML file to write.", required=True),
+    output: Path = output_option("HTML file to write (-: stdout).", required=True),
     old_config: str | None = hidden_option("-q"),
 ) -> None:
     """Draw the robot's and the scene's collision primitives in 3-D (drag to orbit)."""
-    from stratgraph_cli.cli.progress import say
-    from stratgraph_cli.formats import write_atomic
     from stratgraph_cli.pipeline import view_page
 
     config = deprecated(config, old_config, "-q NAME", "-c/--config NAME")
-    write_atomic(output, view_page(robot, scene_file, config))
-    say(f"wrote {output}")
+    write_output(output, view_page(robot, scene_file, config))
+    wrote(output)
