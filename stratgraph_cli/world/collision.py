@@ -155,6 +155,10 @@ class CollisionWorld:
         self.names = names
         self.geometry_data = pin.GeometryData(self.geometry)
         self.manager = pin.BroadPhaseManager_SSaPCollisionManager(self.model, self.geometry, self.geometry_data)
+        # every pair's result cleared, assigned in one copy in C++ before :meth:`collisions`
+        # (clearing 4713 results one by one from Python took 3 ms on the kuka-schunk)
+        self._cleared = coal.StdVec_CollisionResult()
+        self._cleared.extend(coal.CollisionResult() for _ in range(len(self.geometry_data.collisionResults)))
         self.obstacles = obstacles if obstacles is not None and len(obstacles) else None
         self.movers = movers if self.obstacles is not None else ()
         if self.movers:  # the movers' own geometry model, data and tree, updated per query
@@ -262,15 +266,14 @@ class CollisionWorld:
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
         """Every colliding pair at ``q`` as (name, name): robot link names or scene object
         names, in the order of :attr:`active_pairs` then :attr:`obstacle_pairs`."""
-        for result in self.geometry_data.collisionResults:
-            result.clear()
+        self.geometry_data.collisionResults = self._cleared  # the broad phase sets those it visits
         pin.computeCollisions(self.model, self.data, self.manager, q, False)
         found: list[tuple[str, str]] = []
-        for k, cp in enumerate(self.geometry.collisionPairs):
-            if self.geometry_data.collisionResults[k].isCollision():
-                pair = (self.names[cp.first], self.names[cp.second])
-                if pair not in found:
-                    found.append(pair)
+        pairs = self.geometry.collisionPairs
+        for k in [k for k, result in enumerate(self.geometry_data.collisionResults) if result.isCollision()]:
+            pair = (self.names[pairs[k].first], self.names[pairs[k].second])
+            if pair not in found:
+                found.append(pair)
         hits = []
         if self._movers_meet_obstacles():
             hits = sorted((k, i) for i in self.movers for k in

@@ -127,3 +127,19 @@ def test_shipped_scene_collisions_match_pairwise_coal(scene_name):
     for i in range(16):
         q = scene.robot.clip(scene.start + rng.normal(0.0, 0.3, scene.robot.nq)) if i % 2 else scene.robot.random_configuration(rng)
         assert scene.in_collision(q) == bool(_pairwise(world, q))
+
+
+def test_the_pairs_named_at_a_configuration_do_not_depend_on_earlier_queries(panda, panda_scene):
+    # the broad phase sets only the results of the pairs it visits: collisions() starts from
+    # every result cleared, so a pair colliding at an earlier configuration (named by
+    # collisions() or hit by in_collision's stop at the first) is not named again where it is free
+    rng = np.random.default_rng(21)
+    world = panda_scene.collision_world()
+    colliding = [q for q in (panda.random_configuration(rng) for _ in range(60)) if _pairwise(world, q)]
+    free = panda_scene.start.copy()
+    assert colliding and not _pairwise(world, free)
+    for q in colliding:
+        panda_scene.in_collision(q)
+        assert panda_scene.collisions(free) == []
+        assert set(panda_scene.collisions(q)) == _pairwise(world, q)
+        assert panda_scene.collisions(free) == []
