@@ -91,7 +91,10 @@ def _colliding_segment(space: PlanningSpace, only: str | None = None) -> tuple[n
         b = np.clip(a + rng.normal(0.0, 0.1, a.shape), space.lower, space.upper)
         if space.in_collision(a) or space.in_collision(b):
             continue
-        between = (a + (b - a) * s for s in np.linspace(0.0, 1.0, 400)[1:-1])
+        steps = np.linspace(0.0, 1.0, 400)[1:-1]
+        if not any(space.in_collision(a + (b - a) * s) for s in steps[::10]):
+            continue  # a coarse look first: most random motions are free
+        between = (a + (b - a) * s for s in steps)
         hits = [space.world.collisions(space.kin.full(q)) for q in between if space.in_collision(q)]
         if hits and (only is None or all(only in pair for found in hits for pair in found)):
             return a, b
