@@ -120,6 +120,8 @@ def orientation_to_rotvec_one(R_region_object) -> tuple[float, float, float]:
 def rotvec_to_orientation(v) -> np.ndarray:
     """Exp map of SO(3): rotation vectors (..., 3) (rad) → rotation matrices (..., 3, 3)."""
     v = np.asarray(v, dtype=float)
+    if v.shape == (3,):  # one vector: the same formula in floats (the array form costs ~25 µs)
+        return _rotvec_one(*v.tolist())
     theta = np.linalg.norm(v, axis=-1)
     small = theta < 1e-6
     safe = np.where(small, 1.0, theta)
@@ -129,6 +131,19 @@ def rotvec_to_orientation(v) -> np.ndarray:
     K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
     K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
     return np.eye(3) + a[..., None, None] * K + b[..., None, None] * (K @ K)
+
+
+def _rotvec_one(x: float, y: float, z: float) -> np.ndarray:
+    """:func:`rotvec_to_orientation` of one rotation vector: I + a K + b K², K = [v]×."""
+    theta = math.sqrt(x * x + y * y + z * z)
+    if theta < 1e-6:
+        a, b = 1.0 - theta**2 / 6.0, 0.5 - theta**2 / 24.0
+    else:
+        a, b = math.sin(theta) / theta, (1.0 - math.cos(theta)) / theta**2
+    xx, yy, zz, xy, xz, yz = x * x, y * y, z * z, x * y, x * z, y * z
+    return np.array([[1.0 - b * (yy + zz), -a * z + b * xy, a * y + b * xz],
+                     [a * z + b * xy, 1.0 - b * (xx + zz), -a * x + b * yz],
+                     [-a * y + b * xz, a * x + b * yz, 1.0 - b * (xx + yy)]])
 
 
 def orientation_from_direction(direction, axis=(0.0, 0.0, 1.0), spin: float = 0.0) -> np.ndarray:

@@ -78,6 +78,8 @@ def test_log_and_exp_are_inverse_on_random_rotations():
     v = orientation_to_rotvec(R)
     assert np.all(np.linalg.norm(v, axis=1) <= math.pi + 1e-12)
     assert rotvec_to_orientation(v) == pytest.approx(R, abs=1e-9)
+    batch = rotvec_to_orientation(v)  # one vector at a time (the float path) gives the same
+    assert np.array([rotvec_to_orientation(one) for one in v]) == pytest.approx(batch, abs=1e-14)
     assert v == pytest.approx(Rotation.from_matrix(R).as_rotvec(), abs=1e-9)
     axes = np.random.default_rng(4).standard_normal((200, 3))
     axes /= np.linalg.norm(axes, axis=1, keepdims=True)
