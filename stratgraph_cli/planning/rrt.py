@@ -22,18 +22,14 @@ variables consistent with its path from the root. One iteration (RRT-Connect, §
 4. CONNECT: the other tree extends towards the new node until it reaches it or is
    trapped; two trees that meet form a path, accepted when the goal test (full
    consistency, :mod:`stratgraph_cli.planning.consistency`) finds node times for it.
-   The target is as early as the restrictions allow (``join_horizon``): when that is
-   later than the trees' times added, the first backward edge is slowed down to fill it.
 
-The forward tree also tests the goal alone when its new node may be the target (one
-early for the target's window arrives at the window's start, its last edge slowed).
+The forward tree also tests the goal alone when its new node may be the target.
 ``baseline=True`` gives the plain bidirectional RRT of Table II: no constraints in the
 extension, restrictions ignored, the goal test applied to the joined path only.
 """
 
 from __future__ import annotations
 
-import math
 import time as wallclock
 
 import numpy as np
@@ -45,7 +41,7 @@ from stratgraph_cli.planning.projection import Projector, Reach
 from stratgraph_cli.planning.sampling import ConstrainedSampler
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
-from stratgraph_cli.planning.timeline import Timeline, join_horizon
+from stratgraph_cli.planning.timeline import Timeline
 from stratgraph_cli.planning.tree import KEPT_COLLISIONS, Node, Statistics, Tree
 from stratgraph_cli.planning.velocity import SLACK, SpeedLimit, speed_limits
 from stratgraph_cli.temporal.problem import TemporalProblem
@@ -58,8 +54,11 @@ class TDCSPRRT:
 
     def __init__(self, tdcsp: TDCSP, space: PlanningSpace, rng: np.random.Generator,
                  options: Options | None = None, baseline: bool = False) -> None:
-        self.tdcsp, self.space, self.rng, self.baseline = tdcsp, space, rng, baseline
+        self.tdcsp = tdcsp
+        self.space = space
+        self.rng = rng
         self.options = options or Options()
+        self.baseline = baseline
         self.problem = TemporalProblem.from_tdcsp(tdcsp)
         self.sets: dict[int, ConstraintSet] = space.compile_arcs(tdcsp)
         #: speed bounds per arc; an arc with one but no configuration constraint is a
@@ -232,25 +231,19 @@ class TDCSPRRT:
         return assign_node_times(self.tdcsp, self.problem, times, self.path_validity(configs))
 
     def _forward_goal(self, tree: Tree, index: int):
-        node, kin = tree.nodes[index], self.space.kin
-        arrival, seen = node.time, node.seen
-        window = None if node.restrictions is None else tree.timeline.value(node.restrictions, self.tdcsp.target)
-        if window is not None and arrival not in window:  # early: at the window's start, the last edge slower
-            later = window.clip(arrival, math.inf)
-            if not later or node.parent < 0:
-                return None
-            arrival = later.intervals[0][0]
-            kin.update(node.q)  # the arcs that may hold then (the target's own among them)
-            seen |= self._seen_bits(tree.timeline.candidates(node.restrictions, arrival))[1]
-        if seen != self.all_bits:
+        node = tree.nodes[index]
+        if node.seen != self.all_bits:
             return None
+        if node.restrictions is not None and node.time not in tree.timeline.value(node.restrictions, self.tdcsp.target):
+            return None
+        kin = self.space.kin
         kin.update(node.q)
         if not all(self.sets[k].satisfied(kin) for k in self.into_target):
             return None
         ids = tree.branch(index)
         if tree.discarded(ids):
             return None
-        times = np.array([tree.nodes[i].time for i in ids[:-1]] + [arrival])
+        times = np.array([tree.nodes[i].time for i in ids])
         configs = np.array([tree.nodes[i].q for i in ids])
         self.path_edges = [(tree, i) for i in ids[1:]]
         assignment = self.goal_test(times, configs)
@@ -262,10 +255,13 @@ class TDCSPRRT:
         fn, bn = forward.nodes[f], backward.nodes[b]
         if (fn.seen | bn.seen) != self.all_bits:
             return None
-        horizon = fn.time + bn.time  # the target's time, or as early as the restrictions allow:
-        if not self.baseline and (horizon := join_horizon(forward.timeline, fn.restrictions, backward.timeline,
-                                                          bn.restrictions, horizon)) is None:
-            return None
+        horizon = fn.time + bn.time
+        if not self.baseline:
+            for v in self.tdcsp.variables:
+                ahead = forward.timeline.value(fn.restrictions, v)
+                behind = backward.timeline.value(bn.restrictions, v).mirror().shift(horizon)
+                if not ahead.intersection(behind).intervals:
+                    return None
         ids_f = forward.branch(f)
         to_b = backward.branch(b)
         from_b = to_b[::-1]

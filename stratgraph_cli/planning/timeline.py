@@ -23,7 +23,7 @@ from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.temporal.ac3 import (
     DEFAULT_EPSILON, Restrictions, ac3, arc_table, initial_restrictions, may_be_active, restrict_at, revise, revise_target,
 )
-from stratgraph_cli.temporal.intervals import INF, IntervalUnion
+from stratgraph_cli.temporal.intervals import INF
 from stratgraph_cli.temporal.problem import TemporalProblem
 
 
@@ -137,27 +137,6 @@ class Timeline:
     def value(self, restrictions: Restrictions, var: str):
         """The restriction (IntervalUnion) of variable ``var``."""
         return restrictions[self.index[var]]
-
-
-def join_horizon(forward: Timeline, ahead: Restrictions, backward: Timeline, behind: Restrictions,
-                 earliest: float) -> float | None:
-    """The earliest target time H ≥ ``earliest`` (s) at which a forward node (restrictions
-    ``ahead``) and a backward node (``behind``, on the inverted clock) that share a
-    configuration form a consistent path: for every variable, a forward time a and a
-    backward time b with a = H − b (H ∈ ahead ⊕ behind). ``earliest`` is the two nodes'
-    times added (the backward path follows at once); a later H waits H − earliest s
-    longer on the first backward edge, at the speed the slower motion allows. None if
-    no H fits."""
-    feasible = IntervalUnion.interval(earliest, INF)
-    for var in forward.tdcsp.variables:
-        ahead_times = forward.value(ahead, var)
-        sums = IntervalUnion()
-        for lo, hi in backward.value(behind, var):
-            sums = sums | ahead_times.minkowski_sum(lo, hi)
-        feasible = feasible & sums
-        if not feasible:
-            return None
-    return feasible.intervals[0][0]
 
 
 def _shuffled(items: list[int], rng: np.random.Generator) -> list[int]:
