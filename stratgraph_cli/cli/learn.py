@@ -50,7 +50,7 @@ def learn(
     """Learn a strategy from demonstrations: segment into nodes, fit regions (eq. 2), write .sg."""
     from stratgraph_cli.cli.progress import Status, say, set_verbosity
     from stratgraph_cli.formats.mcap_reader import read_recording
-    from stratgraph_cli.formats.subjects import parse_mapping
+    from stratgraph_cli.formats.subjects import IGNORE, ROBOT_JOINT_STATES_TOPIC, parse_mapping
     from stratgraph_cli.pipeline.jobs.learn import OPTIMIZERS, FitOptions, LearnOptions, SegmentationParams
     from stratgraph_cli.pipeline.jobs.learn import learn as learn_strategy
     from stratgraph_cli.pipeline import check_strategy_name, knowledge_base, quantity, strategy_source
@@ -63,7 +63,9 @@ def learn(
     for value, option in ((time_margin, "--time-margin"), (keep_ratio, "--keep-ratio")):
         if not (value >= 0 and math.isfinite(value)):
             raise InputError(f"{option} {value}: must be a number ≥ 0")
-    mapping = parse_mapping(maps, map_file)
+    # a strategy is learned from the objects' poses: the whole robot's joint states (an
+    # exported plan, a simulated run) name no object and are left out unless mapped
+    mapping = {ROBOT_JOINT_STATES_TOPIC: IGNORE, **parse_mapping(maps, map_file)}
     kb = knowledge_base(objects)
     seg = SegmentationParams(
         still_speed=quantity(still_speed, "velocity", "--still-speed"),

@@ -18,9 +18,10 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from stratgraph_cli.formats.mcap_writer import McapWriter
+from stratgraph_cli.formats.subjects import ROBOT_JOINT_STATES_TOPIC
 from stratgraph_cli.world.phases import full_configurations, phase_slices, scene_phases
 
-JOINT_STATES_TOPIC = "/joint_states"
+JOINT_STATES_TOPIC = ROBOT_JOINT_STATES_TOPIC
 TF_TOPIC = "/tf"
 WORLD_FRAME = "world"
 

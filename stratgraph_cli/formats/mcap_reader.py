@@ -129,7 +129,9 @@ def read_recording(path: str | os.PathLike, mapping: dict[str, str] | None = Non
         if n == 0 and mapping.get(topic) != IGNORE:
             raise InputError(f"{p}: topic {topic} has no messages (ignore it with --map {topic}=-)")
     if not (poses or joints or wrenches):
-        raise InputError(f"{p}: no poses, joint states or wrenches in the recording")
+        ignored = sorted(topic for topic in counts if mapping.get(topic) == IGNORE)
+        left_out = f" (left out: {', '.join(ignored)})" if ignored else ""
+        raise InputError(f"{p}: no poses, joint states or wrenches in the recording{left_out}")
 
     stamps = [s for raw in poses.values() for s in raw.stamps]
     stamps += [s for (_, _, st, _) in joints.values() for s in st]

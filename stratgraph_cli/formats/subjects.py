@@ -16,6 +16,10 @@ from stratgraph_cli.errors import InputError
 
 IGNORE = "-"
 
+#: The topic of a whole robot's joint states, as ``stratgraph export`` and ``simulate``
+#: record them (and ROS drivers publish them): no object's name is in it.
+ROBOT_JOINT_STATES_TOPIC = "/joint_states"
+
 #: Topic components that say what a topic carries, not whose it is.
 GENERIC_TOPIC_WORDS = frozenset({
     "pose", "poses", "tf", "tf_static", "transform", "transforms", "joint_states",

@@ -104,3 +104,32 @@ def test_every_strategy_learned_from_the_bundled_demonstrations_passes_check(tmp
         assert result.exit_code == 0, result.output
         checked = runner.invoke(app, ["check", str(learned)])
         assert checked.exit_code == 0 and "0 error(s)" in checked.output, checked.output
+
+
+def test_a_plan_exported_to_mcap_is_learned_from_its_objects_poses(tmp_path: Path) -> None:
+    # `stratgraph export` records the whole robot's joints on /joint_states (no object's
+    # name in it) beside the objects' poses on /tf: learn leaves that topic out unless mapped
+    from stratgraph_cli import resources
+
+    plan, demo = tmp_path / "pour.json", tmp_path / "pour.mcap"
+    planned = runner.invoke(app, ["plan", str(resources.strategies_dir() / "pour_in.sg"), "-n", "PourIn",
+                                  "--robot", "panda", "--seed", "0", "-q", "-o", str(plan)])
+    assert planned.exit_code == 0, planned.output
+    assert runner.invoke(app, ["export", str(plan), "-o", str(demo)]).exit_code == 0
+    learned = runner.invoke(app, ["learn", str(demo), "-o", str(tmp_path / "pour.sg")])
+    assert learned.exit_code == 0, learned.output
+    text = (tmp_path / "pour.sg").read_text()
+    assert "bottle.q in Cone" in text and "theta" not in text
+    mapped = runner.invoke(app, ["learn", str(demo), "--map", "/joint_states=H1", "-o", str(tmp_path / "h1.sg")])
+    assert mapped.exit_code == 0 and "H1.theta in" in (tmp_path / "h1.sg").read_text()
+
+
+def test_a_recording_of_the_robots_joints_alone_says_what_was_left_out(tmp_path: Path) -> None:
+    from stratgraph_cli.formats.mcap_writer import McapWriter
+
+    demo = tmp_path / "joints.mcap"
+    with McapWriter(demo) as writer:
+        for k in range(20):
+            writer.write_joint_state("/joint_states", 0.05 * k, ["j1", "j2"], [0.01 * k, 0.0])
+    result = runner.invoke(app, ["learn", str(demo), "-o", str(tmp_path / "x.sg")])
+    assert result.exit_code == 2 and "left out: /joint_states" in result.output
