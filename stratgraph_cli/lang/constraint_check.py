@@ -359,6 +359,7 @@ class ConstraintChecker(FrameChecker):
             return True
         if dim is not None and dim < need:
             self.err(codes.SPACE_MISMATCH, f"a {region.kind.value} lives in a space of {need} or more dimensions; "
-                     f"{what} has fewer", span)
+                     f"{what} has fewer", span,
+                     f"use a Cube(r = [{', '.join(['...'] * dim)}]): one half-extent per value")
             return False
         return True

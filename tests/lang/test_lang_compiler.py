@@ -269,3 +269,11 @@ def test_a_strategy_without_parameters_may_drop_the_parentheses():
     assert graph.parameters == () or list(graph.parameters) == []
     assert [(a.source, a.target) for a in graph.arcs] == [("s", "t")]
     assert compile_text(text.replace("Reach {", "Reach() {"), "reach.sg").strategies["Reach"].arcs == graph.arcs
+
+
+def test_a_sphere_on_one_joint_value_points_to_the_cube_that_bounds_it(write):
+    path = write("one.sg", "strategy One() {\n    start s\n    target t\n"
+                 "    s -> t { H1.theta[6] in Sphere(r0 = 0 deg, r1 = 15 deg) }\n}\n")
+    (d,) = compile_file(path).diagnostics
+    assert d.code == codes.SPACE_MISMATCH and (d.span.line, d.span.col) == (4, 29)
+    assert list(d.notes) == ["use a Cube(r = [...]): one half-extent per value"]
