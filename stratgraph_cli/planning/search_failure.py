@@ -58,7 +58,22 @@ def _goal_attempts(search: TDCSPRRT, world) -> str:
     if stats.goal_in_collision:
         named = _most_colliding(search, world, stats.goal_collided, "; ")
         text += f", {stats.goal_in_collision} of them in collision{named}"
+    if not stats.goal_projected:
+        text += f"; no configuration met together {_goal_constraints(search)}"
     return text + ")"
+
+
+def _goal_constraints(search: TDCSPRRT, shown: int = 6) -> str:
+    """The constraints a goal sample is projected onto (those that may hold at the target
+    instant: the target's own and those of the arcs meeting it there), as text."""
+    backward = search.backward_timeline
+    restrictions = backward.initial({search.tdcsp.target: 0.0})
+    if restrictions is None:
+        return "the constraints at the target"
+    texts = list(dict.fromkeys(f"`{e.constraint}`" for k in backward.candidates(restrictions, 0.0)
+                               for e in search.sets[k].evaluators))
+    more = f" and {len(texts) - shown} more" if len(texts) > shown else ""
+    return ", ".join(texts[:shown]) + more
 
 
 def _most_colliding(search: TDCSPRRT, world, configs: list, before: str = "", after: str = "") -> str:

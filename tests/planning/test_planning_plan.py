@@ -122,6 +122,8 @@ def test_an_unreachable_region_fails_with_the_arc_named(panda, panda_scene, tmp_
     with pytest.raises(PlanningFailed) as info:
         plan(tdcsp, panda, panda_scene, seed=0, timeout=1.0, gate=refutation)
     assert "node t" in info.value.reason
+    # what no goal sample could meet is named: here the one region, out of reach
+    assert "no configuration met together `bottle.r in Sphere" in str(info.value), str(info.value)
 
 
 def test_cli_plans_writes_json_and_reports_exit_codes(tmp_path):
