@@ -65,7 +65,7 @@ def plan(
     from stratgraph_cli.cli.progress import Status, say, set_verbosity, warn
     from stratgraph_cli.formats.trajectory import save_trajectory
     from stratgraph_cli.pipeline import Strategy, Task
-    from stratgraph_cli.pipeline.jobs.plan import PLANNERS, check_planned_size, plan_task
+    from stratgraph_cli.pipeline.jobs.plan import PLANNERS, plan_task
 
     set_verbosity(quiet, verbose)
     name = deprecated(name, old_strategy, "--strategy", "-n/--name")
@@ -75,8 +75,7 @@ def plan(
         raise InputError(f"--timeout: expected a positive number of seconds, got {timeout}")
     task = Task.create(Strategy.load(file, name, check_time=True), robot, scene)
     task.check_start()
-    check_planned_size(task.tdcsp)
-    tdcsp, pieces = task.tdcsp, task.pieces
+    tdcsp, pieces = task.tdcsp, task.pieces  # InputError here for a strategy too large to plan
     say(f"planning {tdcsp.strategy} on {task.robot.name} in {task.scene.path.name} "
         f"({len(pieces)} piece{'s' if len(pieces) != 1 else ''}, {planner}, seed {seed})")
     with Status(f"planning {tdcsp.strategy}") as status:  # PlanningFailed → exit 1 with the reason

@@ -5,7 +5,8 @@
 """
 
 from stratgraph_cli.model.pieces import branch_tdcsp, planning_pieces
-from stratgraph_cli.planning.planner import MAX_PLANNED_VARIABLES, PLANNERS, check_planned_size, plan
+from stratgraph_cli.planning.planner import PLANNERS, plan
+from stratgraph_cli.problem.task import MAX_PLANNED_VARIABLES, check_planned_size
 from stratgraph_cli.planning.options import Options
 
 __all__ = ["MAX_PLANNED_VARIABLES", "PLANNERS", "Options", "branch_tdcsp", "check_planned_size", "plan",

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stratgraph_cli.errors import InputError, PlanningFailed
+from stratgraph_cli.errors import PlanningFailed
 from stratgraph_cli.world.scene import Scene
 from stratgraph_cli.formats.trajectory import Branch, PickUp, PlannerInfo, TimedPath, Trajectory
 from stratgraph_cli.model.constraints import is_manipulator
@@ -34,21 +34,10 @@ from stratgraph_cli.planning.protocol import SearchFailed, final_failure
 from stratgraph_cli.planning.rrt import TDCSPRRT
 from stratgraph_cli.planning.search_failure import refused, search_failed
 from stratgraph_cli.planning.space import PICK_UP_REACH, PlanningSpace
+from stratgraph_cli.problem.task import check_planned_size
 from stratgraph_cli.world.model import Robot
 
 PLANNERS = ("tdcsp-rrt", "rrt")
-#: Most time points (TDCSP variables, every call inlined) of a strategy the planner takes:
-#: its temporal bookkeeping grows with their square (which arcs are ordered), and a
-#: manipulation strategy has tens.
-MAX_PLANNED_VARIABLES = 2000
-
-
-def check_planned_size(tdcsp: TDCSP) -> None:
-    """InputError when ``tdcsp`` has more time points than :data:`MAX_PLANNED_VARIABLES`."""
-    if len(tdcsp.variables) > MAX_PLANNED_VARIABLES:
-        raise InputError(f"{tdcsp.strategy} has {len(tdcsp.variables)} time points with every sub-strategy "
-                         f"inlined; plan takes at most {MAX_PLANNED_VARIABLES} (the limit on planned size)")
-
 
 @dataclass
 class PieceResult:

@@ -25,6 +25,18 @@ if TYPE_CHECKING:
     from stratgraph_cli.world import CollisionWorld, Robot
     from stratgraph_cli.world.scene import Scene
 
+#: Most time points (TDCSP variables, every call inlined) of a strategy the planner takes:
+#: its temporal bookkeeping grows with their square (which arcs are ordered), and a
+#: manipulation strategy has tens.
+MAX_PLANNED_VARIABLES = 2000
+
+
+def check_planned_size(tdcsp: "TDCSP") -> None:
+    """InputError when ``tdcsp`` has more time points than :data:`MAX_PLANNED_VARIABLES`."""
+    if len(tdcsp.variables) > MAX_PLANNED_VARIABLES:
+        raise InputError(f"{tdcsp.strategy} has {len(tdcsp.variables)} time points with every sub-strategy "
+                         f"inlined; plan takes at most {MAX_PLANNED_VARIABLES} (the limit on planned size)")
+
 
 
 def load_world(robot: "str | os.PathLike | Robot | None" = None, scene: "str | os.PathLike | Scene | None" = None,
@@ -102,7 +114,10 @@ class Task:
 
     @cached_property
     def pieces(self) -> list["TDCSP"]:
-        """The TDCSPs planned one after the other (:meth:`Strategy.pieces`)."""
+        """The TDCSPs planned one after the other (:meth:`Strategy.pieces`); InputError,
+        before they are cut (which grows with the size too), for a strategy over
+        :data:`MAX_PLANNED_VARIABLES` time points."""
+        check_planned_size(self.tdcsp)
         return self.strategy.pieces()
 
     @cached_property

@@ -8,9 +8,9 @@ from stratgraph_cli.bench import refutation
 from stratgraph_cli.formats.trajectory import Trajectory
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.problem.task import Task
-from stratgraph_cli.planning import PLANNERS, check_planned_size, plan
+from stratgraph_cli.planning import PLANNERS, plan
 
-__all__ = ["PLANNERS", "check_planned_size", "plan_task"]
+__all__ = ["PLANNERS", "plan_task"]
 
 
 def plan_task(task: Task, *, seed: int, timeout: float, planner: str = "tdcsp-rrt",
@@ -24,7 +24,6 @@ def plan_task(task: Task, *, seed: int, timeout: float, planner: str = "tdcsp-rr
     regions in by its margins). Raises ``PlanningFailed`` with its reason when no plan is
     found in time.
     """
-    check_planned_size(task.tdcsp)  # before the pieces are cut, which grows with the size too
     tdcsp, pieces = task.tdcsp, task.pieces
     if draw_in is not None:
         tdcsp, pieces = draw_in(tdcsp), [draw_in(p) for p in pieces]
