@@ -150,8 +150,9 @@ def _input_notes(trajectory, tdcsp: TDCSP, robot) -> list[str]:
     """What the trajectory leaves out or names in vain: joints it has no column for (held
     at the start configuration) and node times of nodes the strategy does not have."""
     notes = []
-    absent = [n for n in robot.joint_names if n not in set(trajectory.joint_names)
-              and n not in robot.mimic_joints and n not in robot.locked_joints]
+    given = set(trajectory.joint_names)
+    absent = [n for n in robot.joint_names if n not in given and n not in robot.mimic_joints
+              and n not in robot.locked_joints]
     if absent:
         notes.append(f"no positions for joint(s) {', '.join(absent[:5])}{' …' if len(absent) > 5 else ''}: "
                      f"judged at the start configuration")
