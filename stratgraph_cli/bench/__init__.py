@@ -7,7 +7,7 @@ an :class:`Executor` (``LocalExecutor(workers)``) runs :func:`run_job` on them;
 """
 
 from stratgraph_cli.bench.executor import Interrupted, LocalExecutor
-from stratgraph_cli.bench.experiment import Experiment, PaperNumbers, check_generate, generate_experiments, load_experiment, \
+from stratgraph_cli.bench.experiment import PLANNER_NAMES, Experiment, PaperNumbers, check_generate, generate_experiments, load_experiment, \
     resolve_experiments
 from stratgraph_cli.bench.families import family_summary
 from stratgraph_cli.bench.jobs import make_jobs
@@ -23,7 +23,7 @@ from stratgraph_cli.peers.ompl import require_ompl
 from stratgraph_cli.planning.protocol import Executor, Job, RunResult
 
 # The commands (stratgraph_cli.cli) import the bench through this package only (docs/architecture.md).
-__all__ = ["BenchProgress", "Executor", "Experiment", "Interrupted", "Job", "LocalExecutor", "PaperNumbers",
+__all__ = ["PLANNER_NAMES", "BenchProgress", "Executor", "Experiment", "Interrupted", "Job", "LocalExecutor", "PaperNumbers",
            "RunResult", "Summary", "check_generate", "document", "family_summary", "generate_experiments", "load_experiment",
            "load_manifest", "machine_info", "make_executor", "make_jobs", "markdown_report", "plan_runs",
            "plot_times", "read_results", "refutation", "report_of", "require_ompl", "resolve_experiments",

@@ -41,6 +41,8 @@ def bench(
                                                      "without -o (default: text, the table)."),
     plot: Path | None = typer.Option(None, "--plot", help="Write a PNG of the time distributions (needs matplotlib)."),
     markdown: Path | None = typer.Option(None, "--markdown", help="Write the table as Markdown."),
+    planner: str | None = typer.Option(None, "--planner", help="Run only this one of the experiments' own planners: "
+                                       "tdcsp-rrt or rrt (default: each experiment's planners)."),
     peer: list[str] = typer.Option([], "--peer", help="Also run a peer planner on single-arc problems: ompl."),
     ompl_range: float | None = typer.Option(None, "--ompl-range", help="RRTConnect range (rad) of the OMPL peer "
                                                                        "(default: OMPL's automatic range)."),
@@ -80,8 +82,9 @@ def bench(
         _report(report, output, report_as, markdown, plot, interrupted=False)
         return
     if resume is not None and not experiments:  # continue the recorded sitting as it was asked for
-        runs, timeout, seed, peer, ompl_range, experiments = _recorded(resume, runs, timeout, seed, peer, ompl_range)
-    _validate(runs, jobs, timeout, ompl_range, peer)
+        runs, timeout, seed, peer, ompl_range, planner, experiments = _recorded(resume, runs, timeout, seed, peer,
+                                                                                ompl_range, planner)
+    _validate(runs, jobs, timeout, ompl_range, peer, planner)
     if generate is None and (count is not None or into is not None):
         raise InputError("--count and --into go with --generate FAMILY")
     if resume is not None and results_file is not None and resume != results_file:
@@ -104,11 +107,16 @@ def bench(
         say(f"generating {count} {generate} problems from seed {seed} into {into}/")
         selectors += [str(p.resolve()) for p in generate_experiments(generate, count, seed, into.resolve())]
     chosen = resolve_experiments(selectors)
+    # refused past MAX_PLANNED_RUNS as it is built
     work = make_jobs(chosen, runs=runs, timeout=timeout, seed=seed, peers=tuple(dict.fromkeys(peer)),
-                     ompl_range=ompl_range)  # refused past MAX_PLANNED_RUNS as it is built
+                     ompl_range=ompl_range, planners=None if planner is None else (planner,))
+    if not work:
+        raise InputError(f"--planner {planner}: no experiment chosen runs it "
+                         "(an experiment's `planners` lists the planners it runs)")
     planned = plan_runs(chosen, work)
     settings = {"load_average_at_start": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,
                 "runs": runs, "jobs": jobs, "timeout": timeout, "seed": seed, "peers": list(peer), "ompl_range": ompl_range,
+                "planner": planner,
                 "executor": scheduler or cluster or f"local pool of {jobs}",
                 "experiments": [e.name for e in chosen], "selectors": selectors, "command": " ".join(sys.argv[1:])}
     executor = make_executor(jobs, scheduler, cluster)
@@ -165,7 +173,7 @@ def _refuse_stdout(results_file, resume, markdown, plot, into) -> None:
     refuse_stdout(into, "--into", "the generated problems are a folder of files")
 
 
-def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
+def _validate(runs, jobs, timeout, ompl_range, peer, planner) -> None:
     """Check the options (InputError naming the first bad one)."""
     if runs is not None and runs < 1:
         raise InputError(f"--runs: expected a positive number of runs, got {runs}")
@@ -177,6 +185,10 @@ def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
         raise InputError(f"--timeout: expected a positive number of seconds, got {timeout}")
     if ompl_range is not None and not ompl_range > 0:
         raise InputError(f"--ompl-range: expected a positive range in rad, got {ompl_range}")
+    from stratgraph_cli.pipeline.jobs.bench import PLANNER_NAMES
+
+    if planner is not None and planner not in PLANNER_NAMES:
+        raise InputError(f"--planner: expected one of {', '.join(PLANNER_NAMES)}, got {planner!r}")
     for name in peer:
         if name not in PEERS:
             raise InputError(f"--peer: expected one of {', '.join(PEERS)}, got {name!r}")
@@ -188,7 +200,8 @@ def _validate(runs, jobs, timeout, ompl_range, peer) -> None:
 
 #: The types of the options a results file records for its sitting, which --resume reads back.
 RECORDED = {"runs": (int, type(None)), "timeout": (int, float, type(None)), "seed": (int,),
-            "peers": (list, type(None)), "ompl_range": (int, float, type(None)), "selectors": (list,)}
+            "peers": (list, type(None)), "ompl_range": (int, float, type(None)), "planner": (str, type(None)),
+            "selectors": (list,)}
 
 
 def _valid_recorded(key: str, value) -> bool:
@@ -200,7 +213,7 @@ def _valid_recorded(key: str, value) -> bool:
     return not isinstance(value, list) or all(isinstance(v, str) for v in value)
 
 
-def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
+def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range, planner) -> tuple:
     """The options of the sitting recorded in ``resume``, where the command line gives none."""
     from stratgraph_cli.pipeline.jobs.bench import read_results
 
@@ -212,7 +225,8 @@ def _recorded(resume: Path, runs, timeout, seed, peer, ompl_range) -> tuple:
             raise InputError(f"--resume {resume}: the recorded sitting's `{key}` is not valid ({value!r})")
     return (runs if runs is not None else stored.get("runs"), timeout if timeout is not None else stored.get("timeout"),
             seed if seed != 0 else stored.get("seed", 0), peer or list(stored.get("peers") or []),
-            ompl_range if ompl_range is not None else stored.get("ompl_range"), list(stored["selectors"]))
+            ompl_range if ompl_range is not None else stored.get("ompl_range"),
+            planner if planner is not None else stored.get("planner"), list(stored["selectors"]))
 
 
 def _already_done(resume: Path | None, planned) -> int:

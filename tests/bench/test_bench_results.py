@@ -173,13 +173,35 @@ def test_resume_refuses_a_recorded_sitting_whose_options_were_edited_into_nonsen
     results = tmp_path / "r.jsonl"
     assert run("bench", experiment, "--runs", "1", *CHEAP, "--results", results).exit_code == 0
     lines = _lines(results)
-    for key, value in (("seed", -4), ("seed", "x"), ("runs", "3"), ("selectors", [1])):
+    for key, value in (("seed", -4), ("seed", "x"), ("runs", "3"), ("selectors", [1]), ("planner", ["rrt"])):
         edited = [dict(line, settings={**line["settings"], key: value}) if line["type"] == "bench" else line
                   for line in lines]
         results.write_text("".join(json.dumps(line) + "\n" for line in edited))
         resumed = run("bench", "--resume", results)
         assert resumed.exit_code == 2, resumed.output
         assert f"the recorded sitting's `{key}` is not valid ({value!r})" in resumed.output
+
+
+def test_planner_runs_only_the_planner_named_and_a_resume_keeps_to_it(write_experiment, tmp_path):
+    experiment = write_experiment(GOOD.replace("planners: [tdcsp-rrt]", "planners: [tdcsp-rrt, rrt]"))
+    results = tmp_path / "r.jsonl"
+    first = run("bench", experiment, "--runs", "2", *CHEAP, "--planner", "tdcsp-rrt", "--results", results)
+    assert first.exit_code == 0, first.output
+    planners = {line["run"]["planner"] for line in _lines(results) if line["type"] == "run"}
+    assert planners == {"tdcsp-rrt"} and len(read_results(results).planned) == 2
+    resumed = run("bench", "--resume", results)  # the recorded sitting: still without the baseline
+    assert resumed.exit_code == 0, resumed.output
+    assert len(read_results(results).planned) == 2 and read_results(results).complete
+    both = run("bench", experiment, "--runs", "2", *CHEAP, "--resume", results)  # named again: both planners
+    assert both.exit_code == 0, both.output
+    assert {line["run"]["planner"] for line in _lines(results) if line["type"] == "run"} == {"tdcsp-rrt", "rrt"}
+
+
+def test_planner_refuses_an_unknown_name_and_one_no_experiment_runs(write_experiment):
+    unknown = run("bench", write_experiment(GOOD), "--planner", "prm")
+    assert unknown.exit_code == 2 and "--planner: expected one of tdcsp-rrt, rrt, got 'prm'" in unknown.output
+    absent = run("bench", write_experiment(GOOD), "--planner", "rrt")  # GOOD runs tdcsp-rrt only
+    assert absent.exit_code == 2 and "no experiment chosen runs it" in absent.output
 
 
 def test_a_negative_seed_is_a_usage_error():
