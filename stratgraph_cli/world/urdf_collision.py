@@ -63,7 +63,8 @@ def _mesh_file(filename: str, package_dirs: tuple[Path, ...], folders: tuple[Pat
     shown = repr(filename if len(filename) <= 40 else filename[:40] + "...")
     scheme, uri, rest = filename.partition("://")
     if (uri and scheme not in ("package", "model")) or (not uri and Path(filename).is_absolute()):
-        raise RobotError(f"{where}: mesh {shown} is an absolute path; mesh paths in a robot description are "
+        what = f"a {scheme}:// URI, which is not opened" if uri else "an absolute path"
+        raise RobotError(f"{where}: mesh {shown} is {what}; mesh paths in a robot description are "
                          "relative to the robot's folder or package://PACKAGE/PATH")
     if uri:
         package, _, inner = rest.partition("/")

@@ -89,8 +89,9 @@ def test_a_package_mesh_beside_the_robot_folder_loads(tmp_path):
 @pytest.mark.parametrize("filename, cause", [
     ("/etc/passwd", "mesh '/etc/passwd' is an absolute path; mesh paths in a robot description are relative to "
                     "the robot's folder or package://PACKAGE/PATH"),
-    ("http://example.com/m.stl", "mesh 'http://example.com/m.stl' is an absolute path"),
-    ("file:///etc/passwd", "mesh 'file:///etc/passwd' is an absolute path"),
+    ("http://example.com/m.stl", "mesh 'http://example.com/m.stl' is a http:// URI, which is not opened; mesh "
+                                 "paths in a robot description are relative to"),
+    ("file:///etc/passwd", "mesh 'file:///etc/passwd' is a file:// URI, which is not opened"),
     ("../outside.stl", "mesh '../outside.stl' leads out of the robot's folder"),
     ("package://two/../outside.stl", "mesh 'package://two/../outside.stl' leads out of package two"),
     ("package://../outside.stl", "mesh 'package://../outside.stl' is not package://PACKAGE/PATH"),
