@@ -28,15 +28,19 @@ def fine_grid(times: np.ndarray, resolution: float = DEFAULT_RESOLUTION, extra: 
               inner: np.ndarray | None = None, where: str = "<trajectory>") -> np.ndarray:
     """Sorted unique times (s): a uniform grid over ``[times[0], times[-1]]``, the
     samples ``times``, the ``extra`` times inside that span and the ``inner`` check times
-    (:func:`check_times`). InputError naming the limit when too large."""
+    (:func:`check_times`). A uniform point within :data:`DUPLICATE` of one of the others
+    gives way to it, so the grid ends at the last sample. InputError naming the limit
+    when too large."""
     check_resolution(resolution)
     times = np.asarray(times, dtype=float)
     t0, t1 = float(times[0]), float(times[-1])
     inner = np.zeros(0) if inner is None else np.asarray(inner, dtype=float)
     count = check_grid_size(t1 - t0, resolution, len(inner) + len(times) + len(extra), where)
-    parts = [t0 + resolution * np.arange(count), times, np.asarray([t for t in extra if t0 <= t <= t1], dtype=float),
-             inner]
-    grid = np.unique(np.concatenate(parts))
+    exact = np.unique(np.concatenate([times, np.asarray([t for t in extra if t0 <= t <= t1], dtype=float), inner]))
+    uniform = t0 + resolution * np.arange(count)
+    after = np.searchsorted(exact, uniform).clip(1, len(exact) - 1)
+    near = np.minimum(np.abs(exact[after - 1] - uniform), np.abs(exact[after] - uniform)) <= DUPLICATE
+    grid = np.unique(np.concatenate([exact, uniform[~near]]))
     keep = np.concatenate([[True], np.diff(grid) > DUPLICATE])
     return grid[keep]
 

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from stratgraph_cli.verify import robot_checks, verify_trajectory
+from stratgraph_cli.verify.sampling import fine_grid
 
 from verify_data import POUR_IN
 
@@ -58,6 +59,25 @@ def test_claimed_node_times_are_tried_but_not_trusted(trajectory, tdcsp, robot, 
     assert report.consistent
     assert report.claimed_consistent is False
     assert report.node_times["tilted"] > report.node_times["above"]
+
+
+def test_the_grid_ends_at_the_last_sample_even_a_hair_past_a_grid_step():
+    # a target placed 1 µs into its window at 3 s: the grid point 3.0 gives way to the sample
+    grid = fine_grid(np.array([0.0, 1.2, 3.000000999549]), 0.005)
+    assert grid[-1] == 3.000000999549 and grid[0] == 0.0
+    assert np.all(np.diff(grid) > 1e-6) and len(grid) == 601
+
+
+def test_claimed_times_at_a_trajectory_end_just_past_a_grid_step_are_consistent(trajectory, tdcsp, robot, scene):
+    # slowed down by < 5 ms to end 0.999549 µs past a step of the 5 ms grid, the target's
+    # time written to the µs (3.000001 s for an end at 3.000000999549 s: 0.45 ns apart)
+    end = trajectory.times[-1]
+    stretched = (math.ceil(end / 0.005) * 0.005 + 0.999549e-6) / end
+    trajectory.times = trajectory.times * stretched
+    trajectory.node_times = {n: t * stretched for n, t in trajectory.node_times.items()}
+    trajectory.node_times["t"] = round(trajectory.times[-1], 6)
+    report = verify_trajectory(trajectory, tdcsp, robot, scene)
+    assert report.consistent and report.claimed_consistent is True
 
 
 def test_a_tilt_out_of_the_bottles_cone_is_named_with_its_line_and_time(trajectory, tdcsp, robot, scene):
