@@ -38,6 +38,8 @@ from stratgraph_cli.world.collision import pair_indices
 MOTION_STEP = 0.002
 #: Largest rotation (rad) of any frame between two checks.
 ANGLE_STEP = 0.01
+#: The fault :meth:`PathCheck.segment_fault` gives for a collision.
+COLLISION = "a collision"
 #: Per collision world, per active joints (and the others' values and the limits): what
 #: the check derives from them, kept while the world lives (a scene builds its world once).
 _DERIVED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -297,13 +299,13 @@ class PathCheck:
             if fault is not None:
                 return fault, None
         free, after = self._collisions_between(a, b, known)
-        return (None if free else "a collision"), after
+        return (None if free else COLLISION), after
 
     def point_fault(self, q: np.ndarray, evaluators) -> str | None:
         """Why configuration ``q`` is not valid under ``evaluators``, or None."""
         self.checks += 1
         if self.space.in_collision(q):
-            return "a collision"
+            return COLLISION
         return self._constraint_fault(q, evaluators) if evaluators else None
 
     def path_fault(self, times: np.ndarray, configs: np.ndarray, evaluators_at: Callable[[float], tuple],

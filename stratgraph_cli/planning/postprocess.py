@@ -18,10 +18,12 @@ projected onto that one set, and a phase may get shorter but keeps its C(t).
   and a phase that cannot fit is reported (None).
 * ``sample``: positions at a fixed step (s) plus every node time, linearly
   interpolated; an interpolated point that leaves C(t) is projected back onto it.
+* ``repaired``: a sampled path checked at the judge's resolution
+  (:mod:`~stratgraph_cli.planning.path_check`), a straight motion between two samples
+  that bows off its constraints bisected at projected midpoints.
 * ``candidates``: the sampled path shortcut and compressed, compressed only, and as the
-  search timed it, each checked at the judge's resolution
-  (:mod:`~stratgraph_cli.planning.path_check`): the first valid one is used, so a step
-  that fails leaves the less processed path.
+  search timed it, each ``repaired``: the first valid one is used, so a step that fails
+  leaves the less processed path.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ import time as wallclock
 import numpy as np
 
 from stratgraph_cli.planning.node_times import distinct_times, earliest_node_times
-from stratgraph_cli.planning.path_check import PathCheck
+from stratgraph_cli.planning.path_check import COLLISION, PathCheck, straight_runs
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.velocity import SLACK, SpeedLimit
@@ -44,6 +46,10 @@ SAMPLE_STEP = 0.02
 IMPROVEMENT = 1e-6
 #: Shortest phase (s) a compression leaves between two node times it keeps apart.
 SHORTEST_PHASE = 0.01
+#: Re-checks of a sampled path after mending a motion that left its constraints.
+REPAIRS = 20
+#: Halvings of one such motion (at most 2**BISECTIONS pieces).
+BISECTIONS = 5
 
 
 class PathTools:
@@ -262,6 +268,66 @@ class PathTools:
             out[n] = q
         return stamps, out, faulty
 
+    def repaired(self, stamps: np.ndarray, samples: np.ndarray, nodes: dict[str, float], deadline: float | None
+                 ) -> tuple[np.ndarray, np.ndarray, tuple[str, float] | None]:
+        """(sample times, samples, the first fault or None) of a sampled path after
+        :class:`~stratgraph_cli.planning.path_check.PathCheck`: where a straight motion
+        between two samples leaves its constraints (it bows off a thin region as the
+        kinematics curve; the samples lie on it), the motion is bisected (:meth:`_bisected`)
+        and the path checked again from there on, at most :data:`REPAIRS` times."""
+        def evaluators_at(t: float) -> tuple:
+            return self._evaluators(self.active(nodes, t))
+
+        found = self.check.path_fault(stamps, samples, evaluators_at, deadline)
+        first = 0  # the samples before passed the check
+        for _ in range(REPAIRS):
+            if found is None:
+                break
+            ends, active = straight_runs(stamps[first:], samples[first:], evaluators_at)
+            ends = [first + k for k in ends]
+            run = int(np.clip(np.searchsorted(stamps[ends], found[1], side="right") - 1, 0, len(active) - 1))
+            first, last = ends[run], ends[run + 1]
+            times, configs = [], []
+            for k in range(first, last):
+                inner = self._bisected(float(stamps[k]), samples[k], float(stamps[k + 1]), samples[k + 1],
+                                       active[run], self._limits(nodes, 0.5 * float(stamps[k] + stamps[k + 1])),
+                                       BISECTIONS)
+                if inner is None:  # a collision, or a motion that bisecting does not mend
+                    return stamps, samples, found
+                times += [float(stamps[k]), *(t for t, _ in inner)]
+                configs += [samples[k], *(q for _, q in inner)]
+            if len(times) == last - first:  # nothing inserted: the fault is at a sample, not between two
+                return stamps, samples, found
+            stamps = np.concatenate((stamps[:first], times, stamps[last:]))
+            samples = np.concatenate((samples[:first], configs, samples[last:]))
+            found = self.check.path_fault(stamps[first:], samples[first:], evaluators_at, deadline)
+        return stamps, samples, found
+
+    def _bisected(self, ta: float, qa: np.ndarray, tb: float, qb: np.ndarray, evaluators, limits,
+                  depth: int) -> list[tuple[float, np.ndarray]] | None:
+        """Samples (time s, configuration) to put strictly between (ta, qa) and (tb, qb) so
+        that every motion between them passes the check under ``evaluators``: none when
+        the motion does; else its midpoint projected onto them, timed so that both halves
+        keep to the velocity limits (and ``limits``), and the halves bisected in turn, at
+        most ``depth`` times. None when a collision is in the way (a projected midpoint is
+        no detour), a projection fails or the halves are too fast."""
+        fault = self.check.segment_fault(qa, qb, evaluators)
+        if fault is None:
+            return []
+        if depth == 0 or fault == COLLISION:
+            return None
+        middle = self.projector.project(0.5 * (qa + qb), evaluators)
+        if middle is None or self.space.in_collision(middle):
+            return None
+        first = self.motion_time(qa, middle, limits, slack=1.0)
+        second = self.motion_time(middle, qb, limits, slack=1.0)
+        if first + second > (tb - ta) * (1.0 + 1e-6):
+            return None
+        tm = ta + (tb - ta) * (first / (first + second) if first + second > 0.0 else 0.5)
+        before = self._bisected(ta, qa, tm, middle, evaluators, limits, depth - 1)
+        after = None if before is None else self._bisected(tm, middle, tb, qb, evaluators, limits, depth - 1)
+        return None if after is None else before + [(tm, middle)] + after
+
     def candidates(self, times: np.ndarray, configs: np.ndarray, assignment: dict[str, float],
                    problem: TemporalProblem, start: str, share: float, rng: np.random.Generator,
                    deadline: float | None = None):
@@ -269,7 +335,8 @@ class PathTools:
         compressed, compressed only, the search's own node times (each re-timed and
         sampled). Yields (sample times, configurations, node times, fault, segment):
         ``fault`` is None for a path whose samples and the segments between them pass
-        :class:`~stratgraph_cli.planning.path_check.PathCheck`, else why not; for the
+        :class:`~stratgraph_cli.planning.path_check.PathCheck` (after :meth:`repaired`:
+        a motion that left its constraints between samples is bisected), else why not; for the
         last, unshortened candidate ``segment`` is the waypoint k of the searched path
         whose motion to waypoint k + 1 holds the fault (else None). A step that fails
         leaves the less processed path, so processing never turns a valid path into an
@@ -295,8 +362,7 @@ class PathTools:
                 found = (f"{len(faulty)} samples off their constraints or too fast (the first at {faulty[0]:.3f} s)",
                          faulty[0])
             else:
-                found = self.check.path_fault(stamps, samples,
-                                              lambda t, nodes=nodes: self._evaluators(self.active(nodes, t)), deadline)
+                stamps, samples, found = self.repaired(stamps, samples, nodes, deadline)
             if found is None:
                 yield stamps, samples, nodes, None, None
                 continue
