@@ -27,10 +27,10 @@ from scipy.spatial.transform import Rotation
 
 from stratgraph_cli.files import read_yaml, write_atomic
 from stratgraph_cli.formats.mcap_writer import McapWriter
+from stratgraph_cli.formats.subjects import ROBOT_JOINT_STATES_TOPIC
 from stratgraph_cli.formats.trajectory import PickUp
 from stratgraph_cli.pose import Pose
 
-JOINT_STATES_TOPIC = "/joint_states"
 TF_TOPIC = "/tf"
 EVENTS_TOPIC = "/stratgraph/events"
 WORLD_FRAME = "world"
@@ -95,7 +95,7 @@ def write_recording(task, execution, path: str | os.PathLike, encoding: str = "r
             "pick_ups": json.dumps(picks), "success": str(execution.success).lower(), "reason": execution.reason,
         })
         for k, t in enumerate(samples.times):
-            writer.write_joint_state(JOINT_STATES_TOPIC, t, names, samples.q[k])
+            writer.write_joint_state(ROBOT_JOINT_STATES_TOPIC, t, names, samples.q[k])
             for name, poses in frames.items():
                 writer.write_transform(TF_TOPIC, t, WORLD_FRAME, name, poses[k][:3, 3], quaternions[name][k])
             for sensor, forces in samples.forces.items():

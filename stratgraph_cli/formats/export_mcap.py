@@ -21,7 +21,6 @@ from stratgraph_cli.formats.mcap_writer import McapWriter
 from stratgraph_cli.formats.subjects import ROBOT_JOINT_STATES_TOPIC
 from stratgraph_cli.world.phases import full_configurations, phase_slices, scene_phases
 
-JOINT_STATES_TOPIC = ROBOT_JOINT_STATES_TOPIC
 TF_TOPIC = "/tf"
 WORLD_FRAME = "world"
 
@@ -50,6 +49,6 @@ def export_mcap(trajectory, robot, scene, path: str | os.PathLike, encoding: str
             "pick_ups": json.dumps(trajectory.to_dict().get("pick_ups", [])),
         })
         for i, (t, row) in enumerate(zip(trajectory.times, trajectory.positions)):
-            writer.write_joint_state(JOINT_STATES_TOPIC, float(t), names, row)
+            writer.write_joint_state(ROBOT_JOINT_STATES_TOPIC, float(t), names, row)
             for name, m in poses.items():
                 writer.write_transform(TF_TOPIC, float(t), WORLD_FRAME, name, m[i, :3, 3], quaternions[name][i])

@@ -38,7 +38,6 @@ def check_planned_size(tdcsp: "TDCSP") -> None:
                          f"inlined; plan takes at most {MAX_PLANNED_VARIABLES} (the limit on planned size)")
 
 
-
 def load_world(robot: "str | os.PathLike | Robot | None" = None, scene: "str | os.PathLike | Scene | None" = None,
                source: str | os.PathLike | None = None) -> tuple["Robot", "Scene"]:
     """The robot and the scene of a task.

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from stratgraph_cli.errors import InputError
+from stratgraph_cli.formats.subjects import ROBOT_JOINT_STATES_TOPIC
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.verify.cache import IdentityCache
 from stratgraph_cli.verify.limits import check_resolution, check_samples
@@ -39,7 +40,7 @@ from stratgraph_cli.verify.world_checks import (pick_up_issues, pick_up_timing_i
                                                 start_issues)
 
 #: Default subject of the joint states of a recorded run (topic ``/joint_states``).
-JOINT_STATES_TOPIC = "/joint_states"
+JOINT_STATES_TOPIC = ROBOT_JOINT_STATES_TOPIC
 JOINT_STATES_SUBJECT = "robot"
 
 #: Constraints resolved per (TDCSP, robot, scene), scenes after pick-ups per scene, motion
