@@ -205,11 +205,16 @@ RECORDED = {"runs": (int, type(None)), "timeout": (int, float, type(None)), "see
 
 
 def _valid_recorded(key: str, value) -> bool:
-    """Whether a recorded option of :data:`RECORDED` has its type (a seed ≥ 0, lists of names)."""
+    """Whether a recorded option of :data:`RECORDED` has its type (a seed ≥ 0, lists of names,
+    a planner of the bench's)."""
     if isinstance(value, bool) or not isinstance(value, RECORDED[key]):
         return False
     if key == "seed":
         return value >= 0
+    if key == "planner" and value is not None:
+        from stratgraph_cli.pipeline.jobs.bench import PLANNER_NAMES
+
+        return value in PLANNER_NAMES
     return not isinstance(value, list) or all(isinstance(v, str) for v in value)
 
 

@@ -173,7 +173,8 @@ def test_resume_refuses_a_recorded_sitting_whose_options_were_edited_into_nonsen
     results = tmp_path / "r.jsonl"
     assert run("bench", experiment, "--runs", "1", *CHEAP, "--results", results).exit_code == 0
     lines = _lines(results)
-    for key, value in (("seed", -4), ("seed", "x"), ("runs", "3"), ("selectors", [1]), ("planner", ["rrt"])):
+    for key, value in (("seed", -4), ("seed", "x"), ("runs", "3"), ("selectors", [1]), ("planner", ["rrt"]),
+                       ("planner", "prm")):
         edited = [dict(line, settings={**line["settings"], key: value}) if line["type"] == "bench" else line
                   for line in lines]
         results.write_text("".join(json.dumps(line) + "\n" for line in edited))
