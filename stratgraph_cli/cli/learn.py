@@ -15,7 +15,7 @@ from pathlib import Path
 import typer
 
 from stratgraph_cli.cli.app import app
-from stratgraph_cli.cli.options import name_option, output_option, quiet_option, write_output, wrote
+from stratgraph_cli.cli.options import name_option, output_option, quiet_option, robot_option, write_output, wrote
 from stratgraph_cli.errors import InputError
 
 
@@ -27,6 +27,8 @@ def learn(
     maps: list[str] = typer.Option([], "--map", help="TOPIC=OBJECT or FRAME=OBJECT (OBJECT '-' ignores it); repeatable."),
     map_file: Path | None = typer.Option(None, "--map-file", help="YAML mapping of topics/frames to objects."),
     objects: list[Path] = typer.Option([], "--objects", help="Knowledge-base object files or folders (default: shipped)."),
+    robot: str | None = robot_option("The robot whose joints the recordings hold (/joint_states): learn its arms' "
+                                     "tip poses (forward kinematics) and its hands' joints."),
     explain: bool = typer.Option(False, "--explain", help="Explain the segmentation and every candidate on stderr."),
     margin: str = typer.Option("5mm", "--margin", help="Margin added to learned position regions."),
     angle_margin: str = typer.Option("3deg", "--angle-margin", help="Margin added to learned cone angles."),
@@ -51,9 +53,10 @@ def learn(
     from stratgraph_cli.cli.progress import Status, say, set_verbosity
     from stratgraph_cli.formats.mcap_reader import read_recording
     from stratgraph_cli.formats.subjects import IGNORE, ROBOT_JOINT_STATES_TOPIC, parse_mapping
-    from stratgraph_cli.pipeline.jobs.learn import OPTIMIZERS, FitOptions, LearnOptions, SegmentationParams
+    from stratgraph_cli.pipeline.jobs.learn import (OPTIMIZERS, ROBOT_SUBJECT, FitOptions, LearnOptions,
+                                                    SegmentationParams, with_manipulators)
     from stratgraph_cli.pipeline.jobs.learn import learn as learn_strategy
-    from stratgraph_cli.pipeline import check_strategy_name, knowledge_base, quantity, strategy_source
+    from stratgraph_cli.pipeline import check_strategy_name, knowledge_base, load_robot, quantity, strategy_source
 
     set_verbosity(quiet)
     if name is not None:
@@ -64,8 +67,21 @@ def learn(
         if not (value >= 0 and math.isfinite(value)):
             raise InputError(f"{option} {value}: must be a number ≥ 0")
     # a strategy is learned from the objects' poses: the whole robot's joint states (an
-    # exported plan, a simulated run) name no object and are left out unless mapped
-    mapping = {ROBOT_JOINT_STATES_TOPIC: IGNORE, **parse_mapping(maps, map_file)}
+    # exported plan, a simulated run, kinesthetic teaching) name no object and are left
+    # out, unless --robot says whose joints they are (then its manipulators are learned)
+    model = load_robot(robot) if robot is not None else None
+    whole_robot = IGNORE if model is None else ROBOT_SUBJECT
+    mapping = {ROBOT_JOINT_STATES_TOPIC: whole_robot, **parse_mapping(maps, map_file)}
+
+    notes: list[str] = []  # of the robot's joints, said once reading is done
+
+    def read(path: Path):
+        recording = read_recording(path, mapping)
+        if model is None:
+            return recording
+        recording, said = with_manipulators(recording, model)
+        notes.extend(note for note in said if note not in notes)
+        return recording
     kb = knowledge_base(objects)
     seg = SegmentationParams(
         still_speed=quantity(still_speed, "velocity", "--still-speed"),
@@ -89,7 +105,7 @@ def learn(
     if evaluate:
         from stratgraph_cli.pipeline.jobs.learn import evaluate_demonstrations, evaluation_table, group_by_task
 
-        groups = {task: [read_recording(p, mapping) for p in paths] for task, paths in group_by_task(list(demos)).items()}
+        groups = {task: [read(p) for p in paths] for task, paths in group_by_task(list(demos)).items()}
         for line in evaluation_table(evaluate_demonstrations(groups, kb, options)):
             typer.echo(line)
         return
@@ -97,12 +113,14 @@ def learn(
         recordings = []
         for number, p in enumerate(demos, start=1):
             status.update(f"learning: reading {p.name} ({number}/{len(demos)})")
-            recordings.append(read_recording(p, mapping))
+            recordings.append(read(p))
 
         def report(what: str, done: int, total: int) -> None:
             status.update(f"learning: {what} ({done}/{total})")
 
         result = learn_strategy(recordings, kb, name, options, progress=report)
+    for note in notes:
+        say(f"note: {note}")
     text = strategy_source([result.graph], result.uses, str(demos[0]))
     target = output if output is not None else demos[0].with_suffix(".sg")
     write_output(target, text)

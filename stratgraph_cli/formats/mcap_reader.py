@@ -52,7 +52,8 @@ from stratgraph_cli.formats.mcap_messages import (JOINT_SCHEMAS, POSE_SCHEMAS, S
                                                   wrench_values, xyz, xyzw)
 from stratgraph_cli.formats.mcap_schemas import EVENT_SCHEMA
 from stratgraph_cli.formats.recording import JointSeries, PoseSeries, Recording, Track, WrenchSeries
-from stratgraph_cli.formats.subjects import IDENTIFIER, IGNORE, frame_subject, subject_of_topic
+from stratgraph_cli.formats.subjects import (IDENTIFIER, IGNORE, ROBOT_JOINT_STATES_TOPIC, frame_subject,
+                                            subject_of_topic)
 
 __all__ = ["Recording", "read_recording"]
 
@@ -131,6 +132,8 @@ def read_recording(path: str | os.PathLike, mapping: dict[str, str] | None = Non
     if not (poses or joints or wrenches):
         ignored = sorted(topic for topic in counts if mapping.get(topic) == IGNORE)
         left_out = f" (left out: {', '.join(ignored)})" if ignored else ""
+        if ROBOT_JOINT_STATES_TOPIC in ignored:  # only learn leaves a whole robot's joints out
+            left_out += f"; a robot's joints on {ROBOT_JOINT_STATES_TOPIC} are learned with --robot NAME"
         raise InputError(f"{p}: no poses, joint states or wrenches in the recording{left_out}")
 
     stamps = [s for raw in poses.values() for s in raw.stamps]

@@ -4,6 +4,7 @@ symbolic binding, several demonstrations, and checking a recording against a str
 from stratgraph_cli.learning.accept import Acceptance, check_demonstration
 from stratgraph_cli.learning.evaluate import evaluate as evaluate_demonstrations, group_by_task, table as evaluation_table
 from stratgraph_cli.learning.fitting import FitOptions, fit_best, fit_minimal
+from stratgraph_cli.learning.kinesthetic import ROBOT_SUBJECT, with_manipulators
 from stratgraph_cli.learning.learner import LearnOptions, LearnResult, learn
 from stratgraph_cli.learning.optimize import METHODS as OPTIMIZERS
 from stratgraph_cli.learning.segment import SegmentationParams, segment
@@ -14,6 +15,7 @@ __all__ = [
     "LearnOptions",
     "LearnResult",
     "OPTIMIZERS",
+    "ROBOT_SUBJECT",
     "SegmentationParams",
     "check_demonstration",
     "evaluate_demonstrations",
@@ -23,4 +25,5 @@ __all__ = [
     "group_by_task",
     "learn",
     "segment",
+    "with_manipulators",
 ]

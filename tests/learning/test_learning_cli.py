@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -120,8 +121,12 @@ def test_a_plan_exported_to_mcap_is_learned_from_its_objects_poses(tmp_path: Pat
     assert learned.exit_code == 0, learned.output
     text = (tmp_path / "pour.sg").read_text()
     assert "bottle.q in Cone" in text and "theta" not in text
-    mapped = runner.invoke(app, ["learn", str(demo), "--map", "/joint_states=H1", "-o", str(tmp_path / "h1.sg")])
-    assert mapped.exit_code == 0 and "H1.theta in" in (tmp_path / "h1.sg").read_text()
+    # mapped to the arm, with the robot named: the arm's own 7 joints of the panda's 9
+    mapped = runner.invoke(app, ["learn", str(demo), "--map", "/joint_states=H1", "--robot", "panda",
+                                 "-o", str(tmp_path / "h1.sg")])
+    assert mapped.exit_code == 0, mapped.output
+    cube = re.search(r"H1\.theta in Cube\(r = \[([^\]]*)\]", (tmp_path / "h1.sg").read_text())
+    assert cube is not None and len(cube.group(1).split(",")) == 7
 
 
 def test_a_recording_of_the_robots_joints_alone_says_what_was_left_out(tmp_path: Path) -> None:
