@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stratgraph_cli.bench.judge import judge_file
+from stratgraph_cli.bench.judge import judge_file, refutation
 from stratgraph_cli.bench.results import BenchRun
 from stratgraph_cli.errors import InputError, PlanningFailed
 from stratgraph_cli.problem import Strategy, Task
@@ -48,7 +48,8 @@ FIRST_USE_IMPORTS = ("scipy.special",)
 #: The gate the bench's planner runs on every piece: None, its own checks only. The
 #: judge's verdict on the final trajectory is the success column either way; the
 #: swept gate made plans 2-10x slower for no change in judged success (measured:
-#: docs/bench/index.md, "The planner's gate").
+#: docs/bench/index.md, "The planner's gate"). A :attr:`Job.gated` job (``ci``'s) is
+#: planned with verify as the gate instead, as ``plan`` plans.
 PLANNER_GATE = None
 
 
@@ -107,7 +108,8 @@ def run_ours(job: Job, task: Task) -> BenchRun:
     started, cpu = wallclock.monotonic(), wallclock.process_time()
     try:
         trajectory = plan(task.tdcsp, task.robot, task.scene, seed=job.seed, timeout=job.timeout,
-                          planner=job.planner, pieces=task.pieces, progress=counter, gate=PLANNER_GATE)
+                          planner=job.planner, pieces=task.pieces, progress=counter,
+                          gate=refutation if job.gated else PLANNER_GATE)
     except PlanningFailed as exc:
         return BenchRun(job.experiment, job.planner, job.seed, wallclock.monotonic() - started, counter.total,
                         False, None, exc.reason or str(exc), "failed", wallclock.process_time() - cpu,

@@ -47,7 +47,7 @@ def ci(
         report.line(render_diagnostics(diagnostics, "github" if github else "text", sources))
     broken = {d.span.path for d in diagnostics if d.is_error and d.span is not None}
     plannable = [c for c in checks if str(c.strategy_file) not in broken]
-    work = make_jobs(plannable)
+    work = make_jobs(plannable, gated=True)  # planned as `plan` plans: verify gates every found path
     executor = make_executor(jobs, scheduler, cluster)
     try:
         bundles = None

@@ -32,6 +32,9 @@ class Job:
     robot: str
     scene: str
     ompl_range: float | None = None  #: RRTConnect range (rad) of the OMPL peer; None: OMPL's
+    #: True: planned as ``plan`` plans, with verify as the planner's gate (a refuted path is
+    #: searched again); False: with the planner's own checks only (the bench's runs)
+    gated: bool = False
 
 
 #: Why a plan failed (:attr:`RunResult.failure`, :attr:`SearchFailed.kind`), with what each means.
