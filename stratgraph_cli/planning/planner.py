@@ -29,11 +29,13 @@ from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.planning.acceptance import Gate
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.options import Options
+from stratgraph_cli.planning.passing import NodePassing
 from stratgraph_cli.planning.path_check import CheckTimeout, PathCheck
 from stratgraph_cli.planning.protocol import SearchFailed, final_failure
 from stratgraph_cli.planning.rrt import TDCSPRRT
 from stratgraph_cli.planning.search_failure import refused, search_failed
 from stratgraph_cli.planning.space import PICK_UP_REACH, PlanningSpace
+from stratgraph_cli.planning.velocity import velocity_constraints
 from stratgraph_cli.problem.task import check_planned_size
 from stratgraph_cli.world.model import Robot
 
@@ -63,6 +65,9 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
     took ``max_iterations`` iterations together."""
     iterations, rejected, last_refutation, last_fault = 0, 0, None, None
     check = PathCheck(space)
+    ends = {a.index: (a.source, a.target) for a in piece.arcs}
+    velocities = velocity_constraints(piece, space)  # one velocity at each node instant they hold at
+    passing = NodePassing(space, ends, velocities) if velocities else None
     search = None
     budget = options.restart_iterations  # of a search before it is begun afresh (doubling)
     restarts = 0
@@ -93,9 +98,8 @@ def _plan_piece(piece: TDCSP, space: PlanningSpace, q: np.ndarray, t: float, rng
             spent = None if wallclock.monotonic() >= deadline else left
             raise search_failed(piece, search, q, t, rejected, last_fault, last_refutation, restarts, spent)
         times, configs, assignment = found
-        ends = {a.index: (a.source, a.target) for a in piece.arcs}
         tools = PathTools(space, search.sets, {k: ends[k] for k in search.sets}, search.projector, search.limits,
-                          check)
+                          check, passing)
         segment = None
         try:
             for stamps, samples, nodes, fault, segment in tools.candidates(

@@ -18,6 +18,8 @@ projected onto that one set, and a phase may get shorter but keeps its C(t).
   and a phase that cannot fit is reported (None).
 * ``sample``: positions at a fixed step (s) plus every node time, linearly
   interpolated; an interpolated point that leaves C(t) is projected back onto it.
+* ``NodePassing.through`` (:mod:`~stratgraph_cli.planning.passing`): samples either side
+  of a node instant that velocity constraints are active at, so the path has one velocity there.
 * ``repaired``: a sampled path checked at the judge's resolution
   (:mod:`~stratgraph_cli.planning.path_check`), a straight motion between two samples
   that bows off its constraints bisected at projected midpoints.
@@ -34,6 +36,7 @@ import time as wallclock
 import numpy as np
 
 from stratgraph_cli.planning.node_times import distinct_times, earliest_node_times
+from stratgraph_cli.planning.passing import NodePassing
 from stratgraph_cli.planning.path_check import COLLISION, PathCheck, straight_runs
 from stratgraph_cli.planning.projection import Projector
 from stratgraph_cli.planning.space import PlanningSpace
@@ -56,8 +59,10 @@ class PathTools:
     """Post-processing of one timed path for a planning space and its compiled arcs."""
 
     def __init__(self, space: PlanningSpace, sets, arc_ends: dict[int, tuple[str, str]], projector: Projector,
-                 speed_limits: dict[int, tuple[SpeedLimit, ...]] | None = None, check: PathCheck | None = None) -> None:
+                 speed_limits: dict[int, tuple[SpeedLimit, ...]] | None = None, check: PathCheck | None = None,
+                 passing: NodePassing | None = None) -> None:
         self.space = space
+        self.passing = passing
         self.sets = sets
         self.arc_ends = arc_ends
         self.projector = projector
@@ -362,6 +367,8 @@ class PathTools:
                 found = (f"{len(faulty)} samples off their constraints or too fast (the first at {faulty[0]:.3f} s)",
                          faulty[0])
             else:
+                if self.passing is not None:  # one velocity at each node instant (planning/passing.py)
+                    stamps, samples = self.passing.through(stamps, samples, nodes)
                 stamps, samples, found = self.repaired(stamps, samples, nodes, deadline)
             if found is None:
                 yield stamps, samples, nodes, None, None

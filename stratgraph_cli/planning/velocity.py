@@ -12,14 +12,17 @@ When the region contains zero velocity and is convex — every speed bound
 (``Sphere(r0 = 0 m/s, r1 = …)``, a ``Cube`` or ``Cylinder`` around zero) — the velocities
 along a direction u form a segment λ·u, λ ∈ [0, λmax(u)], so the motion must last at
 least T = 1/λmax(u), the most over its sub-motions. :func:`speed_limits` compiles the
-constraints that have that form; a region that excludes zero (a least speed) cannot be
-met by slowing down and is left to the search and the verify gate.
+constraints that have that form, and of a region that excludes zero (a least speed:
+``Sphere`` or ``Cylinder`` with r0 > 0) its upper bound, the region filled down to zero;
+the least speed cannot be met by slowing down and is left to the search and the verify
+gate. At a node instant, where one motion meets the next, :mod:`~stratgraph_cli.planning.passing`
+gives the path one velocity inside every region active there.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -28,7 +31,7 @@ from stratgraph_cli.model.constraints import DomainConstraint, Quantity
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.planning.evaluation import region_attachment
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
-from stratgraph_cli.regions import region_from_spec
+from stratgraph_cli.regions import Cylinder, Sphere, region_from_spec
 
 #: Joint step (rad or m, max norm) between the points at which a motion's speed is measured.
 RESOLUTION = 0.02
@@ -84,23 +87,43 @@ class SpeedLimit:
 
 
 def speed_limits(tdcsp: TDCSP, space) -> dict[int, tuple[SpeedLimit, ...]]:
-    """Per arc index of ``tdcsp``: its velocity constraints whose regions contain zero
-    velocity, compiled in the planning ``space``."""
+    """Per arc index of ``tdcsp``: the speed bounds of its velocity constraints, compiled
+    in the planning ``space``: a region that contains zero velocity as it is, one with a
+    least speed (``Sphere`` or ``Cylinder`` with r0 > 0) filled down to zero — its upper
+    bound, which slowing down meets; its least speed is left to the search and the gate."""
+    out = {k: tuple(limit for c in limits for limit in [_speed_bound(c)] if limit is not None)
+           for k, limits in velocity_constraints(tdcsp, space).items()}
+    return {k: limits for k, limits in out.items() if limits}
+
+
+def _speed_bound(c: SpeedLimit) -> SpeedLimit | None:
+    """``c`` with its region filled down to zero velocity (None when that is no region of
+    the same kind: then slowing down cannot meet it)."""
+    region = c.region
+    if region.distance_one([0.0, 0.0, 0.0]) <= 0.0:
+        return c
+    if isinstance(region, Sphere):
+        return replace(c, region=Sphere(0.0, region.r1, region.dim))
+    if isinstance(region, Cylinder):
+        return replace(c, region=Cylinder(0.0, region.r1, region.h, region.dim))
+    return None
+
+
+def velocity_constraints(tdcsp: TDCSP, space) -> dict[int, tuple[SpeedLimit, ...]]:
+    """Per arc index of ``tdcsp`` (a node's arc among them): every velocity constraint,
+    compiled in the planning ``space``."""
     out: dict[int, tuple[SpeedLimit, ...]] = {}
     for arc in tdcsp.arcs:
-        limits = tuple(limit for c in arc.constraints if c.obj.quantity is Quantity.VELOCITY
-                       for limit in [_compile(c, space)] if limit is not None)
+        limits = tuple(_compile(c, space) for c in arc.constraints if c.obj.quantity is Quantity.VELOCITY)
         if limits:
             out[arc.index] = limits
     return out
 
 
-def _compile(c: DomainConstraint, space) -> SpeedLimit | None:
+def _compile(c: DomainConstraint, space) -> SpeedLimit:
     try:
         region = region_from_spec(c.region, Quantity.VELOCITY)
     except ValueError as exc:
         raise PlanningFailed(f"{c}: {exc}", reason=str(c)) from None
-    if region.distance_one([0.0, 0.0, 0.0]) > 0.0:
-        return None  # a least speed: slowing down cannot meet it
     point = space.attachment(c.obj.subject, c.obj.frame, str(c))
     return SpeedLimit(c, point, region_attachment(space, c.region.frame, str(c)), region)

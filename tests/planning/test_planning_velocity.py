@@ -47,11 +47,14 @@ def test_a_speed_bound_compiles_to_a_limit_on_its_arc(slow_reach, panda, panda_s
     assert len(limits[arc.index]) == 1
 
 
-def test_a_least_speed_cannot_be_met_by_slowing_down_and_is_left_to_verify(tmp_path, panda, panda_scene):
+def test_a_least_speed_keeps_its_upper_bound_and_leaves_the_least_speed_to_verify(tmp_path, panda, panda_scene):
     path = tmp_path / "least.sg"
     path.write_text(LEAST_SPEED)
     tdcsp = load_tdcsp(path)
-    assert speed_limits(tdcsp, PlanningSpace(tdcsp, panda, panda_scene)) == {}
+    ((limit,),) = speed_limits(tdcsp, PlanningSpace(tdcsp, panda, panda_scene)).values()
+    # slowing down meets the 100 mm/s bound, not the 50 mm/s floor: the region filled down to zero
+    assert (limit.region.r0, limit.region.r1) == (0.0, SPEED)
+    assert limit.constraint.region.param_dict["r0"] == pytest.approx(0.05)
 
 
 def test_shortest_time_is_the_fastest_point_speed_over_the_bound(slow_reach, panda, panda_scene):

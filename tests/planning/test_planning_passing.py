@@ -1,0 +1,62 @@
+"""Velocity constraints at a node instant: the planned path passes the node with one
+velocity, inside every region active there — a stop where they all hold zero, else a
+motion in their directions — so verify accepts the plan without a gate."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from stratgraph_cli.lang.compiler import load_tdcsp
+from stratgraph_cli.planning import plan
+from stratgraph_cli.planning.passing import PASSING
+from stratgraph_cli.verify import verify_trajectory
+
+NODE = """
+strategy Passing {{
+    start s
+    node m {{
+        H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 400 mm], rpy = [0 deg, 0 deg, 0 deg])
+        {velocity}
+    }}
+    target t {{
+        H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 550 mm], rpy = [0 deg, 0 deg, 0 deg])
+    }}
+    s -> m [0.5 s, 8 s]
+    m -> t [0.5 s, 8 s]
+}}
+"""
+#: sideways (across -y) at most 20 mm/s: a stop meets it
+HEADING = ("H1.v in Cylinder(r0 = 0 mm/s, r1 = 20 mm/s, h = 2000 mm/s) at world * "
+           "Pose(xyz = [0 mm, 0 mm, 0 mm], rpy = [90 deg, 0 deg, 0 deg])")
+#: upwards at 50 mm/s or more, sideways at most 20 mm/s: only a motion meets it
+RISING = ("H1.v in Sphere(r0 = 50 mm/s, r1 = 1000 mm/s) at world\n"
+          "        H1.v in Cylinder(r0 = 0 mm/s, r1 = 20 mm/s, h = 1000 mm/s) at world")
+
+
+def _hand_velocity(panda, scene, trajectory, i: int, j: int) -> np.ndarray:
+    """The hand's world velocity (m/s) from sample i to sample j."""
+    a, b = (scene.frame_pose("H1", None, trajectory.positions[k])[:3, 3] for k in (i, j))
+    return (b - a) / (trajectory.times[j] - trajectory.times[i])
+
+
+@pytest.mark.parametrize("velocity", [HEADING, RISING], ids=["a stop", "a motion"])
+def test_a_node_velocity_is_met_without_the_gate(tmp_path, panda, panda_scene, velocity):
+    path = tmp_path / "passing.sg"
+    path.write_text(NODE.format(velocity=velocity))
+    tdcsp = load_tdcsp(path)
+    for seed in range(3):
+        trajectory = plan(tdcsp, panda, panda_scene, seed=seed, timeout=30)
+        report = verify_trajectory(trajectory, tdcsp, panda, panda_scene)
+        assert report.consistent, (seed, report.first_issue())
+        # the hand has one velocity at m: the same on the way in and on the way out
+        i = int(np.argmin(abs(trajectory.times - trajectory.node_times["m"])))
+        assert trajectory.times[i + 1] - trajectory.times[i] == pytest.approx(PASSING, abs=1e-9)
+        arriving = _hand_velocity(panda, panda_scene, trajectory, i - 1, i)
+        leaving = _hand_velocity(panda, panda_scene, trajectory, i, i + 1)
+        assert np.allclose(arriving, leaving, atol=1e-3)
+        speed = float(np.linalg.norm(leaving))
+        if velocity == RISING:
+            assert 0.05 <= speed <= 1.0 and np.hypot(*leaving[:2]) <= 0.02
+        else:
+            assert speed == 0.0  # a stop
