@@ -78,20 +78,21 @@ def test_bad_manifests_are_one_line_input_errors(tmp_path, text, message):
     assert result.exit_code == 2 and message.replace("\\", "") in result.output and "Traceback" not in result.output
 
 
-THROUGH = """\
-# The Panda's hand passes through m heading along -y: a velocity at the node instant,
-# which the planner's own checks leave to verify (docs/planning.md).
-strategy Through() {
+FLOOR = """\
+# The Panda's hand rises from m at 150 mm/s or faster: a least speed, which the planner's
+# own checks leave to verify (docs/planning.md).
+strategy Floor() {
     start s
     node m {
         H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 400 mm], rpy = [0 deg, 0 deg, 0 deg])
-        H1.v in Cylinder(r0 = 0 mm/s, r1 = 20 mm/s, h = 2000 mm/s) at world * Pose(xyz = [0 mm, 0 mm, 0 mm], rpy = [90 deg, 0 deg, 0 deg])
     }
     target t {
         H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 550 mm], rpy = [0 deg, 0 deg, 0 deg])
     }
     s -> m [0.5 s, 8 s]
-    m -> t [0.5 s, 8 s]
+    m -> t [0.5 s, 8 s] {
+        H1.v in Sphere(r0 = 150 mm/s, r1 = 3000 mm/s) at world
+    }
 }
 """
 
@@ -101,14 +102,14 @@ def test_ci_plans_as_plan_does_with_verify_gating_every_found_path(tmp_path):
     from stratgraph_cli.planning.protocol import Job
     from stratgraph_cli.resources import scenes_dir
 
-    (tmp_path / "through.sg").write_text(THROUGH)
+    (tmp_path / "floor.sg").write_text(FLOOR)
     scene = str(scenes_dir() / "panda_constrained.yaml")
     # the bench's planner, with its own checks only, returns a path the judge refutes
-    ungated = run_job(Job("through", "tdcsp-rrt", 0, 3.0, str(tmp_path / "through.sg"), None, "panda", scene))
-    assert ungated.solved and ungated.verified is False and ungated.reason.startswith("judge: unplaced m"), ungated
+    ungated = run_job(Job("floor", "tdcsp-rrt", 1, 3.0, str(tmp_path / "floor.sg"), None, "panda", scene))
+    assert ungated.solved and ungated.verified is False and ungated.reason.startswith("judge: unplaced t"), ungated
     manifest = tmp_path / "ci.yaml"
-    manifest.write_text("timeout: 3\nplan:\n  - {strategy: through.sg, robots: [panda], scenes: [panda_constrained.yaml]}\n")
+    manifest.write_text("timeout: 3\nruns: 2\nplan:\n  - {strategy: floor.sg, robots: [panda], scenes: [panda_constrained.yaml]}\n")
     result = run("ci", manifest)
-    # ci's planner has verify as its gate: a refuted path is searched again, not returned
+    # ci's planner has verify as its gate: a path it refutes is not returned for the judge
     assert "judge:" not in result.output, result.output
-    assert result.exit_code == 0 or "(verify: unplaced m" in result.output, result.output
+    assert result.exit_code == 0 or "verify: unplaced t" in result.output, result.output

@@ -60,3 +60,21 @@ def test_a_node_velocity_is_met_without_the_gate(tmp_path, panda, panda_scene, v
             assert 0.05 <= speed <= 1.0 and np.hypot(*leaving[:2]) <= 0.02
         else:
             assert speed == 0.0  # a stop
+
+
+def test_at_a_piece_boundary_the_piece_passing_its_start_sets_the_velocity():
+    from stratgraph_cli.planning.planner import PieceResult, _assemble
+
+    def piece(times, start):
+        times = np.asarray(times, dtype=float)
+        configs = np.column_stack((start + times, np.zeros(len(times))))
+        return PieceResult(None, times, configs, {}, 0, (0, 0))
+
+    first = piece([0.0, 0.02, 0.5 - 1e-5, 0.5], 0.0)  # a sample 10 µs before its end
+    second = piece([0.5, 0.5 + PASSING, 0.52], 0.0)  # passes its start with one velocity
+    times, configs, _ = _assemble([first, second])
+    assert times.tolist() == [0.0, 0.02, 0.5, 0.5 + PASSING, 0.52]
+    assert len(configs) == len(times)
+    # without a passing sample after the boundary, every sample of the first piece stays
+    times, _, _ = _assemble([first, piece([0.5, 0.52], 0.0)])
+    assert times.tolist() == [0.0, 0.02, 0.5 - 1e-5, 0.5, 0.52]
