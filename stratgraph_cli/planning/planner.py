@@ -212,7 +212,8 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     ``timeout`` bounds the wall time (s) of the whole plan, branches included.
     ``gate`` judges every planned piece, branch and the joined path
     (:class:`~stratgraph_cli.planning.acceptance.Gate`; the commands pass verify's);
-    a refuted piece is searched again, a refuted joined path fails the plan.
+    a refuted piece is searched again, a refuted joined path has its pieces planned again
+    (until the timeout).
     ``progress(search)`` is called every few iterations; ``warn(message)`` for problems
     that do not fail the plan (a branch that could not be planned). Raises
     :class:`PlanningFailed` with the reason when no trajectory is found in time.
@@ -229,17 +230,21 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     space = PlanningSpace(tdcsp, robot, scene, extra=[c for c in extra if c.obj.quantity.value in ("r", "q", "theta")])
     baseline = planner == "rrt"
     scene_at_start = space.scene
-    results, pick_ups, scenes = _plan_pieces(pieces, space, space.start.copy(), 0.0, rng, deadline, options,
-                                             baseline, progress, gate)
-    times, configs, node_times = _assemble(results)
-    # every piece passed the gate on its own; the joined path must pass too (unless the
-    # one piece is the whole strategy in an unchanged scene: then it is the same check)
-    judged = len(pieces) == 1 and not pick_ups and dataclasses.replace(pieces[0], strategy=tdcsp.strategy) == tdcsp
-    refuted = None if judged or gate is None else gate(tdcsp, robot, scene_at_start, times, _full(space, configs),
-                                                       node_times, pick_ups)
-    if refuted is not None:
-        raise SearchFailed(f"the planned trajectory of {tdcsp.strategy} is refuted by verify: {refuted}",
-                           f"refuted by verify: {refuted}", "path-refuted")
+    while True:
+        results, pick_ups, scenes = _plan_pieces(pieces, space, space.start.copy(), 0.0, rng, deadline, options,
+                                                 baseline, progress, gate)
+        times, configs, node_times = _assemble(results)
+        # every piece passed the gate on its own; the joined path must pass too (unless the
+        # one piece is the whole strategy in an unchanged scene: then it is the same check)
+        judged = len(pieces) == 1 and not pick_ups and dataclasses.replace(pieces[0], strategy=tdcsp.strategy) == tdcsp
+        refuted = None if judged or gate is None else gate(tdcsp, robot, scene_at_start, times,
+                                                           _full(space, configs), node_times, pick_ups)
+        if refuted is None:
+            break
+        if wallclock.monotonic() >= deadline:  # else the pieces are planned again, from the start
+            raise SearchFailed(f"the planned trajectory of {tdcsp.strategy} is refuted by verify: {refuted}",
+                               f"refuted by verify: {refuted}", "path-refuted")
+        space.use_scene(scene_at_start)
     branches = []
     for cond in tdcsp.conditions:
         branch = _plan_branch(cond, pieces, scenes, pick_ups, node_times, times, configs, space, rng, deadline,
