@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.learning.audit import Problem
 from stratgraph_cli.learning.segment import Segmentation
-from stratgraph_cli.model.constraints import DomainConstraint
+from stratgraph_cli.model.constraints import DomainConstraint, Quantity
 from stratgraph_cli.model.graph import StrategyGraph
 
 
@@ -86,9 +86,12 @@ class LearnResult:
 
 
 def _brief(c: DomainConstraint) -> str:
-    """``bottle.q in Cone at world``: a constraint without its numbers."""
+    """``bottle.q in Cone at world``: a constraint without its numbers (joint values,
+    which have no frame: ``G1.theta in Cube``)."""
     if c.region.named:
         return f"{c.obj} in {c.region.named}"
+    if c.obj.quantity is Quantity.JOINTS:
+        return f"{c.obj} in {c.region.kind.value}"
     frame = c.region.frame
     base = "world" if frame.is_world else ".".join(p for p in (frame.subject, frame.frame) if p)
     return f"{c.obj} in {c.region.kind.value} at {base}"
