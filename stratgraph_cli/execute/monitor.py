@@ -25,6 +25,7 @@ import numpy as np
 
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.execute.sensing import SensedState
+from stratgraph_cli.lang.emit import constraint_text
 from stratgraph_cli.model.constraints import FINGERTIPS, DomainConstraint, Quantity, RegionKind, is_manipulator
 from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP, Condition
 from stratgraph_cli.regions import CONTAINS_TOL, axis_direction, orientation_to_rotvec_one, region_from_spec
@@ -56,7 +57,7 @@ class _Check:
 
     def __init__(self, constraint: DomainConstraint, robot, scene, bindings: dict[str, str]) -> None:
         self.constraint = constraint
-        self.text = str(constraint)
+        self.text = constraint_text(constraint)  # as the strategy writes it (mm, deg)
         self.robot, self.scene, self.bindings = robot, scene, bindings
         self.region = region_from_spec(constraint.region, constraint.obj.quantity,
                                        len(constraint.obj.indices) if constraint.obj.quantity is Quantity.JOINTS
