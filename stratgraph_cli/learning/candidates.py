@@ -33,6 +33,12 @@ NAMED_SHARE = 0.5
 LENGTH_KINDS = (RegionKind.SPHERE, RegionKind.CUBE, RegionKind.CYLINDER)
 #: Quantities fitted with :data:`LENGTH_KINDS` only.
 LENGTH_QUANTITIES = (Quantity.POSITION, Quantity.VELOCITY)
+#: Extra decimals tried in turn for a learned region's frame (0.1 mm and 0.1° first) when
+#: the rounded frame no longer lets the region enclose every sample; then the exact frame.
+ROUNDING_REFINEMENTS = (0, 1, 2, 3)
+#: Below a Cylinder's or Cone's base by at most this (m, m/s) a value counts as on it: a
+#: hundredth of verify's tolerances (0.1 mm, 1 mm/s), never more than the rounding moves.
+BASE_SLACK = 1e-6
 #: Phases at which the demonstrations of a piece are compared (:meth:`Candidates._spread`).
 PHASES = 25
 #: Solid angle of all directions (sr): the reference volume of an orientation cone.
@@ -151,18 +157,26 @@ class Candidates(Demonstrations):
 
     def _spec(self, piece: Piece, obj: ConstrainedObject, ref: FrameRef, fitted: FittedRegion) -> RegionSpec:
         """The fitted region as a RegionSpec with rounded values that still encloses every sample."""
-        offset = rounded_pose(fitted.offset) if obj.quantity is not Quantity.JOINTS else fitted.offset
-        frame = FrameRef(ref.subject, ref.frame, offset)
         kind = fitted.region.kind
         opts = self._fit_options(piece, obj, ref)
         margins = fit_margins(_SPACE[obj.quantity], opts, _vector_margin(obj, opts))
-        values = self._values(piece, obj, frame)
-        try:
-            region = region_fit(kind, values, **margins)
-        except ValueError:  # the rounded frame moved the base above a value: keep the exact frame
-            frame = FrameRef(ref.subject, ref.frame, fitted.offset)
-            region = fitted.region
-        return RegionSpec(kind, rounded_params(region, obj.quantity), frame)
+        offsets = ([fitted.offset] if obj.quantity is Quantity.JOINTS else
+                   [rounded_pose(fitted.offset, finer) for finer in ROUNDING_REFINEMENTS])
+        for offset in offsets:
+            frame = FrameRef(ref.subject, ref.frame, offset)
+            values = self._values(piece, obj, frame)
+            if kind in (RegionKind.CYLINDER, RegionKind.CONE) and values.shape[1] == 3:
+                # a value the rounding moved below the base by a hair (the fitted base
+                # touches a sample) is put back on it
+                low = values[:, 2]
+                values[:, 2] = np.where((low < 0.0) & (low >= -BASE_SLACK), 0.0, low)
+            try:
+                region = region_fit(kind, values, **margins)
+            except ValueError:  # the rounded frame moved the base above a value: round finer
+                continue
+            return RegionSpec(kind, rounded_params(region, obj.quantity), frame)
+        return RegionSpec(kind, rounded_params(fitted.region, obj.quantity),
+                          FrameRef(ref.subject, ref.frame, fitted.offset))
 
     def _position_candidates(self, piece: Piece, subject: str, done: set[frozenset]) -> list[Learned]:
         """At most one position constraint of ``subject``: a named region that encloses

@@ -60,9 +60,11 @@ def rounded_params(region: Region, quantity: Quantity) -> tuple:
     return tuple((k, params[k]) for k, _ in out)
 
 
-def rounded_pose(pose: Pose) -> Pose:
-    return Pose(tuple(round_outward(v, LENGTH_STEP, v > 0) if abs(v) > 1e-12 else 0.0 for v in pose.xyz),
-                tuple(float(f"{math.degrees(v):.1f}") * _DEG for v in pose.rpy))
+def rounded_pose(pose: Pose, finer: int = 0) -> Pose:
+    """``pose`` rounded to the emitter's 0.1 mm and 0.1° (``finer`` more decimals of each)."""
+    length = (LENGTH_STEP[0] + finer, LENGTH_STEP[1])
+    return Pose(tuple(round_outward(v, length, v > 0) if abs(v) > 1e-12 else 0.0 for v in pose.xyz),
+                tuple(float(f"{math.degrees(v):.{1 + finer}f}") * _DEG for v in pose.rpy))
 
 
 def canonical_cone(fitted: FittedRegion) -> FittedRegion:

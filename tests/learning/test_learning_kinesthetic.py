@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -99,6 +100,7 @@ def test_a_learned_strategy_accepts_its_demonstrations_and_rejects_another_motio
     assert result.exit_code == 0, result.output
     text = learned.read_text()
     assert "H1.r in" in text and "H1.q in" in text and "G1.theta in" in text
+    assert not re.search(r"\d\.\d{5,} deg", text)  # every frame written to 0.1° (or a few decimals more)
     # the summary names the hand's joint region without a frame (joint values have none)
     assert "G1.theta in Cube;" in result.stderr and "G1.theta in Cube at" not in result.stderr
     assert runner.invoke(app, ["check", str(learned)]).exit_code == 0
