@@ -31,13 +31,14 @@ def with_manipulators(recording: Recording, robot: Robot) -> tuple[Recording, li
     notes). Joints the robot does not have are left out (noted); a manipulator some of
     whose joints were not recorded gets no track; a track the recording already has for a
     manipulator (e.g. a tracked ``/H1/pose``) is kept and not computed. A joint series
-    recorded for a manipulator itself (``--map /joint_states=G1``) keeps only its joints.
+    recorded for a manipulator itself (``--map /joint_states=G1``) keeps only its joints
+    (one that names none of the robot's joints, a tracked hand's, stays as it is).
     InputError when the recording has neither (or none of the robot's joints)."""
     where = str(recording.path)
     tracks = dict(recording.tracks)
     notes: list[str] = []
-    for name, track in tracks.items():
-        if name in robot.manipulators and track.joints is not None:
+    for name, track in tracks.items():  # a tracked hand's own joints (other names) stay as they are
+        if name in robot.manipulators and track.joints is not None and set(track.joints.names) & set(robot.joint_names):
             tracks[name] = replace(track, joints=_own_joints(track.joints, robot, name, where))
     whole = tracks.pop(ROBOT_SUBJECT, None)
     if whole is None or whole.joints is None:

@@ -122,3 +122,17 @@ def test_without_robot_the_joints_are_left_out_with_a_hint(tmp_path: Path, robot
     wrong = runner.invoke(app, ["learn", str(demo), "--robot", "panda", "-o", str(tmp_path / "x.sg")])
     assert wrong.exit_code == 2 and "none of its joints is a joint of robot panda" in wrong.stderr
     assert not (tmp_path / "x.sg").exists()
+
+
+def test_a_tracked_hands_own_joints_stay_as_recorded(tmp_path: Path, robot) -> None:
+    demo = tmp_path / "mixed.mcap"
+    keys = keyframes(robot, 0)
+    names = list(robot.joint_names)
+    with McapWriter(demo) as writer:
+        for t in np.arange(0.0, 1.0, 0.02):
+            writer.write_joint_state("/joint_states", float(t), names, keys[0][1])
+            writer.write_joint_state("/G1/joint_states", float(t), ["glove_index"], [0.1 * t])
+    recording, notes = with_manipulators(read_recording(demo, {"/joint_states": ROBOT_SUBJECT}), robot)
+    assert recording.tracks["G1"].joints.names == ("glove_index",)
+    assert "G1: the recording's own track kept (not computed from /joint_states)" in notes
+    assert recording.tracks["H1"].pose is not None
