@@ -230,9 +230,16 @@ def plan(tdcsp: TDCSP, robot: Robot, scene: Scene, seed: int = 0, timeout: float
     space = PlanningSpace(tdcsp, robot, scene, extra=[c for c in extra if c.obj.quantity.value in ("r", "q", "theta")])
     baseline = planner == "rrt"
     scene_at_start = space.scene
+    refuted = None
     while True:
-        results, pick_ups, scenes = _plan_pieces(pieces, space, space.start.copy(), 0.0, rng, deadline, options,
-                                                 baseline, progress, gate)
+        try:
+            results, pick_ups, scenes = _plan_pieces(pieces, space, space.start.copy(), 0.0, rng, deadline,
+                                                     options, baseline, progress, gate)
+        except PlanningFailed as exc:
+            if refuted is None:
+                raise
+            raise SearchFailed(f"the planned trajectory of {tdcsp.strategy} was refuted by verify ({refuted}); "
+                               f"planned again: {exc}", f"refuted by verify: {refuted}", "path-refuted") from None
         times, configs, node_times = _assemble(results)
         # every piece passed the gate on its own; the joined path must pass too (unless the
         # one piece is the whole strategy in an unchanged scene: then it is the same check)

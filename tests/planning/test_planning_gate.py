@@ -222,3 +222,16 @@ def test_a_joined_path_that_verify_refutes_has_its_pieces_planned_again(tmp_path
     assert len(verdicts) >= 2 and verdicts[0] is not None and verdicts[-1] is None
     assert refutation(tdcsp, robot, scene, trajectory.times, trajectory.positions,
                                                trajectory.node_times) is None
+    # a joined path refuted every time: the pieces are planned again until the timeout, and
+    # the failure says why
+    wholes = []
+
+    def refuse_whole(*args, **kwargs):
+        if args[0].strategy == "Floor":
+            wholes.append(1)
+            return "collision link – post at 0.400 s"
+        return refutation(*args, **kwargs)
+
+    with pytest.raises(PlanningFailed) as failure:
+        plan(tdcsp, robot, scene, seed=1, timeout=3, pieces=planning_pieces(graph), gate=refuse_whole)
+    assert len(wholes) >= 2 and failure.value.reason == "refuted by verify: collision link – post at 0.400 s"
