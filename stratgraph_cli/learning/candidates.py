@@ -169,7 +169,7 @@ class Candidates(Demonstrations):
                 # a value the rounding moved below the base by a hair (the fitted base
                 # touches a sample) is put back on it
                 low = values[:, 2]
-                values[:, 2] = np.where((low < 0.0) & (low >= -BASE_SLACK), 0.0, low)
+                values = np.column_stack((values[:, :2], np.where((low < 0.0) & (low >= -BASE_SLACK), 0.0, low)))
             try:
                 region = region_fit(kind, values, **margins)
             except ValueError:  # the rounded frame moved the base above a value: round finer
