@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.formats.recording import JointSeries, PoseSeries, Recording, Track
 from stratgraph_cli.world.model import Robot
-from stratgraph_cli.world.phases import robot_columns
+from stratgraph_cli.world.phases import full_configurations
 
 #: The subject whose joint series is the whole robot's (``learn --robot`` maps
 #: ``/joint_states`` to it; ``--map TOPIC=robot`` names another topic).
@@ -55,10 +55,8 @@ def with_manipulators(recording: Recording, robot: Robot) -> tuple[Recording, li
         others = [joint for joint in series.names if joint not in robot_joints]
         notes.append(f"{series.source}: {len(others)} joint(s) not of robot {robot.name} left out ({', '.join(others)})")
     names = tuple(series.names[k] for k in known)
-    values = series.positions[:, known]
     base = robot.configuration("home") if "home" in robot.configurations else robot.configuration_from({})
-    configs = np.tile(base, (len(series.times), 1))
-    configs[:, robot_columns(robot, names, where)] = values
+    configs = full_configurations(robot, base, names, series.times, series.positions[:, known], series.times, where)
     recorded = set(names)
     for name, manipulator in robot.manipulators.items():
         if name in tracks:

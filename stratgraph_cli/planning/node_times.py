@@ -32,6 +32,13 @@ HOLDS = 1e-6
 INSIDE = 1e-6
 
 
+def active_arcs(ends: dict[int, tuple[str, str]], assignment: dict[str, float], t: float,
+                tol: float = 1e-9) -> list[int]:
+    """C(t) (eq. 3) for a node-time assignment: the arcs of ``ends`` (index → (from, to)
+    variables) with x_from ≤ t ≤ x_to (s, ± ``tol``)."""
+    return [k for k, (a, b) in ends.items() if assignment[a] - tol <= t <= assignment[b] + tol]
+
+
 def distinct_times(assignment: dict[str, float]) -> list[float]:
     """The distinct node times (s) of an assignment, ascending (ties within ``TIE`` merged)."""
     out: list[float] = []

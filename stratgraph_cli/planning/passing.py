@@ -21,8 +21,10 @@ from __future__ import annotations
 import numpy as np
 
 from stratgraph_cli.planning.kinematics import Attachment, Kinematics
+from stratgraph_cli.planning.node_times import active_arcs
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.velocity import SpeedLimit
+from stratgraph_cli.world.kinematics import jacobian_at_point
 
 #: Time (s) from a node instant to the samples put either side of it.
 PASSING = 1e-5
@@ -50,8 +52,7 @@ class NodePassing:
         self.constraints = constraints
 
     def _active(self, nodes: dict[str, float], t: float) -> list[SpeedLimit]:
-        return [c for k, (a, b) in self.ends.items() if nodes[a] - 1e-9 <= t <= nodes[b] + 1e-9
-                for c in self.constraints[k]]
+        return [c for k in active_arcs(self.ends, nodes, t) for c in self.constraints[k]]
 
     def through(self, stamps: np.ndarray, samples: np.ndarray, nodes: dict[str, float]
                 ) -> tuple[np.ndarray, np.ndarray]:
@@ -120,11 +121,8 @@ def _point_jacobian(kin: Kinematics, point: Attachment) -> np.ndarray:
     """3×n Jacobian (m/rad) of the point's world velocity over the active joints."""
     if point.frame is None:
         return np.zeros((3, kin.dof))
-    jac = kin.jacobian(point.frame)
-    placement = kin.placement(point)
-    r = placement.translation - kin.data.oMf[point.frame].translation
-    skew = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-    return jac[:3] - skew @ jac[3:]
+    lever = kin.placement(point).translation - kin.data.oMf[point.frame].translation
+    return jacobian_at_point(kin.jacobian(point.frame), lever)[:3]
 
 
 def _along_axes(active: list[SpeedLimit], jacobians, frames, moving) -> list[np.ndarray]:

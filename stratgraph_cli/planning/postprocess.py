@@ -35,7 +35,7 @@ import time as wallclock
 
 import numpy as np
 
-from stratgraph_cli.planning.node_times import distinct_times, earliest_node_times
+from stratgraph_cli.planning.node_times import active_arcs, distinct_times, earliest_node_times
 from stratgraph_cli.planning.passing import NodePassing
 from stratgraph_cli.planning.path_check import COLLISION, PathCheck, straight_runs
 from stratgraph_cli.planning.projection import Projector
@@ -71,8 +71,7 @@ class PathTools:
 
     def active(self, assignment: dict[str, float], t: float, tol: float = 1e-9) -> list[int]:
         """C(t) for the assignment: arcs with x_from ≤ t ≤ x_to."""
-        return [k for k, (a, b) in self.arc_ends.items()
-                if assignment[a] - tol <= t <= assignment[b] + tol]
+        return active_arcs(self.arc_ends, assignment, t, tol)
 
     def _evaluators(self, arcs):
         return tuple(e for k in arcs if k in self.sets for e in self.sets[k].evaluators)
