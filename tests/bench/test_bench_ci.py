@@ -78,23 +78,8 @@ def test_bad_manifests_are_one_line_input_errors(tmp_path, text, message):
     assert result.exit_code == 2 and message.replace("\\", "") in result.output and "Traceback" not in result.output
 
 
-FLOOR = """\
-# The Panda's hand rises from m at 150 mm/s or faster: a least speed, which the planner's
-# own checks leave to verify (docs/planning.md).
-strategy Floor() {
-    start s
-    node m {
-        H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 400 mm], rpy = [0 deg, 0 deg, 0 deg])
-    }
-    target t {
-        H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 550 mm], rpy = [0 deg, 0 deg, 0 deg])
-    }
-    s -> m [0.5 s, 8 s]
-    m -> t [0.5 s, 8 s] {
-        H1.v in Sphere(r0 = 150 mm/s, r1 = 3000 mm/s) at world
-    }
-}
-"""
+#: The Panda's hand rising from m with a least speed (two pieces), shared with the planner's gate test.
+FLOOR = Path(__file__).resolve().parents[1] / "data" / "rising_from_m.sg"
 
 
 def test_ci_plans_as_plan_does_with_verify_gating_every_found_path(tmp_path):
@@ -102,7 +87,7 @@ def test_ci_plans_as_plan_does_with_verify_gating_every_found_path(tmp_path):
     from stratgraph_cli.planning.protocol import Job
     from stratgraph_cli.resources import scenes_dir
 
-    (tmp_path / "floor.sg").write_text(FLOOR)
+    (tmp_path / "floor.sg").write_text(FLOOR.read_text())
     scene = str(scenes_dir() / "panda_constrained.yaml")
     # the bench's planner, with its own checks only, returns a path the judge refutes
     ungated = run_job(Job("floor", "tdcsp-rrt", 1, 3.0, str(tmp_path / "floor.sg"), None, "panda", scene))

@@ -4,6 +4,8 @@ the force grasp touches the box before grasping it, and every branch verifies on
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -184,29 +186,13 @@ def test_a_later_piece_is_judged_on_the_strategy_clock_so_a_window_at_its_start_
     assert refutation(pieces[1], robot, scene, times, positions, nodes) is None
 
 
-RISING_FROM_M = """
-strategy Floor {
-    start s
-    node m {
-        H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 400 mm], rpy = [0 deg, 0 deg, 0 deg])
-    }
-    target t {
-        H1.r in Sphere(r0 = 0 mm, r1 = 30 mm) at world * Pose(xyz = [450 mm, 0 mm, 550 mm], rpy = [0 deg, 0 deg, 0 deg])
-    }
-    s -> m [0.5 s, 8 s]
-    m -> t [0.5 s, 8 s] {
-        H1.v in Sphere(r0 = 150 mm/s, r1 = 3000 mm/s) at world
-    }
-}
-"""
+RISING_FROM_M = Path(__file__).resolve().parents[1] / "data" / "rising_from_m.sg"
 
 
-def test_a_joined_path_that_verify_refutes_has_its_pieces_planned_again(tmp_path):
+def test_a_joined_path_that_verify_refutes_has_its_pieces_planned_again():
     # two pieces (at m); with planner seed 1 the first joined path breaks the least speed,
     # which only the gate sees: the pieces are planned again, not the plan failed
-    path = tmp_path / "floor.sg"
-    path.write_text(RISING_FROM_M)
-    result = compile_file(path)
+    result = compile_file(RISING_FROM_M)
     graph = expand(result.strategies["Floor"], result.available)
     tdcsp, robot = lower(graph), load_robot("panda")
     scene = load_scene(resources.scenes_dir() / "panda_constrained.yaml", robot)
@@ -220,8 +206,7 @@ def test_a_joined_path_that_verify_refutes_has_its_pieces_planned_again(tmp_path
 
     trajectory = plan(tdcsp, robot, scene, seed=1, timeout=30, pieces=planning_pieces(graph), gate=judge)
     assert len(verdicts) >= 2 and verdicts[0] is not None and verdicts[-1] is None
-    assert refutation(tdcsp, robot, scene, trajectory.times, trajectory.positions,
-                                               trajectory.node_times) is None
+    assert refutation(tdcsp, robot, scene, trajectory.times, trajectory.positions, trajectory.node_times) is None
     # a joined path refuted every time: the pieces are planned again until the timeout, and
     # the failure says why
     wholes = []
