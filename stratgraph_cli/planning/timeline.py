@@ -21,9 +21,8 @@ import numpy as np
 
 from stratgraph_cli.model.tdcsp import TDCSP
 from stratgraph_cli.temporal.ac3 import (
-    DEFAULT_EPSILON, Restrictions, ac3, arc_table, initial_restrictions, may_be_active, restrict_at, revise, revise_target,
+    DEFAULT_EPSILON, Restrictions, ac3, arc_table, covers, ended_or_later, initial_restrictions, restrict_at,
 )
-from stratgraph_cli.temporal.intervals import INF
 from stratgraph_cli.temporal.problem import TemporalProblem
 
 
@@ -67,6 +66,14 @@ class Timeline:
         self.index = self.problem.index
         self.constraint_set = frozenset(self.arcs)
         self.ends = {k: (self.index[ends[k][0]], self.index[ends[k][1]]) for k in self.all_arcs}
+        table = arc_table(self.problem)
+        # per arc, (i, j, U) of its AC-3 arc x_j − x_i ∈ U in this tree's problem
+        self._arc = {k: table.arcs[table.arc_of_constraint[self.constraint[k]]][1:] for k in self.all_arcs}
+
+    def _may_cover(self, restrictions: Restrictions, k: int, time: float) -> bool:
+        """Whether arc ``k`` may cover ``time`` (Fig. 6, line 6: ``may_be_active``)."""
+        i, j, union = self._arc[k]
+        return covers(restrictions[i], restrictions[j], union, time)
 
     def initial(self, pin: dict[str, float]) -> Restrictions | None:
         """Arc-consistent restrictions with variables pinned to times (s), or None."""
@@ -74,8 +81,7 @@ class Timeline:
 
     def candidates(self, restrictions: Restrictions, time: float) -> list[int]:
         """Arcs (indices) that may cover ``time`` under ``restrictions``, in TDCSP order."""
-        problem, constraint = self.problem, self.constraint
-        return [k for k in self.arcs if may_be_active(problem, restrictions, constraint[k], time)]
+        return [k for k in self.arcs if self._may_cover(restrictions, k, time)]
 
     def constraints(self, restrictions: Restrictions, time: float, rng: np.random.Generator,
                     instants: bool = True) -> list[int]:
@@ -85,7 +91,6 @@ class Timeline:
         time: the set of a state that has not yet arrived at those nodes."""
         chosen: list[int] = []
         blocked: set[int] = set()
-        problem, constraint = self.problem, self.constraint
         for k in self.all_arcs:  # an arc that must cover the time is in every admissible set
             source, target = restrictions[self.ends[k][0]], restrictions[self.ends[k][1]]
             if source.hi <= time <= target.lo and k not in blocked:
@@ -94,12 +99,12 @@ class Timeline:
         for k in _shuffled(self.all_arcs, rng):
             if k in blocked or (not instants and k in self.instant):
                 continue
-            if may_be_active(problem, restrictions, constraint[k], time):
+            if self._may_cover(restrictions, k, time):
                 chosen.append(k)
                 blocked |= self.ordered[k]
         for k in list(chosen):
             for m in self.instant.get(k, ()):
-                if m not in chosen and may_be_active(problem, restrictions, constraint[m], time):
+                if m not in chosen and self._may_cover(restrictions, m, time):
                     chosen.append(m)
         return sorted(k for k in chosen if k in self.constraint_set)
 
@@ -116,16 +121,11 @@ class Timeline:
             return restrictions
         if before is None:
             return restrict_at(self.problem, restrictions, time, [self.constraint[k] for k in invalid])
-        table = arc_table(self.problem)
         dom = list(restrictions)
         changed: set[int] = set()
         for k in invalid:
-            _, i, j, union = table.arcs[table.arc_of_constraint[self.constraint[k]]]
-            di, dj = dom[i], dom[j]
-            ended = dj.clip(-INF, before)
-            later = di.clip(time + DEFAULT_EPSILON, INF)
-            new_i = revise(di, ended, union).union(revise(later, dj, union))
-            new_j = revise_target(di, ended, union).union(revise_target(later, dj, union))
+            i, j, union = self._arc[k]
+            new_i, new_j = ended_or_later(dom[i], dom[j], union, before, time + DEFAULT_EPSILON)
             if not new_i.intervals or not new_j.intervals:
                 return None
             for v, new in ((i, new_i), (j, new_j)):

@@ -25,7 +25,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Iterable, Mapping
 
-from stratgraph_cli.temporal.intervals import INF, NONNEGATIVE, IntervalUnion
+from stratgraph_cli.temporal.intervals import INF, NONNEGATIVE, IntervalUnion, _merge
 from stratgraph_cli.temporal.problem import TemporalProblem
 
 Restrictions = tuple[IntervalUnion, ...]
@@ -91,7 +91,8 @@ def on_grid(t: float) -> float:
 
 
 def _on_grid(u: IntervalUnion) -> IntervalUnion:
-    return IntervalUnion([(on_grid(a), on_grid(b)) for a, b in u.intervals])
+    """``u`` with every bound :func:`on_grid` (pieces the rounding makes touch are merged)."""
+    return _merge([(on_grid(a), on_grid(b)) for a, b in u.intervals])
 
 
 def revise(domain_from: IntervalUnion, domain_to: IntervalUnion, union: IntervalUnion) -> IntervalUnion:
@@ -190,13 +191,37 @@ def _conflict_split(di: IntervalUnion, dj: IntervalUnion, union: IntervalUnion, 
                     epsilon: float) -> tuple[IntervalUnion, IntervalUnion]:
     """Fig. 8: the arc x_i → x_j must not cover ``time`` (its constraints fail there), so
     either x_j ≤ time − ε (it ended before) or x_i ≥ time + ε (it starts after)."""
-    before = time - epsilon
-    after = time + epsilon
-    dj_before = dj.clip(-INF, before)
-    di_after = di.clip(after, INF)
-    new_i = revise(di, dj_before, union).union(revise(di_after, dj, union))
-    new_j = revise_target(di, dj_before, union).union(revise_target(di_after, dj, union))
-    return new_i, new_j
+    return ended_or_later(di, dj, union, time - epsilon, time + epsilon)
+
+
+def ended_or_later(di: IntervalUnion, dj: IntervalUnion, union: IntervalUnion, ended: float,
+                   later: float) -> tuple[IntervalUnion, IntervalUnion]:
+    """The restrictions (x_i's, x_j's) of an arc x_i → x_j (x_j − x_i ∈ ``union``) that
+    either ended by ``ended`` (x_j ≤ ended) or starts from ``later`` (x_i ≥ later), s,
+    each revised against the other end. Single intervals (the planner's common case) are
+    computed as floats with the operations of the clips and revisions of the general case."""
+    a, b, u = di.intervals, dj.intervals, union.intervals
+    if not (len(a) == 1 and len(b) == 1 and len(u) == 1):
+        dj_ended = dj.clip(-INF, ended)
+        di_later = di.clip(later, INF)
+        return (revise(di, dj_ended, union).union(revise(di_later, dj, union)),
+                revise_target(di, dj_ended, union).union(revise_target(di_later, dj, union)))
+    (alo, ahi), (blo, bhi), (lo, hi) = a[0], b[0], u[0]
+    pieces_i: list[tuple[float, float]] = []
+    pieces_j: list[tuple[float, float]] = []
+    e_hi = bhi if bhi < ended else ended  # x_j ∈ [blo, e_hi]: ended
+    if blo <= e_hi:
+        c, d = on_grid(blo - hi), on_grid(e_hi - lo)  # revise(di, ended)
+        pieces_i.append((alo if alo > c else c, ahi if ahi < d else d))
+        c, d = on_grid(alo + lo), on_grid(ahi + hi)  # revise_target(di, ended)
+        pieces_j.append((blo if blo > c else c, e_hi if e_hi < d else d))
+    l_lo = alo if alo > later else later  # x_i ∈ [l_lo, ahi]: later
+    if l_lo <= ahi:
+        c, d = on_grid(blo - hi), on_grid(bhi - lo)  # revise(later, dj)
+        pieces_i.append((l_lo if l_lo > c else c, ahi if ahi < d else d))
+        c, d = on_grid(l_lo + lo), on_grid(ahi + hi)  # revise_target(later, dj)
+        pieces_j.append((blo if blo > c else c, bhi if bhi < d else d))
+    return _merge(pieces_i), _merge(pieces_j)
 
 
 def remove_inconsistent_values(problem: TemporalProblem, restrictions: Restrictions, constraint: int,
@@ -246,10 +271,29 @@ def may_be_active(problem: TemporalProblem, restrictions: Restrictions, constrai
     the exact form of the test of Fig. 6, line 6."""
     table = arc_table(problem)
     _, i, j, union = table.arcs[table.arc_of_constraint[constraint]]
-    started = restrictions[i].clip(-INF, time)
+    return covers(restrictions[i], restrictions[j], union, time)
+
+
+def covers(domain_from: IntervalUnion, domain_to: IntervalUnion, union: IntervalUnion, time: float) -> bool:
+    """Whether an arc x_i → x_j (x_j − x_i ∈ ``union``) with restrictions ``domain_from``,
+    ``domain_to`` can cover ``time`` (s): :func:`may_be_active` once the arc is looked up.
+    Single intervals (the planner's common case) are compared as floats, with the same
+    operations as the clip and revision of the general case, so both decide alike."""
+    a, b, u = domain_from.intervals, domain_to.intervals, union.intervals
+    if len(a) == 1 and len(b) == 1 and len(u) == 1:
+        (alo, ahi), (blo, bhi), (ulo, uhi) = a[0], b[0], u[0]
+        hi_i = ahi if ahi < time else time  # x_i ∈ [alo, hi_i]: x_i ≤ time
+        if alo > hi_i:
+            return False
+        lo_j = blo if blo > time else time  # x_j ∈ [lo_j, bhi]: x_j ≥ time
+        if lo_j > bhi:
+            return False
+        c, d = on_grid(alo + ulo), on_grid(hi_i + uhi)  # ... with a support (revise_target)
+        return not ((lo_j if lo_j > c else c) > (bhi if bhi < d else d))
+    started = domain_from.clip(-INF, time)
     if not started.intervals:
         return False
-    return bool(revise_target(started, restrictions[j].clip(time, INF), union).intervals)
+    return bool(revise_target(started, domain_to.clip(time, INF), union).intervals)
 
 
 def by_name(problem: TemporalProblem, restrictions: Restrictions) -> dict[str, IntervalUnion]:

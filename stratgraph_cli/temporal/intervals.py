@@ -211,11 +211,19 @@ class IntervalUnion:
         return IntervalUnion._from_canonical(tuple(out))
 
     def union(self, other: IntervalUnion) -> IntervalUnion:
-        if not other.intervals:
+        a = self.intervals
+        b = other.intervals
+        if not b:
             return self
-        if not self.intervals:
+        if not a:
             return other
-        return _merge(list(self.intervals + other.intervals))
+        if len(a) == 1 and len(b) == 1:  # two intervals: sorted and merged as _merged does
+            first, second = (a[0], b[0]) if a[0] <= b[0] else (b[0], a[0])
+            if second[0] > first[1]:
+                return IntervalUnion._from_canonical((first, second))
+            hi = second[1] if second[1] > first[1] else first[1]
+            return IntervalUnion._from_canonical(((first[0], hi),))
+        return _merge(list(a + b))
 
     __or__ = union
 

@@ -7,18 +7,23 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from stratgraph_cli.temporal.ac3 import (
     DEFAULT_EPSILON,
     ac3,
     by_name,
+    covers,
+    ended_or_later,
     initial_restrictions,
     may_be_active,
     remove_inconsistent_values,
     restrict_at,
     revise,
+    revise_target,
 )
-from stratgraph_cli.temporal.intervals import IntervalUnion
+from stratgraph_cli.temporal.intervals import INF, IntervalUnion
 from stratgraph_cli.temporal.problem import TemporalProblem
 
 I = IntervalUnion.interval
@@ -103,6 +108,39 @@ def test_may_be_active_is_the_exact_fig6_overlap_test():
     assert may_be_active(problem, r, 1, 1.5)          # s = 0 ≤ 1.5 ≤ a ∈ [1, 2]
     assert not may_be_active(problem, r, 1, 2.5)      # a ≤ 2 < 2.5
     assert may_be_active(problem, r, 2, 4.0) and not may_be_active(problem, r, 2, 0.5)
+
+
+# times with decimal round-off (0.1 + 0.2) and zeros, so the float fast paths meet every
+# tie the general operations meet; restrictions start at a time and may be unbounded
+# above, an arc's intervals (the inverted problem's too) at either end
+times = st.sampled_from([-1.0, -0.0, 0.0, 0.1, 0.2, 0.3, 0.30000000000000004, 0.5, 1.0, 2.0])
+ends = st.one_of(times, st.sampled_from([-INF, INF]))
+domains = st.lists(st.tuples(times, ends).filter(lambda p: p[0] <= p[1]), min_size=1, max_size=3).map(IntervalUnion)
+arcs = st.lists(st.tuples(ends, ends).map(lambda p: (min(p), max(p))).filter(lambda p: p[0] < INF and p[1] > -INF),
+                min_size=1, max_size=3).map(IntervalUnion)
+
+
+def _covers_in_general(di, dj, union, time) -> bool:
+    started = di.clip(-INF, time)
+    return bool(started.intervals) and bool(revise_target(started, dj.clip(time, INF), union).intervals)
+
+
+def _ended_or_later_in_general(di, dj, union, ended, later):
+    dj_ended, di_later = dj.clip(-INF, ended), di.clip(later, INF)
+    return (revise(di, dj_ended, union).union(revise(di_later, dj, union)),
+            revise_target(di, dj_ended, union).union(revise_target(di_later, dj, union)))
+
+
+@given(domains, domains, arcs, times)
+def test_covers_decides_as_the_clip_and_revision_it_stands_for(di, dj, union, time):
+    # single intervals go through floats; the answer is the general operations' one
+    assert covers(di, dj, union, time) == _covers_in_general(di, dj, union, time)
+
+
+@given(domains, domains, arcs, times, times)
+def test_ended_or_later_is_the_union_of_the_two_revised_branches(di, dj, union, ended, later):
+    # the same bounds (a zero's sign aside: the general clip keeps its operand's −0.0)
+    assert ended_or_later(di, dj, union, ended, later) == _ended_or_later_in_general(di, dj, union, ended, later)
 
 
 def test_inverted_problem_restrictions_mirror_the_forward_ones():

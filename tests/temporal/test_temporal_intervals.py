@@ -61,6 +61,11 @@ def test_intersection_and_union_are_commutative_and_exact(a, b):
     assert members(a | b) == members(a) | members(b)
 
 
+@given(unions, unions)
+def test_union_is_the_canonical_form_of_both_pieces(a, b):
+    assert (a | b).intervals == IntervalUnion(a.intervals + b.intervals).intervals
+
+
 @given(unions, unions, unions)
 def test_associativity_and_distributivity(a, b, c):
     assert (a & b) & c == a & (b & c)
