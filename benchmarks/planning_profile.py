@@ -33,7 +33,11 @@ extension as a whole, and the bound is taken with that time less the native time
 instrumented run (the same seeds, the same extensions) measures inside the calls.
 That pair of runs is a *round*; ``--rounds`` (3) repeats it, each round's ratio is
 printed, and the bound is read off the median round (a round whose machine was
-disturbed comes out off by up to 50 %, in either direction).
+disturbed comes out off by up to 50 %, in either direction). Each round also pairs the
+runs per seed: every seed planned with nothing timed but the extension and, right after,
+with only the pinocchio + coal calls inside it timed, so that a host whose speed drifts
+between two runs of all seeds slows both parts alike (the *paired* ratio, printed
+beside the other).
 """
 
 from __future__ import annotations
@@ -182,10 +186,59 @@ def _plain_extensions(tdcsp, robot, scene, pieces, args) -> tuple[float, int]:
     return spent[0], spent[1]
 
 
+def _paired_ratio(tdcsp, robot, scene, pieces, args) -> tuple[float, float, float]:
+    """(Python µs, native µs per extension, overhead / native) with each seed planned twice
+    in a row: with nothing timed but the extension, then with only the pinocchio + coal
+    calls inside it timed (their brackets' own cost taken off). The two runs of a seed make
+    the same extensions and follow each other within a fraction of a second, so a machine
+    whose speed drifts (a shared host) slows both alike."""
+    extend = TDCSPRRT.extend
+    spent = [0.0, 0]
+
+    def timed(self, *a, **k):
+        start = CLOCK()
+        try:
+            return extend(self, *a, **k)
+        finally:
+            spent[0] += CLOCK() - start
+            spent[1] += 1
+
+    def opened(self, *a, **k):
+        NATIVE["open"] += 1
+        try:
+            return extend(self, *a, **k)
+        finally:
+            NATIVE["open"] -= 1
+
+    inner = _bracket_cost()
+    natives = [(name, getattr(pin, name), _native(getattr(pin, name))) for name in NATIVE_CALLS]
+    NATIVE.clear()
+    one = argparse.Namespace(**vars(args))
+    try:
+        for seed in range(args.runs):
+            one.first, one.runs = seed, seed + 1
+            TDCSPRRT.extend = timed
+            _plan_seeds(tdcsp, robot, scene, pieces, one, None if args.no_gate else refutation)
+            TDCSPRRT.extend = opened
+            for name, _, wrapped in natives:
+                setattr(pin, name, wrapped)
+            _plan_seeds(tdcsp, robot, scene, pieces, one, None if args.no_gate else refutation)
+            for name, original, _ in natives:
+                setattr(pin, name, original)
+    finally:
+        TDCSPRRT.extend = extend
+        for name, original, _ in natives:
+            setattr(pin, name, original)
+    extensions = max(spent[1], 1)
+    native = NATIVE["native"] - inner * NATIVE["native calls"]
+    own = spent[0] - native
+    return 1e6 * own / extensions, 1e6 * native / extensions, own / max(native, 1e-12)
+
+
 def _plan_seeds(tdcsp, robot, scene, pieces, args, gate) -> tuple[int, list[float], list[float]]:
     """(plans solved, CPU s and wall s of each) of seeds 0 .. runs-1."""
     solved, times, walls = 0, [], []
-    for seed in range(args.runs):
+    for seed in range(getattr(args, "first", 0), args.runs):
         start, wall = CLOCK(), time.perf_counter()
         try:
             plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces, gate=gate)
@@ -259,7 +312,7 @@ def main() -> None:
         source, name, scene_file = PROBLEMS[args.problem]
         task = Task.create(Strategy.load(ROOT / source, name, check_time=True), None, ROOT / scene_file)
         tdcsp, pieces, robot, scene = task.tdcsp, task.pieces, task.robot, task.scene
-    ratios = []
+    ratios, same_run = [], []
     for round_ in range(1, args.rounds + 1):
         plain = _plain_extensions(tdcsp, robot, scene, pieces, args)
         for table in (TOTALS, CALLS, NATIVE):
@@ -271,9 +324,15 @@ def main() -> None:
             _restore(saved)
         if ratio is not None:
             ratios.append(ratio)
+        python_us, native_us, paired = _paired_ratio(tdcsp, robot, scene, pieces, args)
+        same_run.append(paired)
+        print(f"per extension, each seed planned plain and then with the native calls timed: Python "
+              f"{python_us:.1f} µs, pinocchio + coal {native_us:.1f} µs: overhead / native = {paired:.2f}")
     if ratios:
         print(f"overhead / native, nothing timed but the extension: median {statistics.median(ratios):.2f} of "
               f"{len(ratios)} rounds ({', '.join(f'{r:.2f}' for r in ratios)})")
+    print(f"overhead / native, the runs paired per seed: median {statistics.median(same_run):.2f} of "
+          f"{len(same_run)} rounds ({', '.join(f'{r:.2f}' for r in same_run)})")
     if args.cprofile:
         profiler = cProfile.Profile()
         profiler.enable()
