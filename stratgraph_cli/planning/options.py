@@ -27,6 +27,9 @@ class Options:
     goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
     goal_retries: int = 4  #: re-projections of a goal sample in collision, each from a jittered copy
     goal_jitter: float = 0.15  #: standard deviation (rad) of that jitter
+    #: a goal sample's projection gives up once its error stops falling (a goal set that
+    #: Newton rarely reaches from a random sample: more samples instead of 40 iterations each)
+    goal_stall: bool = True
     edge_resolution: float = 0.04  #: joint step (rad) between collision checks along a motion
     projection: str = "newton"  #: "newton" (Jacobian pseudo-inverse) or "rgd" (Stilman)
     goal_test_every: int = 1  #: forward single-tree goal test at most every this many candidates

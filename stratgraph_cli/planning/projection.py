@@ -33,6 +33,9 @@ MAX_STEP = 0.3
 #: although it is not yet ``margin`` inside (the first step of a projection lands close
 #: to the margin already; further steps cost a Jacobian each, about two per projection).
 ACCEPT_AFTER = 1
+#: A projection asked to give up when it stalls does so from iteration STALL_FROM on when
+#: its summed error is above STALL_FACTOR times its value STALL_WINDOW iterations before.
+STALL_FROM, STALL_WINDOW, STALL_FACTOR = 10, 5, 0.9
 
 
 class Reach(NamedTuple):
@@ -64,14 +67,16 @@ class Projector:
         self.iterations = 0
 
     def project(self, q: np.ndarray, evaluators: tuple[ConstraintEvaluator, ...],
-                within: Reach | None = None, iterations: int = NEWTON_ITERATIONS) -> np.ndarray | None:
+                within: Reach | None = None, iterations: int = NEWTON_ITERATIONS,
+                stall: bool = False) -> np.ndarray | None:
         """A configuration near ``q`` satisfying every evaluator, or None.
 
         ``within`` (a :class:`Reach`) gives up (None) as soon as a Newton iterate
         is farther than its ``limit`` from its ``origin`` in the weighted max norm
         (max_k |q_k − origin_k| · weights_k; with weights 1/velocity, s): an extension
         whose projection runs that far is rejected anyway, so it need not converge.
-        ``iterations`` bounds the Newton iterations (not RGD's). On success the
+        ``iterations`` bounds the Newton iterations (not RGD's); ``stall`` gives up
+        (None) once the summed error stops falling (:data:`STALL_FACTOR`). On success the
         kinematics are left updated at the returned configuration.
         """
         self.calls += 1
@@ -80,9 +85,10 @@ class Projector:
             return q
         if self.method == "rgd":
             return self._rgd(q, evaluators)
-        return self._newton(q, evaluators, within, iterations)
+        return self._newton(q, evaluators, within, iterations, stall)
 
-    def _newton(self, q: np.ndarray, evaluators, within=None, iterations: int = NEWTON_ITERATIONS) -> np.ndarray | None:
+    def _newton(self, q: np.ndarray, evaluators, within=None, iterations: int = NEWTON_ITERATIONS,
+                stall: bool = False) -> np.ndarray | None:
         kin = self.kin
         lower, upper = self.lower, self.upper
         q = np.minimum(np.maximum(q, lower), upper)
@@ -91,6 +97,7 @@ class Projector:
         # the limits, which hold the origin, only shortens it); the exact distance is
         # computed only when the bound exceeds the reach
         reach, bound, heaviest = math.inf, 0.0, 0.0
+        history: list[float] = []  # the summed error per iteration (with ``stall``)
         if within is not None:
             reach, heaviest = within.limit, within.heaviest
             bound = within.start if within.start is not None else _weighted_distance(q, within)
@@ -114,6 +121,10 @@ class Projector:
                     errors.append(err)
             if inside and (not errors or it >= ACCEPT_AFTER):
                 return q
+            if stall:
+                history.append(sum(errors))
+                if it >= STALL_FROM and history[-1] > STALL_FACTOR * history[-1 - STALL_WINDOW]:
+                    return None
             if len(rows) == 1:  # the common case: one violated constraint, a scalar Gram "matrix"
                 row = rows[0]
                 step = row * (errors[0] / (float(row @ row) + DAMPING))

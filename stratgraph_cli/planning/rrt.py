@@ -290,10 +290,10 @@ class TDCSPRRT:
         if forward.nodes and self.rng.random() < self.options.goal_near_tree:
             base = forward.nodes[int(self.rng.integers(len(forward)))].q
         q = self.sampler.sample(evaluators, base, project=False) if evaluators else self.space.random_configuration(self.rng)
-        stats = self.stats
+        stats, opts = self.stats, self.options
         stats.goal_samples += 1
-        for _ in range(self.options.goal_retries + 1):
-            projected = self.projector.project(q, evaluators)
+        for _ in range(opts.goal_retries + 1):
+            projected = self.projector.project(q, evaluators, stall=opts.goal_stall)
             if projected is None:
                 return
             stats.goal_projected += 1
@@ -308,7 +308,7 @@ class TDCSPRRT:
             if len(stats.goal_collided) < KEPT_COLLISIONS:
                 stats.goal_collided.append(projected)
             # in collision: try again near it (the constrained set is often a thin shell)
-            q = projected + self.rng.normal(0.0, self.options.goal_jitter, projected.shape)
+            q = projected + self.rng.normal(0.0, opts.goal_jitter, projected.shape)
 
     def solve(self, q_start: np.ndarray, t_start: float, deadline: float, goal_q: np.ndarray | None = None,
               progress=None, max_iterations: int | None = None):

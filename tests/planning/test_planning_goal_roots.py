@@ -15,6 +15,7 @@ import numpy as np
 
 from stratgraph_cli.pipeline import Strategy, Task
 from stratgraph_cli.planning.options import Options
+from stratgraph_cli.planning.projection import NEWTON_ITERATIONS, Projector
 from stratgraph_cli.planning.rrt import TDCSPRRT
 from stratgraph_cli.planning.space import PlanningSpace
 
@@ -29,13 +30,38 @@ def _search(options: Options, iterations: int):
     return search, found
 
 
+# the roots of seed 1135 as they were drawn when the story above was found: goal
+# projections running Newton's whole budget (``goal_stall=False``) draw them
 def test_with_a_fixed_set_of_roots_the_search_does_not_find_the_goal():
-    search, found = _search(Options(root_every=10**9), 1500)
+    search, found = _search(Options(root_every=10**9, goal_stall=False), 1500)
     assert found is None
     assert len(search.trees[1].roots) == Options().goal_roots
 
 
 def test_more_roots_as_the_search_goes_on_find_it():
-    search, found = _search(Options(), 1500)
+    search, found = _search(Options(goal_stall=False), 1500)
     assert found is not None, search.stats
     assert len(search.trees[1].roots) > Options().goal_roots  # found from a root added later
+
+
+def test_goal_projections_that_stall_give_up_before_newtons_budget(monkeypatch):
+    """A goal sample's projection gives up once its error stops falling (a goal set
+    Newton rarely reaches from a random sample: more samples instead of 40 iterations
+    each); the search still finds its roots and the goal."""
+    gave_up: list[int] = []
+    project = Projector.project
+
+    def watched(self, q, evaluators, within=None, iterations=NEWTON_ITERATIONS, stall=False):
+        before = self.iterations
+        out = project(self, q, evaluators, within, iterations, stall)
+        if stall and out is None:
+            gave_up.append(self.iterations - before)
+        return out
+
+    monkeypatch.setattr(Projector, "project", watched)
+    search, found = _search(Options(), 1500)
+    assert found is not None
+    assert gave_up and max(gave_up) < NEWTON_ITERATIONS
+    gave_up.clear()
+    _search(Options(goal_stall=False), 300)
+    assert not gave_up

@@ -52,6 +52,28 @@ def test_an_unreachable_region_is_reported_as_none(space):
     assert projector.project(space.start, (space.compile(far),)) is None
 
 
+def test_a_stalled_projection_gives_up_early_and_a_converging_one_is_unchanged(space, over_the_table):
+    """``stall``: a region out of reach (3 m away) is given up once the error stops
+    falling, long before the iteration budget; projections that converge land where
+    they land without it."""
+    from stratgraph_cli.planning.projection import NEWTON_ITERATIONS, STALL_FROM
+
+    far = DomainConstraint(ConstrainedObject("H1", Quantity.POSITION),
+                           RegionSpec(RegionKind.SPHERE, (("r0", 0.0), ("r1", 0.05)), FrameRef(None, None, Pose((3.0, 0.0, 0.0)))))
+    projector = Projector(space.kin, space.lower, space.upper)
+    assert projector.project(space.start, (space.compile(far),), stall=True) is None
+    assert STALL_FROM < projector.iterations < NEWTON_ITERATIONS
+    rng = np.random.default_rng(2)
+    landed = 0
+    for _ in range(10):
+        q0 = space.random_configuration(rng)
+        plain, stalled = projector.project(q0, over_the_table), projector.project(q0, over_the_table, stall=True)
+        if stalled is not None:
+            landed += 1
+            assert plain is not None and np.array_equal(plain, stalled)
+    assert landed >= 6
+
+
 def test_a_reach_stops_a_projection_that_strays_and_its_start_bound_changes_nothing(space, over_the_table):
     """``Reach``: a projection that must go farther than the limit from the origin gives
     up (None); a start bound that holds gives the same answers as one computed."""
