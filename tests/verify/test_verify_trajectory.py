@@ -224,7 +224,10 @@ def test_velocity_constraints_use_the_motion_and_a_force_makes_the_verdict_unver
     assert not too_fast.consistent and too_fast.verdict == "inconsistent"
     issue = next(i for i in too_fast.issues if i.kind == "constraint")
     assert issue.what.startswith("bottle.v in Sphere") and issue.unit == "m/s"
-    assert 0.0 < issue.amount <= 0.5 * fastest + 1e-6
+    # the excess is at most the fastest speed less the limit: the 1 ms chords fall short of
+    # the peak by a hair where a motion speeds up to its end (the last chord ends before
+    # it), so the reference is good to 0.1 %, not to the µm/s
+    assert 0.0 < issue.amount <= 0.5 * fastest * 1.001
 
 
 def test_a_path_too_short_for_the_strategys_intervals_is_explained_by_them(planned, robot, scene, tmp_path):
