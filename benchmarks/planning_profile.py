@@ -169,7 +169,16 @@ def _plain_extensions(tdcsp, robot, scene, pieces, args) -> tuple[float, int]:
     else timed."""
     extend = TDCSPRRT.extend
     spent = [0.0, 0]
+    TDCSPRRT.extend = _timing(extend, spent)
+    try:
+        _plan_seeds(tdcsp, robot, scene, pieces, args, None if args.no_gate else refutation)
+    finally:
+        TDCSPRRT.extend = extend
+    return spent[0], spent[1]
 
+
+def _timing(extend, spent: list):
+    """``extend`` adding its CPU time to ``spent[0]`` and counting its calls in ``spent[1]``."""
     def timed(self, *a, **k):
         start = CLOCK()
         try:
@@ -177,13 +186,7 @@ def _plain_extensions(tdcsp, robot, scene, pieces, args) -> tuple[float, int]:
         finally:
             spent[0] += CLOCK() - start
             spent[1] += 1
-
-    TDCSPRRT.extend = timed
-    try:
-        _plan_seeds(tdcsp, robot, scene, pieces, args, None if args.no_gate else refutation)
-    finally:
-        TDCSPRRT.extend = extend
-    return spent[0], spent[1]
+    return timed
 
 
 def _paired_ratio(tdcsp, robot, scene, pieces, args) -> tuple[float, float, float]:
@@ -194,14 +197,7 @@ def _paired_ratio(tdcsp, robot, scene, pieces, args) -> tuple[float, float, floa
     whose speed drifts (a shared host) slows both alike."""
     extend = TDCSPRRT.extend
     spent = [0.0, 0]
-
-    def timed(self, *a, **k):
-        start = CLOCK()
-        try:
-            return extend(self, *a, **k)
-        finally:
-            spent[0] += CLOCK() - start
-            spent[1] += 1
+    timed = _timing(extend, spent)
 
     def opened(self, *a, **k):
         NATIVE["open"] += 1
@@ -213,16 +209,15 @@ def _paired_ratio(tdcsp, robot, scene, pieces, args) -> tuple[float, float, floa
     inner = _bracket_cost()
     natives = [(name, getattr(pin, name), _native(getattr(pin, name))) for name in NATIVE_CALLS]
     NATIVE.clear()
-    one = argparse.Namespace(**vars(args))
+    gate = None if args.no_gate else refutation
     try:
         for seed in range(args.runs):
-            one.first, one.runs = seed, seed + 1
             TDCSPRRT.extend = timed
-            _plan_seeds(tdcsp, robot, scene, pieces, one, None if args.no_gate else refutation)
+            _plan_seeds(tdcsp, robot, scene, pieces, args, gate, seeds=[seed])
             TDCSPRRT.extend = opened
             for name, _, wrapped in natives:
                 setattr(pin, name, wrapped)
-            _plan_seeds(tdcsp, robot, scene, pieces, one, None if args.no_gate else refutation)
+            _plan_seeds(tdcsp, robot, scene, pieces, args, gate, seeds=[seed])
             for name, original, _ in natives:
                 setattr(pin, name, original)
     finally:
@@ -235,10 +230,10 @@ def _paired_ratio(tdcsp, robot, scene, pieces, args) -> tuple[float, float, floa
     return 1e6 * own / extensions, 1e6 * native / extensions, own / max(native, 1e-12)
 
 
-def _plan_seeds(tdcsp, robot, scene, pieces, args, gate) -> tuple[int, list[float], list[float]]:
-    """(plans solved, CPU s and wall s of each) of seeds 0 .. runs-1."""
+def _plan_seeds(tdcsp, robot, scene, pieces, args, gate, seeds=None) -> tuple[int, list[float], list[float]]:
+    """(plans solved, CPU s and wall s of each) of ``seeds`` (default 0 .. runs-1)."""
     solved, times, walls = 0, [], []
-    for seed in range(getattr(args, "first", 0), args.runs):
+    for seed in (range(args.runs) if seeds is None else seeds):
         start, wall = CLOCK(), time.perf_counter()
         try:
             plan(tdcsp, robot, scene, seed=seed, timeout=args.timeout, pieces=pieces, gate=gate)

@@ -187,13 +187,6 @@ def initial_restrictions(problem: TemporalProblem, pin: Mapping[str, float] | No
     return ac3(problem, tuple(dom))
 
 
-def _conflict_split(di: IntervalUnion, dj: IntervalUnion, union: IntervalUnion, time: float,
-                    epsilon: float) -> tuple[IntervalUnion, IntervalUnion]:
-    """Fig. 8: the arc x_i → x_j must not cover ``time`` (its constraints fail there), so
-    either x_j ≤ time − ε (it ended before) or x_i ≥ time + ε (it starts after)."""
-    return ended_or_later(di, dj, union, time - epsilon, time + epsilon)
-
-
 def ended_or_later(di: IntervalUnion, dj: IntervalUnion, union: IntervalUnion, ended: float,
                    later: float) -> tuple[IntervalUnion, IntervalUnion]:
     """The restrictions (x_i's, x_j's) of an arc x_i → x_j (x_j − x_i ∈ ``union``) that
@@ -252,7 +245,9 @@ def restrict_at(problem: TemporalProblem, restrictions: Restrictions, time: floa
         if a is None:
             raise ValueError(f"constraint {k} is not a relative TCSP constraint (arc)")
         _, i, j, union = table.arcs[a]
-        new_i, new_j = _conflict_split(dom[i], dom[j], union, time, epsilon)
+        # Fig. 8: the arc must not cover ``time`` (its constraints fail there), so either
+        # x_j ≤ time − ε (it ended before) or x_i ≥ time + ε (it starts after)
+        new_i, new_j = ended_or_later(dom[i], dom[j], union, time - epsilon, time + epsilon)
         if not new_i.intervals or not new_j.intervals:
             return None
         if new_i != dom[i]:
