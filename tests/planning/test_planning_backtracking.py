@@ -50,7 +50,9 @@ def _planned_pieces(monkeypatch) -> list[tuple[str, bool]]:
 def test_a_piece_out_of_budget_sends_the_planner_back_and_the_plan_still_verifies(pour_in, monkeypatch):
     tdcsp, pieces, robot, scene = pour_in
     calls = _planned_pieces(monkeypatch)
-    options = Options(backtrack_iterations=5)  # pieces need more now and then (seed 5: 10 run out)
+    # pieces need more now and then (seed 5: 4 run out). With 5 iterations a piece whose goal
+    # projections stall (Options.goal_stall) almost never ends: ~1000 pieces planned, 100 s.
+    options = Options(backtrack_iterations=20)
     trajectory = plan(tdcsp, robot, scene, seed=5, timeout=120, pieces=pieces, options=options, gate=refutation)
     failed = [k for k, (_, found) in enumerate(calls) if not found]
     assert failed, "the budget never ran out: the test no longer exercises backtracking"
@@ -66,7 +68,7 @@ def test_a_piece_out_of_budget_sends_the_planner_back_and_the_plan_still_verifie
 
 def test_backtracking_is_reproducible(pour_in):
     tdcsp, pieces, robot, scene = pour_in
-    options = Options(backtrack_iterations=5)
+    options = Options(backtrack_iterations=20)
     first = plan(tdcsp, robot, scene, seed=5, timeout=120, pieces=pieces, options=options, gate=refutation)
     second = plan(tdcsp, robot, scene, seed=5, timeout=120, pieces=pieces, options=options, gate=refutation)
     assert np.array_equal(first.times, second.times)
