@@ -6,10 +6,12 @@ the backward tree — and answers, for a tree node's restrictions and a time:
 
 * which arcs with domain constraints may cover that time (``candidates``);
 * a random admissible set of mutually parallel arcs (``constraints``, Fig. 6): the
-  arcs that must cover the time first, then the others in a random order, an arc joins unless it is ordered before or after an arc already in
-  the set (``IsConnected``), and only if it may cover the time; when a split node's
-  [0, 0] arc joins, the arcs meeting it at that instant join too (eq. 3 with closed
-  intervals: at x_n the arcs into and out of the node hold as well);
+  arcs that must cover the time first (all of them: two in sequence share a node pinned
+  at the time), then the others in a random order, an arc joins unless it is ordered
+  before or after an arc already in the set (``IsConnected``), and only if it may cover
+  the time; when a split node's [0, 0] arc joins, the arcs meeting it at that instant
+  join too (eq. 3 with closed intervals: at x_n the arcs into and out of the node hold
+  as well);
 * the restrictions after a new configuration at that time, given which arcs' domain
   constraints fail there (``restrict``: Fig. 7 with the split of Fig. 8, then AC-3).
 """
@@ -65,7 +67,6 @@ class Timeline:
             for k in self.all_arcs if by_index[k].intervals == ((0.0, 0.0),)}
         self.index = self.problem.index
         self.constraint_set = frozenset(self.arcs)
-        self.ends = {k: (self.index[ends[k][0]], self.index[ends[k][1]]) for k in self.all_arcs}
         table = arc_table(self.problem)
         # per arc, (i, j, U) of its AC-3 arc x_j − x_i ∈ U in this tree's problem
         self._arc = {k: table.arcs[table.arc_of_constraint[self.constraint[k]]][1:] for k in self.all_arcs}
@@ -92,8 +93,10 @@ class Timeline:
         chosen: list[int] = []
         blocked: set[int] = set()
         for k in self.all_arcs:  # an arc that must cover the time is in every admissible set
-            source, target = restrictions[self.ends[k][0]], restrictions[self.ends[k][1]]
-            if source.hi <= time <= target.lo and k not in blocked:
+            # (its ends in this tree's time: the backward tree's are swapped); two such arcs
+            # in sequence share a node pinned at the time, where both hold (closed intervals)
+            i, j, _ = self._arc[k]
+            if restrictions[i].hi <= time <= restrictions[j].lo:
                 chosen.append(k)
                 blocked |= self.ordered[k]
         for k in _shuffled(self.all_arcs, rng):

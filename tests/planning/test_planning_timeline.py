@@ -65,3 +65,23 @@ def test_the_backward_tree_counts_time_from_the_target():
     assert timeline.value(restrictions, "t").lo == 0.0
     assert timeline.value(restrictions, "s").hi == 4.0
     assert timeline.candidates(restrictions, 0.5) == [0, 1, 2, 3]
+
+
+def test_the_backward_tree_chooses_as_the_forward_tree_does_at_the_mirrored_time():
+    # s -> n -> n.out -> t with n pinned at 2 s and t at 4 s: the backward tree's times are
+    # 4 s minus the forward ones, and an arc that must cover a time is found in either
+    # tree's own orientation (the inverted problem turns i -> j into j -> i)
+    arcs = (TemporalArc(0, "s", "n", ((0.0, 5.0),), C), TemporalArc(1, "n", "n.out", ((0.0, 0.0),), C, node="n"),
+            TemporalArc(2, "n.out", "t", ((0.0, 5.0),), C))
+    tdcsp = TDCSP("Split", ("s", "n", "n.out", "t"), "s", "t", arcs=arcs)
+    forward, backward = Timeline(tdcsp, [0, 1, 2]), Timeline(tdcsp, [0, 1, 2], inverted=True)
+    ahead = forward.initial({"s": 0.0, "n": 2.0, "t": 4.0})
+    behind = backward.initial({"t": 0.0, "n": 2.0, "s": 4.0})
+    for time in (0.0, 1.0, 2.0, 3.0, 4.0):
+        for seed in range(20):
+            chosen = forward.constraints(ahead, time, np.random.default_rng(seed))
+            assert backward.constraints(behind, 4.0 - time, np.random.default_rng(seed)) == chosen
+    # at the split instant all three arcs must cover 2 s, and all three hold (closed
+    # intervals); between instants one arc is active (1 s before t: n.out -> t)
+    assert backward.constraints(behind, 2.0, np.random.default_rng(0)) == [0, 1, 2]
+    assert backward.constraints(behind, 1.0, np.random.default_rng(0)) == [2]
