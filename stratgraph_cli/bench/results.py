@@ -153,32 +153,37 @@ class Results:
 
 
 def read_results(path: str | os.PathLike) -> Results:
-    """Parse a results file; InputError for an unreadable file or a damaged line that is
-    not the last (a torn last line is ignored)."""
+    """Parse a results file line by line; InputError for an unreadable file or a damaged
+    line that is not the last (a torn last line is ignored)."""
     path = Path(path)
+    out = Results()
     try:
-        text = path.read_text(encoding="utf-8")
+        with path.open(encoding="utf-8", newline="\n") as lines:
+            for number, line in enumerate(lines, 1):
+                _read_line(out, path, number, line)
     except FileNotFoundError:
         raise InputError(f"{path}: no such results file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: cannot read the results file: {exc}") from None
-    lines = text.split("\n")
-    out = Results()
-    for number, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-            kind = record["type"]
-        except (ValueError, KeyError, TypeError):
-            if number == len(lines):  # no newline after it: torn by a crash mid-write
-                continue
-            raise InputError(f"{path}:{number}: not a results record (expected a JSON object with a type)") from None
-        try:
-            _add(out, kind, record)
-        except (KeyError, TypeError, ValueError) as exc:
-            raise InputError(f"{path}:{number}: a damaged {kind} record ({type(exc).__name__}: {exc})") from None
     return out
+
+
+def _read_line(out: Results, path: Path, number: int, line: str) -> None:
+    """Add the record on line ``number`` to ``out``; a line without its newline is the
+    last, torn by a crash mid-write, and ignored when it does not parse."""
+    if not line.strip():
+        return
+    try:
+        record = json.loads(line)
+        kind = record["type"]
+    except (ValueError, KeyError, TypeError, RecursionError):
+        if not line.endswith("\n"):
+            return
+        raise InputError(f"{path}:{number}: not a results record (expected a JSON object with a type)") from None
+    try:
+        _add(out, kind, record)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InputError(f"{path}:{number}: a damaged {kind} record ({type(exc).__name__}: {exc})") from None
 
 
 def _add(out: Results, kind: str, record: dict) -> None:

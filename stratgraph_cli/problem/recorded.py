@@ -34,7 +34,7 @@ def pick_ups_from(metadata: dict[str, str], source: str | os.PathLike) -> list:
         return []
     try:
         pick_ups = json.loads(metadata["pick_ups"])
-    except json.JSONDecodeError:
+    except (ValueError, RecursionError):  # not JSON, a number past the digit limit, nested too deeply
         raise InputError(f"{source}: metadata pick_ups: not JSON") from None
     stub = {"format": "stratgraph.trajectory/1", "robot": "-", "strategy": "-", "joint_names": ["-"],
             "times": [0.0], "positions": [[0.0]], "planner": {"name": "-"}, "pick_ups": pick_ups}

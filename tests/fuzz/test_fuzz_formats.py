@@ -14,9 +14,11 @@ from hypothesis import given
 
 from fuzz_cli import CLI, IN_PROCESS, assert_clean, run_stratgraph
 from fuzz_inputs import demo_recording, mcap_bytes, panda_trajectory, tcsp_json, trajectory_json
+from stratgraph_cli.bench.results import read_results
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.formats.mcap_reader import read_recording
 from stratgraph_cli.formats.trajectory import load_trajectory
+from stratgraph_cli.problem.recorded import pick_ups_from
 from stratgraph_cli.resources import strategies_dir
 from stratgraph_cli.temporal.problem import TemporalProblem
 
@@ -105,3 +107,22 @@ def test_a_trajectory_with_a_huge_number_or_deep_nesting_is_not_json(tmp_path, h
     path.write_text(json.dumps(BASE_TRAJECTORY).replace('"seed": 0', f'"seed": {hostile}'))
     with pytest.raises(InputError, match="not JSON"):
         load_trajectory(path)
+
+
+@pytest.mark.parametrize("hostile", ["9" * 5000, "[" * 100_000 + "]" * 100_000])
+def test_a_results_line_with_a_huge_number_or_deep_nesting_is_a_damaged_line(tmp_path, hostile):
+    # a RecursionError traceback from `bench --resume` before
+    path = tmp_path / "r.jsonl"
+    path.write_text(f'{{"type": "run", "key": {hostile}}}\n')
+    with pytest.raises(InputError, match=r"r\.jsonl:1: not a results record") as error:
+        read_results(path)
+    assert_one_line(error.value)
+    run = run_stratgraph("bench", "A", "--runs", "1", "--resume", path, cwd=tmp_path)
+    assert_clean(run)
+    assert run.code == 2 and "r.jsonl:1: not a results record" in run.stderr
+
+
+@pytest.mark.parametrize("hostile", ["9" * 5000, "[" * 100_000 + "]" * 100_000])
+def test_recorded_pick_ups_with_a_huge_number_or_deep_nesting_are_not_json(hostile):
+    with pytest.raises(InputError, match="metadata pick_ups: not JSON"):
+        pick_ups_from({"pick_ups": hostile}, "demo.mcap")
