@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import stat
 import tempfile
@@ -97,6 +98,17 @@ def read_text(path: str | os.PathLike) -> str:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(f"{p}: not UTF-8 text (invalid byte at offset {exc.start})") from None
+
+
+# ---- JSON ----------------------------------------------------------------------------
+def parse_json(text: str) -> object:
+    """``text`` parsed as JSON. Anything that is not JSON within the decoder's limits raises
+    ValueError: a syntax error (``json.JSONDecodeError``), a number past Python's digit
+    limit, or nesting past the recursion limit (``nested too deeply``)."""
+    try:
+        return json.loads(text)
+    except RecursionError:
+        raise ValueError("nested too deeply") from None
 
 
 # ---- YAML ----------------------------------------------------------------------------

@@ -10,14 +10,14 @@ from pathlib import Path
 from stratgraph_cli.bench.families import FAMILIES
 from stratgraph_cli.bench.generate import TIME_LIMIT, Problem, generate_problem
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.files import read_text, write_atomic
+from stratgraph_cli.files import parse_json, read_text, write_atomic
 
 
 def load_problem(folder: Path) -> Problem:
     """A generated problem back from its folder (``problem.json``)."""
     path = Path(folder) / "problem.json"
     try:
-        data = json.loads(read_text(path))
+        data = parse_json(read_text(path))
         witness = data.get("witness", {})
         return Problem(data["family"], int(data["seed"]), data["robot"], data["strategy"], Path(folder),
                        tuple(data["joints"]), tuple(tuple(c) for c in data["configurations"]),
@@ -26,7 +26,7 @@ def load_problem(folder: Path) -> Problem:
     except json.JSONDecodeError as exc:
         raise InputError(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg} (delete the folder to "
                          "generate the problem again)") from None
-    except (KeyError, IndexError, TypeError, ValueError, AttributeError, RecursionError) as exc:
+    except (KeyError, IndexError, TypeError, ValueError, AttributeError) as exc:
         why = f"no field `{exc.args[0]}`" if isinstance(exc, KeyError) else f"{type(exc).__name__}: {exc}"
         raise InputError(f"{path}: not a generated problem ({why}; delete the folder to generate the problem "
                          "again)") from None

@@ -26,7 +26,7 @@ from pathlib import Path
 
 from stratgraph_cli.bench.experiment import Experiment, PaperNumbers
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.files import CannotWrite
+from stratgraph_cli.files import CannotWrite, parse_json
 from stratgraph_cli.planning.protocol import Job, RunResult
 
 FORMAT = "stratgraph.bench.results/1"
@@ -174,15 +174,15 @@ def _read_line(out: Results, path: Path, number: int, line: str) -> None:
     if not line.strip():
         return
     try:
-        record = json.loads(line)
+        record = parse_json(line)
         kind = record["type"]
-    except (ValueError, KeyError, TypeError, RecursionError):
+    except (ValueError, KeyError, TypeError):
         if not line.endswith("\n"):
             return
         raise InputError(f"{path}:{number}: not a results record (expected a JSON object with a type)") from None
     try:
         _add(out, kind, record)
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, AttributeError, IndexError) as exc:  # a field of another shape
         raise InputError(f"{path}:{number}: a damaged {kind} record ({type(exc).__name__}: {exc})") from None
 
 

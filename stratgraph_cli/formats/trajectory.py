@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from stratgraph_cli.errors import InputError
-from stratgraph_cli.files import read_text, write_atomic
+from stratgraph_cli.files import parse_json, read_text, write_atomic
 from stratgraph_cli.pose import Pose
 
 FORMAT = "stratgraph.trajectory/1"
@@ -174,13 +174,11 @@ def load_trajectory(path: str | os.PathLike) -> Trajectory:
     p = Path(path)
     text = read_text(p)
     try:
-        raw = json.loads(text)
+        raw = parse_json(text)
     except json.JSONDecodeError as exc:
         raise InputError(f"{p}: not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
-    except ValueError as exc:  # e.g. an integer past Python's digit limit
+    except ValueError as exc:  # an integer past Python's digit limit, nested too deeply
         raise InputError(f"{p}: not JSON: {str(exc).split(';')[0]}") from None
-    except RecursionError:
-        raise InputError(f"{p}: not JSON: nested too deeply") from None
     return trajectory_from_dict(raw, str(p))
 
 

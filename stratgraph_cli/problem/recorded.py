@@ -8,13 +8,13 @@ parameters to recorded subjects.
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from stratgraph_cli.errors import InputError
+from stratgraph_cli.files import parse_json
 from stratgraph_cli.problem.strategy import Strategy
 from stratgraph_cli.problem.task import load_world
 
@@ -33,8 +33,8 @@ def pick_ups_from(metadata: dict[str, str], source: str | os.PathLike) -> list:
     if not metadata.get("pick_ups"):
         return []
     try:
-        pick_ups = json.loads(metadata["pick_ups"])
-    except (ValueError, RecursionError):  # not JSON, a number past the digit limit, nested too deeply
+        pick_ups = parse_json(metadata["pick_ups"])
+    except ValueError:
         raise InputError(f"{source}: metadata pick_ups: not JSON") from None
     stub = {"format": "stratgraph.trajectory/1", "robot": "-", "strategy": "-", "joint_names": ["-"],
             "times": [0.0], "positions": [[0.0]], "planner": {"name": "-"}, "pick_ups": pick_ups}

@@ -126,3 +126,14 @@ def test_a_results_line_with_a_huge_number_or_deep_nesting_is_a_damaged_line(tmp
 def test_recorded_pick_ups_with_a_huge_number_or_deep_nesting_are_not_json(hostile):
     with pytest.raises(InputError, match="metadata pick_ups: not JSON"):
         pick_ups_from({"pick_ups": hostile}, "demo.mcap")
+
+
+@pytest.mark.parametrize("record", ['{"type": "experiment", "hash": "h", "experiment": 5}',
+                                    '{"type": "run", "key": "k", "hash": "h", "version": "1", "run": [1]}'])
+def test_a_results_record_with_a_field_of_another_shape_is_a_damaged_record(tmp_path, record):
+    # an AttributeError traceback from `bench --resume` before
+    path = tmp_path / "r.jsonl"
+    path.write_text(record + "\n")
+    with pytest.raises(InputError, match=r"r\.jsonl:1: a damaged (experiment|run) record") as error:
+        read_results(path)
+    assert_one_line(error.value)
