@@ -83,9 +83,22 @@ def run_record(key: str, experiment_hash: str, result: RunResult) -> dict:
             "run": result.to_dict()}
 
 
+#: The JSON values a run field's annotated type accepts (a float may be written as an int).
+_SCALARS = {"str": (str,), "int": (int,), "float": (int, float), "bool": (bool,), "None": (type(None),)}
+
+
 def _run(fields: dict) -> BenchRun:
-    known = {f.name for f in dataclasses.fields(BenchRun)}
-    return BenchRun(**{k: v for k, v in fields.items() if k in known})
+    """The run of a ``run`` record's fields; ValueError for a field whose value is not of
+    its annotated type (a ``time`` that is a string), so a report never meets one."""
+    values = {}
+    for f in dataclasses.fields(BenchRun):
+        if f.name not in fields:
+            continue
+        value, kinds = fields[f.name], [_SCALARS[k.strip()] for k in str(f.type).split("|")]
+        if isinstance(value, bool) and (bool,) not in kinds or not any(isinstance(value, k) for k in kinds):
+            raise ValueError(f"its {f.name} is {json.dumps(value)[:40]}, not {f.type}")
+        values[f.name] = value
+    return BenchRun(**values)
 
 
 class ResultsWriter:

@@ -128,6 +128,25 @@ def test_recorded_pick_ups_with_a_huge_number_or_deep_nesting_are_not_json(hosti
         pick_ups_from({"pick_ups": hostile}, "demo.mcap")
 
 
+@pytest.mark.parametrize("field, value", [("time", "fast"), ("seed", True), ("verified", "yes"), ("cpu_time", [1])])
+def test_a_run_record_whose_field_has_another_type_is_a_damaged_record(tmp_path, field, value):
+    # a TypeError traceback from `bench --report` before (a string among the times to sort)
+    fields = {"experiment": "A", "planner": "tdcsp-rrt", "seed": 0, "time": 1.5, "iterations": 10, "solved": True,
+              "verified": True, "reason": "", "status": "ok", "cpu_time": 1.4}
+    good = {"type": "run", "key": "k0", "hash": "h", "version": "1", "run": fields}
+    bad = {**good, "key": "k1", "run": {**fields, field: value}}
+    path = tmp_path / "r.jsonl"
+    path.write_text(json.dumps(good) + "\n")
+    assert len(read_results(path).runs) == 1  # the same record with its own types is read
+    path.write_text(json.dumps(good) + "\n" + json.dumps(bad) + "\n")
+    with pytest.raises(InputError, match=rf"r\.jsonl:2: a damaged run record \(ValueError: its {field} is") as error:
+        read_results(path)
+    assert_one_line(error.value)
+    run = run_stratgraph("bench", "--report", path, cwd=tmp_path)
+    assert_clean(run)
+    assert run.code == 2 and "r.jsonl:2: a damaged run record" in run.stderr
+
+
 @pytest.mark.parametrize("record", ['{"type": "experiment", "hash": "h", "experiment": 5}',
                                     '{"type": "run", "key": "k", "hash": "h", "version": "1", "run": [1]}'])
 def test_a_results_record_with_a_field_of_another_shape_is_a_damaged_record(tmp_path, record):
