@@ -30,6 +30,9 @@ from stratgraph_cli.files import CannotWrite, parse_json
 from stratgraph_cli.planning.protocol import Job, RunResult
 
 FORMAT = "stratgraph.bench.results/1"
+#: Longest line (characters) a results file may have: a run record is about 1 kB, a
+#: ``bench`` record 26 characters per planned run (16 MB: 600,000 runs).
+MAX_LINE = 16 * 1024 * 1024
 
 
 @dataclass
@@ -166,13 +169,16 @@ class Results:
 
 
 def read_results(path: str | os.PathLike) -> Results:
-    """Parse a results file line by line; InputError for an unreadable file or a damaged
-    line that is not the last (a torn last line is ignored)."""
+    """Parse a results file line by line; InputError for an unreadable file, a line longer
+    than :data:`MAX_LINE` or a damaged line that is not the last (a torn last line is ignored)."""
     path = Path(path)
     out = Results()
     try:
         with path.open(encoding="utf-8", newline="\n") as lines:
-            for number, line in enumerate(lines, 1):
+            for number, line in enumerate(iter(lambda: lines.readline(MAX_LINE + 1), ""), 1):
+                if len(line) > MAX_LINE:  # read no further: memory stays bounded
+                    raise InputError(f"{path}:{number}: a line of more than {MAX_LINE} characters "
+                                     "(the limit on a results record)")
                 _read_line(out, path, number, line)
     except FileNotFoundError:
         raise InputError(f"{path}: no such results file") from None

@@ -14,6 +14,7 @@ from hypothesis import given
 
 from fuzz_cli import CLI, IN_PROCESS, assert_clean, run_stratgraph
 from fuzz_inputs import demo_recording, mcap_bytes, panda_trajectory, tcsp_json, trajectory_json
+from stratgraph_cli.bench import results
 from stratgraph_cli.bench.results import read_results
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.formats.mcap_reader import read_recording
@@ -126,6 +127,23 @@ def test_a_results_line_with_a_huge_number_or_deep_nesting_is_a_damaged_line(tmp
 def test_recorded_pick_ups_with_a_huge_number_or_deep_nesting_are_not_json(hostile):
     with pytest.raises(InputError, match="metadata pick_ups: not JSON"):
         pick_ups_from({"pick_ups": hostile}, "demo.mcap")
+
+
+def test_a_results_line_longer_than_the_limit_is_refused_without_reading_it_whole(tmp_path, monkeypatch):
+    # before, a line was read whole however long (a file of one 2 GB line: 2 GB of memory)
+    path = tmp_path / "r.jsonl"
+    path.write_text('{"type": "run", "key": "' + "k" * (results.MAX_LINE + 10) + '"}\n')
+    run = run_stratgraph("bench", "--report", path, cwd=tmp_path)
+    assert_clean(run)
+    assert run.code == 2 and f"r.jsonl:1: a line of more than {results.MAX_LINE} characters" in run.stderr
+    monkeypatch.setattr(results, "MAX_LINE", 100)
+    read = []
+    monkeypatch.setattr(results, "_read_line", lambda out, p, number, line: read.append(len(line)))
+    path.write_text("{}\n" + "x" * 1000 + "\n")
+    with pytest.raises(InputError, match=r"r\.jsonl:2: a line of more than 100 characters") as error:
+        read_results(path)
+    assert_one_line(error.value)
+    assert read == [3]  # the first line was parsed, the second refused before it was
 
 
 @pytest.mark.parametrize("field, value", [("time", "fast"), ("seed", True), ("verified", "yes"), ("cpu_time", [1])])
