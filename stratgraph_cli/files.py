@@ -77,11 +77,24 @@ def _mode_for(target: Path) -> int:
         return 0o666 & ~umask
 
 
-def read_bytes(path: str | os.PathLike) -> bytes:
-    """Read a file's bytes; raise :class:`InputError` with a one-line cause otherwise."""
+#: Most bytes any input file may have (a recording, a trajectory, a source): more is
+#: refused before it is read — a regular file by its size, a device or pipe after this much.
+MAX_INPUT_BYTES = 1024 * 1024 * 1024
+
+
+def read_bytes(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> bytes:
+    """Read a file's bytes, at most ``limit`` of them; raise :class:`InputError` with a
+    one-line cause otherwise (a link to ``/dev/zero`` ends at the limit, not in a MemoryError)."""
     p = Path(path)
     try:
-        return p.read_bytes()
+        size = p.stat().st_size if p.is_file() else 0
+        if size > limit:
+            raise InputError(f"{p}: {size} bytes, over the limit of {limit} bytes on an input file")
+        with p.open("rb") as handle:
+            data = handle.read(limit + 1)
+        if len(data) > limit:
+            raise InputError(f"{p}: more than {limit} bytes, over the limit on an input file")
+        return data
     except FileNotFoundError:
         raise InputError(f"{p}: no such file") from None
     except IsADirectoryError:
@@ -90,10 +103,11 @@ def read_bytes(path: str | os.PathLike) -> bytes:
         raise InputError(f"{p}: cannot read: {exc.strerror or exc}") from None
 
 
-def read_text(path: str | os.PathLike) -> str:
-    """Read a UTF-8 text file; raise :class:`InputError` with a one-line cause otherwise."""
+def read_text(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> str:
+    """Read a UTF-8 text file of at most ``limit`` bytes; raise :class:`InputError` with a
+    one-line cause otherwise."""
     p = Path(path)
-    raw = read_bytes(p)
+    raw = read_bytes(p, limit)
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -334,7 +348,7 @@ def load_yaml(text: str, where: str = "<string>") -> object:
 def read_yaml(path: str | os.PathLike, error: type[InputError] = InputError) -> object:
     """The document of a UTF-8 YAML file (:func:`load_yaml`); ``error`` naming file, line and cause otherwise."""
     try:
-        return load_yaml(read_text(path), str(path))
+        return load_yaml(read_text(path, MAX_YAML_BYTES), str(path))
     except InputError as exc:
         if type(exc) is error:
             raise

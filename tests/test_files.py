@@ -78,6 +78,33 @@ def test_reading_bytes_of_a_folder_or_missing_file_is_an_input_error(tmp_path):
     assert read_bytes(tmp_path / "x.bin") == b"\xff"
 
 
+def test_a_file_over_the_input_limit_is_refused_by_its_size_before_it_is_read(tmp_path, monkeypatch):
+    from stratgraph_cli import files
+    from stratgraph_cli.files import read_bytes
+    big = tmp_path / "big.mcap"
+    big.touch()
+    os.truncate(big, files.MAX_INPUT_BYTES + 1)  # sparse: nothing is written
+    opened = []
+    monkeypatch.setattr(type(big), "open", lambda self, *a, **k: opened.append(self))
+    with pytest.raises(InputError, match=r"big\.mcap: 1073741825 bytes, over the limit of 1073741824 bytes") as caught:
+        read_bytes(big)
+    assert "\n" not in str(caught.value) and not opened
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+def test_a_device_without_end_is_read_up_to_the_limit_only(tmp_path):
+    # before, a link to /dev/zero named as a trajectory ended in a MemoryError traceback
+    from stratgraph_cli.files import read_bytes, read_text
+    zero = tmp_path / "zero.json"
+    zero.symlink_to("/dev/zero")
+    with pytest.raises(InputError, match=r"zero\.json: more than 4096 bytes, over the limit on an input file"):
+        read_bytes(zero, limit=4096)
+    with pytest.raises(InputError, match="more than 4096 bytes"):
+        read_text(zero, limit=4096)
+    (tmp_path / "small.txt").write_text("x" * 4096)
+    assert read_text(tmp_path / "small.txt", limit=4096) == "x" * 4096  # the limit itself is allowed
+
+
 # ---- YAML: one safe, bounded loader -------------------------------------------------
 from stratgraph_cli import files  # noqa: E402
 from stratgraph_cli.files import YamlError, compose_yaml, load_yaml, read_yaml  # noqa: E402

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import typer
 
-from stratgraph_cli.cli.app import EXIT_FAILED, app
+from stratgraph_cli.cli.app import EXIT_FAILED, EXIT_USAGE, app
 from stratgraph_cli.cli.options import quiet_option
 
 STDIN = "-"
@@ -39,15 +39,16 @@ def fmt(
 ) -> None:
     """Format strategy files in place in the one canonical layout, keeping comments."""
     from stratgraph_cli.cli.progress import say, set_verbosity
+    from stratgraph_cli.errors import InputError
     from stratgraph_cli.formats import write_atomic
-    from stratgraph_cli.pipeline import collect_files
+    from stratgraph_cli.pipeline import collect_files, read_source
 
     set_verbosity(quiet)
     failed = False
     if STDIN in paths:
         if len(paths) > 1:
             raise typer.BadParameter("'-' (standard input) cannot be combined with other paths")
-        text, formatted = _format(sys.stdin.buffer.read(), "<stdin>")
+        text, formatted = _format(read_source(None), "<stdin>")
         if formatted is None:
             raise typer.Exit(EXIT_FAILED)
         if diff:
@@ -59,13 +60,13 @@ def fmt(
             raise typer.Exit(EXIT_FAILED)
         return
     files, _objects = collect_files([Path(p) for p in paths])
-    changed = 0
+    changed, unreadable = 0, False
     for path in files:
         try:
-            raw = path.read_bytes()
-        except OSError as exc:
-            typer.echo(f"stratgraph: error: {path}: cannot read: {exc.strerror or exc}", err=True)
-            failed = True
+            raw = read_source(path)
+        except InputError as exc:  # the others are still formatted; exit 2 at the end
+            typer.echo(f"stratgraph: error: {exc}", err=True)
+            unreadable = True
             continue
         text, formatted = _format(raw, str(path))
         if formatted is None:
@@ -84,5 +85,7 @@ def fmt(
             say(f"reformatted {path}")
     if check and changed:
         failed = True
+    if unreadable:
+        raise typer.Exit(EXIT_USAGE)
     if failed:
         raise typer.Exit(EXIT_FAILED)

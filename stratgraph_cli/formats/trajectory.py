@@ -43,6 +43,9 @@ from stratgraph_cli.files import parse_json, read_text, write_atomic
 from stratgraph_cli.pose import Pose
 
 FORMAT = "stratgraph.trajectory/1"
+#: Most bytes a trajectory file may have: verify's 200,000 samples of 30 joints are about
+#: 120 MB of JSON (a larger file is refused before it is read).
+MAX_TRAJECTORY_BYTES = 256 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -172,7 +175,7 @@ def save_trajectory(trajectory: Trajectory, path: str | os.PathLike) -> None:
 def load_trajectory(path: str | os.PathLike) -> Trajectory:
     """Read and validate a trajectory JSON file; :class:`InputError` with a one-line cause."""
     p = Path(path)
-    text = read_text(p)
+    text = read_text(p, MAX_TRAJECTORY_BYTES)
     try:
         raw = parse_json(text)
     except json.JSONDecodeError as exc:

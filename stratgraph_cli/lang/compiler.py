@@ -17,7 +17,7 @@ from pathlib import Path
 
 from stratgraph_cli.diagnostics import Diagnostic, Span, error, warning
 from stratgraph_cli.errors import InputError, KnowledgeBaseError, LanguageError
-from stratgraph_cli.files import read_text
+from stratgraph_cli.files import read_bytes
 from stratgraph_cli.kb import KnowledgeBase, load_knowledge_base
 from stratgraph_cli.lang import codes, syntax
 from stratgraph_cli.lang.parser import normalise_line_ends, parse_source
@@ -32,6 +32,9 @@ from stratgraph_cli.collector import collector_paused
 from stratgraph_cli.temporal.solver import check_tdcsp
 
 KB_SOURCE = "objects"
+#: Most bytes a strategy file may have (the library's largest is a few kB, a learned one
+#: tens of kB): a larger file, or a device without end, is refused before it is parsed.
+MAX_SOURCE_BYTES = 16 * 1024 * 1024
 #: Wall time (s) the temporal consistency check of one strategy may take before it
 #: reports "undecided" (W310) instead.
 TEMPORAL_TIMEOUT = 5.0
@@ -104,11 +107,7 @@ class Compiler:
         key = p.resolve()
         if key in self._done:
             return self._done[key]
-        try:
-            raw = p.read_bytes()
-        except OSError:
-            read_text(p)  # raises the InputError that names the file and the cause
-            raise
+        raw = read_bytes(p, MAX_SOURCE_BYTES)
         text, diagnostics = decode_source(raw, str(p))
         if diagnostics:
             result = CompileResult({}, diagnostics, text, str(p))

@@ -14,7 +14,7 @@ not imported here. The commands (``stratgraph_cli.cli``) import only the pipelin
 """
 
 from stratgraph_cli.pipeline.authoring import check_strategy_name, knowledge_base, quantity, strategy_source
-from stratgraph_cli.pipeline.checking import check_paths, collect_files, declaration_line, format_file
+from stratgraph_cli.pipeline.checking import check_paths, collect_files, declaration_line, format_file, read_source
 from stratgraph_cli.pipeline.describe import Linearised, tdcsp_text
 from stratgraph_cli.pipeline.drawing import check_drawing, draw
 from stratgraph_cli.pipeline.inspect import (load_robot, load_scene_for, robot_description, robot_problems,
@@ -24,6 +24,6 @@ from stratgraph_cli.problem import RecordedTask, Strategy, Task, load_world
 __all__ = [
     "Linearised", "RecordedTask", "Strategy", "Task", "check_drawing", "check_paths", "check_strategy_name",
     "collect_files", "declaration_line", "draw", "format_file", "knowledge_base", "load_robot", "load_scene_for",
-    "load_world", "quantity", "robot_description", "robot_problems", "scene_problems", "strategy_source",
+    "load_world", "quantity", "read_source", "robot_description", "robot_problems", "scene_problems", "strategy_source",
     "tdcsp_text", "view_page",
 ]

@@ -74,14 +74,32 @@ def check_paths(paths: list[Path]) -> tuple[list["Diagnostic"], dict[str, str], 
 def declaration_line(path: Path, name: str | None) -> int:
     """The line (1-based) declaring strategy ``name`` (default: the file's last) in ``path``; 1 if none."""
     from stratgraph_cli.files import read_text
+    from stratgraph_cli.lang.compiler import MAX_SOURCE_BYTES
     from stratgraph_cli.lang.parser import parse_source
 
     line = 1
-    declared = parse_source(read_text(path), str(path)).source.strategies
+    declared = parse_source(read_text(path, MAX_SOURCE_BYTES), str(path)).source.strategies
     for decl in declared:
         if decl.name.text == name or (name is None and decl is declared[-1]):
             line = decl.span.line
     return line
+
+
+def read_source(path: Path | None) -> bytes:
+    """The bytes of the strategy file ``path`` (None: standard input), at most
+    :data:`~stratgraph_cli.lang.compiler.MAX_SOURCE_BYTES`; InputError otherwise."""
+    import sys
+
+    from stratgraph_cli.errors import InputError
+    from stratgraph_cli.files import read_bytes
+    from stratgraph_cli.lang.compiler import MAX_SOURCE_BYTES
+
+    if path is not None:
+        return read_bytes(path, MAX_SOURCE_BYTES)
+    raw = sys.stdin.buffer.read(MAX_SOURCE_BYTES + 1)
+    if len(raw) > MAX_SOURCE_BYTES:
+        raise InputError(f"<stdin>: more than {MAX_SOURCE_BYTES} bytes, over the limit on an input file")
+    return raw
 
 
 def format_file(raw: bytes, path: str) -> tuple[str, str | None, list["Diagnostic"]]:

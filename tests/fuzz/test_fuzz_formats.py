@@ -8,6 +8,7 @@ Properties: reading only ever raises the input's one-line InputError; ``tcsp`` a
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 from hypothesis import given
@@ -18,7 +19,8 @@ from stratgraph_cli.bench import results
 from stratgraph_cli.bench.results import read_results
 from stratgraph_cli.errors import InputError
 from stratgraph_cli.formats.mcap_reader import read_recording
-from stratgraph_cli.formats.trajectory import load_trajectory
+from stratgraph_cli.formats.trajectory import MAX_TRAJECTORY_BYTES, load_trajectory
+from stratgraph_cli.lang.compiler import MAX_SOURCE_BYTES
 from stratgraph_cli.problem.recorded import pick_ups_from
 from stratgraph_cli.resources import strategies_dir
 from stratgraph_cli.temporal.problem import TemporalProblem
@@ -108,6 +110,31 @@ def test_a_trajectory_with_a_huge_number_or_deep_nesting_is_not_json(tmp_path, h
     path.write_text(json.dumps(BASE_TRAJECTORY).replace('"seed": 0', f'"seed": {hostile}'))
     with pytest.raises(InputError, match="not JSON"):
         load_trajectory(path)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+def test_a_trajectory_over_the_size_limit_is_refused_in_one_line(tmp_path):
+    # a link to /dev/zero ended `verify` in a MemoryError traceback; a huge file was read whole
+    zero, sparse = tmp_path / "zero.json", tmp_path / "sparse.json"
+    zero.symlink_to("/dev/zero")
+    sparse.touch()
+    os.truncate(sparse, MAX_TRAJECTORY_BYTES + 1)
+    pour_in = strategies_dir() / "pour_in.sg"
+    for path, cause in ((zero, "more than 268435456 bytes"), (sparse, "268435457 bytes, over the limit of 268435456")):
+        run = run_stratgraph("verify", path, pour_in, cwd=tmp_path)
+        assert_clean(run)
+        assert run.code == 2 and f"{path.name}: {cause}" in run.stderr, run.stderr
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+@pytest.mark.parametrize("command", [("plan",), ("render", "-o", "out.svg")])
+def test_a_strategy_file_without_end_is_refused_in_one_line(tmp_path, command):
+    # a link to /dev/zero ended `plan` and `render` in a MemoryError traceback
+    zero = tmp_path / "zero.sg"
+    zero.symlink_to("/dev/zero")
+    run = run_stratgraph(command[0], zero, *command[1:], cwd=tmp_path)
+    assert_clean(run)
+    assert run.code == 2 and f"zero.sg: more than {MAX_SOURCE_BYTES} bytes" in run.stderr, run.stderr
 
 
 @pytest.mark.parametrize("hostile", ["9" * 5000, "[" * 100_000 + "]" * 100_000])

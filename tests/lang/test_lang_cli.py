@@ -147,6 +147,18 @@ def test_fmt_reports_syntax_errors_and_leaves_the_file(runner, write):
     assert path.read_text() == "strategy A( {\n"
 
 
+def test_fmt_refuses_a_file_over_the_size_limit_formats_the_rest_and_exits_2(runner, write, monkeypatch):
+    from stratgraph_cli.lang import compiler
+    monkeypatch.setattr(compiler, "MAX_SOURCE_BYTES", 200)
+    big, ugly = write("lib/big.sg", GOOD + "// padding\n" * 30), write("lib/ugly.sg", "strategy A(){start s target t s->t[0 s,5 s]}")
+    result = runner.invoke(app, ["fmt", str(big.parent)])
+    assert result.exit_code == 2, result.output
+    assert f"big.sg: {big.stat().st_size} bytes, over the limit of 200 bytes" in result.output
+    assert ugly.read_text() == GOOD  # the other file is still formatted
+    result = runner.invoke(app, ["fmt", "-"], input=GOOD + " " * 200)
+    assert result.exit_code == 2 and "<stdin>: more than 200 bytes" in result.output
+
+
 def test_lower_json_is_the_tdcsp(runner):
     result = runner.invoke(app, ["lower", str(strategies_dir() / "pour_in.sg"), "--format", "json"])
     assert result.exit_code == 0, result.output
