@@ -87,7 +87,8 @@ def read_bytes(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> bytes:
     one-line cause otherwise (a link to ``/dev/zero`` ends at the limit, not in a MemoryError)."""
     p = Path(path)
     try:
-        size = p.stat().st_size if p.is_file() else 0
+        info = p.stat()
+        size = info.st_size if stat.S_ISREG(info.st_mode) else 0  # a device or pipe: by reading
         if size > limit:
             raise InputError(f"{p}: {size} bytes, over the limit of {limit} bytes on an input file")
         with p.open("rb") as handle:
