@@ -27,6 +27,7 @@ class Options:
     goal_near_tree: float = 0.5  #: probability that a goal root starts from a forward node's joints
     goal_retries: int = 4  #: re-projections of a goal sample in collision, each from a jittered copy
     goal_jitter: float = 0.15  #: standard deviation (rad) of that jitter
+    goal_separation: bool = True  #: a goal projection in collision projected again with its pairs kept apart (planning/separation.py)
     #: a goal sample's projection gives up once its error stops falling (a goal set that
     #: Newton rarely reaches from a random sample: more samples instead of 40 iterations each)
     goal_stall: bool = True

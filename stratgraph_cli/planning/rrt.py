@@ -17,8 +17,8 @@ variables consistent with its path from the root. One iteration (RRT-Connect, §
    (the target's latest time for the forward tree, the start's for the backward one:
    with no restriction emptied, such a node would otherwise stay and wander on, useless
    to every path — on a piece with a window most of a tree was such nodes). A goal root
-   that even a straight motion at the velocity limits cannot reach from the start in
-   time is not kept.
+   in collision is pushed out of it (:mod:`~stratgraph_cli.planning.separation`); one
+   that even a straight motion cannot reach from the start in time is not kept.
 4. CONNECT: the other tree extends towards the new node until it reaches it or is
    trapped; two trees that meet form a path, accepted when the goal test (full
    consistency, :mod:`stratgraph_cli.planning.consistency`) finds node times for it.
@@ -39,6 +39,7 @@ from stratgraph_cli.planning.consistency import assign_node_times
 from stratgraph_cli.planning.evaluation import ConstraintSet
 from stratgraph_cli.planning.projection import Projector, Reach
 from stratgraph_cli.planning.sampling import ConstrainedSampler
+from stratgraph_cli.planning.separation import Separator
 from stratgraph_cli.planning.space import PlanningSpace
 from stratgraph_cli.planning.options import Options
 from stratgraph_cli.planning.timeline import Timeline
@@ -73,6 +74,7 @@ class TDCSPRRT:
         self.backward_timeline = Timeline(tdcsp, self.arcs, inverted=True, problem=self.problem)
         self.projector = Projector(space.kin, space.lower, space.upper, self.options.projection, rng)
         self.sampler = ConstrainedSampler(space, self.projector, rng, self.options)
+        self.separator = Separator(space, self.projector) if self.options.goal_separation else None
         self.weights = space.inverse_velocity
         self._heaviest = max(self.weights.tolist())
         self._evaluators_of: dict[tuple[int, ...], tuple] = {}
@@ -285,28 +287,31 @@ class TDCSPRRT:
             return
         arcs = tree.timeline.constraints(restrictions, 0.0, self.rng)
         evaluators = self._evaluators(arcs)
-        forward = self.trees[0]
+        forward, stats, opts = self.trees[0], self.stats, self.options
         base = None
-        if forward.nodes and self.rng.random() < self.options.goal_near_tree:
+        if forward.nodes and self.rng.random() < opts.goal_near_tree:
             base = forward.nodes[int(self.rng.integers(len(forward)))].q
         q = self.sampler.sample(evaluators, base, project=False) if evaluators else self.space.random_configuration(self.rng)
-        stats, opts = self.stats, self.options
         stats.goal_samples += 1
         for _ in range(opts.goal_retries + 1):
             projected = self.projector.project(q, evaluators, stall=opts.goal_stall)
             if projected is None:
                 return
             stats.goal_projected += 1
-            if not self.space.in_collision(projected):
-                start = self.trees[0].nodes[0] if self.trees[0].nodes else None
-                if start is not None and self.space.motion_time(start.q, projected) > self._latest(tree, restrictions):
-                    self.stats.late_roots += 1  # not even a straight motion gets there in time
-                    return
-                self._root(tree, projected, 0.0, pin)
+            root = projected
+            if self.space.in_collision(projected):
+                stats.goal_in_collision += 1
+                if len(stats.goal_collided) < KEPT_COLLISIONS:
+                    stats.goal_collided.append(projected)
+                root = None if self.separator is None else self.separator.separate(projected, evaluators)
+                stats.goal_separated += root is not None
+            if root is not None:
+                start = forward.nodes[0] if forward.nodes else None
+                if start is None or self.space.motion_time(start.q, root) <= self._latest(tree, restrictions):
+                    self._root(tree, root, 0.0, pin)
+                else:
+                    stats.late_roots += 1  # not even a straight motion gets there in time
                 return
-            stats.goal_in_collision += 1
-            if len(stats.goal_collided) < KEPT_COLLISIONS:
-                stats.goal_collided.append(projected)
             # in collision: try again near it (the constrained set is often a thin shell)
             q = projected + self.rng.normal(0.0, opts.goal_jitter, projected.shape)
 

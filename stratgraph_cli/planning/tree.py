@@ -45,6 +45,7 @@ class Statistics:
     goal_samples: int = 0  #: goal configurations drawn for the backward tree's roots
     goal_projected: int = 0  #: of their projections onto the target's constraints, those that converged
     goal_in_collision: int = 0  #: ... and were in collision there
+    goal_separated: int = 0  #: ... of which a separating projection made collision free
     #: the first :data:`KEPT_COLLISIONS` of those configurations (active joints), whose
     #: colliding pairs the reason of a search that finds no goal names
     goal_collided: list = field(default_factory=list)

@@ -160,6 +160,7 @@ class CollisionWorld:
         self._cleared = coal.StdVec_CollisionResult()
         self._cleared.extend(coal.CollisionResult() for _ in range(len(self.geometry_data.collisionResults)))
         self.obstacles = obstacles if obstacles is not None and len(obstacles) else None
+        self._balls: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None  # see _touching_balls
         self.movers = movers if self.obstacles is not None else ()
         if self.movers:  # the movers' own geometry model, data and tree, updated per query
             self._movers = pin.GeometryModel()
@@ -263,23 +264,41 @@ class CollisionWorld:
         pin.updateGeometryPlacements(self.model, self.data, self._movers, self._movers_data)
         return self.obstacles.distance_to(self._mover_shapes, self._mover_balls, list(self._movers_data.oMg))
 
+    def colliding_pairs(self, q: np.ndarray) -> list[tuple[int, int]]:
+        """Every colliding pair at ``q`` as indices of :meth:`shapes` (a tree obstacle k is
+        ``ngeoms + k``), in the order of :attr:`active_pairs` then :attr:`obstacle_pairs`."""
+        self.geometry_data.collisionResults = self._cleared  # the broad phase sets those it visits
+        pin.computeCollisions(self.model, self.data, self.manager, q, False)
+        pairs, results = self.geometry.collisionPairs, self.geometry_data.collisionResults
+        found = [(pairs[k].first, pairs[k].second) for k in self._touching_balls() if results[k].isCollision()]
+        if self._movers_meet_obstacles():
+            count = self.geometry.ngeoms
+            found += [(i, count + k) for k, i in sorted(
+                (k, i) for i in self.movers
+                for k in self.obstacles.hits(self.geometry.geometryObjects[i].geometry, self.geometry_data.oMg[i]))]
+        return found
+
+    def _touching_balls(self) -> list[int]:
+        """Indices of the collision pairs whose shapes' bounding balls touch at the placements
+        in :attr:`geometry_data` (only those can collide): reading every pair's result from
+        Python took 2.5 ms of the 2.8 a call to :meth:`colliding_pairs` cost on the kuka-schunk."""
+        if self._balls is None:
+            balls = [shape_ball(obj.geometry) for obj in self.geometry.geometryObjects]
+            pairs = self.geometry.collisionPairs
+            self._balls = (np.array([centre for centre, _ in balls]).reshape(-1, 3), np.array([r for _, r in balls]),
+                           np.array([cp.first for cp in pairs], dtype=int), np.array([cp.second for cp in pairs], dtype=int))
+        local, radii, first, second = self._balls
+        centres = np.array([pose.act(c) for pose, c in zip(self.geometry_data.oMg, local)]).reshape(-1, 3)
+        gaps = np.linalg.norm(centres[first] - centres[second], axis=1) - radii[first] - radii[second]
+        return np.flatnonzero(gaps <= 1e-6).tolist()
+
     def collisions(self, q: np.ndarray) -> list[tuple[str, str]]:
         """Every colliding pair at ``q`` as (name, name): robot link names or scene object
         names, in the order of :attr:`active_pairs` then :attr:`obstacle_pairs`."""
-        self.geometry_data.collisionResults = self._cleared  # the broad phase sets those it visits
-        pin.computeCollisions(self.model, self.data, self.manager, q, False)
+        names = self.shape_names
         found: list[tuple[str, str]] = []
-        pairs = self.geometry.collisionPairs
-        for k in [k for k, result in enumerate(self.geometry_data.collisionResults) if result.isCollision()]:
-            pair = (self.names[pairs[k].first], self.names[pairs[k].second])
-            if pair not in found:
-                found.append(pair)
-        hits = []
-        if self._movers_meet_obstacles():
-            hits = sorted((k, i) for i in self.movers for k in
-                          self.obstacles.hits(self.geometry.geometryObjects[i].geometry, self.geometry_data.oMg[i]))
-        for k, i in hits:
-            pair = (self.names[i], self.obstacles.names[k])
+        for i, j in self.colliding_pairs(q):
+            pair = (names[i], names[j])
             if pair not in found:
                 found.append(pair)
         return found

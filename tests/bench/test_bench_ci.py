@@ -89,11 +89,11 @@ def test_ci_plans_as_plan_does_with_verify_gating_every_found_path(tmp_path):
 
     (tmp_path / "floor.sg").write_text(FLOOR.read_text())
     scene = str(scenes_dir() / "panda_constrained.yaml")
-    # the bench's planner, with its own checks only, returns a path the judge refutes
-    ungated = run_job(Job("floor", "tdcsp-rrt", 1, 3.0, str(tmp_path / "floor.sg"), None, "panda", scene))
+    # with seed 8 the bench's planner, with its own checks only, returns a path the judge refutes
+    ungated = run_job(Job("floor", "tdcsp-rrt", 8, 3.0, str(tmp_path / "floor.sg"), None, "panda", scene))
     assert ungated.solved and ungated.verified is False and ungated.reason.startswith("judge: unplaced t"), ungated
     manifest = tmp_path / "ci.yaml"
-    manifest.write_text("timeout: 3\nruns: 2\nplan:\n  - {strategy: floor.sg, robots: [panda], scenes: [panda_constrained.yaml]}\n")
+    manifest.write_text("timeout: 3\nruns: 9\nplan:\n  - {strategy: floor.sg, robots: [panda], scenes: [panda_constrained.yaml]}\n")
     result = run("ci", manifest)
     # ci's planner has verify as its gate: a path it refutes is not returned for the judge
     assert "judge:" not in result.output, result.output

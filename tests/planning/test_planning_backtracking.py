@@ -50,10 +50,10 @@ def _planned_pieces(monkeypatch) -> list[tuple[str, bool]]:
 def test_a_piece_out_of_budget_sends_the_planner_back_and_the_plan_still_verifies(pour_in, monkeypatch):
     tdcsp, pieces, robot, scene = pour_in
     calls = _planned_pieces(monkeypatch)
-    # pieces need more now and then (seed 5: 4 run out). With 5 iterations a piece whose goal
-    # projections stall (Options.goal_stall) almost never ends: ~1000 pieces planned, 100 s.
+    # pieces need more now and then (seed 6: 2 of 10 run out). With 5 iterations a piece whose
+    # goal projections stall (Options.goal_stall) almost never ends: ~1000 pieces planned, 100 s.
     options = Options(backtrack_iterations=20)
-    trajectory = plan(tdcsp, robot, scene, seed=5, timeout=120, pieces=pieces, options=options, gate=refutation)
+    trajectory = plan(tdcsp, robot, scene, seed=6, timeout=120, pieces=pieces, options=options, gate=refutation)
     failed = [k for k, (_, found) in enumerate(calls) if not found]
     assert failed, "the budget never ran out: the test no longer exercises backtracking"
     for k in failed:  # after a failure, an earlier piece is planned again

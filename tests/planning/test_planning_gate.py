@@ -16,7 +16,7 @@ from stratgraph_cli.formats.trajectory import load_trajectory, save_trajectory
 from stratgraph_cli.lang.compiler import compile_file
 from stratgraph_cli.model.expand import expand
 from stratgraph_cli.model.lower import lower
-from stratgraph_cli.planning import branch_tdcsp, plan, planning_pieces
+from stratgraph_cli.planning import Options, branch_tdcsp, plan, planning_pieces
 from stratgraph_cli.bench.judge import refutation
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.space import PlanningSpace
@@ -190,8 +190,10 @@ RISING_FROM_M = Path(__file__).resolve().parents[1] / "data" / "rising_from_m.sg
 
 
 def test_a_joined_path_that_verify_refutes_has_its_pieces_planned_again():
-    # two pieces (at m); with planner seed 1 the first joined path breaks the least speed,
-    # which only the gate sees: the pieces are planned again, not the plan failed
+    # two pieces (at m); with planner seed 1 and the goal roots drawn as they were when this
+    # was found (none pushed out of collision: 1 seed in 12 then, none of 80 now), the first
+    # joined path breaks the least speed, which only the gate sees: the pieces are planned
+    # again, not the plan failed
     result = compile_file(RISING_FROM_M)
     graph = expand(result.strategies["Floor"], result.available)
     tdcsp, robot = lower(graph), load_robot("panda")
@@ -204,7 +206,8 @@ def test_a_joined_path_that_verify_refutes_has_its_pieces_planned_again():
             verdicts.append(verdict)
         return verdict
 
-    trajectory = plan(tdcsp, robot, scene, seed=1, timeout=30, pieces=planning_pieces(graph), gate=judge)
+    trajectory = plan(tdcsp, robot, scene, seed=1, timeout=30, pieces=planning_pieces(graph), gate=judge,
+                      options=Options(goal_separation=False))
     assert len(verdicts) >= 2 and verdicts[0] is not None and verdicts[-1] is None
     assert refutation(tdcsp, robot, scene, trajectory.times, trajectory.positions, trajectory.node_times) is None
     # a joined path refuted every time: the pieces are planned again until the timeout, and

@@ -31,15 +31,16 @@ def _search(options: Options, iterations: int):
 
 
 # the roots of seed 1135 as they were drawn when the story above was found: goal
-# projections running Newton's whole budget (``goal_stall=False``) draw them
+# projections running Newton's whole budget (``goal_stall=False``), none in collision
+# pushed out of it (``goal_separation=False``), draw them
 def test_with_a_fixed_set_of_roots_the_search_does_not_find_the_goal():
-    search, found = _search(Options(root_every=10**9, goal_stall=False), 1500)
+    search, found = _search(Options(root_every=10**9, goal_stall=False, goal_separation=False), 1500)
     assert found is None
     assert len(search.trees[1].roots) == Options().goal_roots
 
 
 def test_more_roots_as_the_search_goes_on_find_it():
-    search, found = _search(Options(goal_stall=False), 1500)
+    search, found = _search(Options(goal_stall=False, goal_separation=False), 1500)
     assert found is not None, search.stats
     assert len(search.trees[1].roots) > Options().goal_roots  # found from a root added later
 

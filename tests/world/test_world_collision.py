@@ -10,8 +10,9 @@ import pytest
 from stratgraph_cli.world.collision import link_of_geometry, pair_indices
 
 
-def _pairwise(world, q):
-    """Reference answer: coal.collide on every active pair, placements from pinocchio FK."""
+def _pairwise(world, q, indices: bool = False):
+    """Reference answer: coal.collide on every active pair, placements from pinocchio FK
+    (pairs of names, or of geometry indices)."""
     data = world.model.createData()
     pin.forwardKinematics(world.model, data, q)
     hits = set()
@@ -24,7 +25,7 @@ def _pairwise(world, q):
         ga, gb = world.geometry.geometryObjects[a].geometry, world.geometry.geometryObjects[b].geometry
         if coal.collide(ga, coal.Transform3s(placements[0].rotation, placements[0].translation),
                         gb, coal.Transform3s(placements[1].rotation, placements[1].translation), request, result):
-            hits.add((world.names[a], world.names[b]))
+            hits.add((a, b) if indices else (world.names[a], world.names[b]))
     return hits
 
 
@@ -143,3 +144,22 @@ def test_the_pairs_named_at_a_configuration_do_not_depend_on_earlier_queries(pan
         assert panda_scene.collisions(free) == []
         assert set(panda_scene.collisions(q)) == _pairwise(world, q)
         assert panda_scene.collisions(free) == []
+
+
+def test_colliding_pairs_are_every_pair_coal_finds_colliding_in_the_order_of_the_pairs():
+    # the kuka-schunk with both hands and what they hold: 4713 pairs, of which colliding_pairs
+    # reads only those whose bounding balls touch
+    from stratgraph_cli import resources
+    from stratgraph_cli.world.scene import load_scene
+
+    scene = load_scene(resources.scenes_dir() / "kitchen_pour.yaml")
+    world, rng = scene.collision_world(), np.random.default_rng(4)
+    index = {(cp.first, cp.second): k for k, cp in enumerate(world.geometry.collisionPairs)}
+    many = 0
+    for _ in range(30):
+        q = scene.robot.clip(scene.start + rng.normal(0.0, 0.6, scene.robot.nq))
+        found = world.colliding_pairs(q)
+        assert set(found) == _pairwise(world, q, indices=True) and len(set(found)) == len(found)
+        assert [index[p] for p in found] == sorted(index[p] for p in found)
+        many += len(found) > 3
+    assert many  # configurations with several colliding pairs were among them
