@@ -22,6 +22,7 @@ import pinocchio as pin
 from stratgraph_cli.planning.evaluation import POSITION_TOLERANCE, _point_row
 from stratgraph_cli.planning.kinematics import Kinematics
 from stratgraph_cli.planning.projection import Projector
+from stratgraph_cli.planning.space import PlanningSpace
 
 #: Least signed distance (m) of a separated pair.
 CLEARANCE = 0.001
@@ -70,7 +71,7 @@ class PairSeparation:
 class Separator:
     """Projects configurations of a planning space out of collision (see the module doc)."""
 
-    def __init__(self, space, projector: Projector) -> None:
+    def __init__(self, space: PlanningSpace, projector: Projector) -> None:
         self.space = space
         self.projector = projector
         model = space.robot.model
