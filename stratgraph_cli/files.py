@@ -6,6 +6,7 @@ import json
 import os
 import stat
 import tempfile
+import typing
 from pathlib import Path
 
 from stratgraph_cli.collector import collector_paused
@@ -92,16 +93,22 @@ def read_bytes(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> bytes:
         if size > limit:
             raise InputError(f"{p}: {size} bytes, over the limit of {limit} bytes on an input file")
         with p.open("rb") as handle:
-            data = handle.read(limit + 1)
-        if len(data) > limit:
-            raise InputError(f"{p}: more than {limit} bytes, over the limit on an input file")
-        return data
+            return read_stream(handle, str(p), limit)
     except FileNotFoundError:
         raise InputError(f"{p}: no such file") from None
     except IsADirectoryError:
         raise InputError(f"{p}: is a directory, expected a file") from None
     except OSError as exc:
         raise InputError(f"{p}: cannot read: {exc.strerror or exc}") from None
+
+
+def read_stream(handle: typing.BinaryIO, name: str, limit: int = MAX_INPUT_BYTES) -> bytes:
+    """The bytes of an open binary stream ``name`` (a file, a device, standard input), at
+    most ``limit`` of them; :class:`InputError` when there are more."""
+    data = handle.read(limit + 1)
+    if len(data) > limit:
+        raise InputError(f"{name}: more than {limit} bytes, over the limit on an input file")
+    return data
 
 
 def read_text(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> str:

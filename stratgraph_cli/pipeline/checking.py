@@ -90,16 +90,12 @@ def read_source(path: Path | None) -> bytes:
     :data:`~stratgraph_cli.lang.compiler.MAX_SOURCE_BYTES`; InputError otherwise."""
     import sys
 
-    from stratgraph_cli.errors import InputError
-    from stratgraph_cli.files import read_bytes
+    from stratgraph_cli.files import read_bytes, read_stream
     from stratgraph_cli.lang.compiler import MAX_SOURCE_BYTES
 
-    if path is not None:
-        return read_bytes(path, MAX_SOURCE_BYTES)
-    raw = sys.stdin.buffer.read(MAX_SOURCE_BYTES + 1)
-    if len(raw) > MAX_SOURCE_BYTES:
-        raise InputError(f"<stdin>: more than {MAX_SOURCE_BYTES} bytes, over the limit on an input file")
-    return raw
+    if path is None:
+        return read_stream(sys.stdin.buffer, "<stdin>", MAX_SOURCE_BYTES)
+    return read_bytes(path, MAX_SOURCE_BYTES)
 
 
 def format_file(raw: bytes, path: str) -> tuple[str, str | None, list["Diagnostic"]]:
