@@ -51,6 +51,7 @@ class PairSeparation:
     def __init__(self, separator: "Separator", first: int, second: int) -> None:
         self._separator = separator
         self.pair = (first, second)
+        self._frames = (separator.frame_of(first), separator.frame_of(second))
         self.margin = SEPARATION - CLEARANCE
         self.tolerance = POSITION_TOLERANCE
 
@@ -59,7 +60,7 @@ class PairSeparation:
 
     def distance_and_row(self, kin: Kinematics) -> tuple[float, np.ndarray]:
         d, p1, p2, normal = self._separator.nearest(kin, *self.pair)
-        first, second = self._separator.frame_of(self.pair[0]), self._separator.frame_of(self.pair[1])
+        first, second = self._frames
         row = np.zeros(kin.dof)
         if first is not None:
             row += _point_row(kin, first, p1.tolist(), normal.tolist())
