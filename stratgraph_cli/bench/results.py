@@ -20,6 +20,8 @@ import dataclasses
 import hashlib
 import json
 import os
+import types
+import typing
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
@@ -86,19 +88,31 @@ def run_record(key: str, experiment_hash: str, result: RunResult) -> dict:
             "run": result.to_dict()}
 
 
-#: The JSON values a run field's annotated type accepts (a float may be written as an int).
-_SCALARS = {"str": (str,), "int": (int,), "float": (int, float), "bool": (bool,), "None": (type(None),)}
+def _json_kinds(hint) -> tuple[type, ...]:
+    """The Python types of the JSON values an annotation accepts (``float | None``: int,
+    float, None — a float may be written as an int; ``list[str]``: list)."""
+    options = typing.get_args(hint) if isinstance(hint, types.UnionType) or typing.get_origin(hint) is typing.Union \
+        else (hint,)
+    kinds: list[type] = []
+    for option in options:
+        kinds += [int, float] if option is float else [typing.get_origin(option) or option]
+    return tuple(kinds)
+
+
+#: The JSON value types each field of a run accepts, from its type annotation.
+_RUN_KINDS = {name: _json_kinds(hint) for name, hint in typing.get_type_hints(BenchRun).items()}
 
 
 def _run(fields: dict) -> BenchRun:
     """The run of a ``run`` record's fields; ValueError for a field whose value is not of
-    its annotated type (a ``time`` that is a string), so a report never meets one."""
+    its annotated type (a ``time`` that is a string, a ``cpu_time`` that is ``true``), so a
+    report never meets one."""
     values = {}
     for f in dataclasses.fields(BenchRun):
         if f.name not in fields:
             continue
-        value, kinds = fields[f.name], [_SCALARS[k.strip()] for k in str(f.type).split("|")]
-        if isinstance(value, bool) and (bool,) not in kinds or not any(isinstance(value, k) for k in kinds):
+        value, kinds = fields[f.name], _RUN_KINDS[f.name]
+        if isinstance(value, bool) and bool not in kinds or not isinstance(value, kinds):
             raise ValueError(f"its {f.name} is {json.dumps(value)[:40]}, not {f.type}")
         values[f.name] = value
     return BenchRun(**values)
@@ -148,6 +162,7 @@ class Results:
     settings: dict = field(default_factory=dict)
     experiments: dict[str, tuple[str, Experiment]] = field(default_factory=dict)  #: name → (hash, experiment)
     runs: dict[str, dict] = field(default_factory=dict)  #: key → run line
+    parsed: dict[str, BenchRun] = field(default_factory=dict)  #: key → the run of that line
     versions: set[str] = field(default_factory=set)
 
     @property
@@ -165,7 +180,7 @@ class Results:
         order = {k: i for i, k in enumerate(self.planned)}
         lines = sorted((line for line in self.runs.values() if line["hash"] in current),
                        key=lambda line: order.get(line["key"], len(order)))
-        return [e for _, e in self.experiments.values()], [_run(line["run"]) for line in lines]
+        return [e for _, e in self.experiments.values()], [self.parsed[line["key"]] for line in lines]
 
 
 def read_results(path: str | os.PathLike) -> Results:
@@ -215,8 +230,9 @@ def _add(out: Results, kind: str, record: dict) -> None:
         out.experiments.pop(experiment.name, None)  # re-inserted last: table order follows the latest sitting
         out.experiments[experiment.name] = (record["hash"], experiment)
     elif kind == "run":
-        _run(record["run"])  # validates the fields now, not at report time
-        out.runs.setdefault(record["key"], record)
+        run = _run(record["run"])  # the fields checked now, not at report time
+        if record["key"] not in out.runs:
+            out.runs[record["key"]], out.parsed[record["key"]] = record, run
         out.versions.add(record["version"])
     else:
         raise ValueError(f"unknown record type {kind!r}")

@@ -173,7 +173,8 @@ def test_a_results_line_longer_than_the_limit_is_refused_without_reading_it_whol
     assert read == [3]  # the first line was parsed, the second refused before it was
 
 
-@pytest.mark.parametrize("field, value", [("time", "fast"), ("seed", True), ("verified", "yes"), ("cpu_time", [1])])
+@pytest.mark.parametrize("field, value", [("time", "fast"), ("seed", True), ("verified", "yes"), ("cpu_time", [1]),
+                                          ("cpu_time", True), ("nodes", 2.5), ("failure", 3)])
 def test_a_run_record_whose_field_has_another_type_is_a_damaged_record(tmp_path, field, value):
     # a TypeError traceback from `bench --report` before (a string among the times to sort)
     fields = {"experiment": "A", "planner": "tdcsp-rrt", "seed": 0, "time": 1.5, "iterations": 10, "solved": True,
