@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 
 from stratgraph_cli.model.analysis import reachable
+from stratgraph_cli.model.constraints import Quantity
 from stratgraph_cli.model.graph import UNBOUNDED, Arc, Node, NodeKind, StrategyGraph
 from stratgraph_cli.model.linearise import linearise
 from stratgraph_cli.model.lower import lower
@@ -39,11 +40,13 @@ def subgoal_pieces(graph: StrategyGraph) -> list[StrategyGraph]:
 
 def planning_pieces(graph: StrategyGraph) -> list[TDCSP]:
     """The TDCSPs of :func:`subgoal_pieces`; each piece's target also carries the
-    constraints of the arcs that leave it in the next piece."""
+    constraints of the arcs that leave it in the next piece, and each piece's start the
+    velocity constraints of the arcs that arrive at it in the previous one."""
     merged = subgoal_pieces(graph)
+    carrying = [_with_arrival(piece, merged[k - 1]) if k else piece for k, piece in enumerate(merged)]
     for k in range(len(merged) - 1):
-        merged[k] = _with_boundary(merged[k], merged[k + 1])
-    return [lower(piece) for piece in merged]
+        carrying[k] = _with_boundary(carrying[k], merged[k + 1])
+    return [lower(piece) for piece in carrying]
 
 
 def _with_boundary(piece: StrategyGraph, following: StrategyGraph) -> StrategyGraph:
@@ -51,8 +54,25 @@ def _with_boundary(piece: StrategyGraph, following: StrategyGraph) -> StrategyGr
     following piece: they hold from the boundary's time on, so at it too (eq. 3)."""
     boundary = piece.target
     leaving = tuple(c for a in following.arcs if a.source == boundary for c in a.constraints)
+    return _carrying(piece, boundary, leaving)
+
+
+def _with_arrival(piece: StrategyGraph, previous: StrategyGraph) -> StrategyGraph:
+    """``piece`` whose start also carries the velocity constraints of the arcs arriving at
+    it in the previous piece: they hold up to the boundary's time, so at it too (eq. 3),
+    where this piece's start passes the node with the one velocity both pieces share
+    (:mod:`~stratgraph_cli.planning.passing`). Their configuration constraints the
+    previous piece's end already meets."""
+    boundary = piece.start
+    arriving = tuple(c for a in previous.arcs if a.target == boundary for c in a.constraints
+                     if c.obj.quantity is Quantity.VELOCITY)
+    return _carrying(piece, boundary, arriving)
+
+
+def _carrying(piece: StrategyGraph, boundary: str, constraints: tuple) -> StrategyGraph:
+    """``piece`` whose node ``boundary`` also has those of ``constraints`` it has not."""
     node = piece.nodes[boundary]
-    extra = tuple(c for c in leaving if c not in node.constraints)
+    extra = tuple(dict.fromkeys(c for c in constraints if c not in node.constraints))
     if not extra:
         return piece
     nodes = dict(piece.nodes)

@@ -78,6 +78,33 @@ def test_subgoal_pieces_join_the_parts_between_subgoals_in_order():
     assert [(x.source, x.target) for x in first.arcs] == [("s", "a"), ("a", "b"), ("b", "c")]
 
 
+def test_a_boundary_node_carries_the_leaving_constraints_back_and_the_arriving_velocities_on():
+    from stratgraph_cli.model.constraints import ConstrainedObject, DomainConstraint, FrameRef, Quantity, RegionKind, \
+        RegionSpec
+    from stratgraph_cli.model.pieces import planning_pieces
+
+    def speed(subject: str, least: float) -> DomainConstraint:  # subject.v in Sphere(least, 1 m/s)
+        region = RegionSpec(RegionKind.SPHERE, (("r0", least), ("r1", 1.0)), FrameRef(None, None), None)
+        return DomainConstraint(ConstrainedObject(subject, Quantity.VELOCITY), region)
+
+    g = build([("s", "c"), ("c", "t")])
+    g.nodes["c"].constraints = (position_in("cup"),)  # the subgoal between the two pieces
+    into, out_of = g.arcs
+    into.constraints = (position_in("hand", "cup"), speed("hand", 0.05))
+    out_of.constraints = (position_in("bottle"), speed("bottle", 0.0))
+    first, second = planning_pieces(g)
+
+    def at(piece, node: str) -> list:  # the constraints of a split node's [0, 0] arc
+        (arc,) = [a for a in piece.arcs if a.node == node]
+        return list(arc.constraints)
+
+    # the first piece ends where the arc out of c begins: all its constraints hold there
+    assert at(first, "c") == [position_in("cup"), position_in("bottle"), speed("bottle", 0.0)]
+    # the second begins where the arc into c ends: its velocities hold there (the node is
+    # passed with one velocity); its positions the first piece's end already meets
+    assert at(second, "c") == [position_in("cup"), speed("hand", 0.05)]
+
+
 def test_a_long_chain_without_subgoals_is_one_piece_in_linear_work():
     from stratgraph_cli.model import graph as graph_module
     from stratgraph_cli.model.pieces import subgoal_pieces

@@ -78,3 +78,30 @@ def test_at_a_piece_boundary_the_piece_passing_its_start_sets_the_velocity():
     # without a passing sample after the boundary, every sample of the first piece stays
     times, _, _ = _assemble([first, piece([0.5, 0.52], 0.0)])
     assert times.tolist() == [0.0, 0.02, 0.5 - 1e-5, 0.5, 0.52]
+
+
+#: m's own region holds a stop (and only slow motions sideways), the arc into m asks for
+#: 50 mm/s or more up to m: m is passed with one velocity that meets both
+ARRIVING = NODE.format(velocity=HEADING).replace("m -> t [0.5 s, 8 s]", "m -> t [0.2 s, 8 s]").replace(
+    "    s -> m [0.5 s, 8 s]\n", """    s -> m [0.2 s, 8 s] {
+        H1.v in Sphere(r0 = 50 mm/s, r1 = 1000 mm/s) at world
+    }
+""")
+
+
+def test_at_a_piece_boundary_the_arriving_arcs_velocity_holds_without_the_gate(tmp_path, panda, panda_scene):
+    from stratgraph_cli.lang.compiler import compile_file
+    from stratgraph_cli.model.expand import expand
+    from stratgraph_cli.model.lower import lower
+    from stratgraph_cli.planning import planning_pieces
+
+    path = tmp_path / "arriving.sg"
+    path.write_text(ARRIVING)
+    result = compile_file(path)
+    graph = expand(result.strategies["Passing"], result.available)
+    tdcsp, pieces = lower(graph), planning_pieces(graph)
+    assert [(p.start, p.target) for p in pieces] == [("s", "m.out"), ("m", "t.out")]  # cut at m
+    for seed in range(3):
+        trajectory = plan(tdcsp, panda, panda_scene, seed=seed, timeout=30, pieces=pieces)  # no gate
+        report = verify_trajectory(trajectory, tdcsp, panda, panda_scene)
+        assert report.consistent, (seed, report.first_issue())
