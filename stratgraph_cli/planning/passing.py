@@ -12,7 +12,7 @@ moves inside its region (its velocity J·q̇ in the axes of the region's frame):
 a stop — when every region holds zero velocity, else the mean or one of the two motions'
 velocities, else a velocity along a region's axis, within the joint velocity and position
 limits. The motions before and after lose PASSING s (0.05 % of a 20 ms sample step), and
-samples closer than :data:`CLEAR` to the instant give way. A node where no candidate
+samples closer than :data:`GIVE_WAY` to the instant give way. A node where no candidate
 meets every region is left as it was (for the gate).
 """
 
@@ -28,9 +28,16 @@ from stratgraph_cli.world.kinematics import jacobian_at_point
 
 #: Time (s) from a node instant to the samples put either side of it.
 PASSING = 1e-5
-#: Samples closer than this (s) to such an instant give way (a piece of the plan can end
-#: 1 µs after a sample; the judge takes times closer than 1 µs for one).
+#: A path's end closer than this (s) to such an instant leaves it unpassed (a piece of the
+#: plan can end 1 µs after a sample; the judge takes times closer than 1 µs for one); a
+#: piece's second sample closer than this to its start is its passing sample.
 CLEAR = 4 * PASSING
+#: Samples closer than this (s) to such an instant give way to the passing samples: the
+#: motion from the nearest sample that stays to a passing sample then runs at that
+#: sample's velocity within PASSING / (GIVE_WAY − PASSING) = 0.5 % of its difference to the
+#: passing velocity (a sample 150 µs away, which CLEAR let stay, made it 7 %, and verify saw
+#: the path leave an arc's velocity region there by 1.7 mm/s).
+GIVE_WAY = 200 * PASSING
 #: How far inside its region (m/s) a chosen velocity must lie.
 INSIDE = 1e-4
 #: Damping of the least-squares joint velocity that gives a point a velocity.
@@ -58,7 +65,7 @@ class NodePassing:
                 ) -> tuple[np.ndarray, np.ndarray]:
         """``stamps`` (s) and ``samples`` with the samples either side of every node
         instant that a velocity constraint is active at (see the module doc); a sample
-        closer than :data:`CLEAR` to such an instant gives way to them."""
+        closer than :data:`GIVE_WAY` to such an instant gives way to them."""
         keep = np.ones(len(stamps), dtype=bool)
         added: list[tuple[float, np.ndarray]] = []
         last = len(stamps) - 1
@@ -67,10 +74,10 @@ class NodePassing:
             active = self._active(nodes, t) if abs(stamps[i] - t) <= 1e-9 and last > 0 else []
             if not active:
                 continue
-            lo, hi = i - 1, i + 1  # the nearest samples at least CLEAR away that stay
-            while lo > 0 and t - stamps[lo] < CLEAR:
+            lo, hi = i - 1, i + 1  # the nearest samples at least GIVE_WAY away that stay
+            while lo > 0 and t - stamps[lo] < GIVE_WAY:
                 lo -= 1
-            while hi < last and stamps[hi] - t < CLEAR:
+            while hi < last and stamps[hi] - t < GIVE_WAY:
                 hi += 1
             if (i > 0 and t - stamps[lo] < CLEAR) or (i < last and stamps[hi] - t < CLEAR):
                 continue  # the path's own end is that near

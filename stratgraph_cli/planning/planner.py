@@ -29,7 +29,7 @@ from stratgraph_cli.model.tdcsp import SPLIT_SUFFIX, TDCSP
 from stratgraph_cli.planning.acceptance import Gate
 from stratgraph_cli.planning.postprocess import PathTools
 from stratgraph_cli.planning.options import Options
-from stratgraph_cli.planning.passing import CLEAR, NodePassing
+from stratgraph_cli.planning.passing import CLEAR, GIVE_WAY, NodePassing
 from stratgraph_cli.planning.path_check import CheckTimeout, PathCheck
 from stratgraph_cli.planning.protocol import SearchFailed, final_failure
 from stratgraph_cli.planning.rrt import TDCSPRRT
@@ -283,13 +283,13 @@ def _assemble(results: list[PieceResult]) -> tuple[np.ndarray, np.ndarray, dict[
     """The pieces' samples joined into one path (a shared boundary sample kept once). A
     piece that passes its start with one velocity (:mod:`~stratgraph_cli.planning.passing`:
     a sample within CLEAR after it) sets the path's velocity there: the previous piece's
-    samples within CLEAR before the boundary give way."""
+    samples within GIVE_WAY before the boundary give way."""
     times, configs, node_times = [], [], {}
     for n, result in enumerate(results):
         skip = 1 if n > 0 else 0
         if n > 0 and len(result.times) > 1 and result.times[1] - result.times[0] < CLEAR:
             end = times[-1][-1]
-            keep = (times[-1] <= end - CLEAR) | (np.arange(len(times[-1])) == len(times[-1]) - 1)
+            keep = (times[-1] <= end - GIVE_WAY) | (np.arange(len(times[-1])) == len(times[-1]) - 1)
             keep[0] = True
             times[-1], configs[-1] = times[-1][keep], configs[-1][keep]
         times.append(result.times[skip:])

@@ -105,3 +105,30 @@ def test_at_a_piece_boundary_the_arriving_arcs_velocity_holds_without_the_gate(t
         trajectory = plan(tdcsp, panda, panda_scene, seed=seed, timeout=30, pieces=pieces)  # no gate
         report = verify_trajectory(trajectory, tdcsp, panda, panda_scene)
         assert report.consistent, (seed, report.first_issue())
+
+
+def test_a_sample_just_before_a_passed_node_gives_way_so_the_motion_into_it_keeps_its_velocity(tmp_path, panda,
+                                                                                              panda_scene):
+    from stratgraph_cli.planning.passing import GIVE_WAY, NodePassing
+    from stratgraph_cli.planning.space import PlanningSpace
+    from stratgraph_cli.planning.velocity import velocity_constraints
+
+    path = tmp_path / "passing.sg"
+    path.write_text(NODE.format(velocity=HEADING))  # m is passed with a stop
+    tdcsp = load_tdcsp(path)
+    space = PlanningSpace(tdcsp, panda, panda_scene)
+    ends = {a.index: (a.source, a.target) for a in tdcsp.arcs}
+    passing = NodePassing(space, ends, velocity_constraints(tdcsp, space))
+    q0 = space.start.copy()
+    step = np.full_like(q0, 0.01)  # rad per 20 ms along one straight joint motion
+    t_m = 0.5
+    # samples every 20 ms up to m, one of them 150 µs before it (a piece's sampling can
+    # leave one that close), and on after m
+    stamps = np.array([0.0, 0.02, 0.04, t_m - 1.5e-4, t_m, t_m + 0.02])
+    samples = np.array([q0 + step * (t / 0.02) for t in stamps])
+    times, rows = passing.through(stamps, samples, {"s": 0.0, "m": t_m, "m.out": t_m, "t": 1.0})
+    k = int(np.flatnonzero(np.isclose(times, t_m - PASSING, rtol=0.0, atol=1e-12))[0])
+    assert np.all(rows[k] == rows[k + 1])  # the stop: both passing samples at m's configuration
+    assert t_m - times[k - 1] >= GIVE_WAY  # the close sample gave way
+    into = (rows[k] - rows[k - 1]) / (times[k] - times[k - 1])
+    assert np.allclose(into, step / 0.02, rtol=0.01)  # not 7 % faster, as from 150 µs before
