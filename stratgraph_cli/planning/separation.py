@@ -75,10 +75,9 @@ class Separator:
     def __init__(self, space: PlanningSpace, projector: Projector) -> None:
         self.space = space
         self.projector = projector
-        model = space.robot.model
-        #: pinocchio frame of each joint (its JOINT frame: the joint's own placement)
-        self._joint_frames = {int(frame.parentJoint): f for f, frame in enumerate(model.frames)
-                              if frame.type == pin.FrameType.JOINT}
+        #: pinocchio frame of each joint (its JOINT frame: the joint's own placement), found
+        #: when a first pair is kept apart (most searches never separate; 0.06-0.21 ms a search)
+        self._joint_frames: dict[int, int] | None = None
         self._request = coal.DistanceRequest()
         self._result = coal.DistanceResult()
 
@@ -94,6 +93,9 @@ class Separator:
     def frame_of(self, index: int) -> int | None:
         """The pinocchio frame shape ``index`` moves with, None when it is fixed in the world."""
         joint = self._shape(index)[1]
+        if self._joint_frames is None:
+            self._joint_frames = {int(frame.parentJoint): f for f, frame in enumerate(self.space.robot.model.frames)
+                                  if frame.type == pin.FrameType.JOINT}
         return self._joint_frames.get(joint) if joint else None
 
     def nearest(self, kin: Kinematics, first: int, second: int) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
