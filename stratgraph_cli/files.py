@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import stat
+import sys
 import tempfile
 import typing
 from pathlib import Path
@@ -100,6 +101,14 @@ def read_bytes(path: str | os.PathLike, limit: int = MAX_INPUT_BYTES) -> bytes:
         raise InputError(f"{p}: is a directory, expected a file") from None
     except OSError as exc:
         raise InputError(f"{p}: cannot read: {exc.strerror or exc}") from None
+
+
+def standard_input() -> typing.BinaryIO:
+    """Standard input as a binary stream; :class:`InputError` when the process has none
+    (started with it closed, ``<&-``: Python then sets ``sys.stdin`` to None)."""
+    if sys.stdin is None:
+        raise InputError("<stdin>: no standard input (it is closed)")
+    return sys.stdin.buffer
 
 
 def read_stream(handle: typing.BinaryIO, name: str, limit: int = MAX_INPUT_BYTES) -> bytes:

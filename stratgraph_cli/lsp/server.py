@@ -3,7 +3,6 @@ published as diagnostics on every change and shared by the other features."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from lsprotocol import types
@@ -13,6 +12,7 @@ from pygls.uris import from_fs_path, to_fs_path
 from stratgraph_cli import __version__
 from stratgraph_cli.diagnostics import Span
 from stratgraph_cli.errors import InputError
+from stratgraph_cli.files import standard_input
 from stratgraph_cli.lsp.analysis import Analyser, Analysis
 from stratgraph_cli.lsp.completion import completions
 from stratgraph_cli.lsp.diagnostics import lsp_diagnostics
@@ -147,7 +147,7 @@ def serve() -> None:
     """Run the server on standard input and output until the client exits; a message over
     the size limit stops it with an InputError (exit 2)."""
     quiet_logs()
-    stdin = BoundedInput(sys.stdin.buffer)
+    stdin = BoundedInput(standard_input())
     make_server().start_io(stdin=stdin)
     if stdin.refused is not None:
         raise InputError(refusal(stdin.refused))

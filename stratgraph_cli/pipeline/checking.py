@@ -88,13 +88,11 @@ def declaration_line(path: Path, name: str | None) -> int:
 def read_source(path: Path | None) -> bytes:
     """The bytes of the strategy file ``path`` (None: standard input), at most
     :data:`~stratgraph_cli.lang.compiler.MAX_SOURCE_BYTES`; InputError otherwise."""
-    import sys
-
-    from stratgraph_cli.files import read_bytes, read_stream
+    from stratgraph_cli.files import read_bytes, read_stream, standard_input
     from stratgraph_cli.lang.compiler import MAX_SOURCE_BYTES
 
     if path is None:
-        return read_stream(sys.stdin.buffer, "<stdin>", MAX_SOURCE_BYTES)
+        return read_stream(standard_input(), "<stdin>", MAX_SOURCE_BYTES)
     return read_bytes(path, MAX_SOURCE_BYTES)
 
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from stratgraph_cli.cli.app import app
 from stratgraph_cli.resources import strategies_dir
 
@@ -201,3 +203,15 @@ def test_pre_commit_hooks_and_ci_example_run_real_commands(runner):
     workflow = yaml.safe_load((root / "examples" / "ci" / "stratgraph-check.yml").read_text())
     commands = [step.get("run", "") for step in workflow["jobs"]["check"]["steps"]]
     assert "stratgraph check --format github ." in commands
+
+
+@pytest.mark.parametrize("command", [["fmt", "-"], ["lsp"]])
+def test_a_closed_standard_input_is_one_line_and_exit_2(command):
+    import os
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "stratgraph_cli", *command], capture_output=True, timeout=60,
+                          preexec_fn=lambda: os.close(0))  # as `stratgraph fmt - <&-` starts it
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.decode().strip() == "stratgraph: error: <stdin>: no standard input (it is closed)"
